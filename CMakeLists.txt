@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.16)
+project(robotune VERSION 0.1.0 LANGUAGES CXX)
+
+option(ROBOTUNE_BUILD_TESTS "Build the test suite" ON)
+option(ROBOTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(ROBOTUNE_BUILD_EXAMPLES "Build the examples" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+set(ROBOTUNE_WARNINGS -Wall -Wextra -Wpedantic)
+
+# The embedded seed problem: problems/scara_seed.yaml compiled into the library.
+set(SEED_YAML ${CMAKE_CURRENT_SOURCE_DIR}/problems/scara_seed.yaml)
+set(SEED_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/seed_problem.cpp)
+add_custom_command(
+  OUTPUT ${SEED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${SEED_YAML} -DOUTPUT=${SEED_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${SEED_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding the seed problem")
+
+file(GLOB_RECURSE ROBOTUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(robotune ${ROBOTUNE_SOURCES} ${SEED_CPP})
+add_library(robotune::robotune ALIAS robotune)
+target_include_directories(robotune PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(robotune
+  PUBLIC Eigen3::Eigen Ceres::ceres
+  PRIVATE yaml-cpp NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(robotune PRIVATE ${ROBOTUNE_WARNINGS})
+
+file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})
+set_target_properties(robotune_cli PROPERTIES OUTPUT_NAME robotune)
+target_link_libraries(robotune_cli PRIVATE robotune CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_options(robotune_cli PRIVATE ${ROBOTUNE_WARNINGS})
+
+# Installation and the exported CMake package.
+include(CMakePackageConfigHelpers)
+install(TARGETS robotune robotune_cli EXPORT robotuneTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/robotune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES problems/scara_seed.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/problems)
+install(EXPORT robotuneTargets NAMESPACE robotune::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
+configure_package_config_file(cmake/robotuneConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/robotuneConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/robotuneConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/robotuneConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/robotuneConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
+
+if(ROBOTUNE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ROBOTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROBOTUNE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,70 @@
+#pragma once
+//! Checked access to a YAML document: typed reads whose errors name the file, line, key
+//! and value, and unknown-key detection with a did-you-mean suggestion.
+
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "robotune/types.hpp"
+
+namespace robotune {
+
+//! Parses a number or an arithmetic expression of numbers and `pi` (`-pi/2`, `2*pi`).
+bool parse_number(const std::string& text, double& value);
+
+//! Levenshtein edit distance, for did-you-mean suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+//! The closest of `candidates` to `word`, or "" when none is close.
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+//! A YAML mapping node with its dotted key path, for error messages.
+class YamlReader {
+ public:
+  YamlReader(YAML::Node node, std::string file, std::string path = "");
+
+  //! Parses text; syntax errors name file and line.
+  static YamlReader parse(const std::string& text, const std::string& file);
+
+  bool has(const std::string& key) const;
+  //! Rejects keys not in `allowed`, suggesting the closest allowed key.
+  void check_keys(const std::vector<std::string>& allowed) const;
+  //! Fails unless this node is a mapping.
+  void require_map() const;
+
+  YamlReader child(const std::string& key) const;
+  double number(const std::string& key) const;
+  double number_or(const std::string& key, double fallback) const;
+  int integer_or(const std::string& key, int fallback) const;
+  bool boolean_or(const std::string& key, bool fallback) const;
+  std::string string_or(const std::string& key, const std::string& fallback) const;
+  //! A string that must be one of `choices`.
+  std::string choice_or(const std::string& key, const std::string& fallback,
+                        const std::vector<std::string>& choices) const;
+  //! A list of numbers; `size` > 0 requires exactly that many.
+  std::vector<double> numbers(const std::string& key, std::size_t size = 0) const;
+  //! A 4-vector, written as one number (all components) or a list of 4.
+  Vector<double, 4> vec4_or(const std::string& key, const Vector<double, 4>& fallback) const;
+
+  //! Fails with "file:line:col: path.key = value: what".
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  //! Requires lo ≤ value (lower) or value ≤ hi.
+  void require_min(const std::string& key, double value, double lo, bool strict) const;
+
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+  std::string key_path(const std::string& key) const;
+  std::vector<YamlReader> sequence(const std::string& key) const;
+
+ private:
+  std::string location(const YAML::Node& n) const;
+  double to_number(const YAML::Node& n, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+};
+
+}  // namespace robotune

@@ -1,0 +1,178 @@
+#pragma once
+//! A robotune problem: the robot, the plant's and the controller model's payloads, and the
+//! sections that configure the trajectory, CLIK, controller, simulation, cost,
+//! identification and tuning. Problem files (`problems/*.yaml`) are parsed into this
+//! struct by `load_problem`; every field has the seed problem's default.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robotune/model/joint_limits.hpp"
+#include "robotune/model/scara.hpp"
+#include "robotune/types.hpp"
+
+namespace robotune {
+
+using Vec4 = Vector<double, 4>;
+using Vec3 = Vector<double, 3>;
+
+//! The robot: its model type and parameters, and its limits.
+struct RobotSection {
+  //! Model type; "scara" is the only one so far.
+  std::string type = "scara";
+  //! Physical parameters of the SCARA (spec §2).
+  ScaraParameters scara;
+  //! Joint position and force/torque limits (spec §2).
+  JointLimits<4> limits;
+};
+
+//! One waypoint of the operational-space path.
+struct Waypoint {
+  Vec3 position = Vec3::Zero();  //!< [px, py, pz] [m]
+  std::optional<double> phi;     //!< yaw φ [rad]; held from the previous waypoint if absent
+  double time = 0.0;             //!< nominal time t_j [s]
+};
+
+//! The trapezoidal via-point path of spec §5.
+struct TrajectorySection {
+  //! Path space: "operational" (waypoints are [px, py, pz, φ]) or "joint".
+  std::string space = "operational";
+  std::vector<Waypoint> waypoints;
+  //! Joint-space waypoints (space = joint) [rad, rad, m, rad].
+  std::vector<Vec4> joint_waypoints;
+  std::vector<double> joint_times;
+  //! Acceleration factor k ≥ 1 of every segment: a = 4 k L / T².
+  double acceleration_factor = 1.25;
+  //! Anticipation δt_j of each transition j = 1..N−1 [s] (one value: every transition).
+  std::vector<double> anticipation{0.2};
+  //! End of the run [s] (the path rests at its last point after it arrives).
+  double duration = 4.0;
+  //! Step of the plan and CLIK samples written to CSV [s].
+  double sample_step = 0.001;
+};
+
+//! Closed-loop inverse kinematics (spec §6).
+struct ClikSection {
+  int order = 2;                       //!< 1 or 2
+  std::string method = "inverse";      //!< first order: "inverse" or "transpose"
+  Vec4 gain = Vec4::Constant(500.0);   //!< first-order K [1/s]
+  Vec4 kp = Vec4::Constant(2500.0);    //!< second-order K_P [1/s²]
+  Vec4 kd = Vec4::Constant(100.0);     //!< second-order K_D [1/s]
+  double step = 0.001;                 //!< integration step [s]
+  //! Damped least squares is used where |sin θ2| falls below this threshold.
+  double singularity_threshold = 0.05;
+  //! Maximum damping factor λ² of the damped least-squares inverse.
+  double damping = 1e-4;
+};
+
+//! The controller and its gains (spec §7).
+struct ControllerSection {
+  //! "pd-gravity", "inverse-dynamics" or "robust".
+  std::string type = "robust";
+  Vec4 kp = Vec4::Constant(100.0);  //!< K_P [1/s²]
+  Vec4 kd = Vec4::Constant(20.0);   //!< K_D [1/s]
+  double rho = 70.0;                //!< robust term amplitude ρ [rad/s² or m/s²]
+  double eps = 0.06;                //!< boundary-layer width ε
+  double p_scale = 1.0;             //!< P = p_scale · I (8×8) in Hᵀ Q + Q H = −P
+  //! Controller model: "nominal" (controller_model payload), "exact" (the plant's), or a
+  //! path to a model file written by identification.
+  std::string model = "nominal";
+  //! Setpoint source: "clik" (second-order CLIK) or "ik" (exact inverse kinematics).
+  std::string setpoints = "clik";
+  //! Controller sample period [s]; 0 = continuous (evaluated at every integrator stage).
+  double sample_period = 0.0;
+};
+
+//! The simulated plant run.
+struct SimulationSection {
+  std::string integrator = "rk4";    //!< "rk4" (fixed step) or "dopri5" (adaptive)
+  double step = 0.001;               //!< RK4 step, and output step of dopri5 [s]
+  double duration = 4.0;             //!< simulated time [s]
+  double rel_tol = 1e-9;             //!< dopri5 relative tolerance
+  double abs_tol = 1e-11;            //!< dopri5 absolute tolerance
+  bool saturate = true;              //!< clamp τ to the effort limits
+  Vec4 noise_q = Vec4::Zero();       //!< std dev of measurement noise on q [rad, m]
+  Vec4 noise_qd = Vec4::Zero();      //!< std dev of measurement noise on q̇ [rad/s, m/s]
+  unsigned seed = 1;                 //!< noise seed
+  //! What leaving the joint limits does: "stop" ends the run with a status, "record"
+  //! notes the first excursion and goes on.
+  std::string on_joint_limit = "stop";
+  //! A state above this norm counts as a runaway.
+  double divergence_threshold = 1e6;
+};
+
+//! The tracking cost of a run (see simulation/metrics.hpp):
+//! cost = (1/T)∫ q̃ᵀ W q̃ dt + λ (1/T)∫ (τ/τmax)ᵀ(τ/τmax) dt + μ · Σ_i chattering_i.
+struct CostSection {
+  Vec4 weights = Vec4::Ones();  //!< W = diag(weights) [1/rad² or 1/m²]
+  double effort_weight = 0.0;   //!< λ
+  double chattering_weight = 0.0;  //!< μ
+};
+
+//! Identification settings (issue 5).
+struct IdentificationSection {
+  std::string excitation = "fourier";  //!< "seed" or "fourier"
+  double period = 4.0;                 //!< Fourier period [s]
+  int harmonics = 3;                   //!< Fourier harmonics per joint
+  double duration = 8.0;               //!< length of the generated log [s]
+  double validation_duration = 4.0;    //!< length of the validation log [s]
+  Vec4 noise_q = Vec4::Constant(1e-5);    //!< std dev of measured q [rad, m]
+  Vec4 noise_tau = Vec4::Constant(0.05);  //!< std dev of measured τ [N m, N]
+  unsigned seed = 7;
+  std::string loss = "none";           //!< "none", "huber" or "cauchy"
+  double loss_scale = 1.0;             //!< loss scale [N m]
+  double filter_cutoff = 20.0;         //!< zero-phase low-pass cutoff [Hz]
+  bool physically_consistent = true;
+};
+
+//! One scenario of a tuning scenario set.
+struct Scenario {
+  double payload = 5.0;       //!< plant payload [kg]
+  double mass_scale = 1.0;    //!< scale of the plant's link masses and inertias
+  unsigned noise_seed = 1;    //!< measurement-noise seed
+};
+
+//! A free gain of the tuning problem.
+struct FreeGain {
+  std::string name;       //!< "kp", "kd", "rho", "eps", "p_scale", "kp1".."kp4", "kd1".."kd4"
+  double lower = 0.0;
+  double upper = 0.0;
+  bool log_scale = true;
+};
+
+//! Gain tuning (issue 6).
+struct TuningSection {
+  std::vector<FreeGain> free;
+  std::string optimizer = "LN_BOBYQA";
+  int max_evaluations = 400;
+  std::vector<Scenario> scenarios;
+  std::string aggregate = "mean";       //!< "mean" or "worst"
+  std::string constraint = "penalty";   //!< "penalty" or "inequality" (peak |τ| ≤ τmax)
+  double penalty_weight = 10.0;
+  std::string gradient = "exact";       //!< "exact" (ceres::Jet) or "finite-difference"
+};
+
+//! A whole problem.
+struct Problem {
+  //! Where it was read from ("<seed>" for the embedded seed problem).
+  std::string source = "<seed>";
+  std::string name = "scara_seed";
+  RobotSection robot;
+  double plant_payload = 5.0;             //!< payload the simulated plant carries [kg]
+  double controller_model_payload = 0.0;  //!< payload the nominal controller model assumes
+  TrajectorySection trajectory;
+  ClikSection clik;
+  ControllerSection controller;
+  SimulationSection simulation;
+  CostSection cost;
+  IdentificationSection identification;
+  TuningSection tuning;
+};
+
+//! The SCARA model of the plant (with the plant's payload).
+ScaraModel<double> plant_model(const Problem& problem);
+//! The SCARA model that the nominal controller assumes (controller_model payload).
+ScaraModel<double> nominal_model(const Problem& problem);
+
+}  // namespace robotune

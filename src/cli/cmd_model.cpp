@@ -1,0 +1,99 @@
+// robotune model / robotune ik: evaluate the robot model and its inverse kinematics.
+
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/error.hpp"
+#include "robotune/model/scara_inverse_kinematics.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct ModelOptions {
+  std::string q, qd, qdd, problem;
+  double payload = -1.0;
+};
+
+void run_model(const ModelOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  if (o.payload < -0.0 && o.payload != -1.0) throw Error("--payload must be >= 0");
+  const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
+  const ScaraModel<double> model = ScaraModel<double>::from_physical(
+      problem.robot.scara, payload, problem.robot.limits);
+  const Vec4 q = parse_vec4("--q", o.q, false);
+  const Vec4 qd = o.qd.empty() ? Vec4::Zero() : parse_vec4("--qd", o.qd, false);
+  const Vec4 qdd = o.qdd.empty() ? Vec4::Zero() : parse_vec4("--qdd", o.qdd, false);
+  nlohmann::json j;
+  j["robot"] = problem.robot.type;
+  j["payload"] = payload;
+  j["q"] = to_json(q);
+  j["qd"] = to_json(qd);
+  j["qdd"] = to_json(qdd);
+  j["x"] = to_json(model.forward_kinematics(q));
+  j["J"] = matrix_to_json(model.analytic_jacobian(q));
+  j["Jdot"] = matrix_to_json(model.jacobian_derivative(q, qd));
+  j["B"] = matrix_to_json(model.inertia_matrix(q));
+  j["C"] = matrix_to_json(model.coriolis_matrix(q, qd));
+  j["g"] = to_json(model.gravity_torque(q));
+  j["F"] = matrix_to_json(model.friction_matrix());
+  j["n"] = to_json(model.nonlinear_terms(q, qd));
+  j["tau"] = to_json(model.inverse_dynamics(q, qd, qdd));
+  print_json(j);
+}
+
+struct IkOptions {
+  std::string x, problem;
+};
+
+int run_ik(const IkOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  const ScaraModel<double> model = nominal_model(problem);
+  const Vec4 x = parse_vec4("--x", o.x, false);
+  const IkResult ik = inverse_kinematics(model, x);
+  if (!ik.ok()) {
+    std::cerr << "robotune ik: target x = [" << x.transpose()
+              << "] is unreachable: " << ik.message << std::endl;
+    return kExitUsage;
+  }
+  nlohmann::json j;
+  j["x"] = to_json(x);
+  j["solutions"] = nlohmann::json::array();
+  for (int i = 0; i < ik.count; ++i) j["solutions"].push_back(to_json(ik.solutions[i]));
+  print_json(j);
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_model(CLI::App& app) {
+  auto o = std::make_shared<ModelOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "model",
+      "Evaluate the robot model at one state and print one JSON object with x, J, Jdot, B,\n"
+      "C, g, F, n and tau (vectors as arrays, matrices as arrays of rows).");
+  sub->add_option("--q", o->q, "joint positions Q1,Q2,Q3,Q4 [rad, rad, m, rad]")->required();
+  sub->add_option("--qd", o->qd, "joint velocities [rad/s, m/s] (default 0)");
+  sub->add_option("--qdd", o->qdd, "joint accelerations [rad/s^2, m/s^2] (default 0)");
+  sub->add_option("--payload", o->payload,
+                  "payload at the end effector [kg] (default: the problem's plant payload)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->callback([o] { run_model(*o); });
+}
+
+void register_ik(CLI::App& app) {
+  auto o = std::make_shared<IkOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "ik",
+      "Closed-form inverse kinematics: print the joint solutions inside the joint limits,\n"
+      "or an error (exit 2) that says which limit excludes the target.");
+  sub->add_option("--x", o->x, "target pose X,Y,Z,PHI [m, m, m, rad]")->required();
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->callback([o] {
+    const int rc = run_ik(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

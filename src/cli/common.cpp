@@ -1,0 +1,72 @@
+#include "common.hpp"
+
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "robotune/error.hpp"
+#include "robotune/io/yaml_reader.hpp"
+#include "robotune/problem/load_problem.hpp"
+
+namespace robotune::cli {
+
+Problem load_problem_option(const std::string& path) {
+  return path.empty() ? seed_problem() : load_problem(path);
+}
+
+Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_scalar) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0.0;
+    if (!parse_number(item, v) || !std::isfinite(v))
+      throw Error(option + " " + text + ": '" + item + "' is not a finite number");
+    values.push_back(v);
+  }
+  if (allow_scalar && values.size() == 1) return Vec4::Constant(values[0]);
+  if (values.size() != 4)
+    throw Error(option + " " + text + ": expected 4 comma-separated numbers" +
+                (allow_scalar ? " (or one for all joints)" : "") + ", got " +
+                std::to_string(values.size()));
+  return Vec4(values[0], values[1], values[2], values[3]);
+}
+
+nlohmann::json to_json(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
+
+namespace {
+// Objects one key a line; arrays of numbers (vectors, matrix rows) on one line.
+void write_json(std::ostream& out, const nlohmann::json& j, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  const std::string inner(static_cast<std::size_t>(indent + 2), ' ');
+  if (j.is_object() && !j.empty()) {
+    out << "{\n";
+    std::size_t k = 0;
+    for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+      out << inner << nlohmann::json(it.key()).dump() << ": ";
+      write_json(out, it.value(), indent + 2);
+      out << (k + 1 < j.size() ? ",\n" : "\n");
+    }
+    out << pad << "}";
+  } else if (j.is_array() && !j.empty() && !j.front().is_primitive()) {
+    out << "[\n";
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      out << inner;
+      write_json(out, j[k], indent + 2);
+      out << (k + 1 < j.size() ? ",\n" : "\n");
+    }
+    out << pad << "]";
+  } else {
+    out << j.dump();
+  }
+}
+}  // namespace
+
+void print_json(const nlohmann::json& j) {
+  write_json(std::cout, j, 0);
+  std::cout << std::endl;
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace robotune::cli

@@ -1,0 +1,54 @@
+#pragma once
+// Helpers shared by the robotune subcommands.
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "robotune/problem/problem.hpp"
+
+namespace robotune::cli {
+
+//! Exit statuses of the CLI.
+enum ExitStatus : int {
+  kExitOk = 0,
+  kExitFailure = 1,      //!< a numerical outcome that failed (diverged, optimizer failure)
+  kExitUsage = 2,        //!< usage or input error
+  kExitInterrupted = 130 //!< Ctrl-C
+};
+
+//! The problem named by --problem, or the embedded seed problem when it is empty.
+Problem load_problem_option(const std::string& path);
+
+//! Parses "V" or "V1,V2,V3,V4" given to `option` into a 4-vector; one value fills all.
+Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_scalar);
+
+nlohmann::json to_json(const Vec4& v);
+template <typename Derived>
+nlohmann::json matrix_to_json(const Eigen::MatrixBase<Derived>& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+//! Prints a JSON object on stdout.
+void print_json(const nlohmann::json& j);
+
+//! True when stderr is a terminal (progress is shown then).
+bool stderr_is_terminal();
+
+//! Each subcommand registers itself on the app.
+void register_model(CLI::App& app);
+void register_ik(CLI::App& app);
+void register_plan(CLI::App& app);
+void register_clik(CLI::App& app);
+void register_simulate(CLI::App& app);
+void register_run(CLI::App& app);
+
+}  // namespace robotune::cli

@@ -1,0 +1,344 @@
+#include "robotune/problem/load_problem.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/io/yaml_reader.hpp"
+
+namespace robotune {
+namespace detail {
+std::string_view seed_problem_text();  // generated from problems/scara_seed.yaml
+}
+
+namespace {
+
+const std::vector<std::string> kRobotTypes{"scara"};
+
+void read_robot(const YamlReader& r, RobotSection& robot) {
+  r.check_keys({"type", "parameters", "joint_limits", "effort_limits"});
+  robot.type = r.choice_or("type", robot.type, kRobotTypes);
+  ScaraParameters& p = robot.scara;
+  if (r.has("parameters")) {
+    const YamlReader q = r.child("parameters");
+    q.check_keys({"d0", "a1", "a2", "l1", "l2", "ml1", "ml2", "ml3", "ml4", "Il1", "Il2",
+                  "Il4", "kr1", "kr2", "kr3", "kr4", "Im1", "Im2", "Im3", "Im4", "Fm1",
+                  "Fm2", "Fm3", "Fm4", "g0"});
+    // Every parameter is required: a robot described by half its numbers is a mistake.
+    auto positive = [&](const char* key, double& v) {
+      v = q.number(key);
+      q.require_min(key, v, 0.0, true);
+    };
+    auto nonnegative = [&](const char* key, double& v) {
+      v = q.number(key);
+      q.require_min(key, v, 0.0, false);
+    };
+    p.d0 = q.number("d0");
+    positive("a1", p.a1);
+    positive("a2", p.a2);
+    nonnegative("l1", p.l1);
+    nonnegative("l2", p.l2);
+    nonnegative("ml1", p.ml1);
+    nonnegative("ml2", p.ml2);
+    nonnegative("ml3", p.ml3);
+    nonnegative("ml4", p.ml4);
+    nonnegative("Il1", p.Il1);
+    nonnegative("Il2", p.Il2);
+    nonnegative("Il4", p.Il4);
+    for (int i = 0; i < 4; ++i) {
+      const std::string n = std::to_string(i + 1);
+      positive(("kr" + n).c_str(), p.kr[i]);
+      nonnegative(("Im" + n).c_str(), p.Im[i]);
+      nonnegative(("Fm" + n).c_str(), p.Fm[i]);
+    }
+    p.g0 = q.number_or("g0", p.g0);
+    q.require_min("g0", p.g0, 0.0, false);
+    if (p.ml3 + p.ml4 + p.kr[2] * p.kr[2] * p.Im[2] <= 0.0)
+      q.fail("ml3", "the quill has no inertia (ml3 + ml4 + kr3^2 Im3 = 0): B is singular");
+    if (p.Il4 + p.kr[3] * p.kr[3] * p.Im[3] <= 0.0)
+      q.fail("Il4", "joint 4 has no inertia (Il4 + kr4^2 Im4 = 0): B is singular");
+  }
+  auto& lim = robot.limits;
+  if (r.has("joint_limits")) {
+    const YamlReader j = r.child("joint_limits");
+    j.check_keys({"lower", "upper"});
+    const auto lo = j.numbers("lower", 4), hi = j.numbers("upper", 4);
+    for (int i = 0; i < 4; ++i) {
+      if (lo[i] >= hi[i]) {
+        std::ostringstream s;
+        s << "lower limit of joint " << i + 1 << " (" << lo[i]
+          << ") must be below its upper limit (" << hi[i] << ")";
+        j.fail("lower", s.str());
+      }
+      lim.lower[i] = lo[i];
+      lim.upper[i] = hi[i];
+    }
+  }
+  if (r.has("effort_limits")) {
+    const auto e = r.numbers("effort_limits", 4);
+    for (int i = 0; i < 4; ++i) {
+      if (e[i] <= 0.0) {
+        std::ostringstream s;
+        s << "effort limit of joint " << i + 1 << " is " << e[i] << "; it must be > 0";
+        r.fail("effort_limits", s.str());
+      }
+      lim.effort[i] = e[i];
+    }
+  }
+}
+
+double read_payload(const YamlReader& root, const std::string& section, double fallback) {
+  if (!root.has(section)) return fallback;
+  const YamlReader s = root.child(section);
+  s.check_keys({"payload"});
+  const double m = s.number_or("payload", fallback);
+  s.require_min("payload", m, 0.0, false);
+  return m;
+}
+
+void read_trajectory(const YamlReader& r, TrajectorySection& t) {
+  r.check_keys({"space", "acceleration_factor", "anticipation", "duration", "sample_step",
+                "waypoints"});
+  t.space = r.choice_or("space", t.space, {"operational", "joint"});
+  t.acceleration_factor = r.number_or("acceleration_factor", t.acceleration_factor);
+  r.require_min("acceleration_factor", t.acceleration_factor, 1.0, false);
+  if (r.has("anticipation")) {
+    if (r.node()["anticipation"].IsScalar())
+      t.anticipation = {r.number("anticipation")};
+    else
+      t.anticipation = r.numbers("anticipation");
+    for (double d : t.anticipation)
+      if (d < 0.0) r.fail("anticipation", "must be >= 0 (an advance in seconds)");
+  }
+  t.duration = r.number_or("duration", t.duration);
+  r.require_min("duration", t.duration, 0.0, true);
+  t.sample_step = r.number_or("sample_step", t.sample_step);
+  r.require_min("sample_step", t.sample_step, 0.0, true);
+  if (r.has("waypoints")) {
+    t.waypoints.clear();
+    t.joint_waypoints.clear();
+    t.joint_times.clear();
+    for (const YamlReader& w : r.sequence("waypoints")) {
+      w.require_map();
+      if (t.space == "operational") {
+        w.check_keys({"p", "t", "phi"});
+        const auto p = w.numbers("p", 3);
+        Waypoint wp;
+        wp.position = Vec3(p[0], p[1], p[2]);
+        wp.time = w.number("t");
+        if (w.has("phi")) wp.phi = w.number("phi");
+        t.waypoints.push_back(wp);
+      } else {
+        w.check_keys({"q", "t"});
+        const auto q = w.numbers("q", 4);
+        t.joint_waypoints.emplace_back(q[0], q[1], q[2], q[3]);
+        t.joint_times.push_back(w.number("t"));
+      }
+    }
+    const std::size_t n = t.space == "operational" ? t.waypoints.size() : t.joint_times.size();
+    if (n < 2) r.fail("waypoints", "at least two waypoints are required");
+  }
+}
+
+void read_clik(const YamlReader& r, ClikSection& c) {
+  r.check_keys({"order", "method", "gain", "kp", "kd", "step", "singularity_threshold",
+                "damping"});
+  c.order = r.integer_or("order", c.order);
+  if (c.order != 1 && c.order != 2) r.fail("order", "must be 1 or 2");
+  c.method = r.choice_or("method", c.method, {"inverse", "transpose"});
+  c.gain = r.vec4_or("gain", c.gain);
+  c.kp = r.vec4_or("kp", c.kp);
+  c.kd = r.vec4_or("kd", c.kd);
+  for (const char* k : {"gain", "kp", "kd"}) {
+    const Vec4& v = std::string(k) == "gain" ? c.gain : std::string(k) == "kp" ? c.kp : c.kd;
+    if ((v.array() <= 0.0).any()) r.fail(k, "gains must be > 0");
+  }
+  c.step = r.number_or("step", c.step);
+  r.require_min("step", c.step, 0.0, true);
+  c.singularity_threshold = r.number_or("singularity_threshold", c.singularity_threshold);
+  r.require_min("singularity_threshold", c.singularity_threshold, 0.0, false);
+  c.damping = r.number_or("damping", c.damping);
+  r.require_min("damping", c.damping, 0.0, false);
+}
+
+void read_controller(const YamlReader& r, ControllerSection& c) {
+  r.check_keys({"type", "kp", "kd", "rho", "eps", "p_scale", "model", "setpoints",
+                "sample_period"});
+  c.type = r.choice_or("type", c.type, {"pd-gravity", "inverse-dynamics", "robust"});
+  c.kp = r.vec4_or("kp", c.kp);
+  c.kd = r.vec4_or("kd", c.kd);
+  if ((c.kp.array() <= 0.0).any()) r.fail("kp", "gains must be > 0");
+  if ((c.kd.array() <= 0.0).any()) r.fail("kd", "gains must be > 0");
+  c.rho = r.number_or("rho", c.rho);
+  r.require_min("rho", c.rho, 0.0, false);
+  c.eps = r.number_or("eps", c.eps);
+  r.require_min("eps", c.eps, 0.0, true);
+  c.p_scale = r.number_or("p_scale", c.p_scale);
+  r.require_min("p_scale", c.p_scale, 0.0, true);
+  c.model = r.string_or("model", c.model);
+  c.setpoints = r.choice_or("setpoints", c.setpoints, {"clik", "ik"});
+  c.sample_period = r.number_or("sample_period", c.sample_period);
+  r.require_min("sample_period", c.sample_period, 0.0, false);
+}
+
+void read_simulation(const YamlReader& r, SimulationSection& s) {
+  r.check_keys({"integrator", "step", "duration", "rel_tol", "abs_tol", "saturate", "noise_q",
+                "noise_qd", "seed", "on_joint_limit", "divergence_threshold"});
+  s.integrator = r.choice_or("integrator", s.integrator, {"rk4", "dopri5"});
+  s.step = r.number_or("step", s.step);
+  r.require_min("step", s.step, 0.0, true);
+  s.duration = r.number_or("duration", s.duration);
+  r.require_min("duration", s.duration, 0.0, true);
+  s.rel_tol = r.number_or("rel_tol", s.rel_tol);
+  r.require_min("rel_tol", s.rel_tol, 0.0, true);
+  s.abs_tol = r.number_or("abs_tol", s.abs_tol);
+  r.require_min("abs_tol", s.abs_tol, 0.0, true);
+  s.saturate = r.boolean_or("saturate", s.saturate);
+  s.noise_q = r.vec4_or("noise_q", s.noise_q);
+  s.noise_qd = r.vec4_or("noise_qd", s.noise_qd);
+  if ((s.noise_q.array() < 0.0).any()) r.fail("noise_q", "standard deviations must be >= 0");
+  if ((s.noise_qd.array() < 0.0).any()) r.fail("noise_qd", "standard deviations must be >= 0");
+  const int seed = r.integer_or("seed", static_cast<int>(s.seed));
+  if (seed < 0) r.fail("seed", "must be >= 0");
+  s.seed = static_cast<unsigned>(seed);
+  s.on_joint_limit = r.choice_or("on_joint_limit", s.on_joint_limit, {"stop", "record"});
+  s.divergence_threshold = r.number_or("divergence_threshold", s.divergence_threshold);
+  r.require_min("divergence_threshold", s.divergence_threshold, 0.0, true);
+}
+
+void read_cost(const YamlReader& r, CostSection& c) {
+  r.check_keys({"weights", "effort_weight", "chattering_weight"});
+  c.weights = r.vec4_or("weights", c.weights);
+  if ((c.weights.array() < 0.0).any()) r.fail("weights", "weights must be >= 0");
+  c.effort_weight = r.number_or("effort_weight", c.effort_weight);
+  r.require_min("effort_weight", c.effort_weight, 0.0, false);
+  c.chattering_weight = r.number_or("chattering_weight", c.chattering_weight);
+  r.require_min("chattering_weight", c.chattering_weight, 0.0, false);
+}
+
+void read_identification(const YamlReader& r, IdentificationSection& s) {
+  r.check_keys({"excitation", "period", "harmonics", "duration", "validation_duration",
+                "noise_q", "noise_tau", "seed", "loss", "loss_scale", "filter_cutoff",
+                "physically_consistent"});
+  s.excitation = r.choice_or("excitation", s.excitation, {"seed", "fourier"});
+  s.period = r.number_or("period", s.period);
+  r.require_min("period", s.period, 0.0, true);
+  s.harmonics = r.integer_or("harmonics", s.harmonics);
+  if (s.harmonics < 1 || s.harmonics > 20) r.fail("harmonics", "must be in [1, 20]");
+  s.duration = r.number_or("duration", s.duration);
+  r.require_min("duration", s.duration, 0.0, true);
+  s.validation_duration = r.number_or("validation_duration", s.validation_duration);
+  r.require_min("validation_duration", s.validation_duration, 0.0, true);
+  s.noise_q = r.vec4_or("noise_q", s.noise_q);
+  s.noise_tau = r.vec4_or("noise_tau", s.noise_tau);
+  if ((s.noise_q.array() < 0.0).any()) r.fail("noise_q", "standard deviations must be >= 0");
+  if ((s.noise_tau.array() < 0.0).any())
+    r.fail("noise_tau", "standard deviations must be >= 0");
+  const int seed = r.integer_or("seed", static_cast<int>(s.seed));
+  if (seed < 0) r.fail("seed", "must be >= 0");
+  s.seed = static_cast<unsigned>(seed);
+  s.loss = r.choice_or("loss", s.loss, {"none", "huber", "cauchy"});
+  s.loss_scale = r.number_or("loss_scale", s.loss_scale);
+  r.require_min("loss_scale", s.loss_scale, 0.0, true);
+  s.filter_cutoff = r.number_or("filter_cutoff", s.filter_cutoff);
+  r.require_min("filter_cutoff", s.filter_cutoff, 0.0, true);
+  s.physically_consistent = r.boolean_or("physically_consistent", s.physically_consistent);
+}
+
+const std::vector<std::string> kFreeGainNames{"kp",  "kd",  "rho", "eps", "p_scale",
+                                              "kp1", "kp2", "kp3", "kp4", "kd1",
+                                              "kd2", "kd3", "kd4"};
+
+void read_tuning(const YamlReader& r, TuningSection& t) {
+  r.check_keys({"free", "optimizer", "max_evaluations", "scenarios", "aggregate", "constraint",
+                "penalty_weight", "gradient"});
+  if (r.has("free")) {
+    t.free.clear();
+    for (const YamlReader& f : r.sequence("free")) {
+      f.require_map();
+      f.check_keys({"name", "lower", "upper", "log_scale"});
+      FreeGain g;
+      g.name = f.choice_or("name", "", kFreeGainNames);
+      g.lower = f.number("lower");
+      g.upper = f.number("upper");
+      g.log_scale = f.boolean_or("log_scale", true);
+      if (g.lower >= g.upper) f.fail("lower", "must be below upper");
+      if (g.log_scale && g.lower <= 0.0) f.fail("lower", "must be > 0 on a log scale");
+      t.free.push_back(g);
+    }
+  }
+  t.optimizer = r.string_or("optimizer", t.optimizer);
+  t.max_evaluations = r.integer_or("max_evaluations", t.max_evaluations);
+  if (t.max_evaluations < 1) r.fail("max_evaluations", "must be >= 1");
+  if (r.has("scenarios")) {
+    t.scenarios.clear();
+    for (const YamlReader& s : r.sequence("scenarios")) {
+      s.require_map();
+      s.check_keys({"payload", "mass_scale", "noise_seed"});
+      Scenario sc;
+      sc.payload = s.number_or("payload", sc.payload);
+      s.require_min("payload", sc.payload, 0.0, false);
+      sc.mass_scale = s.number_or("mass_scale", sc.mass_scale);
+      s.require_min("mass_scale", sc.mass_scale, 0.0, true);
+      const int seed = s.integer_or("noise_seed", static_cast<int>(sc.noise_seed));
+      if (seed < 0) s.fail("noise_seed", "must be >= 0");
+      sc.noise_seed = static_cast<unsigned>(seed);
+      t.scenarios.push_back(sc);
+    }
+  }
+  t.aggregate = r.choice_or("aggregate", t.aggregate, {"mean", "worst"});
+  t.constraint = r.choice_or("constraint", t.constraint, {"penalty", "inequality"});
+  t.penalty_weight = r.number_or("penalty_weight", t.penalty_weight);
+  r.require_min("penalty_weight", t.penalty_weight, 0.0, false);
+  t.gradient = r.choice_or("gradient", t.gradient, {"exact", "finite-difference"});
+}
+
+}  // namespace
+
+Problem parse_problem(std::string_view text, const std::string& source) {
+  const YamlReader root = YamlReader::parse(std::string(text), source);
+  root.check_keys({"name", "robot", "plant", "controller_model", "trajectory", "clik",
+                   "controller", "simulation", "cost", "identification", "tuning"});
+  Problem p;
+  p.source = source;
+  p.name = root.string_or("name", p.name);
+  if (!root.has("robot")) root.fail("robot", "missing section (the robot must be described)");
+  read_robot(root.child("robot"), p.robot);
+  p.plant_payload = read_payload(root, "plant", p.plant_payload);
+  p.controller_model_payload = read_payload(root, "controller_model", p.controller_model_payload);
+  if (root.has("trajectory")) read_trajectory(root.child("trajectory"), p.trajectory);
+  if (root.has("clik")) read_clik(root.child("clik"), p.clik);
+  if (root.has("controller")) read_controller(root.child("controller"), p.controller);
+  if (root.has("simulation")) read_simulation(root.child("simulation"), p.simulation);
+  if (root.has("cost")) read_cost(root.child("cost"), p.cost);
+  if (root.has("identification"))
+    read_identification(root.child("identification"), p.identification);
+  if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning);
+  return p;
+}
+
+Problem load_problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the problem file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw Error(path + ": cannot read the problem file");
+  return parse_problem(buf.str(), path);
+}
+
+std::string_view seed_problem_text() { return detail::seed_problem_text(); }
+
+Problem seed_problem() { return parse_problem(seed_problem_text(), "<seed>"); }
+
+ScaraModel<double> plant_model(const Problem& problem) {
+  return ScaraModel<double>::from_physical(problem.robot.scara, problem.plant_payload,
+                                           problem.robot.limits);
+}
+
+ScaraModel<double> nominal_model(const Problem& problem) {
+  return ScaraModel<double>::from_physical(problem.robot.scara,
+                                           problem.controller_model_payload,
+                                           problem.robot.limits);
+}
+
+}  // namespace robotune

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+find_package(orocos_kdl REQUIRED)
+include(GoogleTest)
+
+# One executable per family keeps the build within two cores.
+function(robotune_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE robotune::robotune GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    ROBOTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROBOTUNE_CLI_PATH="$<TARGET_FILE:robotune_cli>")
+  add_dependencies(${name} robotune_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
+robotune_test(test_cli test_cli_model.cpp)
+
+# KDL-facing code is built without -march=native (Debian's KDL crashed with it).
+robotune_test(test_kdl test_kdl_oracle.cpp)
+target_include_directories(test_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(test_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+
+# Install into a temporary prefix and build an outside project with find_package(robotune).
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
