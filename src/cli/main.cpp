@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   // RUN
   register_model(app);
   register_ik(app);
-  // PLAN
-  // CLIK
+  register_plan(app);
+  register_clik(app);
   // SIM
   try {
     app.parse(argc, argv);

@@ -118,6 +118,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t) {
     t.waypoints.clear();
     t.joint_waypoints.clear();
     t.joint_times.clear();
+    t.joint_lines.clear();
     for (const YamlReader& w : r.sequence("waypoints")) {
       w.require_map();
       if (t.space == "operational") {
@@ -126,6 +127,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t) {
         Waypoint wp;
         wp.position = Vec3(p[0], p[1], p[2]);
         wp.time = w.number("t");
+        wp.line = w.node().Mark().line + 1;
         if (w.has("phi")) wp.phi = w.number("phi");
         t.waypoints.push_back(wp);
       } else {
@@ -133,6 +135,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t) {
         const auto q = w.numbers("q", 4);
         t.joint_waypoints.emplace_back(q[0], q[1], q[2], q[3]);
         t.joint_times.push_back(w.number("t"));
+        t.joint_lines.push_back(w.node().Mark().line + 1);
       }
     }
     const std::size_t n = t.space == "operational" ? t.waypoints.size() : t.joint_times.size();

@@ -180,6 +180,14 @@ class ScaraModel {
     return -a1_ * a2_ * sin(q(1));
   }
 
+  //! Distance from the kinematic singularity, |sin θ2| ∈ [0, 1] (= |det J_A| / (a1 a2)).
+  template <typename T>
+  T singularity_measure(const Vector<T, kDof>& q) const {
+    using std::abs;
+    using std::sin;
+    return abs(sin(q(1)));
+  }
+
   // ---------------------------------------------------------------- dynamics (§4)
 
   //! Inertia matrix B(q) from the base parameters.

@@ -32,6 +32,7 @@ struct Waypoint {
   Vec3 position = Vec3::Zero();  //!< [px, py, pz] [m]
   std::optional<double> phi;     //!< yaw φ [rad]; held from the previous waypoint if absent
   double time = 0.0;             //!< nominal time t_j [s]
+  int line = 0;                  //!< line in the problem file (0: not from a file)
 };
 
 //! The trapezoidal via-point path of spec §5.
@@ -42,6 +43,7 @@ struct TrajectorySection {
   //! Joint-space waypoints (space = joint) [rad, rad, m, rad].
   std::vector<Vec4> joint_waypoints;
   std::vector<double> joint_times;
+  std::vector<int> joint_lines;  //!< line of each joint waypoint in the problem file
   //! Acceleration factor k ≥ 1 of every segment: a = 4 k L / T².
   double acceleration_factor = 1.25;
   //! Anticipation δt_j of each transition j = 1..N−1 [s] (one value: every transition).

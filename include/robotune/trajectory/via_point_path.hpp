@@ -1,0 +1,216 @@
+#pragma once
+//! Via-point path with a trapezoidal timing law per segment and anticipated transitions
+//! (spec §5), in any space of dimension N (operational [px, py, pz, φ] or joint space):
+//!
+//!   x(t) = x_0 + Σ_j σ_j(t − t_{j−1} + Δt_j) (x_j − x_{j−1}),
+//!
+//! where σ_j is the trapezoidal law of segment j normalized to length 1 over
+//! T_j = t_j − t_{j−1} with acceleration factor k (a_j = 4 k L_j / T_j², so that
+//! s_j = L_j σ_j is the spec's law on the segment's length L_j), σ_j = 0 before its start
+//! and 1 after its end. Segment j starts δt_j before segment j−1 ends; the advances
+//! accumulate, Δt_j = Δt_{j−1} + δt_j, Δt_1 = 0. Velocity and acceleration are the
+//! analytic derivatives of the same sum. The same law applied to each joint with the same
+//! T and k gives this straight line in joint space, since σ does not depend on L.
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "robotune/error.hpp"
+#include "robotune/trajectory/trapezoidal_profile.hpp"
+#include "robotune/types.hpp"
+
+namespace robotune {
+
+//! Position, velocity and acceleration of a path at one instant.
+template <int N>
+struct PathSample {
+  Vector<double, N> position = Vector<double, N>::Zero();
+  Vector<double, N> velocity = Vector<double, N>::Zero();
+  Vector<double, N> acceleration = Vector<double, N>::Zero();
+};
+
+//! A path definition that names the waypoint it rejects (0-based index).
+class PathError : public Error {
+ public:
+  PathError(int waypoint, const std::string& message) : Error(message), waypoint_(waypoint) {}
+  int waypoint() const { return waypoint_; }
+
+ private:
+  int waypoint_;
+};
+
+template <int N>
+class ViaPointPath {
+ public:
+  using Point = Vector<double, N>;
+
+  ViaPointPath() = default;
+
+  //! Waypoints x_0..x_M at nominal times t_0..t_M; `anticipation` holds δt of the M−1
+  //! transitions (empty: none; one value: every transition); k ≥ 1. Segment lengths L_j
+  //! are measured on the first `length_dims` coordinates (all when 0; when those do not
+  //! move, on all coordinates). Throws PathError naming the waypoint.
+  ViaPointPath(std::vector<Point> points, std::vector<double> times,
+               std::vector<double> anticipation, double k, int length_dims = 0)
+      : points_(std::move(points)), times_(std::move(times)) {
+    const int m = static_cast<int>(points_.size()) - 1;
+    if (m < 1) throw PathError(0, "a path needs at least two waypoints");
+    if (static_cast<int>(times_.size()) != m + 1)
+      throw PathError(0, "one time per waypoint is required");
+    for (int j = 0; j <= m; ++j) {
+      if (!std::isfinite(times_[j]) || !points_[j].allFinite())
+        throw PathError(j, "waypoint " + std::to_string(j) + ": not a finite number");
+    }
+    for (int j = 1; j <= m; ++j) {
+      if (!(times_[j] > times_[j - 1])) {
+        std::ostringstream s;
+        s << "waypoint " << j << ": time t = " << times_[j]
+          << " s must be later than that of waypoint " << j - 1 << " (t = " << times_[j - 1]
+          << " s); times must increase";
+        throw PathError(j, s.str());
+      }
+    }
+    std::vector<double> delta(static_cast<std::size_t>(m) + 1, 0.0);  // δt_j, j = 2..m
+    if (anticipation.size() == 1) {
+      for (int j = 2; j <= m; ++j) delta[j] = anticipation[0];
+    } else if (!anticipation.empty()) {
+      if (static_cast<int>(anticipation.size()) != m - 1) {
+        std::ostringstream s;
+        s << "anticipation: " << anticipation.size() << " values for " << m - 1
+          << " transitions (give one value, or one per transition)";
+        throw PathError(0, s.str());
+      }
+      for (int j = 2; j <= m; ++j) delta[j] = anticipation[j - 2];
+    }
+    segments_.resize(static_cast<std::size_t>(m));
+    double advance = 0.0;  // Δt_j
+    for (int j = 1; j <= m; ++j) {
+      Segment& seg = segments_[j - 1];
+      const double T = times_[j] - times_[j - 1];
+      if (j >= 2) {
+        const double dt = delta[j];
+        if (!(dt >= 0.0) || !(dt < T_of(j - 1))) {
+          std::ostringstream s;
+          s << "waypoint " << j - 1 << ": anticipation dt = " << dt
+            << " s must lie in [0, " << T_of(j - 1) << ") s, the duration of the segment "
+            << "that ends there";
+          throw PathError(j - 1, s.str());
+        }
+        advance += dt;
+      }
+      seg.start = times_[j - 1] - advance;
+      seg.end = times_[j] - advance;
+      if (j >= 3 && seg.start < segments_[j - 3].end - 1e-12) {
+        std::ostringstream s;
+        s << "waypoint " << j - 1 << ": anticipation dt = " << delta[j]
+          << " s makes segment " << j << " start at " << seg.start
+          << " s, before segment " << j - 2 << " has ended (at " << segments_[j - 3].end
+          << " s)";
+        throw PathError(j - 1, s.str());
+      }
+      seg.delta = points_[j] - points_[j - 1];
+      const int d = length_dims > 0 ? length_dims : N;
+      seg.length = seg.delta.head(d).norm();
+      if (seg.length == 0.0) seg.length = seg.delta.norm();
+      seg.profile = TrapezoidalProfile::from_acceleration_factor(1.0, T, k);
+    }
+  }
+
+  //! x, ẋ, ẍ at time t [s].
+  PathSample<N> evaluate(double t) const {
+    PathSample<N> out;
+    out.position = points_.front();
+    for (const Segment& seg : segments_) {
+      if (t <= seg.start) break;  // later segments start later still
+      const ProfileSample p = seg.profile.evaluate(t - seg.start);
+      out.position += p.s * seg.delta;
+      out.velocity += p.sd * seg.delta;
+      out.acceleration += p.sdd * seg.delta;
+    }
+    return out;
+  }
+
+  //! Travelled length s_j and its rate ṡ_j of segment j (1-based) at time t.
+  ProfileSample segment_progress(int j, double t) const {
+    const Segment& seg = segments_.at(static_cast<std::size_t>(j - 1));
+    ProfileSample p = seg.profile.evaluate(t - seg.start);
+    p.s *= seg.length;
+    p.sd *= seg.length;
+    p.sdd *= seg.length;
+    return p;
+  }
+
+  //! The times where the acceleration jumps (each segment's start, blend ends and end),
+  //! sorted: integrators step onto them to keep their order on this piecewise-smooth path.
+  std::vector<double> breakpoints() const {
+    std::vector<double> out;
+    for (const Segment& seg : segments_) {
+      const double tc = seg.profile.blend_time();
+      for (double t : {seg.start, seg.start + tc, seg.end - tc, seg.end}) out.push_back(t);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  //! When the path reaches its last waypoint [s].
+  double arrival_time() const { return segments_.back().end; }
+  double start_time() const { return segments_.front().start; }
+  int segment_count() const { return static_cast<int>(segments_.size()); }
+  double segment_start(int j) const { return segments_.at(j - 1).start; }
+  double segment_end(int j) const { return segments_.at(j - 1).end; }
+  double segment_length(int j) const { return segments_.at(j - 1).length; }
+  const std::vector<Point>& points() const { return points_; }
+  const std::vector<double>& times() const { return times_; }
+
+ private:
+  struct Segment {
+    Point delta = Point::Zero();
+    double start = 0.0, end = 0.0, length = 0.0;
+    TrapezoidalProfile profile;
+  };
+  double T_of(int j) const { return times_[j] - times_[j - 1]; }
+
+  std::vector<Point> points_;
+  std::vector<double> times_;
+  std::vector<Segment> segments_;
+};
+
+//! Distance of the closest approach of the path's first `dims` coordinates to `point`
+//! over [t0, t1], and when it happens.
+struct ClosestApproach {
+  double distance = 0.0;  //!< [m]
+  double time = 0.0;      //!< [s]
+};
+
+template <int N>
+ClosestApproach closest_approach(const ViaPointPath<N>& path, const Vector<double, N>& point,
+                                 int dims, double t0, double t1, double step) {
+  auto dist = [&](double t) {
+    return (path.evaluate(t).position - point).head(dims).norm();
+  };
+  ClosestApproach best{dist(t0), t0};
+  const int n = static_cast<int>(std::ceil((t1 - t0) / step));
+  for (int i = 1; i <= n; ++i) {
+    const double t = std::min(t1, t0 + i * step);
+    const double d = dist(t);
+    if (d < best.distance) best = {d, t};
+  }
+  // Golden-section refinement inside the bracket around the best sample.
+  double a = std::max(t0, best.time - step), b = std::min(t1, best.time + step);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a);
+  for (int it = 0; it < 80; ++it) {
+    if (dist(c) < dist(d)) b = d; else a = c;
+    c = b - g * (b - a);
+    d = a + g * (b - a);
+  }
+  const double tm = 0.5 * (a + b);
+  if (dist(tm) < best.distance) best = {dist(tm), tm};
+  return best;
+}
+
+}  // namespace robotune

@@ -1,0 +1,111 @@
+// robotune plan / robotune clik: the via-point path and its closed-loop inverse kinematics.
+
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/clik/problem_clik.hpp"
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/problem/settings.hpp"
+#include "robotune/trajectory/plan.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct PlanOptions {
+  std::string problem, out = "out";
+  bool json = false;
+};
+
+void run_plan(const PlanOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  const PlanReport plan = plan_problem(problem);
+  ensure_directory(o.out);
+  const std::string file = join_path(o.out, "plan.csv");
+  write_plan_csv(file, plan);
+  if (o.json) {
+    nlohmann::json j;
+    j["file"] = file;
+    j["samples"] = plan.samples.size();
+    j["arrival_time"] = plan.arrival_time;
+    j["closest_approach"] = nlohmann::json::array();
+    j["closest_approach_time"] = nlohmann::json::array();
+    for (const auto& c : plan.closest) {
+      j["closest_approach"].push_back(c.distance);
+      j["closest_approach_time"].push_back(c.time);
+    }
+    print_json(j);
+  } else {
+    std::cout << plan.brief_report() << "\nwrote " << file << "\n";
+  }
+}
+
+struct ClikOptions {
+  std::string problem, out = "out", method;
+  int order = 0;
+  bool json = false;
+};
+
+void run_clik_command(const ClikOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  ClikSettings<4> settings = clik_settings(problem.clik);
+  if (o.order != 0) settings.order = o.order;
+  if (!o.method.empty())
+    settings.method = o.method == "transpose" ? ClikSettings<4>::Method::kTranspose
+                                              : ClikSettings<4>::Method::kInverse;
+  const ClikResult<4> result = run_problem_clik(problem, settings);
+  ensure_directory(o.out);
+  const std::string file = join_path(o.out, "clik.csv");
+  write_clik_csv(file, result);
+  if (o.json) {
+    nlohmann::json j;
+    j["file"] = file;
+    j["order"] = settings.order;
+    j["method"] = settings.method == ClikSettings<4>::Method::kTranspose ? "transpose" : "inverse";
+    j["samples"] = result.samples.size();
+    j["max_abs_error"] = to_json(result.max_abs_error);
+    j["joint_limit_margins"] = to_json(result.min_margin);
+    j["joint_limits_violated"] = result.limits_violated;
+    j["damped_steps"] = result.damped_steps;
+    j["finite"] = result.finite;
+    print_json(j);
+  } else {
+    std::cout << result.brief_report() << "\nwrote " << file << "\n";
+  }
+  if (!result.finite) throw CLI::RuntimeError(kExitFailure);
+}
+
+}  // namespace
+
+void register_plan(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "plan",
+      "Plan the trapezoidal via-point path and write plan.csv (t, px, py, pz, phi, vx, vy, vz,\n"
+      "vphi, ax, ay, az, aphi) at the problem's sample step; report arrival_time and the\n"
+      "closest_approach to each waypoint.");
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->callback([o] { run_plan(*o); });
+}
+
+void register_clik(CLI::App& app) {
+  auto o = std::make_shared<ClikOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "clik",
+      "Closed-loop inverse kinematics along the path; write clik.csv (t, q1..q4, qd1..qd4,\n"
+      "qdd1..qdd4, e1..e4) and report max_abs_error and the joint-limit margins.");
+  sub->add_option("--order", o->order, "1 or 2 (default: the problem's clik.order)")
+      ->check(CLI::IsMember({1, 2}));
+  sub->add_option("--method", o->method,
+                  "first-order method: inverse or transpose (default: the problem's)")
+      ->check(CLI::IsMember({"inverse", "transpose"}));
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->callback([o] { run_clik_command(*o); });
+}
+
+}  // namespace robotune::cli

@@ -1,0 +1,39 @@
+#include "robotune/io/csv.hpp"
+
+#include "robotune/io/atomic_file.hpp"
+
+namespace robotune {
+
+std::vector<std::string> numbered_columns(const std::string& prefix, int n) {
+  std::vector<std::string> out;
+  for (int i = 1; i <= n; ++i) out.push_back(prefix + std::to_string(i));
+  return out;
+}
+
+void CsvWriter::header(const std::vector<std::string>& names) {
+  for (std::size_t i = 0; i < names.size(); ++i) out_ << (i ? "," : "") << names[i];
+  out_ << "\n";
+}
+
+CsvWriter& CsvWriter::operator<<(double v) {
+  if (!first_) out_ << ",";
+  out_ << v;
+  first_ = false;
+  return *this;
+}
+
+void CsvWriter::end_row() {
+  out_ << "\n";
+  first_ = true;
+}
+
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::function<void(CsvWriter&)>& rows) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    CsvWriter w(out);
+    w.header(header);
+    rows(w);
+  });
+}
+
+}  // namespace robotune

@@ -1,0 +1,226 @@
+// Trapezoidal timing law, via-point path and CLIK against closed forms, an independent
+// implementation of spec §5 and brute-force searches.
+
+#include <gtest/gtest.h>
+
+#include "robotune/clik/clik.hpp"
+#include "robotune/clik/problem_clik.hpp"
+#include "robotune/error.hpp"
+#include "robotune/model/scara_inverse_kinematics.hpp"
+#include "robotune/problem/load_problem.hpp"
+#include "robotune/problem/settings.hpp"
+#include "robotune/trajectory/plan.hpp"
+#include "robotune/trajectory/problem_path.hpp"
+#include "support/spec_path.hpp"
+#include "support/text_edit.hpp"
+
+namespace robotune {
+namespace {
+
+TEST(TrapezoidalProfile, EndpointsAreaAndParameterizations) {
+  const auto p = TrapezoidalProfile::from_acceleration_factor(0.7, 1.4, 1.25);
+  EXPECT_NEAR(p.acceleration(), 5 * 0.7 / (1.4 * 1.4), 1e-15);
+  EXPECT_EQ(p.evaluate(0).sd, 0.0);
+  EXPECT_NEAR(p.evaluate(1.4).s, 0.7, 1e-15);
+  EXPECT_NEAR(p.evaluate(1.4 - 1e-12).sd, 0.0, 1e-9);
+  // ∫ ṡ dt = L by Simpson's rule on each smooth piece.
+  const double tc = p.blend_time();
+  auto simpson = [&](double a, double b) {
+    const int n = 1000;
+    double sum = p.evaluate(a).sd + p.evaluate(b).sd;
+    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * p.evaluate(a + (b - a) * i / n).sd;
+    return sum * (b - a) / (3 * n);
+  };
+  EXPECT_NEAR(simpson(0, tc) + simpson(tc, 1.4 - tc) + simpson(1.4 - tc, 1.4), 0.7, 1e-12);
+  // The three parameterizations describe the same law.
+  const auto v = TrapezoidalProfile::from_cruise_velocity(0.7, 1.4, p.cruise_velocity());
+  const auto b = TrapezoidalProfile::from_blend_time(0.7, 1.4, tc);
+  for (double tau = 0; tau <= 1.4; tau += 0.01) {
+    EXPECT_NEAR(v.evaluate(tau).s, p.evaluate(tau).s, 1e-12);
+    EXPECT_NEAR(b.evaluate(tau).s, p.evaluate(tau).s, 1e-12);
+  }
+  // k = 1 is the triangular profile: tc = T/2.
+  EXPECT_NEAR(TrapezoidalProfile::from_acceleration_factor(1, 2, 1).blend_time(), 1.0, 1e-15);
+}
+
+TEST(TrapezoidalProfile, InfeasibleRequestsNameTheBound) {
+  auto message = [](auto f) {
+    try { f(); } catch (const Error& e) { return std::string(e.what()); }
+    return std::string();
+  };
+  EXPECT_NE(message([] { TrapezoidalProfile::from_acceleration_factor(1, 1, 0.9); }).find(">= 1"),
+            std::string::npos);
+  EXPECT_NE(message([] { TrapezoidalProfile::from_cruise_velocity(1, 1, 0.9); }).find("(L/T, 2L/T]"),
+            std::string::npos);
+  EXPECT_NE(message([] { TrapezoidalProfile::from_cruise_velocity(1, 1, 2.1); }).find("(L/T, 2L/T]"),
+            std::string::npos);
+  EXPECT_NE(message([] { TrapezoidalProfile::from_acceleration_factor(1, 0, 1.2); }).find("> 0"),
+            std::string::npos);
+  EXPECT_NE(message([] { TrapezoidalProfile::from_blend_time(1, 1, 0.6); }).find("(0, T/2]"),
+            std::string::npos);
+}
+
+class SeedPathTest : public ::testing::Test {
+ protected:
+  Problem problem = seed_problem();
+  ScaraModel<double> model = nominal_model(problem);
+  ViaPointPath<4> path = operational_path(problem, model);
+};
+
+TEST_F(SeedPathTest, MatchesAnIndependentImplementationOfTheSpec) {
+  testing::SpecPath spec;
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = k * 1e-3;
+    Vec3 x, v, a;
+    spec.eval(t, x, v, a);
+    const PathSample<4> s = path.evaluate(t);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(s.position(i), x(i), 1e-12) << t;
+      EXPECT_NEAR(s.velocity(i), v(i), 1e-12) << t;
+      EXPECT_NEAR(s.acceleration(i), a(i), 1e-9) << t;
+    }
+    EXPECT_EQ(s.position(3), 0.0);
+  }
+}
+
+TEST_F(SeedPathTest, ContinuousAtJoinsAndAccelerationBounded) {
+  double bound = 0;
+  for (int j = 1; j <= path.segment_count(); ++j)
+    bound += 5.0 / std::pow(path.times()[j] - path.times()[j - 1], 2) *
+             (path.points()[j] - path.points()[j - 1]).norm();
+  for (int j = 1; j <= path.segment_count(); ++j) {
+    for (double tj : {path.segment_start(j), path.segment_end(j)}) {
+      const auto a = path.evaluate(tj - 1e-9), b = path.evaluate(tj + 1e-9);
+      EXPECT_LT((a.position - b.position).norm(), 1e-8);
+      EXPECT_LT((a.velocity - b.velocity).norm(), 1e-7);
+    }
+  }
+  for (double t = 0; t <= 4; t += 1e-3) EXPECT_LE(path.evaluate(t).acceleration.norm(), bound);
+}
+
+TEST_F(SeedPathTest, IntegralOfSpeedIsTheSegmentLength) {
+  for (int j = 1; j <= path.segment_count(); ++j) {
+    const double t0 = path.segment_start(j), t1 = path.segment_end(j);
+    const int n = 20000;
+    double sum = 0;  // trapezoidal rule; ṡ is piecewise linear, the error is O(h²)
+    for (int i = 0; i < n; ++i) {
+      const double a = t0 + (t1 - t0) * i / n, b = t0 + (t1 - t0) * (i + 1) / n;
+      sum += 0.5 * (path.segment_progress(j, a).sd + path.segment_progress(j, b).sd) * (b - a);
+    }
+    EXPECT_NEAR(sum, path.segment_length(j), 1e-7);
+    EXPECT_NEAR(path.segment_progress(j, t1).s, path.segment_length(j), 1e-15);
+  }
+}
+
+TEST_F(SeedPathTest, ArrivesAtThreePointFourSeconds) {
+  EXPECT_NEAR(path.arrival_time(), 3.4, 1e-15);
+  EXPECT_LT((path.evaluate(3.4).position - path.points().back()).norm(), 1e-15);
+  EXPECT_GT((path.evaluate(3.39).position - path.points().back()).norm(), 1e-5);
+  EXPECT_EQ(path.evaluate(3.9).velocity.norm(), 0.0);
+}
+
+TEST_F(SeedPathTest, ClosestApproachAgainstABruteForceSearch) {
+  const PlanReport plan = plan_problem(problem);
+  ASSERT_EQ(plan.closest.size(), 5u);
+  for (std::size_t j = 0; j < 5; ++j) {
+    double best = 1e9;
+    for (int k = 0; k <= 400000; ++k)
+      best = std::min(best, (path.evaluate(k * 1e-5).position - path.points()[j]).head<3>().norm());
+    EXPECT_NEAR(plan.closest[j].distance, best, 1e-8) << j;
+  }
+  EXPECT_EQ(plan.closest.front().distance, 0.0);
+  EXPECT_GT(plan.closest[1].distance, 1e-3);  // passes near, not through
+}
+
+std::string path_error(const std::string& text) {
+  try {
+    const Problem p = parse_problem(text, "bad.yaml");
+    operational_path(p, nominal_model(p));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrajectoryErrors, NamesTheWaypointAndLine) {
+  const std::string seed(seed_problem_text());
+  const std::string t1 = testing::replace_once(seed, "t: 2.0}", "t: 0.5}");
+  std::string msg = path_error(t1);
+  EXPECT_NE(msg.find("bad.yaml:" + std::to_string(testing::line_of(t1, "t: 0.5}")) +
+                     ": trajectory.waypoints[2]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("times must increase"), std::string::npos) << msg;
+
+  msg = path_error(testing::replace_once(seed, "anticipation: 0.2 ", "anticipation: 0.7 "));
+  EXPECT_NE(msg.find("trajectory.waypoints[1]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("anticipation"), std::string::npos) << msg;
+
+  // Δt_3 = 0.5 + 1.0: segment 3 starts at 2.0 − 1.5 = 0.5 s, before segment 1 ends (0.6 s).
+  msg = path_error(testing::replace_once(seed, "anticipation: 0.2 ", "anticipation: [0.5, 1.0, 0.2] "));
+  EXPECT_NE(msg.find("before segment 1 has ended"), std::string::npos) << msg;
+
+  const std::string t3 = testing::replace_once(seed, "{p: [0.5, -0.6, 0.5]", "{p: [1.5, -0.6, 0.5]");
+  msg = path_error(t3);
+  EXPECT_NE(msg.find(":" + std::to_string(testing::line_of(t3, "[1.5, -0.6")) +
+                     ": trajectory.waypoints[2]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unreachable"), std::string::npos) << msg;
+}
+
+TEST(Clik, SecondOrderFollowsTheSeedPath) {
+  const Problem problem = seed_problem();
+  const ClikResult<4> r = run_problem_clik(problem, clik_settings(problem.clik));
+  EXPECT_TRUE(r.finite);
+  EXPECT_LT(r.max_abs_error.maxCoeff(), 1e-3);
+  EXPECT_FALSE(r.limits_violated) << r.brief_report();
+  EXPECT_EQ(r.samples.size(), 4001u);
+  // The CLIK's own kinematics agree with the closed-form IK of the path.
+  const ScaraModel<double> model = nominal_model(problem);
+  const ViaPointPath<4> path = operational_path(problem, model);
+  for (std::size_t k = 0; k < r.samples.size(); k += 97) {
+    const auto ik = ik_setpoint(model, path, r.samples[k].t, r.samples[k].q);
+    EXPECT_LT((ik.q - r.samples[k].q).norm(), 1e-6);
+    EXPECT_LT((ik.qd - r.samples[k].qd).norm(), 1e-5);
+  }
+}
+
+// A perturbed start: the error dynamics are linear, ë + K_D ė + K_P e = 0 (second order)
+// and ė + K e = 0 (first order, inverse), so e(t) follows the closed forms.
+TEST(Clik, PerturbedStartConvergesAtTheRateOfItsGains) {
+  const Problem problem = seed_problem();
+  const ScaraModel<double> model = nominal_model(problem);
+  const ViaPointPath<4> path = operational_path(problem, model);
+  const Vec4 q0 = clik_start(problem) + Vec4(0.01, -0.02, 0.005, 0.01);
+  const Vec4 e0 = path.evaluate(0).position - model.forward_kinematics(q0);
+  ClikSettings<4> s2 = clik_settings(problem.clik);
+  const ClikResult<4> r2 = run_clik(model, path, s2, q0, 0.2, 1e-3);
+  const double w = 50.0;  // K_P = 2500 = ω², K_D = 100 = 2ω: critically damped
+  for (int k : {10, 30, 60, 100}) {
+    const double t = r2.samples[k].t;
+    const Vec4 expected = e0 * (1 + w * t) * std::exp(-w * t);
+    EXPECT_LT((r2.samples[k].e - expected).norm(), 1e-6 * e0.norm()) << t;
+  }
+  ClikSettings<4> s1 = s2;
+  s1.order = 1;
+  s1.step = 1e-4;  // h K = 0.05: RK4's own error stays far below the tolerance
+  const ClikResult<4> r1 = run_clik(model, path, s1, q0, 0.2, 1e-3);
+  for (int k : {2, 5, 10}) {
+    const double t = r1.samples[k].t;
+    EXPECT_LT((r1.samples[k].e - e0 * std::exp(-500 * t)).norm(), 1e-6 * e0.norm()) << t;
+  }
+}
+
+TEST(Clik, TransposeMethodConvergesOnAReachableTarget) {
+  const Problem problem = seed_problem();
+  const ScaraModel<double> model = nominal_model(problem);
+  const Vec4 target(0.6, -0.3, 0.4, 0.3);
+  const ViaPointPath<4> still({target, target}, {0.0, 1.0}, {}, 1.25);
+  ClikSettings<4> s = clik_settings(problem.clik);
+  s.order = 1;
+  s.method = ClikSettings<4>::Method::kTranspose;
+  const Vec4 q0 = inverse_kinematics(model, Vec4(0.5, -0.5, 0.6, 0.0)).solutions[0];
+  const ClikResult<4> r = run_clik(model, still, s, q0, 2.0, 1e-3);
+  EXPECT_GT(r.samples.front().e.norm(), 0.1);
+  EXPECT_LT(r.samples.back().e.norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace robotune
