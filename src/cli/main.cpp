@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   register_ik(app);
   register_plan(app);
   register_clik(app);
-  // SIM
+  register_simulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -98,6 +98,42 @@ Vector<double, N> solve_jacobian(const Matrix<double, N, N>& J, const Vector<dou
 
 }  // namespace detail
 
+//! The CLIK law at (t, q, q̇): q̈ (second order) or q̇ (first order); optionally e, ė
+//! (second order) and whether the damped inverse was used.
+template <class Model, class Path>
+Vector<double, Model::kDof> clik_rate(const Model& model, const Path& path,
+                                      const ClikSettings<Model::kDof>& settings, double t,
+                                      const Vector<double, Model::kDof>& q,
+                                      const Vector<double, Model::kDof>& qd,
+                                      Vector<double, Model::kDof>* e_out = nullptr,
+                                      Vector<double, Model::kDof>* edot_out = nullptr,
+                                      bool* damped = nullptr) {
+  constexpr int N = Model::kDof;
+  using V = Vector<double, N>;
+  const PathSample<N> xd = path.evaluate(t);
+  const V e = xd.position - model.forward_kinematics(q);
+  const Matrix<double, N, N> J = model.analytic_jacobian(q);
+  const double m = model.singularity_measure(q);
+  bool d = false;
+  V out;
+  if (settings.order == 2) {
+    const V edot = xd.velocity - J * qd;
+    const V rhs = xd.acceleration + settings.kd.cwiseProduct(edot) +
+                  settings.kp.cwiseProduct(e) - model.jacobian_derivative(q, qd) * qd;
+    out = detail::solve_jacobian<N>(J, rhs, m, settings.singularity_threshold,
+                                    settings.damping, &d);
+    if (edot_out) *edot_out = edot;
+  } else if (settings.method == ClikSettings<N>::Method::kInverse) {
+    out = detail::solve_jacobian<N>(J, V(xd.velocity + settings.gain.cwiseProduct(e)), m,
+                                    settings.singularity_threshold, settings.damping, &d);
+  } else {
+    out = J.transpose() * settings.gain.cwiseProduct(e);
+  }
+  if (damped) *damped = d;
+  if (e_out) *e_out = e;
+  return out;
+}
+
 //! The instants an RK4 integrator over [0, steps·h] visits: the grid steps [k h, (k+1) h],
 //! each split at the breakpoints inside it. `visit(k, t, dt)` is called for every substep of
 //! grid step k in order.
@@ -149,29 +185,10 @@ void integrate_clik(const Model& model, const Path& path,
   const int steps = static_cast<int>(std::lround(duration / h));
   bool damped = false;
 
-  // Second order: q̈ at (t, q, q̇). First order: q̇ at (t, q).
   auto rate = [&](double t, const V& q, const V& qd, V* e_out, V* edot_out) -> V {
-    const PathSample<N> xd = path.evaluate(t);
-    const V e = xd.position - model.forward_kinematics(q);
-    const M J = model.analytic_jacobian(q);
-    const double m = model.singularity_measure(q);
     bool d = false;
-    V out;
-    if (settings.order == 2) {
-      const V edot = xd.velocity - J * qd;
-      const V rhs = xd.acceleration + settings.kd.cwiseProduct(edot) +
-                    settings.kp.cwiseProduct(e) - model.jacobian_derivative(q, qd) * qd;
-      out = detail::solve_jacobian<N>(J, rhs, m, settings.singularity_threshold,
-                                      settings.damping, &d);
-      if (edot_out) *edot_out = edot;
-    } else if (settings.method == ClikSettings<N>::Method::kInverse) {
-      out = detail::solve_jacobian<N>(J, V(xd.velocity + settings.gain.cwiseProduct(e)), m,
-                                      settings.singularity_threshold, settings.damping, &d);
-    } else {
-      out = J.transpose() * settings.gain.cwiseProduct(e);
-    }
+    const V out = clik_rate(model, path, settings, t, q, qd, e_out, edot_out, &d);
     damped = damped || d;
-    if (e_out) *e_out = e;
     return out;
   };
 

@@ -1,0 +1,54 @@
+#pragma once
+//! Metrics of a closed-loop run and its tracking cost, accumulated at the grid nodes
+//! t_k = k h, k = 0..n (T = n h):
+//!
+//!   max_abs_joint_error_i = max_k |q̃_i|,       rms_joint_error_i = √((1/T) ∫ q̃_i² dt)
+//!   max_abs_op_error_j    = max_k |x_d,j − k(q)_j|
+//!   peak_torque_i = max_k |τ_i|,                rms_torque_i = √((1/T) ∫ τ_i² dt)
+//!   saturation_time       = ∫ [some |τ_i| at its limit] dt          [s]
+//!   chattering_i          = (1/T) Σ_k |τ_i(t_{k+1}) − τ_i(t_k)|     (total variation per second)
+//!
+//!   cost = (1/T) ∫ q̃ᵀ W q̃ dt + λ (1/T) ∫ (τ/τmax)ᵀ (τ/τmax) dt + μ Σ_i chattering_i
+//!
+//! with W = diag(cost.weights), λ = cost.effort_weight, μ = cost.chattering_weight, τ the
+//! applied (saturated) torque, and every ∫ the trapezoidal rule over the nodes. This cost
+//! is what gain tuning minimizes. Templated on Scalar so that it carries derivatives.
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "robotune/types.hpp"
+
+namespace robotune {
+
+//! The plain value of a double or a ceres::Jet.
+inline double value_of(double x) { return x; }
+template <typename Jet>
+auto value_of(const Jet& x) -> decltype(x.a) {
+  return x.a;
+}
+
+template <typename Scalar, int N>
+struct Metrics {
+  Vector<Scalar, N> max_abs_joint_error = Vector<Scalar, N>::Zero();
+  Vector<Scalar, N> rms_joint_error = Vector<Scalar, N>::Zero();
+  Vector<Scalar, N> max_abs_op_error = Vector<Scalar, N>::Zero();
+  Vector<Scalar, N> peak_torque = Vector<Scalar, N>::Zero();
+  Vector<Scalar, N> rms_torque = Vector<Scalar, N>::Zero();
+  Vector<Scalar, N> chattering = Vector<Scalar, N>::Zero();
+  Scalar saturation_time = Scalar(0);
+  Scalar cost = Scalar(0);
+  //! The cost's three terms: tracking, effort (before λ) and chattering (before μ).
+  Scalar tracking_term = Scalar(0), effort_term = Scalar(0), chattering_term = Scalar(0);
+};
+
+//! Cost weights (see the header comment).
+template <int N>
+struct CostWeights {
+  Vector<double, N> weights = Vector<double, N>::Ones();
+  double effort_weight = 0.0;
+  double chattering_weight = 0.0;
+};
+
+}  // namespace robotune

@@ -1,0 +1,299 @@
+#pragma once
+//! Closed-loop simulation: the plant B(q) q̈ + n(q, q̇) = τ (the plant's own model, which
+//! carries the payload) under a controller that uses its own model, tracking joint
+//! setpoints. Fixed-step RK4 on the substeps of a SetpointTable; the controller is
+//! continuous (evaluated at every RK4 stage) or sampled with a zero-order hold every
+//! `sample_stride` grid steps; τ is clamped to the effort limits; optional Gaussian
+//! measurement noise on q and q̇, drawn once per grid step from a seeded generator.
+//! Templated on Scalar (double or ceres::Jet): one step allocates nothing.
+//! A run that diverges (non-finite or runaway state) or leaves the joint limits (when
+//! asked to stop there) ends early with a status; it never throws for numerical reasons.
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "robotune/model/joint_limits.hpp"
+#include "robotune/simulation/metrics.hpp"
+#include "robotune/simulation/setpoint_table.hpp"
+
+namespace robotune {
+
+enum class SimulationStatus { kOk, kDiverged, kJointLimit };
+const char* simulation_status_name(SimulationStatus s);
+
+template <int N>
+struct SimulationSettings {
+  int sample_stride = 0;          //!< 0: continuous controller; m: ZOH every m grid steps
+  bool saturate = true;           //!< clamp τ to the effort limits
+  Vector<double, N> noise_q = Vector<double, N>::Zero();   //!< std dev on measured q
+  Vector<double, N> noise_qd = Vector<double, N>::Zero();  //!< std dev on measured q̇
+  unsigned seed = 1;              //!< noise seed
+  bool stop_at_joint_limit = true;  //!< false: record the excursion and go on
+  double divergence_threshold = 1e6;  //!< |q|, |q̇| above this is a runaway
+  bool record_log = false;        //!< keep one LogRow per node
+  CostWeights<N> cost;
+};
+
+//! One logged node (plain doubles).
+template <int N>
+struct LogRow {
+  double t = 0.0;
+  Vector<double, N> q_d, q, e, ed, tau, x_d, x;
+};
+
+template <typename Scalar, int N>
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;         //!< what stopped the run (empty when it ran to the end)
+  double end_time = 0.0;       //!< last node reached [s]
+  int steps = 0;               //!< grid steps taken
+  Metrics<Scalar, N> metrics;
+  int limit_joint = -1;        //!< first joint that left its limits (0-based), −1 if none
+  double limit_time = 0.0;     //!< when [s]
+  double limit_excursion = 0.0;  //!< largest distance outside the limits [rad or m]
+  std::vector<LogRow<N>> log;
+
+  bool ok() const { return status == SimulationStatus::kOk; }
+  std::string brief_report() const {
+    std::ostringstream s;
+    s.precision(4);
+    s << "simulation " << simulation_status_name(status) << " at t = " << end_time
+      << " s: max |q~| = [";
+    for (int i = 0; i < N; ++i) s << (i ? " " : "") << value_of(metrics.max_abs_joint_error(i));
+    s << "], peak |tau| = [";
+    for (int i = 0; i < N; ++i) s << (i ? " " : "") << value_of(metrics.peak_torque(i));
+    s << "], cost = " << value_of(metrics.cost);
+    if (limit_joint >= 0)
+      s << "; joint " << limit_joint + 1 << " left its limits at t = " << limit_time
+        << " s by " << limit_excursion;
+    if (!message.empty()) s << "; " << message;
+    return s.str();
+  }
+};
+
+//! Accumulates the metrics at the nodes and checks divergence and joint limits; shared by
+//! the fixed-step and adaptive integrators.
+template <class Plant, typename Scalar, int N>
+class RunRecorder {
+ public:
+  using V = Vector<Scalar, N>;
+  RunRecorder(const Plant& plant, const SimulationSettings<N>& settings, double step,
+              int steps, SimulationResult<Scalar, N>& result)
+      : plant_(plant), s_(settings), h_(step), steps_(steps), r_(result) {
+    if (settings.record_log) r_.log.reserve(static_cast<std::size_t>(steps) + 1);
+  }
+
+  //! Records node k; false when the run must stop.
+  bool record(int k, const V& q, const V& qd, const JointSetpoint<N>& sp,
+              const Vector<double, N>& x_d, const V& tau) {
+    using std::abs;
+    const double t = k * h_;
+    const auto& lim = plant_.joint_limits();
+    bool finite = true;
+    double largest = 0.0;
+    for (int i = 0; i < N; ++i) {
+      const double qi = value_of(q(i)), vi = value_of(qd(i));
+      finite = finite && std::isfinite(qi) && std::isfinite(vi);
+      largest = std::max({largest, std::abs(qi), std::abs(vi)});
+    }
+    if (!finite || largest > s_.divergence_threshold) {
+      r_.status = SimulationStatus::kDiverged;
+      std::ostringstream m;
+      m << "diverged at t = " << t << " s ("
+        << (finite ? "|state| = " + std::to_string(largest) + " above the threshold " +
+                         std::to_string(s_.divergence_threshold)
+                   : std::string("non-finite state"))
+        << ")";
+      r_.message = m.str();
+      return false;
+    }
+    r_.end_time = t;
+    r_.steps = k;
+    const V e = sp.q.template cast<Scalar>() - q;
+    const V ed = sp.qd.template cast<Scalar>() - qd;
+    const Vector<Scalar, N> x = plant_.forward_kinematics(q);
+    const double w = (k == 0 || k == steps_) ? 0.5 * h_ : h_;
+    bool saturated = false;
+    Metrics<Scalar, N>& m = r_.metrics;
+    for (int i = 0; i < N; ++i) {
+      if (abs(e(i)) > m.max_abs_joint_error(i)) m.max_abs_joint_error(i) = abs(e(i));
+      const Scalar xe = abs(Scalar(x_d(i)) - x(i));
+      if (xe > m.max_abs_op_error(i)) m.max_abs_op_error(i) = xe;
+      if (abs(tau(i)) > m.peak_torque(i)) m.peak_torque(i) = abs(tau(i));
+      sum_e2_(i) += w * e(i) * e(i);
+      sum_tau2_(i) += w * tau(i) * tau(i);
+      const double limit = lim.effort[i];
+      m.tracking_term += w * s_.cost.weights(i) * e(i) * e(i);
+      if (std::isfinite(limit)) {
+        m.effort_term += w * (tau(i) / limit) * (tau(i) / limit);
+        saturated = saturated || std::abs(value_of(tau(i))) >= limit * (1.0 - 1e-12);
+      }
+      if (k > 0) m.chattering(i) += abs(tau(i) - last_tau_(i));
+    }
+    if (saturated) m.saturation_time += Scalar(w);
+    last_tau_ = tau;
+    if (s_.record_log) {
+      LogRow<N> row;
+      row.t = t;
+      for (int i = 0; i < N; ++i) {
+        row.q_d(i) = sp.q(i);
+        row.q(i) = value_of(q(i));
+        row.e(i) = value_of(e(i));
+        row.ed(i) = value_of(ed(i));
+        row.tau(i) = value_of(tau(i));
+        row.x_d(i) = x_d(i);
+        row.x(i) = value_of(x(i));
+      }
+      r_.log.push_back(row);
+    }
+    for (int i = 0; i < N; ++i) {
+      const double qi = value_of(q(i));
+      const double out = std::max(lim.lower[i] - qi, qi - lim.upper[i]);
+      if (out > 1e-9) {
+        if (r_.limit_joint < 0) {
+          r_.limit_joint = i;
+          r_.limit_time = t;
+        }
+        r_.limit_excursion = std::max(r_.limit_excursion, out);
+        if (s_.stop_at_joint_limit) {
+          r_.status = SimulationStatus::kJointLimit;
+          std::ostringstream msg;
+          msg << "joint " << i + 1 << " left its limits [" << lim.lower[i] << ", "
+              << lim.upper[i] << "] at t = " << t << " s (q = " << qi << ")";
+          r_.message = msg.str();
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  //! Completes the metrics over the horizon T = steps · h.
+  void finish() {
+    using std::sqrt;
+    const double T = steps_ * h_;
+    Metrics<Scalar, N>& m = r_.metrics;
+    for (int i = 0; i < N; ++i) {
+      m.rms_joint_error(i) = sum_e2_(i) > Scalar(0) ? sqrt(sum_e2_(i) / T) : Scalar(0);
+      m.rms_torque(i) = sum_tau2_(i) > Scalar(0) ? sqrt(sum_tau2_(i) / T) : Scalar(0);
+      m.chattering(i) /= T;
+    }
+    m.tracking_term /= T;
+    m.effort_term /= T;
+    m.chattering_term = m.chattering.sum();
+    m.cost = m.tracking_term + s_.cost.effort_weight * m.effort_term +
+             s_.cost.chattering_weight * m.chattering_term;
+  }
+
+ private:
+  const Plant& plant_;
+  const SimulationSettings<N>& s_;
+  double h_;
+  int steps_;
+  SimulationResult<Scalar, N>& r_;
+  V sum_e2_ = V::Zero(), sum_tau2_ = V::Zero(), last_tau_ = V::Zero();
+};
+
+//! Measurement noise, one draw per grid step.
+template <int N>
+class MeasurementNoise {
+ public:
+  MeasurementNoise(const Vector<double, N>& sq, const Vector<double, N>& sqd, unsigned seed)
+      : sq_(sq), sqd_(sqd), rng_(seed), active_(sq.any() || sqd.any()) {}
+  void draw(Vector<double, N>& nq, Vector<double, N>& nqd) {
+    if (!active_) {
+      nq.setZero();
+      nqd.setZero();
+      return;
+    }
+    for (int i = 0; i < N; ++i) nq(i) = sq_(i) > 0 ? sq_(i) * normal_(rng_) : 0.0;
+    for (int i = 0; i < N; ++i) nqd(i) = sqd_(i) > 0 ? sqd_(i) * normal_(rng_) : 0.0;
+  }
+
+ private:
+  Vector<double, N> sq_, sqd_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool active_;
+};
+
+//! τ clamped to ±effort (derivatives vanish where it saturates).
+template <typename Scalar, int N>
+Vector<Scalar, N> saturate(const Vector<Scalar, N>& tau, const JointLimits<N>& lim) {
+  Vector<Scalar, N> out = tau;
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(lim.effort[i])) continue;
+    if (out(i) > Scalar(lim.effort[i])) out(i) = Scalar(lim.effort[i]);
+    if (out(i) < Scalar(-lim.effort[i])) out(i) = Scalar(-lim.effort[i]);
+  }
+  return out;
+}
+
+//! Fixed-step RK4 simulation from (q0, q̇0) over the table's horizon.
+template <class Plant, class Controller, typename Scalar>
+SimulationResult<Scalar, Plant::kDof> simulate_rk4(
+    const Plant& plant, const Controller& controller, const SetpointTable<Plant::kDof>& table,
+    const SimulationSettings<Plant::kDof>& settings, const Vector<Scalar, Plant::kDof>& q0,
+    const Vector<Scalar, Plant::kDof>& qd0) {
+  constexpr int N = Plant::kDof;
+  using V = Vector<Scalar, N>;
+  SimulationResult<Scalar, N> result;
+  RunRecorder<Plant, Scalar, N> recorder(plant, settings, table.step, table.steps, result);
+  MeasurementNoise<N> noise(settings.noise_q, settings.noise_qd, settings.seed);
+  const auto& lim = plant.joint_limits();
+  auto control = [&](const JointSetpoint<N>& sp, const V& q, const V& qd,
+                     const Vector<double, N>& nq, const Vector<double, N>& nqd) {
+    const V tau = controller.torque(sp, V(q + nq.template cast<Scalar>()),
+                                    V(qd + nqd.template cast<Scalar>()));
+    return settings.saturate ? saturate<Scalar, N>(tau, lim) : tau;
+  };
+
+  V q = q0, qd = qd0, tau_hold = V::Zero();
+  Vector<double, N> nq, nqd;
+  noise.draw(nq, nqd);
+  const bool sampled = settings.sample_stride > 0;
+  tau_hold = control(table.nodes[0], q, qd, nq, nqd);
+  if (!recorder.record(0, q, qd, table.nodes[0], table.task_nodes.empty()
+                                                      ? plant.forward_kinematics(table.nodes[0].q)
+                                                      : table.task_nodes[0],
+                       tau_hold))
+    return result;
+  static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};
+  for (std::size_t j = 0; j < table.substeps.size(); ++j) {
+    const SetpointSubstep<N>& sub = table.substeps[j];
+    const double h = sub.h;
+    V kq[4], kv[4];
+    for (int s = 0; s < 4; ++s) {
+      const V qs = s == 0 ? q : V(q + c[s] * h * kq[s - 1]);
+      const V vs = s == 0 ? qd : V(qd + c[s] * h * kv[s - 1]);
+      const V tau = sampled ? tau_hold : control(sub.stage[s], qs, vs, nq, nqd);
+      kq[s] = vs;
+      kv[s] = plant.forward_dynamics(qs, vs, tau);
+    }
+    q += h / 6.0 * (kq[0] + 2.0 * kq[1] + 2.0 * kq[2] + kq[3]);
+    qd += h / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3]);
+    const bool closes_step = j + 1 == table.substeps.size() || table.substeps[j + 1].node != sub.node;
+    if (!closes_step) continue;
+    const int k = sub.node + 1;
+    noise.draw(nq, nqd);
+    const JointSetpoint<N>& sp = table.nodes[k];
+    V tau_node;
+    if (sampled) {
+      if (k % settings.sample_stride == 0) tau_hold = control(sp, q, qd, nq, nqd);
+      tau_node = tau_hold;
+    } else {
+      tau_node = control(sp, q, qd, nq, nqd);
+    }
+    const Vector<double, N> x_d =
+        table.task_nodes.empty() ? plant.forward_kinematics(sp.q) : table.task_nodes[k];
+    if (!recorder.record(k, q, qd, sp, x_d, tau_node)) break;
+  }
+  recorder.finish();
+  return result;
+}
+
+}  // namespace robotune

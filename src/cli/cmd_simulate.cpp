@@ -1,0 +1,156 @@
+// robotune simulate: closed-loop runs, and the seed comparison of spec §8.
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/simulation/problem_simulation.hpp"
+#include "robotune/simulation/seed_scenario.hpp"
+
+namespace robotune::cli {
+
+nlohmann::json metrics_json(const SimulationResult<double, 4>& r) {
+  const auto& m = r.metrics;
+  nlohmann::json j;
+  j["status"] = simulation_status_name(r.status);
+  j["message"] = r.message;
+  j["end_time"] = r.end_time;
+  j["max_abs_joint_error"] = to_json(m.max_abs_joint_error);
+  j["rms_joint_error"] = to_json(m.rms_joint_error);
+  j["max_abs_op_error"] = to_json(m.max_abs_op_error);
+  j["peak_torque"] = to_json(m.peak_torque);
+  j["rms_torque"] = to_json(m.rms_torque);
+  j["saturation_time"] = m.saturation_time;
+  j["chattering"] = to_json(m.chattering);
+  j["cost"] = m.cost;
+  j["cost_terms"] = {{"tracking", m.tracking_term},
+                     {"effort", m.effort_term},
+                     {"chattering", m.chattering_term}};
+  if (r.limit_joint >= 0)
+    j["joint_limit_excursion"] = {{"joint", r.limit_joint + 1},
+                                  {"time", r.limit_time},
+                                  {"excursion", r.limit_excursion}};
+  return j;
+}
+
+namespace {
+
+struct SimulateOptions {
+  std::string controller, model, setpoints, kp, kd, gains, integrator, problem, out = "out";
+  double rho = -1, eps = -1, dt = -1;
+  bool json = false;
+};
+
+// The problem with the command-line overrides applied to its sections.
+Problem apply_overrides(Problem p, const SimulateOptions& o) {
+  if (!o.controller.empty()) p.controller.type = o.controller;
+  if (!o.model.empty()) p.controller.model = o.model;
+  if (!o.setpoints.empty()) p.controller.setpoints = o.setpoints;
+  if (!o.kp.empty()) p.controller.kp = parse_vec4("--kp", o.kp, true);
+  if (!o.kd.empty()) p.controller.kd = parse_vec4("--kd", o.kd, true);
+  if ((p.controller.kp.array() <= 0).any() || (p.controller.kd.array() <= 0).any())
+    throw Error("--kp and --kd must be > 0");
+  if (o.rho >= 0) p.controller.rho = o.rho;
+  if (o.eps >= 0) {
+    if (o.eps == 0) throw Error("--eps must be > 0");
+    p.controller.eps = o.eps;
+  }
+  if (!o.integrator.empty()) p.simulation.integrator = o.integrator;
+  if (o.dt >= 0) {
+    if (o.dt == 0) throw Error("--dt must be > 0");
+    p.simulation.step = o.dt;
+  }
+  return p;
+}
+
+void print_table(const std::vector<SeedCase>& cases) {
+  std::cout << std::left << std::setw(28) << "case" << std::setw(12) << "status";
+  for (int i = 1; i <= 4; ++i) std::cout << std::setw(13) << ("max|e" + std::to_string(i) + "|");
+  std::cout << std::setw(13) << "cost" << "\n";
+  for (const SeedCase& c : cases) {
+    std::cout << std::setw(28) << c.name << std::setw(12)
+              << simulation_status_name(c.result.status);
+    for (int i = 0; i < 4; ++i)
+      std::cout << std::setw(13) << std::setprecision(4)
+                << c.result.metrics.max_abs_joint_error(i);
+    std::cout << std::setw(13) << c.result.metrics.cost << "\n";
+  }
+  std::cout << "(max|e_i| in rad for joints 1, 2, 4 and m for joint 3; cost as defined in"
+               " simulation/metrics.hpp)\n";
+}
+
+int run_simulate(const SimulateOptions& o) {
+  const Problem base = load_problem_option(o.problem);
+  const Problem problem = apply_overrides(base, o);
+  ensure_directory(o.out);
+  if (o.controller.empty()) {
+    // The seed comparison of spec §8, with the command line's overrides.
+    const std::vector<SeedCase> cases = run_seed_scenario(problem, true);
+    nlohmann::json j;
+    for (const SeedCase& c : cases) {
+      const std::string file = join_path(o.out, "log_" + c.name + ".csv");
+      write_log_csv(file, c.result);
+      j[c.name] = metrics_json(c.result);
+      j[c.name]["log"] = file;
+    }
+    if (o.json) print_json(j);
+    else print_table(cases);
+    return kExitOk;
+  }
+  const SimulationSetup setup = make_simulation_setup(problem);
+  const SimulationResult<double, 4> r = run_simulation(setup, true);
+  const std::string file = join_path(o.out, "log.csv");
+  write_log_csv(file, r);
+  if (o.json) {
+    nlohmann::json j = metrics_json(r);
+    j["controller"] = controller_type_name(setup.controller);
+    j["model"] = setup.model_name;
+    j["setpoints"] = setup.setpoint_source;
+    j["integrator"] = setup.integrator;
+    j["log"] = file;
+    print_json(j);
+  } else {
+    std::cout << r.brief_report() << "\nwrote " << file << "\n";
+  }
+  return r.ok() ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Closed-loop simulation of the plant (with its payload) under a controller; writes\n"
+      "log.csv (t, q_d1..4, q1..4, e1..4, edot1..4, tau1..4, x_d1..4, x1..4) and prints the\n"
+      "metrics. Without --controller, runs the seed comparison: inverse dynamics on the\n"
+      "exact model, inverse dynamics on the nominal model, robust control on the nominal\n"
+      "model, side by side (logs log_<case>.csv).");
+  sub->add_option("--controller", o->controller, "pd-gravity, inverse-dynamics or robust")
+      ->check(CLI::IsMember({"pd-gravity", "inverse-dynamics", "robust"}));
+  sub->add_option("--model", o->model,
+                  "controller model: nominal, exact, or a model file (default: the problem's)");
+  sub->add_option("--setpoints", o->setpoints, "clik (second-order CLIK) or ik (exact IK)")
+      ->check(CLI::IsMember({"clik", "ik"}));
+  sub->add_option("--kp", o->kp, "K_P: V or V1,V2,V3,V4 [1/s^2]");
+  sub->add_option("--kd", o->kd, "K_D: V or V1,V2,V3,V4 [1/s]");
+  sub->add_option("--rho", o->rho, "robust amplitude rho")->check(CLI::NonNegativeNumber);
+  sub->add_option("--eps", o->eps, "robust boundary layer epsilon (> 0)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--integrator", o->integrator, "rk4 (fixed step) or dopri5 (adaptive)")
+      ->check(CLI::IsMember({"rk4", "dopri5"}));
+  sub->add_option("--dt", o->dt, "integration (RK4) or output (dopri5) step [s]")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print the metrics as JSON");
+  sub->callback([o] {
+    const int rc = run_simulate(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

@@ -1,0 +1,71 @@
+#include "robotune/io/model_file.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/yaml_reader.hpp"
+
+namespace robotune {
+
+using Model = ScaraModel<double>;
+
+ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(path + ": cannot open the model file (the controller model must be nominal, "
+                "exact, or a model file written by 'robotune identify')");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  const YamlReader root = YamlReader::parse(buf.str(), path);
+  root.check_keys({"robot", "kinematics", "g0", "base_parameters", "standard_deviations",
+                   "source"});
+  root.choice_or("robot", "scara", {"scara"});
+  const YamlReader kin = root.child("kinematics");
+  kin.check_keys({"d0", "a1", "a2"});
+  const double d0 = kin.number("d0"), a1 = kin.number("a1"), a2 = kin.number("a2");
+  kin.require_min("a1", a1, 0.0, true);
+  kin.require_min("a2", a2, 0.0, true);
+  const double g0 = root.number_or("g0", 9.81);
+  const YamlReader bp = root.child("base_parameters");
+  std::vector<std::string> names(Model::kBaseParameterNames.begin(),
+                                 Model::kBaseParameterNames.end());
+  bp.check_keys(names);
+  Model::BaseParameters pi;
+  for (int i = 0; i < Model::kNumBaseParameters; ++i) pi(i) = bp.number(names[i]);
+  const Model model(d0, a1, a2, g0, pi, limits);
+  // B̂ must be positive definite for the controller (and for the plant's forward dynamics).
+  for (double q2 : {-M_PI, -M_PI / 2, 0.0, M_PI / 2}) {
+    const Matrix<double, 4> B = model.inertia_matrix(Vector<double, 4>(0, q2, 0, 0));
+    if (B.llt().info() != Eigen::Success) {
+      std::ostringstream s;
+      s << "B is not positive definite at theta2 = " << q2 << " rad";
+      bp.fail("", s.str());
+    }
+  }
+  return model;
+}
+
+void write_model_file(const std::string& path, const ScaraModel<double>& model,
+                      const Vector<double, 13>* std_dev, const std::string& comment) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "# robotune model file: a controller model in base parameters (see\n"
+        << "# include/robotune/model/scara.hpp for their definitions).\n";
+    if (!comment.empty()) out << "# " << comment << "\n";
+    out << "robot: scara\n"
+        << "kinematics: {d0: " << model.d0() << ", a1: " << model.a1() << ", a2: " << model.a2()
+        << "}\n"
+        << "g0: " << model.gravity() << "\n"
+        << "base_parameters:\n";
+    for (int i = 0; i < Model::kNumBaseParameters; ++i)
+      out << "  " << Model::kBaseParameterNames[i] << ": " << model.parameters()(i) << "\n";
+    if (std_dev) {
+      out << "standard_deviations:\n";
+      for (int i = 0; i < Model::kNumBaseParameters; ++i)
+        out << "  " << Model::kBaseParameterNames[i] << ": " << (*std_dev)(i) << "\n";
+    }
+  });
+}
+
+}  // namespace robotune
