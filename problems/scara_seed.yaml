@@ -86,6 +86,6 @@ simulation:
   on_joint_limit: record
 
 cost:
-  weights: 1.0               # W = diag(weights) on the joint error
-  effort_weight: 0.0         # lambda on the normalized effort
+  weights: 1.0               # W = diag(weights) on the joint error [1/rad^2, 1/m^2]
+  effort_weight: 1.0e-4      # lambda: a run at full effort costs as much as a 10 mrad RMS error
   chattering_weight: 0.0     # mu on the torque total variation

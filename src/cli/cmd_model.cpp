@@ -5,13 +5,14 @@
 
 #include "common.hpp"
 #include "robotune/error.hpp"
+#include "robotune/io/model_file.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
 
 namespace robotune::cli {
 namespace {
 
 struct ModelOptions {
-  std::string q, qd, qdd, problem;
+  std::string q, qd, qdd, problem, model;
   double payload = -1.0;
 };
 
@@ -19,14 +20,19 @@ void run_model(const ModelOptions& o) {
   const Problem problem = load_problem_option(o.problem);
   if (o.payload < -0.0 && o.payload != -1.0) throw Error("--payload must be >= 0");
   const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
-  const ScaraModel<double> model = ScaraModel<double>::from_physical(
-      problem.robot.scara, payload, problem.robot.limits);
+  if (!o.model.empty() && o.payload >= 0.0)
+    throw Error("--payload and --model exclude each other (a model file has its own payload)");
+  const ScaraModel<double> model =
+      o.model.empty() ? ScaraModel<double>::from_physical(problem.robot.scara, payload,
+                                                           problem.robot.limits)
+                      : load_model_file(o.model, problem.robot.limits);
   const Vec4 q = parse_vec4("--q", o.q, false);
   const Vec4 qd = o.qd.empty() ? Vec4::Zero() : parse_vec4("--qd", o.qd, false);
   const Vec4 qdd = o.qdd.empty() ? Vec4::Zero() : parse_vec4("--qdd", o.qdd, false);
   nlohmann::json j;
   j["robot"] = problem.robot.type;
-  j["payload"] = payload;
+  if (o.model.empty()) j["payload"] = payload;
+  else j["model"] = o.model;
   j["q"] = to_json(q);
   j["qd"] = to_json(qd);
   j["qdd"] = to_json(qdd);
@@ -78,6 +84,8 @@ void register_model(CLI::App& app) {
   sub->add_option("--payload", o->payload,
                   "payload at the end effector [kg] (default: the problem's plant payload)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--model", o->model,
+                  "evaluate a model file (identified.yaml) instead of the problem's robot");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->callback([o] { run_model(*o); });
 }

@@ -50,5 +50,6 @@ void register_plan(CLI::App& app);
 void register_clik(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_run(CLI::App& app);
+void register_identify(CLI::App& app);
 
 }  // namespace robotune::cli

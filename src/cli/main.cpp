@@ -14,12 +14,13 @@ int main(int argc, char** argv) {
       "Exit status: 0 success, 1 numerical failure, 2 usage or input error, 130 interrupted."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "robotune 0.1.0");
-  // RUN
+  register_run(app);
   register_model(app);
   register_ik(app);
   register_plan(app);
   register_clik(app);
   register_simulate(app);
+  register_identify(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -117,6 +117,7 @@ SimulationSetup make_simulation_setup(const Problem& problem) {
   setup.abs_tol = s.abs_tol;
   setup.setpoints = problem_setpoints(problem, c.setpoints, s.step, s.duration);
   setup.q0 = setup.setpoints->nodes.front().q;
+  setup.qd0 = setup.setpoints->nodes.front().qd;
   setup.problem = std::make_shared<Problem>(problem);
   return setup;
 }
@@ -175,10 +176,10 @@ SimulationResult<double, 4> run_simulation(const SimulationSetup& setup, bool re
       [&](const auto& ctrl) {
         if (setup.integrator == "dopri5")
           return simulate_dopri5(setup.plant, ctrl, reference_of(setup), settings, table.step,
-                                 table.steps * table.step, setup.q0, setup.rel_tol,
+                                 table.steps * table.step, setup.q0, setup.qd0, setup.rel_tol,
                                  setup.abs_tol);
         return simulate_rk4<ScaraModel<double>, std::decay_t<decltype(ctrl)>, double>(
-            setup.plant, ctrl, table, settings, setup.q0, Vec4::Zero());
+            setup.plant, ctrl, table, settings, setup.q0, setup.qd0);
       },
       controller);
 }

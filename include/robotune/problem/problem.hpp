@@ -119,7 +119,7 @@ struct IdentificationSection {
   int harmonics = 3;                   //!< Fourier harmonics per joint
   double duration = 8.0;               //!< length of the generated log [s]
   double validation_duration = 4.0;    //!< length of the validation log [s]
-  Vec4 noise_q = Vec4::Constant(1e-5);    //!< std dev of measured q [rad, m]
+  Vec4 noise_q = Vec4::Constant(1e-6);    //!< std dev of measured q [rad, m] (a 20-bit encoder)
   Vec4 noise_tau = Vec4::Constant(0.05);  //!< std dev of measured τ [N m, N]
   unsigned seed = 7;
   std::string loss = "none";           //!< "none", "huber" or "cauchy"

@@ -32,7 +32,8 @@ template <class Plant, class Controller>
 SimulationResult<double, Plant::kDof> simulate_dopri5(
     const Plant& plant, const Controller& controller, const ReferenceOde<Plant::kDof>& ref,
     const SimulationSettings<Plant::kDof>& settings, double step, double duration,
-    const Vector<double, Plant::kDof>& q0, double rel_tol, double abs_tol) {
+    const Vector<double, Plant::kDof>& q0, const Vector<double, Plant::kDof>& qd0,
+    double rel_tol, double abs_tol) {
   constexpr int N = Plant::kDof;
   using V = Vector<double, N>;
   using Y = Vector<double, 4 * N>;  // [q, q̇, q_d, q̇_d]
@@ -81,7 +82,7 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
 
   Y y;
   y.template head<N>() = q0;
-  y.template segment<N>(N).setZero();
+  y.template segment<N>(N) = qd0;
   y.template tail<2 * N>() = ref.initial;
   noise.draw(nq, nqd);
   {

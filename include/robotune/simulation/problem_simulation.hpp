@@ -22,7 +22,8 @@ struct SimulationSetup {
   SimulationSettings<4> settings;
   std::string integrator = "rk4";
   double rel_tol = 1e-9, abs_tol = 1e-11;
-  Vec4 q0 = Vec4::Zero();   //!< initial plant state: at rest on the first setpoint
+  Vec4 q0 = Vec4::Zero();   //!< initial plant position: the first setpoint
+  Vec4 qd0 = Vec4::Zero();  //!< initial plant velocity: the first setpoint's
   std::string model_name;   //!< "nominal", "exact" or the model file
   std::string setpoint_source;  //!< "clik" or "ik"
   std::shared_ptr<const Problem> problem;  //!< the problem it was made from

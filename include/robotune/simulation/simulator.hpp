@@ -42,7 +42,7 @@ struct SimulationSettings {
 template <int N>
 struct LogRow {
   double t = 0.0;
-  Vector<double, N> q_d, q, e, ed, tau, x_d, x;
+  Vector<double, N> q_d, q, qd, e, ed, tau, x_d, x;
 };
 
 template <typename Scalar, int N>
@@ -142,6 +142,7 @@ class RunRecorder {
       for (int i = 0; i < N; ++i) {
         row.q_d(i) = sp.q(i);
         row.q(i) = value_of(q(i));
+        row.qd(i) = value_of(qd(i));
         row.e(i) = value_of(e(i));
         row.ed(i) = value_of(ed(i));
         row.tau(i) = value_of(tau(i));

@@ -1,0 +1,135 @@
+// robotune identify: dynamic-parameter identification with Ceres.
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/error.hpp"
+#include "robotune/identification/identify.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/model_file.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct IdentifyOptions {
+  std::string data, excitation, noise_q, noise_tau, loss, problem, out = "out";
+  bool json = false, no_closed_loop = false;
+};
+
+int run_identify(const IdentifyOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  IdentificationSection section = problem.identification;
+  if (!o.excitation.empty()) section.excitation = o.excitation;
+  if (!o.noise_q.empty()) section.noise_q = parse_vec4("--noise-q", o.noise_q, true);
+  if (!o.noise_tau.empty()) section.noise_tau = parse_vec4("--noise-tau", o.noise_tau, true);
+  if ((section.noise_q.array() < 0).any() || (section.noise_tau.array() < 0).any())
+    throw Error("--noise-q and --noise-tau must be >= 0");
+  if (!o.loss.empty()) section.loss = o.loss;
+
+  const IdentificationReport report = identify(problem, section, o.data, !o.no_closed_loop);
+  ensure_directory(o.out);
+  const std::string model_file = join_path(o.out, "identified.yaml");
+  std::string data_file;
+  if (report.generated) {
+    data_file = join_path(o.out, "data.csv");
+    write_data_csv(data_file, report.data);
+  }
+  write_model_file(model_file, report.model, &report.estimate.std_dev,
+                   "identified by robotune identify from " +
+                       (o.data.empty() ? std::string("generated data (") + section.excitation +
+                                             " excitation)"
+                                       : o.data));
+
+  using Model = ScaraModel<double>;
+  nlohmann::json j;
+  j["samples"] = report.samples;
+  j["excitation"] = o.data.empty() ? section.excitation : "log";
+  j["loss"] = section.loss;
+  j["noise_q"] = to_json(section.noise_q);
+  j["noise_tau"] = to_json(section.noise_tau);
+  j["parameters"] = nlohmann::json::array();
+  for (int i = 0; i < Model::kNumBaseParameters; ++i) {
+    nlohmann::json p{{"name", Model::kBaseParameterNames[i]},
+                     {"estimate", report.estimate.pi(i)},
+                     {"std_dev", report.estimate.std_dev(i)},
+                     {"qr_estimate", report.baseline.pi(i)}};
+    if (report.generated) {
+      p["truth"] = report.truth(i);
+      p["relative_error"] = report.relative_error(i);
+    }
+    j["parameters"].push_back(p);
+  }
+  j["validation_rms_torque"] = to_json(report.validation_rms_torque);
+  j["condition_number"] = report.estimate.condition_number;
+  j["poorly_excited"] = nlohmann::json::array();
+  for (int i : report.estimate.poorly_excited)
+    j["poorly_excited"].push_back(Model::kBaseParameterNames[i]);
+  j["physically_consistent"] = report.estimate.physically_consistent;
+  j["solver"] = report.estimate.message;
+  j["model_file"] = model_file;
+  if (!data_file.empty()) j["data_file"] = data_file;
+  for (const ClosedLoopComparison& c : report.closed_loop)
+    j["closed_loop"][c.controller] = {{"cost_identified", c.identified},
+                                      {"cost_nominal", c.nominal},
+                                      {"cost_exact", c.exact},
+                                      {"max_abs_joint_error_identified", to_json(c.identified_max_error)},
+                                      {"max_abs_joint_error_nominal", to_json(c.nominal_max_error)},
+                                      {"max_abs_joint_error_exact", to_json(c.exact_max_error)}};
+  if (o.json) {
+    print_json(j);
+    return kExitOk;
+  }
+  std::cout << report.brief_report() << "\n\n"
+            << std::left << std::setw(14) << "parameter" << std::setw(15) << "estimate"
+            << std::setw(13) << "std dev" << std::setw(15) << "truth" << "rel. error\n";
+  for (int i = 0; i < Model::kNumBaseParameters; ++i) {
+    std::cout << std::setw(14) << Model::kBaseParameterNames[i] << std::setw(15)
+              << std::setprecision(6) << report.estimate.pi(i) << std::setw(13)
+              << std::setprecision(3) << report.estimate.std_dev(i);
+    if (report.generated)
+      std::cout << std::setw(15) << std::setprecision(6) << report.truth(i)
+                << std::setprecision(3) << report.relative_error(i);
+    std::cout << "\n";
+  }
+  for (const ClosedLoopComparison& c : report.closed_loop)
+    std::cout << c.controller << " control, seed scenario cost: identified " << c.identified
+              << ", nominal " << c.nominal << ", exact " << c.exact << "\n";
+  std::cout << "wrote " << model_file << (data_file.empty() ? "" : " and " + data_file) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_identify(CLI::App& app) {
+  auto o = std::make_shared<IdentifyOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "identify",
+      "Identify the dynamic base parameters with Ceres, from a CSV log (--data) or from data\n"
+      "generated by simulating the plant (with its payload) along an excitation. Writes\n"
+      "identified.yaml (a controller model for --model) and, for generated data, data.csv;\n"
+      "reports each parameter's estimate, standard deviation and, when known, truth and\n"
+      "relative error, and validation_rms_torque on a second trajectory.");
+  sub->add_option("--data", o->data,
+                  "CSV log with t, q1..q4, tau1..tau4 [, qd1..qd4, qdd1..qdd4]");
+  sub->add_option("--excitation", o->excitation, "seed (the seed path) or fourier (default)")
+      ->check(CLI::IsMember({"seed", "fourier"}));
+  sub->add_option("--noise-q", o->noise_q,
+                  "std dev of the measured q: V or V1,V2,V3,V4 [rad, m] (default 1e-6)");
+  sub->add_option("--noise-tau", o->noise_tau,
+                  "std dev of the measured tau: V or V1,V2,V3,V4 [N m, N] (default 0.05)");
+  sub->add_option("--loss", o->loss, "none, huber or cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  sub->add_flag("--no-closed-loop", o->no_closed_loop,
+                "skip the closed-loop comparison on the seed scenario");
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->callback([o] {
+    const int rc = run_identify(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

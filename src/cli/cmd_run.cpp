@@ -1,0 +1,126 @@
+// robotune run: the seed pipeline end to end (plan, CLIK, the three control cases,
+// identification, and the closed loop on the identified model), with a short summary.
+
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/clik/problem_clik.hpp"
+#include "robotune/identification/identify.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/model_file.hpp"
+#include "robotune/problem/settings.hpp"
+#include "robotune/simulation/seed_scenario.hpp"
+#include "robotune/trajectory/plan.hpp"
+
+namespace robotune::cli {
+
+nlohmann::json metrics_json(const SimulationResult<double, 4>& r);
+
+namespace {
+
+struct RunOptions {
+  std::string problem, out = "out";
+  bool json = false;
+};
+
+int run_pipeline(const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const Problem problem = load_problem_option(o.problem);
+  ensure_directory(o.out);
+  const bool progress = stderr_is_terminal() && !o.json;
+  auto step = [&](const char* what) {
+    if (progress) std::cerr << "robotune run: " << what << "..." << std::endl;
+  };
+  nlohmann::json summary;
+  summary["problem"] = problem.source;
+
+  step("planning the via-point path");
+  const PlanReport plan = plan_problem(problem);
+  write_plan_csv(join_path(o.out, "plan.csv"), plan);
+  summary["plan"]["arrival_time"] = plan.arrival_time;
+  for (const auto& c : plan.closest) summary["plan"]["closest_approach"].push_back(c.distance);
+
+  step("second-order CLIK");
+  const ClikResult<4> clik = run_problem_clik(problem, clik_settings(problem.clik));
+  write_clik_csv(join_path(o.out, "clik.csv"), clik);
+  summary["clik"]["max_abs_error"] = to_json(clik.max_abs_error);
+  summary["clik"]["joint_limits_violated"] = clik.limits_violated;
+
+  step("simulating the three control cases");
+  const std::vector<SeedCase> cases = run_seed_scenario(problem, true);
+  for (const SeedCase& c : cases) {
+    write_log_csv(join_path(o.out, "log_" + c.name + ".csv"), c.result);
+    summary["simulate"][c.name] = metrics_json(c.result);
+  }
+
+  step("identifying the plant with Ceres");
+  const IdentificationReport id = identify(problem, problem.identification, "", true);
+  write_data_csv(join_path(o.out, "data.csv"), id.data);
+  write_model_file(join_path(o.out, "identified.yaml"), id.model, &id.estimate.std_dev,
+                   "identified by robotune run");
+  summary["identify"]["max_relative_error"] = id.relative_error.cwiseAbs().maxCoeff();
+  summary["identify"]["validation_rms_torque"] = to_json(id.validation_rms_torque);
+  for (const auto& c : id.closed_loop)
+    summary["identify"]["closed_loop"][c.controller] = {
+        {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  summary["wall_time_s"] = seconds;
+  summary["out"] = o.out;
+
+  if (o.json) {
+    print_json(summary);
+    return kExitOk;
+  }
+  std::cout << std::setprecision(4)
+            << "robotune run on " << problem.source << " (outputs in " << o.out << "/)\n"
+            << "  plan      " << plan.brief_report() << "\n"
+            << "  clik      max |e| = " << clik.max_abs_error.maxCoeff()
+            << (clik.limits_violated ? ", JOINT LIMITS VIOLATED" : ", within the joint limits")
+            << "\n";
+  for (const SeedCase& c : cases)
+    std::cout << "  simulate  " << std::left << std::setw(26) << c.name << " max |q~| = ["
+              << c.result.metrics.max_abs_joint_error.transpose() << "], cost "
+              << c.result.metrics.cost << "\n";
+  double well = 0.0;
+  std::string poor;
+  for (int i = 0; i < ScaraModel<double>::kNumBaseParameters; ++i) {
+    const auto& pe = id.estimate.poorly_excited;
+    if (std::find(pe.begin(), pe.end(), i) != pe.end())
+      poor += std::string(poor.empty() ? "" : ", ") + ScaraModel<double>::kBaseParameterNames[i];
+    else
+      well = std::max(well, std::abs(id.relative_error(i)));
+  }
+  std::cout << "  identify  " << id.samples << " samples, relative error <= " << well
+            << " on the well-excited parameters (poorly excited: " << (poor.empty() ? "none" : poor)
+            << "), validation torque RMS [" << id.validation_rms_torque.transpose() << "]\n";
+  for (const auto& c : id.closed_loop)
+    std::cout << "  identify  " << std::setw(16) << c.controller << " cost on identified "
+              << c.identified << ", nominal " << c.nominal << ", exact " << c.exact << "\n";
+  std::cout << "done in " << seconds << " s\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_run(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "run",
+      "The seed pipeline end to end: plan, CLIK, the three control cases of the seed\n"
+      "scenario, identification and the closed loop on the identified model; writes every\n"
+      "CSV and model file to --out and prints a short summary.");
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print the summary as JSON");
+  sub->callback([o] {
+    const int rc = run_pipeline(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

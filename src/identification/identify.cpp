@@ -1,0 +1,137 @@
+#include "robotune/identification/identify.hpp"
+
+#include <random>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/simulation/problem_simulation.hpp"
+
+namespace robotune {
+
+IdentificationData generate_identification_data(const Problem& problem,
+                                                const IdentificationSection& section,
+                                                double duration, unsigned seed) {
+  Problem p = problem;
+  p.simulation.duration = duration;
+  p.simulation.on_joint_limit = "record";  // keep every sample of the log
+  SimulationSetup setup = make_simulation_setup(p);
+  const double step = p.simulation.step;
+  if (section.excitation == "fourier") {
+    const FourierExcitation ex =
+        design_fourier_excitation(nominal_model(p), section.period, section.harmonics, seed);
+    setup.setpoints = std::make_shared<SetpointTable<4>>(
+        timed_setpoint_table<4>(ex.breakpoints(), duration, step, [&](double t) {
+          const PathSample<4> s = ex.evaluate(t);
+          return JointSetpoint<4>{s.position, s.velocity, s.acceleration};
+        }));
+    setup.q0 = setup.setpoints->nodes.front().q;
+    setup.qd0 = setup.setpoints->nodes.front().qd;
+  }
+  const SimulationResult<double, 4> run = run_simulation(setup, true);
+  if (run.status == SimulationStatus::kDiverged)
+    throw Error("identification: the excitation run diverged: " + run.message);
+
+  IdentificationData data;
+  std::mt19937_64 rng(seed * 7919u + 17u);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const bool noisy_q = (section.noise_q.array() > 0.0).any();
+  for (const LogRow<4>& row : run.log) {
+    Vector<double, 4> q = row.q, tau = row.tau;
+    data.t.push_back(row.t);
+    data.qd.push_back(row.qd);
+    data.qdd.push_back(setup.plant.forward_dynamics(row.q, row.qd, row.tau));
+    for (int i = 0; i < 4; ++i) {
+      if (section.noise_q(i) > 0) q(i) += section.noise_q(i) * normal(rng);
+      if (section.noise_tau(i) > 0) tau(i) += section.noise_tau(i) * normal(rng);
+    }
+    data.q.push_back(q);
+    data.tau.push_back(tau);
+  }
+  data.has_derivatives = true;
+  if (noisy_q) estimate_derivatives(data, section.filter_cutoff);
+  return data;
+}
+
+std::string IdentificationReport::brief_report() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "identification on " << samples << " samples: " << estimate.brief_report();
+  if (generated) s << "; max relative error " << relative_error.cwiseAbs().maxCoeff();
+  s << "; validation torque RMS [" << validation_rms_torque.transpose() << "]";
+  return s.str();
+}
+
+namespace {
+
+EstimationSettings estimation_settings(const IdentificationSection& section) {
+  EstimationSettings s;
+  s.loss = section.loss;
+  s.loss_scale = section.loss_scale;
+  s.physically_consistent = section.physically_consistent;
+  for (int j = 0; j < 4; ++j) s.torque_sigma(j) = section.noise_tau(j) > 0 ? section.noise_tau(j) : 1.0;
+  return s;
+}
+
+ClosedLoopComparison compare_closed_loop(const Problem& problem, ControllerType type,
+                                         const ScaraModel<double>& identified) {
+  Problem p = problem;
+  p.simulation.on_joint_limit = "record";
+  const SimulationSetup base = make_simulation_setup(p);
+  ClosedLoopComparison c;
+  c.controller = controller_type_name(type);
+  auto run = [&](const ScaraModel<double>& model, double& cost, Vector<double, 4>& err) {
+    SimulationSetup setup = base;
+    setup.controller = type;
+    setup.controller_model = model;
+    const SimulationResult<double, 4> r = run_simulation(setup, false);
+    cost = r.metrics.cost;
+    err = r.metrics.max_abs_joint_error;
+  };
+  run(identified, c.identified, c.identified_max_error);
+  run(nominal_model(p), c.nominal, c.nominal_max_error);
+  run(plant_model(p), c.exact, c.exact_max_error);
+  return c;
+}
+
+}  // namespace
+
+IdentificationReport identify(const Problem& problem, const IdentificationSection& section,
+                              const std::string& data_path, bool closed_loop) {
+  IdentificationReport report;
+  const ScaraModel<double> kinematics = nominal_model(problem);
+  const EstimationSettings settings = estimation_settings(section);
+  if (data_path.empty()) {
+    report.generated = true;
+    report.data = generate_identification_data(problem, section, section.duration, section.seed);
+  } else {
+    report.data = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
+    if (!report.data.has_derivatives) estimate_derivatives(report.data, section.filter_cutoff);
+  }
+  report.samples = report.data.size();
+  report.baseline = estimate_least_squares(kinematics, report.data, settings);
+  report.estimate = estimate_ceres(kinematics, report.data, settings);
+  if (!report.estimate.success)
+    throw Error("identification: Ceres failed: " + report.estimate.message);
+  report.model = ScaraModel<double>(kinematics.d0(), kinematics.a1(), kinematics.a2(),
+                                    kinematics.gravity(), report.estimate.pi,
+                                    problem.robot.limits);
+  if (report.generated) {
+    report.truth = ScaraModel<double>::base_parameters(problem.robot.scara, problem.plant_payload);
+    for (int i = 0; i < ScaraModel<double>::kNumBaseParameters; ++i)
+      report.relative_error(i) = report.truth(i) != 0.0
+                                     ? (report.estimate.pi(i) - report.truth(i)) / std::abs(report.truth(i))
+                                     : report.estimate.pi(i);
+  }
+  // Validation on a second trajectory, not used for fitting.
+  const IdentificationData validation = generate_identification_data(
+      problem, section, section.validation_duration, section.seed + 1000u);
+  report.validation_rms_torque = torque_prediction_rms(kinematics, validation, report.estimate.pi);
+  if (closed_loop) {
+    report.closed_loop.push_back(compare_closed_loop(problem, ControllerType::kRobust, report.model));
+    report.closed_loop.push_back(
+        compare_closed_loop(problem, ControllerType::kInverseDynamics, report.model));
+  }
+  return report;
+}
+
+}  // namespace robotune
