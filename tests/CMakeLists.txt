@@ -17,7 +17,7 @@ endfunction()
 
 robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
 robotune_test(test_trajectory test_trajectory.cpp)
-robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp)
+robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)
@@ -32,3 +32,6 @@ add_test(NAME install_and_find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
+robotune_test(test_simulation test_simulation.cpp)
+robotune_test(test_identification test_identification.cpp)
