@@ -89,3 +89,27 @@ cost:
   weights: 1.0               # W = diag(weights) on the joint error [1/rad^2, 1/m^2]
   effort_weight: 1.0e-4      # lambda: a run at full effort costs as much as a 10 mrad RMS error
   chattering_weight: 0.0     # mu on the torque total variation
+
+# Gain tuning of the robust controller on the nominal model (the plant carries the payload
+# it does not know). The evaluation is made realistic so that high gains pay: a controller
+# sampled at 500 Hz (zero-order hold), encoder and tachometer noise, and the effort and
+# chattering terms of the cost. robotune simulate --gains evaluates exactly this.
+tuning:
+  controller: robust
+  optimizer: LN_BOBYQA
+  max_evaluations: 400       # simulations per start
+  free:                      # log-scale bounds around the baseline gains
+    - {name: kp, lower: 10, upper: 5000}     # [1/s^2] one per joint
+    - {name: kd, lower: 1, upper: 500}       # [1/s] one per joint
+    - {name: rho, lower: 1, upper: 1000}
+    - {name: eps, lower: 0.001, upper: 10}
+  aggregate: mean
+  constraint: penalty        # peak |u| <= tau_max as a penalty (or: inequality)
+  penalty_weight: 1.0
+  gradient: exact            # ceres::Jet through the whole simulation
+  evaluation:
+    sample_period: 0.002     # [s] controller period
+    noise_q: 1.0e-4          # [rad, m] std dev of the measured q
+    noise_qd: 3.0e-4         # [rad/s, m/s] std dev of the measured q-dot
+    effort_weight: 1.0e-4
+    chattering_weight: 3.0e-6

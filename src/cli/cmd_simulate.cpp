@@ -9,6 +9,8 @@
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
+#include "robotune/tuning/gains_file.hpp"
+#include "robotune/tuning/objective.hpp"
 
 namespace robotune::cli {
 
@@ -82,7 +84,42 @@ void print_table(const std::vector<SeedCase>& cases) {
                " simulation/metrics.hpp)\n";
 }
 
+// simulate --gains: the tuner's own objective at the file's gains (same settings and
+// scenarios), so that the printed cost is the tuned_cost.
+int run_gains(const SimulateOptions& o) {
+  const GainsFile gains = load_gains_file(o.gains);
+  const std::string source = !o.problem.empty() ? o.problem
+                             : gains.problem == "<seed>" ? std::string() : gains.problem;
+  Problem problem = load_problem_option(source);
+  problem.tuning.controller = gains.controller;
+  const TuningObjective objective(problem);
+  const TuningEvaluationResult r = objective.evaluate_gains(gains.gains);
+  nlohmann::json j;
+  j["cost"] = r.cost;
+  j["tuned_cost"] = gains.tuned_cost;
+  j["baseline_cost"] = objective.baseline_cost();
+  j["scenario_costs"] = r.scenario_costs;
+  j["peak_command_ratio"] = {r.peak_command_ratio(0), r.peak_command_ratio(1),
+                             r.peak_command_ratio(2), r.peak_command_ratio(3)};
+  j["failed_scenarios"] = r.failed;
+  if (!r.note.empty()) j["note"] = r.note;
+  j["controller"] = gains.controller;
+  j["problem"] = problem.source;
+  if (o.json) print_json(j);
+  else
+    std::cout << "cost " << std::setprecision(10) << r.cost << " over "
+              << r.scenario_costs.size() << " scenario(s) (tuned_cost in the file: "
+              << gains.tuned_cost << ", baseline " << objective.baseline_cost() << ")\n";
+  return r.failed > 0 ? kExitFailure : kExitOk;
+}
+
 int run_simulate(const SimulateOptions& o) {
+  if (!o.gains.empty()) {
+    if (!o.controller.empty() || !o.kp.empty() || !o.kd.empty() || o.rho >= 0 || o.eps >= 0)
+      throw Error("--gains evaluates a gains file as tuned; it excludes --controller, --kp, "
+                  "--kd, --rho and --eps");
+    return run_gains(o);
+  }
   const Problem base = load_problem_option(o.problem);
   const Problem problem = apply_overrides(base, o);
   ensure_directory(o.out);
@@ -140,6 +177,9 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--rho", o->rho, "robust amplitude rho")->check(CLI::NonNegativeNumber);
   sub->add_option("--eps", o->eps, "robust boundary layer epsilon (> 0)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--gains", o->gains,
+                  "evaluate a gains file from robotune tune exactly as the tuner did (its "
+                  "settings and scenarios); prints the same cost");
   sub->add_option("--integrator", o->integrator, "rk4 (fixed step) or dopri5 (adaptive)")
       ->check(CLI::IsMember({"rk4", "dopri5"}));
   sub->add_option("--dt", o->dt, "integration (RK4) or output (dopri5) step [s]")

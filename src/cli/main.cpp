@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   register_clik(app);
   register_simulate(app);
   register_identify(app);
+  register_tune(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -248,31 +248,37 @@ void read_identification(const YamlReader& r, IdentificationSection& s) {
   s.physically_consistent = r.boolean_or("physically_consistent", s.physically_consistent);
 }
 
-const std::vector<std::string> kFreeGainNames{"kp",  "kd",  "rho", "eps", "p_scale",
-                                              "kp1", "kp2", "kp3", "kp4", "kd1",
-                                              "kd2", "kd3", "kd4"};
+const std::vector<std::string> kFreeGainNames{
+    "kp", "kd", "kp_shared", "kd_shared", "kp1", "kp2", "kp3", "kp4",
+    "kd1", "kd2", "kd3", "kd4", "rho", "eps", "p_scale"};
 
 void read_tuning(const YamlReader& r, TuningSection& t) {
-  r.check_keys({"free", "optimizer", "max_evaluations", "scenarios", "aggregate", "constraint",
-                "penalty_weight", "gradient"});
+  r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios",
+                "aggregate", "constraint", "penalty_weight", "gradient", "evaluation"});
+  t.controller = r.choice_or("controller", t.controller, {"pd-gravity", "inverse-dynamics", "robust"});
   if (r.has("free")) {
     t.free.clear();
     for (const YamlReader& f : r.sequence("free")) {
       f.require_map();
       f.check_keys({"name", "lower", "upper", "log_scale"});
       FreeGain g;
+      if (!f.has("name")) f.fail("name", "missing value (the gain's name)");
       g.name = f.choice_or("name", "", kFreeGainNames);
       g.lower = f.number("lower");
       g.upper = f.number("upper");
       g.log_scale = f.boolean_or("log_scale", true);
       if (g.lower >= g.upper) f.fail("lower", "must be below upper");
       if (g.log_scale && g.lower <= 0.0) f.fail("lower", "must be > 0 on a log scale");
+      if (g.lower < 0.0) f.fail("lower", "gains must be >= 0");
       t.free.push_back(g);
     }
   }
   t.optimizer = r.string_or("optimizer", t.optimizer);
   t.max_evaluations = r.integer_or("max_evaluations", t.max_evaluations);
   if (t.max_evaluations < 1) r.fail("max_evaluations", "must be >= 1");
+  const int seed = r.integer_or("seed", static_cast<int>(t.seed));
+  if (seed < 0) r.fail("seed", "must be >= 0");
+  t.seed = static_cast<unsigned>(seed);
   if (r.has("scenarios")) {
     t.scenarios.clear();
     for (const YamlReader& s : r.sequence("scenarios")) {
@@ -283,9 +289,9 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       s.require_min("payload", sc.payload, 0.0, false);
       sc.mass_scale = s.number_or("mass_scale", sc.mass_scale);
       s.require_min("mass_scale", sc.mass_scale, 0.0, true);
-      const int seed = s.integer_or("noise_seed", static_cast<int>(sc.noise_seed));
-      if (seed < 0) s.fail("noise_seed", "must be >= 0");
-      sc.noise_seed = static_cast<unsigned>(seed);
+      const int ns = s.integer_or("noise_seed", static_cast<int>(sc.noise_seed));
+      if (ns < 0) s.fail("noise_seed", "must be >= 0");
+      sc.noise_seed = static_cast<unsigned>(ns);
       t.scenarios.push_back(sc);
     }
   }
@@ -294,6 +300,33 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
   t.penalty_weight = r.number_or("penalty_weight", t.penalty_weight);
   r.require_min("penalty_weight", t.penalty_weight, 0.0, false);
   t.gradient = r.choice_or("gradient", t.gradient, {"exact", "finite-difference"});
+  if (r.has("evaluation")) {
+    const YamlReader e = r.child("evaluation");
+    e.check_keys({"sample_period", "noise_q", "noise_qd", "weights", "effort_weight",
+                  "chattering_weight", "setpoints"});
+    TuningEvaluation& v = t.evaluation;
+    if (e.has("sample_period")) {
+      v.sample_period = e.number("sample_period");
+      e.require_min("sample_period", *v.sample_period, 0.0, false);
+    }
+    auto nonneg_vec = [&](const char* key, std::optional<Vec4>& out) {
+      if (!e.has(key)) return;
+      out = e.vec4_or(key, Vec4::Zero());
+      if ((out->array() < 0.0).any()) e.fail(key, "must be >= 0");
+    };
+    nonneg_vec("noise_q", v.noise_q);
+    nonneg_vec("noise_qd", v.noise_qd);
+    nonneg_vec("weights", v.weights);
+    if (e.has("effort_weight")) {
+      v.effort_weight = e.number("effort_weight");
+      e.require_min("effort_weight", *v.effort_weight, 0.0, false);
+    }
+    if (e.has("chattering_weight")) {
+      v.chattering_weight = e.number("chattering_weight");
+      e.require_min("chattering_weight", *v.chattering_weight, 0.0, false);
+    }
+    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", {"clik", "ik"});
+  }
 }
 
 }  // namespace

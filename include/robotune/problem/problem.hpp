@@ -105,7 +105,7 @@ struct SimulationSection {
 };
 
 //! The tracking cost of a run (see simulation/metrics.hpp):
-//! cost = (1/T)∫ q̃ᵀ W q̃ dt + λ (1/T)∫ (τ/τmax)ᵀ(τ/τmax) dt + μ · Σ_i chattering_i.
+//! cost = (1/T)∫ q̃ᵀ W q̃ dt + λ (1/T)∫ (τ/τmax)ᵀ(τ/τmax) dt + μ Σ_i chattering_i / τmax_i.
 struct CostSection {
   Vec4 weights = Vec4::Ones();  //!< W = diag(weights) [1/rad² or 1/m²]
   double effort_weight = 0.0;   //!< λ
@@ -135,24 +135,41 @@ struct Scenario {
   unsigned noise_seed = 1;    //!< measurement-noise seed
 };
 
-//! A free gain of the tuning problem.
+//! A free gain of the tuning problem, with its bounds.
 struct FreeGain {
-  std::string name;       //!< "kp", "kd", "rho", "eps", "p_scale", "kp1".."kp4", "kd1".."kd4"
+  //! "kp" / "kd" (one parameter per joint), "kp_shared" / "kd_shared" (one for all
+  //! joints), "kp1".."kp4", "kd1".."kd4", "rho", "eps" or "p_scale".
+  std::string name;
   double lower = 0.0;
   double upper = 0.0;
-  bool log_scale = true;
+  bool log_scale = true;  //!< optimize log10 of the gain
+};
+
+//! Settings every tuning run applies on top of the problem's controller, simulation and
+//! cost sections (absent: keep the problem's).
+struct TuningEvaluation {
+  std::optional<double> sample_period;  //!< controller ZOH period [s]
+  std::optional<Vec4> noise_q;          //!< measurement noise on q [rad, m]
+  std::optional<Vec4> noise_qd;         //!< measurement noise on q̇ [rad/s, m/s]
+  std::optional<Vec4> weights;          //!< cost W
+  std::optional<double> effort_weight;  //!< cost λ
+  std::optional<double> chattering_weight;  //!< cost μ
+  std::optional<std::string> setpoints;     //!< "clik" or "ik"
 };
 
 //! Gain tuning (issue 6).
 struct TuningSection {
-  std::vector<FreeGain> free;
+  std::string controller = "robust";   //!< the controller whose gains are tuned
+  std::vector<FreeGain> free;          //!< empty: kp, kd per joint, rho, eps (defaults)
   std::string optimizer = "LN_BOBYQA";
-  int max_evaluations = 400;
-  std::vector<Scenario> scenarios;
-  std::string aggregate = "mean";       //!< "mean" or "worst"
-  std::string constraint = "penalty";   //!< "penalty" or "inequality" (peak |τ| ≤ τmax)
-  double penalty_weight = 10.0;
-  std::string gradient = "exact";       //!< "exact" (ceres::Jet) or "finite-difference"
+  int max_evaluations = 300;           //!< simulations of the objective (per start)
+  unsigned seed = 1;                   //!< optimizer randomness and random starts
+  std::vector<Scenario> scenarios;     //!< empty: the problem's plant alone
+  std::string aggregate = "mean";      //!< "mean" or "worst" over the scenarios
+  std::string constraint = "penalty";  //!< "penalty" or "inequality" (peak |u| ≤ τmax)
+  double penalty_weight = 1.0;         //!< weight of the squared constraint violation
+  std::string gradient = "exact";      //!< "exact" (ceres::Jet) or "finite-difference"
+  TuningEvaluation evaluation;
 };
 
 //! A whole problem.

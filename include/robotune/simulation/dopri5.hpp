@@ -43,11 +43,14 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
   MeasurementNoise<N> noise(settings.noise_q, settings.noise_qd, settings.seed);
   const auto& lim = plant.joint_limits();
   const bool sampled = settings.sample_stride > 0;
-  V nq, nqd, tau_hold = V::Zero();
+  V nq, nqd, tau_hold = V::Zero(), u_hold = V::Zero();
 
+  auto command = [&](const JointSetpoint<N>& sp, const V& q, const V& qd) {
+    return controller.torque(sp, V(q + nq), V(qd + nqd));
+  };
+  auto applied = [&](const V& u) { return settings.saturate ? saturate<double, N>(u, lim) : u; };
   auto control = [&](const JointSetpoint<N>& sp, const V& q, const V& qd) {
-    const V tau = controller.torque(sp, V(q + nq), V(qd + nqd));
-    return settings.saturate ? saturate<double, N>(tau, lim) : tau;
+    return applied(command(sp, q, qd));
   };
   auto setpoint_of = [&](double t, const Y& y) {
     return ref.setpoint(t, y.template tail<2 * N>());
@@ -87,9 +90,10 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
   noise.draw(nq, nqd);
   {
     const JointSetpoint<N> sp = setpoint_of(0.0, y);
-    tau_hold = control(sp, y.template head<N>(), y.template segment<N>(N));
+    u_hold = command(sp, y.template head<N>(), y.template segment<N>(N));
+    tau_hold = applied(u_hold);
     if (!recorder.record(0, y.template head<N>(), y.template segment<N>(N), sp, ref.task(0.0),
-                         tau_hold))
+                         tau_hold, u_hold))
       return result;
   }
   double h = step;
@@ -140,16 +144,12 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
     noise.draw(nq, nqd);
     const int node = k + 1;
     const JointSetpoint<N> sp = setpoint_of(node * step, y);
-    V tau_node;
-    if (sampled) {
-      if (node % settings.sample_stride == 0)
-        tau_hold = control(sp, y.template head<N>(), y.template segment<N>(N));
-      tau_node = tau_hold;
-    } else {
-      tau_node = control(sp, y.template head<N>(), y.template segment<N>(N));
+    if (!sampled || node % settings.sample_stride == 0) {
+      u_hold = command(sp, y.template head<N>(), y.template segment<N>(N));
+      tau_hold = applied(u_hold);
     }
     if (!recorder.record(node, y.template head<N>(), y.template segment<N>(N), sp,
-                         ref.task(node * step), tau_node))
+                         ref.task(node * step), tau_hold, u_hold))
       break;
   }
   recorder.finish();

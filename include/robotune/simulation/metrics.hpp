@@ -8,10 +8,12 @@
 //!   saturation_time       = ∫ [some |τ_i| at its limit] dt          [s]
 //!   chattering_i          = (1/T) Σ_k |τ_i(t_{k+1}) − τ_i(t_k)|     (total variation per second)
 //!
-//!   cost = (1/T) ∫ q̃ᵀ W q̃ dt + λ (1/T) ∫ (τ/τmax)ᵀ (τ/τmax) dt + μ Σ_i chattering_i
+//!   cost = (1/T) ∫ q̃ᵀ W q̃ dt + λ (1/T) ∫ (τ/τmax)ᵀ (τ/τmax) dt + μ Σ_i chattering_i / τmax_i
 //!
 //! with W = diag(cost.weights), λ = cost.effort_weight, μ = cost.chattering_weight, τ the
-//! applied (saturated) torque, and every ∫ the trapezoidal rule over the nodes. This cost
+//! applied (saturated) torque (the effort and chattering terms are dimensionless: τ over
+//! τmax, and chattering in units of τmax per second), and every ∫ the trapezoidal rule
+//! over the nodes. This cost
 //! is what gain tuning minimizes. Templated on Scalar so that it carries derivatives.
 
 #include <cmath>
@@ -37,6 +39,8 @@ struct Metrics {
   Vector<Scalar, N> peak_torque = Vector<Scalar, N>::Zero();
   Vector<Scalar, N> rms_torque = Vector<Scalar, N>::Zero();
   Vector<Scalar, N> chattering = Vector<Scalar, N>::Zero();
+  //! max_k |u_i| of the controller's command before saturation (the tuning constraint).
+  Vector<Scalar, N> peak_command = Vector<Scalar, N>::Zero();
   Scalar saturation_time = Scalar(0);
   Scalar cost = Scalar(0);
   //! The cost's three terms: tracking, effort (before λ) and chattering (before μ).

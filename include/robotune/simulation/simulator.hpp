@@ -87,9 +87,10 @@ class RunRecorder {
     if (settings.record_log) r_.log.reserve(static_cast<std::size_t>(steps) + 1);
   }
 
-  //! Records node k; false when the run must stop.
+  //! Records node k with the applied torque τ and the unsaturated command u; false when
+  //! the run must stop.
   bool record(int k, const V& q, const V& qd, const JointSetpoint<N>& sp,
-              const Vector<double, N>& x_d, const V& tau) {
+              const Vector<double, N>& x_d, const V& tau, const V& u) {
     using std::abs;
     const double t = k * h_;
     const auto& lim = plant_.joint_limits();
@@ -124,6 +125,7 @@ class RunRecorder {
       const Scalar xe = abs(Scalar(x_d(i)) - x(i));
       if (xe > m.max_abs_op_error(i)) m.max_abs_op_error(i) = xe;
       if (abs(tau(i)) > m.peak_torque(i)) m.peak_torque(i) = abs(tau(i));
+      if (abs(u(i)) > m.peak_command(i)) m.peak_command(i) = abs(u(i));
       sum_e2_(i) += w * e(i) * e(i);
       sum_tau2_(i) += w * tau(i) * tau(i);
       const double limit = lim.effort[i];
@@ -185,7 +187,10 @@ class RunRecorder {
     }
     m.tracking_term /= T;
     m.effort_term /= T;
-    m.chattering_term = m.chattering.sum();
+    m.chattering_term = Scalar(0);
+    for (int i = 0; i < N; ++i)
+      if (std::isfinite(plant_.joint_limits().effort[i]))
+        m.chattering_term += m.chattering(i) / plant_.joint_limits().effort[i];
     m.cost = m.tracking_term + s_.cost.effort_weight * m.effort_term +
              s_.cost.chattering_weight * m.chattering_term;
   }
@@ -246,23 +251,25 @@ SimulationResult<Scalar, Plant::kDof> simulate_rk4(
   RunRecorder<Plant, Scalar, N> recorder(plant, settings, table.step, table.steps, result);
   MeasurementNoise<N> noise(settings.noise_q, settings.noise_qd, settings.seed);
   const auto& lim = plant.joint_limits();
-  auto control = [&](const JointSetpoint<N>& sp, const V& q, const V& qd,
+  // u: the controller's command on the measured state; τ: what the actuators apply.
+  auto command = [&](const JointSetpoint<N>& sp, const V& q, const V& qd,
                      const Vector<double, N>& nq, const Vector<double, N>& nqd) {
-    const V tau = controller.torque(sp, V(q + nq.template cast<Scalar>()),
-                                    V(qd + nqd.template cast<Scalar>()));
-    return settings.saturate ? saturate<Scalar, N>(tau, lim) : tau;
+    return controller.torque(sp, V(q + nq.template cast<Scalar>()),
+                             V(qd + nqd.template cast<Scalar>()));
+  };
+  auto applied = [&](const V& u) { return settings.saturate ? saturate<Scalar, N>(u, lim) : u; };
+  auto task_node = [&](int k) -> Vector<double, N> {
+    return table.task_nodes.empty() ? plant.forward_kinematics(table.nodes[k].q)
+                                    : table.task_nodes[k];
   };
 
-  V q = q0, qd = qd0, tau_hold = V::Zero();
+  V q = q0, qd = qd0;
   Vector<double, N> nq, nqd;
   noise.draw(nq, nqd);
   const bool sampled = settings.sample_stride > 0;
-  tau_hold = control(table.nodes[0], q, qd, nq, nqd);
-  if (!recorder.record(0, q, qd, table.nodes[0], table.task_nodes.empty()
-                                                      ? plant.forward_kinematics(table.nodes[0].q)
-                                                      : table.task_nodes[0],
-                       tau_hold))
-    return result;
+  V u_node = command(table.nodes[0], q, qd, nq, nqd);
+  V tau_node = applied(u_node);  // also the held torque of a sampled controller
+  if (!recorder.record(0, q, qd, table.nodes[0], task_node(0), tau_node, u_node)) return result;
   static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};
   for (std::size_t j = 0; j < table.substeps.size(); ++j) {
     const SetpointSubstep<N>& sub = table.substeps[j];
@@ -271,27 +278,23 @@ SimulationResult<Scalar, Plant::kDof> simulate_rk4(
     for (int s = 0; s < 4; ++s) {
       const V qs = s == 0 ? q : V(q + c[s] * h * kq[s - 1]);
       const V vs = s == 0 ? qd : V(qd + c[s] * h * kv[s - 1]);
-      const V tau = sampled ? tau_hold : control(sub.stage[s], qs, vs, nq, nqd);
+      const V tau = sampled ? tau_node : applied(command(sub.stage[s], qs, vs, nq, nqd));
       kq[s] = vs;
       kv[s] = plant.forward_dynamics(qs, vs, tau);
     }
     q += h / 6.0 * (kq[0] + 2.0 * kq[1] + 2.0 * kq[2] + kq[3]);
     qd += h / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3]);
-    const bool closes_step = j + 1 == table.substeps.size() || table.substeps[j + 1].node != sub.node;
+    const bool closes_step =
+        j + 1 == table.substeps.size() || table.substeps[j + 1].node != sub.node;
     if (!closes_step) continue;
     const int k = sub.node + 1;
     noise.draw(nq, nqd);
     const JointSetpoint<N>& sp = table.nodes[k];
-    V tau_node;
-    if (sampled) {
-      if (k % settings.sample_stride == 0) tau_hold = control(sp, q, qd, nq, nqd);
-      tau_node = tau_hold;
-    } else {
-      tau_node = control(sp, q, qd, nq, nqd);
+    if (!sampled || k % settings.sample_stride == 0) {
+      u_node = command(sp, q, qd, nq, nqd);
+      tau_node = applied(u_node);
     }
-    const Vector<double, N> x_d =
-        table.task_nodes.empty() ? plant.forward_kinematics(sp.q) : table.task_nodes[k];
-    if (!recorder.record(k, q, qd, sp, x_d, tau_node)) break;
+    if (!recorder.record(k, q, qd, sp, task_node(k), tau_node, u_node)) break;
   }
   recorder.finish();
   return result;

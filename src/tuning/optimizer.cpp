@@ -1,0 +1,68 @@
+#include "robotune/tuning/optimizer.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/io/yaml_reader.hpp"
+
+namespace robotune {
+namespace {
+
+const std::vector<std::string> kNlopt{"LN_BOBYQA", "LN_COBYLA",  "LN_NELDERMEAD", "LN_SBPLX",
+                                      "GN_CRS2_LM", "GN_ISRES",  "LD_LBFGS",      "LD_SLSQP",
+                                      "LD_MMA"};
+
+}  // namespace
+
+std::vector<std::string> optimizer_names() {
+  std::vector<std::string> out{"ipopt"};
+  out.insert(out.end(), kNlopt.begin(), kNlopt.end());
+  return out;
+}
+
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name) {
+  if (name == "ipopt") return make_ipopt_optimizer();
+  if (std::find(kNlopt.begin(), kNlopt.end(), name) != kNlopt.end())
+    return make_nlopt_optimizer(name);
+  const std::vector<std::string> all = optimizer_names();
+  std::string msg = "unknown optimizer '" + name + "'";
+  const std::string hint = closest_match(name, all);
+  if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
+  msg += "; expected one of:";
+  for (const auto& n : all) msg += " " + n;
+  throw Error(msg);
+}
+
+void finish_result(TuningResult& r, const TuningObjective& objective, double wall_time_s) {
+  r.baseline_cost = objective.baseline_cost();
+  r.simulations = objective.simulations();
+  r.gradient_evaluations = objective.gradient_evaluations();
+  r.failed_evaluations = objective.failed_evaluations();
+  r.failure_note = objective.first_failure();
+  r.history = objective.history();
+  r.wall_time_s = wall_time_s;
+  if (objective.simulations() > 0 && objective.best_cost() < r.baseline_cost) {
+    r.best_x = objective.best_x();
+    r.best_cost = objective.best_cost();
+    r.improved = true;
+  } else {  // nothing better than the start: keep the baseline
+    r.best_x = objective.space().to_x(objective.space().baseline());
+    r.best_cost = r.baseline_cost;
+  }
+  r.best_gains = objective.space().to_gains(r.best_x.data());
+}
+
+std::string TuningResult::brief_report() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << optimizer << ": " << status << ", cost " << baseline_cost << " -> " << best_cost << " ("
+    << (baseline_cost > 0 ? best_cost / baseline_cost : 1.0) << "x) in " << simulations
+    << " simulations (" << gradient_evaluations << " with gradients), " << wall_time_s << " s";
+  if (failed_evaluations > 0)
+    s << "; " << failed_evaluations << " candidate(s) failed, first: " << failure_note;
+  if (!message.empty()) s << "; " << message;
+  return s.str();
+}
+
+}  // namespace robotune
