@@ -17,7 +17,7 @@ endfunction()
 
 robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
 robotune_test(test_trajectory test_trajectory.cpp)
-robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp)
+robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)
@@ -35,3 +35,4 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 
 robotune_test(test_simulation test_simulation.cpp)
 robotune_test(test_identification test_identification.cpp)
+robotune_test(test_tuning test_tuning.cpp)

@@ -15,6 +15,9 @@
 #include "robotune/problem/settings.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
 #include "robotune/trajectory/plan.hpp"
+#include "robotune/tuning/gains_file.hpp"
+#include "robotune/tuning/optimizer.hpp"
+#include "robotune/tuning/tuning_run.hpp"
 
 namespace robotune::cli {
 
@@ -68,6 +71,23 @@ int run_pipeline(const RunOptions& o) {
   for (const auto& c : id.closed_loop)
     summary["identify"]["closed_loop"][c.controller] = {
         {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
+  step("tuning the robust controller");
+  TuningResult tuned;
+  if (problem.has_tuning_section) {
+    TuningObjective objective(problem);
+    TuningSettings ts;
+    ts.max_evaluations = problem.tuning.max_evaluations;
+    ts.seed = problem.tuning.seed;
+    ts.constraints = problem.tuning.constraint == "inequality";
+    tuned = make_optimizer(problem.tuning.optimizer)->minimize(objective, ts);
+    write_gains_file(join_path(o.out, "gains.yaml"),
+                     {problem.source, problem.tuning.controller, problem.tuning.optimizer,
+                      tuned.baseline_cost, tuned.best_cost, tuned.best_gains});
+    write_history_csv(join_path(o.out, "history.csv"), objective.space(), tuned);
+    summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", tuned.status},
+                       {"baseline_cost", tuned.baseline_cost}, {"tuned_cost", tuned.best_cost},
+                       {"simulations", tuned.simulations}, {"wall_time_s", tuned.wall_time_s}};
+  }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   summary["wall_time_s"] = seconds;
   summary["out"] = o.out;
@@ -101,6 +121,8 @@ int run_pipeline(const RunOptions& o) {
   for (const auto& c : id.closed_loop)
     std::cout << "  identify  " << std::setw(16) << c.controller << " cost on identified "
               << c.identified << ", nominal " << c.nominal << ", exact " << c.exact << "\n";
+  if (problem.has_tuning_section)
+    std::cout << "  tune      " << tuned.brief_report() << "\n";
   std::cout << "done in " << seconds << " s\n";
   return kExitOk;
 }
@@ -112,8 +134,9 @@ void register_run(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "run",
       "The seed pipeline end to end: plan, CLIK, the three control cases of the seed\n"
-      "scenario, identification and the closed loop on the identified model; writes every\n"
-      "CSV and model file to --out and prints a short summary.");
+      "scenario, identification and the closed loop on the identified model, and the tuning\n"
+      "of the robust controller; writes every CSV, model and gains file to --out and prints\n"
+      "a short summary.");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print the summary as JSON");

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   register_simulate(app);
   register_identify(app);
   register_tune(app);
+  register_bench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

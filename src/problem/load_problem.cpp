@@ -1,5 +1,6 @@
 #include "robotune/problem/load_problem.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -331,9 +332,73 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
 
 }  // namespace
 
+namespace {
+
+// `path` relative to the folder of the problem file `source` (unchanged when absolute or
+// when the source is not a file).
+std::string relative_to(const std::string& source, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || source.empty() || source[0] == '<') return path;
+  return (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
+}
+
+// Deep merge: maps merge key by key, anything else in `over` replaces `base`.
+YAML::Node merge(YAML::Node base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (base[key] && base[key].IsMap() && it->second.IsMap())
+      base[key] = merge(base[key], it->second);
+    else
+      base[key] = YAML::Clone(it->second);
+  }
+  return base;
+}
+
+std::string read_text(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the " + what);
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw Error(path + ": cannot read the " + what);
+  return buf.str();
+}
+
+Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth);
+
+// A problem that `extends` another: the base is validated on its own, then this file's
+// keys are merged over it.
+YamlReader resolve_extends(const YamlReader& root, const std::string& source, int depth) {
+  if (!root.has("extends")) return root;
+  if (depth > 8) root.fail("extends", "more than 8 nested extends (a cycle?)");
+  const std::string name = root.string_or("extends", "");
+  const std::string base_path = name == "<seed>" ? name : relative_to(source, name);
+  const std::string base_text =
+      name == "<seed>" ? std::string(detail::seed_problem_text()) : read_text(base_path, "base problem file");
+  parse_problem_at_depth(base_text, base_path, depth + 1);  // errors name the base file
+  YAML::Node over = YAML::Clone(root.node());
+  over.remove("extends");
+  YAML::Node base = YAML::Load(base_text);
+  if (base["extends"]) {  // the base's own base, merged first
+    const YamlReader inner = resolve_extends(YamlReader(base, base_path), base_path, depth + 1);
+    base = YAML::Clone(inner.node());
+    base.remove("extends");
+  }
+  return YamlReader(merge(base, over), source);
+}
+
+}  // namespace
+
 Problem parse_problem(std::string_view text, const std::string& source) {
-  const YamlReader root = YamlReader::parse(std::string(text), source);
-  root.check_keys({"name", "robot", "plant", "controller_model", "trajectory", "clik",
+  return parse_problem_at_depth(text, source, 0);
+}
+
+namespace {
+
+Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth) {
+  const YamlReader root =
+      resolve_extends(YamlReader::parse(std::string(text), source), source, depth);
+  root.check_keys({"name", "extends", "robot", "plant", "controller_model", "trajectory", "clik",
                    "controller", "simulation", "cost", "identification", "tuning"});
   Problem p;
   p.source = source;
@@ -350,16 +415,16 @@ Problem parse_problem(std::string_view text, const std::string& source) {
   if (root.has("identification"))
     read_identification(root.child("identification"), p.identification);
   if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning);
+  p.has_tuning_section = root.has("tuning");
+  if (p.controller.model != "nominal" && p.controller.model != "exact")
+    p.controller.model = relative_to(source, p.controller.model);
   return p;
 }
 
+}  // namespace
+
 Problem load_problem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the problem file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw Error(path + ": cannot read the problem file");
-  return parse_problem(buf.str(), path);
+  return parse_problem(read_text(path, "problem file"), path);
 }
 
 std::string_view seed_problem_text() { return detail::seed_problem_text(); }

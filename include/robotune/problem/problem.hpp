@@ -187,6 +187,7 @@ struct Problem {
   CostSection cost;
   IdentificationSection identification;
   TuningSection tuning;
+  bool has_tuning_section = false;  //!< the file (or its base) has a tuning section
 };
 
 //! The SCARA model of the plant (with the plant's payload).

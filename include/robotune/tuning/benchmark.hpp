@@ -1,0 +1,53 @@
+#pragma once
+//! The gain-tuning benchmark: every problem of a suite (problem files with a tuning
+//! section) × every optimizer × several starts (start 0: the baseline gains; start s ≥ 1:
+//! a point drawn uniformly in the box of optimizer coordinates from the seed s).
+//! A run succeeds when its final cost is within 1 % of the best cost known for its
+//! problem (the best of the whole benchmark).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "robotune/tuning/optimizer.hpp"
+
+namespace robotune {
+
+struct BenchSettings {
+  std::vector<std::string> problems;    //!< problem files
+  std::vector<std::string> optimizers;  //!< names for make_optimizer
+  int starts = 2;
+  int max_evaluations = 0;              //!< 0: each problem's own budget
+  std::function<void(const std::string&)> progress;  //!< one line per finished run
+};
+
+struct BenchRun {
+  std::string problem, optimizer;
+  int start = 0;
+  double baseline_cost = 0.0, final_cost = 0.0;
+  int simulations = 0, gradient_evaluations = 0;
+  double wall_time_s = 0.0;
+  bool success = false;
+  std::string status;
+  std::vector<HistoryEntry> history;
+};
+
+struct BenchReport {
+  std::vector<BenchRun> runs;
+  std::vector<std::pair<std::string, double>> best_known;  //!< per problem
+  double wall_time_s = 0.0;
+};
+
+//! The problem files of `dir` that have a tuning section, sorted by name.
+std::vector<std::string> bench_suite(const std::string& dir);
+
+BenchReport run_bench(const BenchSettings& settings);
+
+//! Writes bench.csv (problem, optimizer, start, final_cost, simulations,
+//! gradient_evaluations, wall_time_s, success, then baseline_cost, status), bench.md, and
+//! the convergence figure bench_convergence.png/.svg (best cost so far, relative to the
+//! best known, against simulations, start 0 of every optimizer, one panel per problem).
+std::vector<std::string> write_bench_outputs(const std::string& dir, const BenchReport& report,
+                                             bool figure);
+
+}  // namespace robotune

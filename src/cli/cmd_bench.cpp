@@ -1,0 +1,103 @@
+// robotune bench: the gain-tuning benchmark over a suite of problems.
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "common.hpp"
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/tuning/benchmark.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct BenchOptions {
+  std::string problems = "problems", optimizers, out = "out";
+  int starts = 2, max_evals = 0;
+  bool json = false, no_figure = false;
+};
+
+extern "C" void on_bench_sigint(int) { request_tuning_stop(); }
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+int run_bench_command(const BenchOptions& o) {
+  BenchSettings settings;
+  settings.problems = bench_suite(o.problems);
+  settings.optimizers = o.optimizers.empty() ? optimizer_names() : split_list(o.optimizers);
+  for (const std::string& name : settings.optimizers) make_optimizer(name);  // validate first
+  settings.starts = o.starts;
+  settings.max_evaluations = o.max_evals;
+  if (o.starts < 1) throw Error("--starts must be >= 1");
+  if (o.max_evals < 0) throw Error("--max-evals must be >= 1");
+  ensure_directory(o.out);
+  const std::size_t total = settings.problems.size() * settings.optimizers.size() *
+                            static_cast<std::size_t>(settings.starts);
+  std::size_t done = 0;
+  const bool progress = stderr_is_terminal();
+  settings.progress = [&](const std::string& line) {
+    ++done;
+    if (progress) std::cerr << "[" << done << "/" << total << "] " << line << std::endl;
+  };
+  clear_tuning_stop();
+  auto previous = std::signal(SIGINT, on_bench_sigint);
+  const BenchReport report = run_bench(settings);
+  std::signal(SIGINT, previous);
+  const std::vector<std::string> files = write_bench_outputs(o.out, report, !o.no_figure);
+  nlohmann::json j;
+  j["problems"] = settings.problems;
+  j["optimizers"] = settings.optimizers;
+  j["starts"] = settings.starts;
+  j["runs"] = report.runs.size();
+  int ok = 0;
+  for (const BenchRun& r : report.runs) ok += r.success;
+  j["successes"] = ok;
+  for (const auto& [p, b] : report.best_known) j["best_known"][p] = b;
+  j["wall_time_s"] = report.wall_time_s;
+  j["files"] = files;
+  j["interrupted"] = tuning_stop_requested();
+  if (o.json) {
+    print_json(j);
+  } else {
+    std::cout << "bench: " << report.runs.size() << " runs (" << ok << " within 1 % of the best "
+              << "known) in " << report.wall_time_s << " s; wrote";
+    for (const auto& f : files) std::cout << " " << f;
+    std::cout << "\n";
+  }
+  return tuning_stop_requested() ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+void register_bench(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "bench",
+      "The gain-tuning benchmark: every problem file with a tuning section in --problems,\n"
+      "every optimizer, several starts (start 0 from the baseline gains, others random in\n"
+      "the bounds). Writes bench.csv (problem, optimizer, start, final_cost, simulations,\n"
+      "gradient_evaluations, wall_time_s, success, ...), bench.md and the convergence figure\n"
+      "bench_convergence.png/.svg; success = within 1 % of the best cost known.");
+  sub->add_option("--problems", o->problems, "folder of problem files")->capture_default_str();
+  sub->add_option("--optimizers", o->optimizers, "comma-separated optimizers (default: all)");
+  sub->add_option("--starts", o->starts, "starts per optimizer and problem")->capture_default_str();
+  sub->add_option("--max-evals", o->max_evals, "simulation budget per run (default: the problem's)");
+  sub->add_flag("--no-figure", o->no_figure, "skip the convergence figure (no gnuplot needed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->callback([o] {
+    const int rc = run_bench_command(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

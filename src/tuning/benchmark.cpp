@@ -1,0 +1,201 @@
+#include "robotune/tuning/benchmark.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/csv.hpp"
+#include "robotune/io/gnuplot.hpp"
+#include "robotune/problem/load_problem.hpp"
+
+namespace robotune {
+
+std::vector<std::string> bench_suite(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of problem files");
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
+    const Problem p = load_problem(entry.path().string());
+    if (p.has_tuning_section) out.push_back(entry.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) throw Error(dir + ": no problem file with a tuning section");
+  return out;
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string problem_name(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+
+}  // namespace
+
+BenchReport run_bench(const BenchSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  if (settings.starts < 1) throw Error("bench: --starts must be >= 1");
+  std::vector<std::unique_ptr<Optimizer>> optimizers;
+  for (const std::string& name : settings.optimizers) optimizers.push_back(make_optimizer(name));
+  BenchReport report;
+  for (const std::string& path : settings.problems) {
+    const Problem problem = load_problem(path);
+    TuningObjective objective(problem);
+    const GainSpace& space = objective.space();
+    for (const auto& optimizer : optimizers) {
+      for (int s = 0; s < settings.starts; ++s) {
+        TuningSettings ts;
+        ts.max_evaluations =
+            settings.max_evaluations > 0 ? settings.max_evaluations : problem.tuning.max_evaluations;
+        ts.seed = problem.tuning.seed + static_cast<unsigned>(s);
+        ts.constraints = problem.tuning.constraint == "inequality";
+        if (s > 0) {
+          std::mt19937 rng(1000u * problem.tuning.seed + static_cast<unsigned>(s));
+          std::uniform_real_distribution<double> u(0.0, 1.0);
+          const Eigen::VectorXd lo = space.lower(), hi = space.upper();
+          ts.x0.resize(space.size());
+          for (int j = 0; j < space.size(); ++j) ts.x0(j) = lo(j) + u(rng) * (hi(j) - lo(j));
+        }
+        const TuningResult r = optimizer->minimize(objective, ts);
+        BenchRun run;
+        run.problem = problem_name(path);
+        run.optimizer = optimizer->name();
+        run.start = s;
+        run.baseline_cost = r.baseline_cost;
+        run.final_cost = r.history.empty() ? r.baseline_cost
+                                           : std::min_element(r.history.begin(), r.history.end(),
+                                                              [](const HistoryEntry& a, const HistoryEntry& b) {
+                                                                return a.cost < b.cost;
+                                                              })->cost;
+        run.simulations = r.simulations;
+        run.gradient_evaluations = r.gradient_evaluations;
+        run.wall_time_s = r.wall_time_s;
+        run.status = r.status;
+        run.history = r.history;
+        report.runs.push_back(run);
+        if (settings.progress) {
+          std::ostringstream line;
+          line << run.problem << " " << run.optimizer << " start " << s << ": " << r.status
+               << ", cost " << run.final_cost << " in " << run.simulations << " simulations";
+          settings.progress(line.str());
+        }
+        if (r.status == "interrupted") break;
+      }
+      if (tuning_stop_requested()) break;
+    }
+    if (tuning_stop_requested()) break;
+  }
+  std::map<std::string, double> best;
+  for (const BenchRun& r : report.runs) {
+    auto it = best.find(r.problem);
+    if (it == best.end() || r.final_cost < it->second) best[r.problem] = r.final_cost;
+  }
+  for (BenchRun& r : report.runs) r.success = r.final_cost <= 1.01 * best[r.problem];
+  for (const auto& kv : best) report.best_known.push_back(kv);
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+std::vector<std::string> write_bench_outputs(const std::string& dir, const BenchReport& report,
+                                             bool figure) {
+  std::vector<std::string> files;
+  const std::string csv = join_path(dir, "bench.csv");
+  write_file_atomically(csv, [&](std::ostream& out) {
+    out << "problem,optimizer,start,final_cost,simulations,gradient_evaluations,wall_time_s,"
+           "success,baseline_cost,status\n";
+    for (const BenchRun& r : report.runs)
+      out << r.problem << "," << r.optimizer << "," << r.start << "," << r.final_cost << ","
+          << r.simulations << "," << r.gradient_evaluations << "," << r.wall_time_s << ","
+          << (r.success ? 1 : 0) << "," << r.baseline_cost << "," << r.status << "\n";
+  });
+  files.push_back(csv);
+
+  const std::string md = join_path(dir, "bench.md");
+  write_file_atomically(md, [&](std::ostream& out) {
+    out.precision(4);
+    out << "# Gain-tuning benchmark\n\n"
+        << "Each optimizer from each start; success = final cost within 1 % of the best cost "
+           "known for the problem (the best of this benchmark). Costs are relative to the "
+           "best known; times are medians over the starts.\n\n";
+    for (const auto& [problem, best] : report.best_known) {
+      out << "## " << problem << "\n\nbest known cost " << best << "\n\n"
+          << "| optimizer | best / known | median / known | success | median simulations | "
+             "median gradients | median wall time [s] |\n|---|---|---|---|---|---|---|\n";
+      std::map<std::string, std::vector<const BenchRun*>> by;
+      std::vector<std::string> order;
+      for (const BenchRun& r : report.runs) {
+        if (r.problem != problem) continue;
+        if (!by.count(r.optimizer)) order.push_back(r.optimizer);
+        by[r.optimizer].push_back(&r);
+      }
+      for (const std::string& o : order) {
+        std::vector<double> cost, sims, grads, time;
+        int ok = 0;
+        for (const BenchRun* r : by[o]) {
+          cost.push_back(r->final_cost / best);
+          sims.push_back(r->simulations);
+          grads.push_back(r->gradient_evaluations);
+          time.push_back(r->wall_time_s);
+          ok += r->success;
+        }
+        out << "| " << o << " | " << *std::min_element(cost.begin(), cost.end()) << " | "
+            << median(cost) << " | " << ok << "/" << by[o].size() << " | " << median(sims)
+            << " | " << median(grads) << " | " << median(time) << " |\n";
+      }
+      out << "\n";
+    }
+    out << "Total wall time " << report.wall_time_s << " s.\n";
+  });
+  files.push_back(md);
+
+  if (figure) {
+    const std::string data_dir = join_path(dir, "bench_data");
+    ensure_directory(data_dir);
+    std::map<std::string, double> best(report.best_known.begin(), report.best_known.end());
+    std::ostringstream body;
+    const int panels = static_cast<int>(report.best_known.size());
+    const int cols = panels > 1 ? 2 : 1, rows = (panels + cols - 1) / cols;
+    body << "set termoption noenhanced\n"
+         << "set multiplot layout " << rows << "," << cols
+         << " title 'Gain tuning: best cost so far (start 0)'\n"
+         << "set logscale y\nset grid\nset key top right font ',8'\n"
+         << "set xlabel 'simulations'\nset ylabel 'best cost / best known'\n";
+    for (const auto& [problem, b] : report.best_known) {
+      std::ostringstream plot;
+      int curves = 0;
+      for (const BenchRun& r : report.runs) {
+        if (r.problem != problem || r.start != 0) continue;
+        const std::string file = join_path(data_dir, problem + "_" + r.optimizer + ".dat");
+        write_file_atomically(file, [&](std::ostream& out) {
+          out << "# simulation best_cost/best_known\n";
+          for (const HistoryEntry& h : r.history)
+            out << h.evaluation << " " << h.best_cost / b << "\n";
+        });
+        plot << (curves++ ? ", " : "plot ") << gnuplot_quote(file)
+             << " using 1:2 with steps lw 1.5 title " << gnuplot_quote(r.optimizer);
+      }
+      body << "set title " << gnuplot_quote(problem) << "\n" << (curves ? plot.str() : "plot 1 notitle")
+           << "\n";
+    }
+    body << "unset multiplot\n";
+    for (const std::string& f : render_figure(dir, "bench_convergence", body.str(), 1200, 420 * rows))
+      files.push_back(f);
+  }
+  return files;
+}
+
+}  // namespace robotune

@@ -1,0 +1,171 @@
+// Gain tuning: the exact gradient against finite differences, the scenario aggregate
+// against single runs, reproducible costs, bounds and constraints, and every backend on
+// one small problem against an independent grid search.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/problem/load_problem.hpp"
+#include "robotune/tuning/gains_file.hpp"
+#include "robotune/tuning/optimizer.hpp"
+
+namespace robotune {
+namespace {
+
+// The seed tuning problem over 1 s of the path (fast), optionally with two shared gains.
+Problem small_problem(bool two_gains) {
+  Problem p = seed_problem();
+  p.simulation.duration = 1.0;
+  if (two_gains) p.tuning.free = {{"kp_shared", 10, 5000, true}, {"kd_shared", 1, 500, true}};
+  return p;
+}
+
+TEST(TuningObjective, ExactGradientMatchesFiniteDifferences) {
+  TuningObjective objective(small_problem(false));
+  const GainSpace& space = objective.space();
+  ASSERT_EQ(space.size(), 10);
+  Eigen::VectorXd x = space.to_x(space.baseline());
+  x(2) += 0.3;  // kp3 off its baseline
+  x(9) -= 0.2;  // eps
+  const TuningEvaluationResult r = objective.evaluate_with_gradient(x);
+  for (int j = 0; j < space.size(); ++j) {
+    const double h = 1e-5;
+    Eigen::VectorXd xp = x, xm = x;
+    xp(j) += h;
+    xm(j) -= h;
+    const double fd = (objective.evaluate(xp).value - objective.evaluate(xm).value) / (2 * h);
+    EXPECT_NEAR(r.gradient(j), fd, 1e-4 * std::abs(fd) + 1e-6 * std::abs(r.value)) << space.parameters()[j].name;
+  }
+  EXPECT_EQ(objective.gradient_evaluations(), 1);
+}
+
+TEST(TuningObjective, ScenarioMeanIsTheMeanOfSingleRunsAndWorstIsTheMax) {
+  Problem p = small_problem(true);
+  p.tuning.scenarios = {{0.0, 1.0, 3}, {2.5, 1.0, 4}, {5.0, 1.1, 5}};
+  TuningObjective mean(p);
+  p.tuning.aggregate = "worst";
+  TuningObjective worst(p);
+  const ControllerGains<double, 4> g = mean.space().baseline();
+  double sum = 0, top = 0;
+  for (const Scenario& s : p.tuning.scenarios) {
+    Problem single = p;
+    single.tuning.scenarios = {s};
+    const double c = TuningObjective(single).evaluate_gains(g).cost;
+    sum += c;
+    top = std::max(top, c);
+  }
+  EXPECT_NEAR(mean.evaluate_gains(g).cost, sum / 3, 1e-14 * sum);
+  EXPECT_NEAR(worst.evaluate_gains(g).cost, top, 1e-14 * top);
+}
+
+TEST(TuningObjective, DivergingCandidateGetsAFinitePenaltyAndANote) {
+  Problem p = small_problem(true);
+  p.simulation.saturate = false;  // saturation would bound the runaway
+  TuningObjective objective(p);
+  Eigen::VectorXd x(2);
+  x << std::log10(5000.0), std::log10(1.0);  // K_P at its bound, almost no damping, 500 Hz
+  ControllerGains<double, 4> g = objective.space().to_gains(x.data());
+  g.kp *= 200;  // far outside the box: the sampled loop diverges
+  g.kd *= 200;
+  const TuningEvaluationResult r = objective.evaluate_gains(g);
+  EXPECT_GT(r.failed, 0);
+  EXPECT_TRUE(std::isfinite(r.cost));
+  EXPECT_GT(r.cost, 50 * objective.baseline_cost());
+  EXPECT_FALSE(r.note.empty());
+}
+
+TEST(Tuning, TunedGainsReproduceTheirCostThroughTheGainsFile) {
+  const Problem p = small_problem(false);
+  TuningObjective objective(p);
+  TuningSettings s;
+  s.max_evaluations = 80;
+  const TuningResult r = make_optimizer("LN_BOBYQA")->minimize(objective, s);
+  EXPECT_LT(r.best_cost, r.baseline_cost);
+  EXPECT_EQ(objective.evaluate_gains(r.best_gains).cost, r.best_cost);
+  const std::string path = ::testing::TempDir() + "robotune_gains.yaml";
+  write_gains_file(path, {"<seed>", "robust", "LN_BOBYQA", r.baseline_cost, r.best_cost, r.best_gains});
+  const GainsFile back = load_gains_file(path);
+  EXPECT_NEAR(objective.evaluate_gains(back.gains).cost, r.best_cost, 1e-12 * r.best_cost);
+  // Every candidate stayed inside the box.
+  const Eigen::VectorXd lo = objective.space().lower(), hi = objective.space().upper();
+  for (const HistoryEntry& h : r.history) {
+    EXPECT_TRUE((h.x.array() >= lo.array() - 1e-12).all());
+    EXPECT_TRUE((h.x.array() <= hi.array() + 1e-12).all());
+  }
+}
+
+TEST(Tuning, InequalityConstraintOnThePeakCommandIsRespected) {
+  Problem p = small_problem(false);
+  // ρ and ε free with shared K_P, K_D; the baseline's robust term (ρ/ε = 1167 on noisy
+  // measurements) commands far more than τmax, so the constraint is active.
+  p.tuning.free = {{"kp_shared", 10, 5000, true}, {"kd_shared", 1, 500, true},
+                   {"rho", 1, 1000, true}, {"eps", 1e-3, 10, true}};
+  for (const char* name : {"LN_COBYLA", "LD_SLSQP", "ipopt"}) {
+    TuningObjective objective(p);
+    TuningSettings s;
+    s.max_evaluations = 150;
+    s.constraints = true;
+    const TuningResult r = make_optimizer(name)->minimize(objective, s);
+    const TuningEvaluationResult e = objective.evaluate_gains(r.best_gains);
+    EXPECT_LE(e.peak_command_ratio.maxCoeff(), 1.0 + 2e-3) << name << ": " << r.brief_report();
+    EXPECT_LE(r.best_cost, r.baseline_cost * (1 + 1e-12)) << name;
+  }
+}
+
+// One small problem, one tolerance, every backend: two shared gains over 1 s, against the
+// minimum of a grid search refined around its best cell.
+class EveryBackend : public ::testing::TestWithParam<std::string> {
+ protected:
+  static double reference_minimum() {
+    static double best = [] {
+      TuningObjective objective(small_problem(true));
+      const Eigen::VectorXd lo = objective.space().lower(), hi = objective.space().upper();
+      Eigen::VectorXd x(2), bx(2);
+      double b = INFINITY;
+      for (double span = 1.0, n = 24; span > 1e-3; span /= 6, n = 12) {
+        const Eigen::VectorXd c = std::isfinite(b) ? bx : Eigen::VectorXd(0.5 * (lo + hi));
+        const Eigen::VectorXd a = std::isfinite(b) ? Eigen::VectorXd((c.array() - span).max(lo.array()))
+                                                   : lo;
+        const Eigen::VectorXd e = std::isfinite(b) ? Eigen::VectorXd((c.array() + span).min(hi.array()))
+                                                   : hi;
+        for (int i = 0; i <= n; ++i)
+          for (int k = 0; k <= n; ++k) {
+            x << a(0) + (e(0) - a(0)) * i / n, a(1) + (e(1) - a(1)) * k / n;
+            const double f = objective.evaluate_gains(objective.space().to_gains(x.data())).cost;
+            if (f < b) { b = f; bx = x; }
+          }
+      }
+      return b;
+    }();
+    return best;
+  }
+};
+
+TEST_P(EveryBackend, ReachesTheGridMinimumOfASmallProblem) {
+  TuningObjective objective(small_problem(true));
+  TuningSettings s;
+  const bool global = GetParam().rfind("GN_", 0) == 0;
+  s.max_evaluations = global ? 1500 : 300;
+  const TuningResult r = make_optimizer(GetParam())->minimize(objective, s);
+  EXPECT_LT(r.best_cost, r.baseline_cost) << r.brief_report();
+  EXPECT_LT(r.best_cost, 1.02 * reference_minimum()) << r.brief_report();
+  EXPECT_LE(r.simulations, s.max_evaluations + 2);
+  if (make_optimizer(GetParam())->uses_gradient()) EXPECT_GT(r.gradient_evaluations, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, EveryBackend, ::testing::ValuesIn(optimizer_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(Tuning, UnknownOptimizerSuggestsTheClosest) {
+  try {
+    make_optimizer("LN_BOBYQ");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'LN_BOBYQA'"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace robotune
