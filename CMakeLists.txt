@@ -47,6 +47,14 @@ target_link_libraries(robotune
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE yaml-cpp NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(robotune PRIVATE ${ROBOTUNE_WARNINGS})
+# Eigen leaves its small kernels to GCC's inliner, which gives up on the expressions of
+# ceres::Jet; forcing them inline makes a Jet<double, 10> simulation 7x faster (see
+# BENCHMARKS.md). Public, so that code instantiating robotune's templates gets it too.
+option(ROBOTUNE_FORCE_INLINE "Force Eigen's kernels inline (fast ceres::Jet)" ON)
+if(ROBOTUNE_FORCE_INLINE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(robotune PUBLIC
+    "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
+endif()
 
 file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <thread>
 #include <variant>
 
 #include <ceres/jet.h>
@@ -47,6 +49,7 @@ Problem tuning_problem(const Problem& problem) {
 }
 
 TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_problem(problem)) {
+  threads_ = std::max(1u, std::thread::hardware_concurrency());
   const SimulationSetup base = make_simulation_setup(problem_);
   controller_ = base.controller;
   controller_model_ = base.controller_model;
@@ -99,7 +102,9 @@ void TuningObjective::run_scenarios(const ControllerGains<Scalar, 4>& gains,
   const auto controller =
       make_controller<ScaraModel<double>, Scalar>(controller_, controller_model_, gains);
   const Vector<Scalar, 4> q0 = q0_.cast<Scalar>(), qd0 = qd0_.cast<Scalar>();
-  for (std::size_t s = 0; s < n; ++s) {
+  // Scenario s runs on worker s mod T; each writes only its own slots, so the result is
+  // the same for any number of threads.
+  auto run_one = [&](std::size_t s) {
     const ScenarioSetup& sc = scenarios_[s];
     const SimulationResult<Scalar, 4> r = std::visit(
         [&](const auto& ctrl) {
@@ -116,7 +121,32 @@ void TuningObjective::run_scenarios(const ControllerGains<Scalar, 4>& gains,
       costs[s] = Scalar(100.0 * baseline_cost_ + so_far);
       peaks[s] = Vector<Scalar, 4>::Zero();
     }
+  };
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads_), n);
+  if (workers <= 1) {
+    for (std::size_t s = 0; s < n; ++s) run_one(s);
+    return;
   }
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  for (std::size_t w = 1; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      try {
+        for (std::size_t s = w; s < n; s += workers) run_one(s);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        error = std::current_exception();
+      }
+    });
+  try {
+    for (std::size_t s = 0; s < n; s += workers) run_one(s);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    error = std::current_exception();
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 namespace {

@@ -68,7 +68,7 @@ class InverseDynamicsController {
     const V e = r.q.template cast<Scalar>() - q, ed = r.qd.template cast<Scalar>() - qd;
     const V y = r.qdd.template cast<Scalar>() + gains_.kd.cwiseProduct(ed) +
                 gains_.kp.cwiseProduct(e);
-    return model_.inertia_matrix(q) * y + model_.nonlinear_terms(q, qd);
+    return model_.inverse_dynamics(q, qd, y);
   }
 
  private:
@@ -105,7 +105,7 @@ class RobustController {
     const V e = r.q.template cast<Scalar>() - q, ed = r.qd.template cast<Scalar>() - qd;
     const V y = r.qdd.template cast<Scalar>() + gains_.kd.cwiseProduct(ed) +
                 gains_.kp.cwiseProduct(e) + robust_term(e, ed);
-    return model_.inertia_matrix(q) * y + model_.nonlinear_terms(q, qd);
+    return model_.inverse_dynamics(q, qd, y);
   }
 
   const V& q12() const { return q12_; }

@@ -35,6 +35,18 @@
 
 namespace robotune {
 
+namespace detail {
+//! sin and cos of one angle: one libm call for double, two for other Scalars (ceres::Jet).
+inline void sin_cos(double x, double* s, double* c) { ::sincos(x, s, c); }
+template <typename T>
+void sin_cos(const T& x, T* s, T* c) {
+  using std::cos;
+  using std::sin;
+  *s = sin(x);
+  *c = cos(x);
+}
+}  // namespace detail
+
 //! Physical parameters of the SCARA (spec §2), SI units.
 struct ScaraParameters {
   double d0 = 1.0;    //!< height of the arm plane above the base origin [m]
@@ -80,7 +92,13 @@ class ScaraModel {
   //! A model from its kinematic constants d0, a1, a2, gravity and base parameters π.
   ScaraModel(const Scalar& d0, const Scalar& a1, const Scalar& a2, const Scalar& g0,
              const BaseParameters& pi, const JointLimits<kDof>& limits)
-      : d0_(d0), a1_(a1), a2_(a2), g0_(g0), pi_(pi), limits_(limits) {}
+      : d0_(d0), a1_(a1), a2_(a2), g0_(g0), pi_(pi), limits_(limits) {
+    // Constants of the structured solve in forward_dynamics (b33 = π5, b44 = π9 > 0 for
+    // any physical robot; a zero leaves them infinite and the solve non-finite).
+    inv_b33_ = Scalar(1) / pi_(4);
+    inv_b44_ = Scalar(1) / pi_(8);
+    kappa_ = pi_(6) * pi_(6) * inv_b33_ + pi_(7) * pi_(7) * inv_b44_;
+  }
 
   //! The model of a robot with physical parameters p carrying a point payload [kg]
   //! on the joint-4 axis (it adds to ml4).
@@ -236,7 +254,13 @@ class ScaraModel {
   template <typename T>
   Vector<T, kDof> nonlinear_terms(const Vector<T, kDof>& q, const Vector<T, kDof>& qd) const {
     using std::sin;
-    const T h = pi_(1) * sin(q(1));
+    return nonlinear_terms_sc(T(sin(q(1))), qd);
+  }
+
+  //! n from s2 = sin θ2.
+  template <typename T>
+  Vector<T, kDof> nonlinear_terms_sc(const T& s2, const Vector<T, kDof>& qd) const {
+    const T h = pi_(1) * s2;
     Vector<T, kDof> n;
     n(0) = -h * (T(2) * qd(0) * qd(1) + qd(1) * qd(1)) + pi_(9) * qd(0);
     n(1) = h * qd(0) * qd(0) + pi_(10) * qd(1);
@@ -245,19 +269,49 @@ class ScaraModel {
     return n;
   }
 
-  //! Inverse dynamics τ = B(q) q̈ + n(q, q̇).
+  //! Inverse dynamics τ = B(q) q̈ + n(q, q̇), written out (one sin/cos pair, no B formed):
+  //!   τ1 = (π1 + 2 π2 c2) q̈1 + (π3 + π2 c2) q̈2 − π7 q̈3 + π8 q̈4 + n1,
+  //!   τ2 = (π3 + π2 c2) q̈1 + π4 q̈2 − π7 q̈3 + π8 q̈4 + n2,
+  //!   τ3 = −π7 (q̈1 + q̈2) + π5 q̈3 + n3,   τ4 = π8 (q̈1 + q̈2) + π9 q̈4 + n4.
   template <typename T>
   Vector<T, kDof> inverse_dynamics(const Vector<T, kDof>& q, const Vector<T, kDof>& qd,
                                    const Vector<T, kDof>& qdd) const {
-    return inertia_matrix(q) * qdd + nonlinear_terms(q, qd);
+    T s2, c2;
+    detail::sin_cos(q(1), &s2, &c2);
+    const T hc = pi_(1) * c2;
+    const T a12 = qdd(0) + qdd(1);
+    const T common = pi_(7) * qdd(3) - pi_(6) * qdd(2);
+    Vector<T, kDof> tau = nonlinear_terms_sc(s2, qd);
+    tau(0) += (pi_(0) + T(2) * hc) * qdd(0) + (pi_(2) + hc) * qdd(1) + common;
+    tau(1) += (pi_(2) + hc) * qdd(0) + pi_(3) * qdd(1) + common;
+    tau(2) += -pi_(6) * a12 + pi_(4) * qdd(2);
+    tau(3) += pi_(7) * a12 + pi_(8) * qdd(3);
+    return tau;
   }
 
-  //! Forward dynamics q̈ = B(q)⁻¹ (τ − n(q, q̇)), by a fixed-size Cholesky solve.
+  //! Forward dynamics q̈ = B(q)⁻¹ (τ − n(q, q̇)) by a structured solve: rows 3 and 4 give
+  //! q̈3 = (r3 + π7 σ)/π5 and q̈4 = (r4 − π8 σ)/π9 with σ = q̈1 + q̈2; substituted into rows
+  //! 1 and 2 they leave the 2×2 system (B_12 − κ 1 1ᵀ) [q̈1; q̈2] = [r1; r2] + δ, with
+  //! κ = π7²/π5 + π8²/π9 and δ = π7 r3/π5 − π8 r4/π9, solved in closed form.
   template <typename T>
   Vector<T, kDof> forward_dynamics(const Vector<T, kDof>& q, const Vector<T, kDof>& qd,
                                    const Vector<T, kDof>& tau) const {
-    const Matrix<T, kDof, kDof> B = inertia_matrix(q);
-    return B.llt().solve(tau - nonlinear_terms(q, qd));
+    T s2, c2;
+    detail::sin_cos(q(1), &s2, &c2);
+    const Vector<T, kDof> r = tau - nonlinear_terms_sc(s2, qd);
+    const T hc = pi_(1) * c2;
+    const T m11 = pi_(0) + T(2) * hc - kappa_, m12 = pi_(2) + hc - kappa_;
+    const T m22 = T(pi_(3) - kappa_);
+    const T delta = pi_(6) * inv_b33_ * r(2) - pi_(7) * inv_b44_ * r(3);
+    const T r1 = r(0) + delta, r2 = r(1) + delta;
+    const T inv_det = T(1) / (m11 * m22 - m12 * m12);
+    Vector<T, kDof> qdd;
+    qdd(0) = (m22 * r1 - m12 * r2) * inv_det;
+    qdd(1) = (m11 * r2 - m12 * r1) * inv_det;
+    const T sigma = qdd(0) + qdd(1);
+    qdd(2) = (r(2) + pi_(6) * sigma) * inv_b33_;
+    qdd(3) = (r(3) - pi_(7) * sigma) * inv_b44_;
+    return qdd;
   }
 
   //! Kinetic energy T = ½ q̇ᵀ B(q) q̇ [J].
@@ -306,6 +360,7 @@ class ScaraModel {
  private:
   Scalar d0_{1.0}, a1_{0.5}, a2_{0.5}, g0_{9.81};
   BaseParameters pi_ = BaseParameters::Zero();
+  Scalar inv_b33_{0}, inv_b44_{0}, kappa_{0};
   JointLimits<kDof> limits_;
 };
 

@@ -69,6 +69,10 @@ class TuningObjective {
   double baseline_cost() const { return baseline_cost_; }
   int scenario_count() const { return static_cast<int>(scenarios_.size()); }
   void set_penalty(bool on) { penalty_ = on; }
+  //! Threads that run the scenarios of one evaluation (default: the hardware's cores);
+  //! the result does not depend on it.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  int threads() const { return threads_; }
   bool penalty() const { return penalty_; }
 
   //! J at gains (no counting, no history): what `simulate --gains` prints.
@@ -112,6 +116,7 @@ class TuningObjective {
   bool penalty_ = true;
   double penalty_weight_ = 1.0;
   bool exact_gradient_ = true;
+  int threads_ = 1;
   double baseline_cost_ = 1.0;
 
   int simulations_ = 0, gradient_evaluations_ = 0, failed_evaluations_ = 0;
