@@ -60,6 +60,23 @@ TEST(TuningObjective, ScenarioMeanIsTheMeanOfSingleRunsAndWorstIsTheMax) {
   EXPECT_NEAR(worst.evaluate_gains(g).cost, top, 1e-14 * top);
 }
 
+TEST(TuningObjective, ResultsDoNotDependOnTheNumberOfThreads) {
+  Problem p = small_problem(false);
+  for (int s = 0; s < 5; ++s) p.tuning.scenarios.push_back({1.0 * s, 1.0, 30u + s});
+  TuningObjective objective(p);
+  const Eigen::VectorXd x = objective.space().to_x(objective.space().baseline()).array() + 0.05;
+  objective.set_threads(1);
+  const TuningEvaluationResult one = objective.evaluate_with_gradient(x);
+  objective.set_threads(2);
+  const TuningEvaluationResult two = objective.evaluate_with_gradient(x);
+  objective.set_threads(5);
+  const TuningEvaluationResult five = objective.evaluate_with_gradient(x);
+  EXPECT_EQ(one.cost, two.cost);
+  EXPECT_EQ(one.cost, five.cost);
+  EXPECT_EQ(one.scenario_costs, five.scenario_costs);
+  EXPECT_EQ((one.gradient - two.gradient).norm(), 0.0);
+}
+
 TEST(TuningObjective, DivergingCandidateGetsAFinitePenaltyAndANote) {
   Problem p = small_problem(true);
   p.simulation.saturate = false;  // saturation would bound the runaway

@@ -53,5 +53,6 @@ void register_run(CLI::App& app);
 void register_identify(CLI::App& app);
 void register_tune(CLI::App& app);
 void register_bench(CLI::App& app);
+void register_report(CLI::App& app);
 
 }  // namespace robotune::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   register_identify(app);
   register_tune(app);
   register_bench(app);
+  register_report(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -123,9 +123,10 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
                                      : report.estimate.pi(i);
   }
   // Validation on a second trajectory, not used for fitting.
-  const IdentificationData validation = generate_identification_data(
-      problem, section, section.validation_duration, section.seed + 1000u);
-  report.validation_rms_torque = torque_prediction_rms(kinematics, validation, report.estimate.pi);
+  report.validation = generate_identification_data(problem, section, section.validation_duration,
+                                                   section.seed + 1000u);
+  report.validation_rms_torque =
+      torque_prediction_rms(kinematics, report.validation, report.estimate.pi);
   if (closed_loop) {
     report.closed_loop.push_back(compare_closed_loop(problem, ControllerType::kRobust, report.model));
     report.closed_loop.push_back(

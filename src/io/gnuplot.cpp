@@ -12,6 +12,12 @@ namespace robotune {
 
 bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
+std::string gnuplot_line_style(int k) {
+  static const char* kColours[10] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                     "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
+  return std::string(" lc rgb '") + kColours[k % 10] + "' dt " + std::to_string(1 + (k / 10) % 5);
+}
+
 std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);

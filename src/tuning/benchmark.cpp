@@ -172,11 +172,16 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
     body << "set termoption noenhanced\n"
          << "set multiplot layout " << rows << "," << cols
          << " title 'Gain tuning: best cost so far (start 0)'\n"
-         << "set logscale y\nset grid\nset key top right font ',8'\n"
+         << "set logscale y\nset logscale x\nset grid\nset key top right font ',7' samplen 2\n"
+         << "set format y '%.3g'\nset ytics (1, 1.1, 1.25, 1.5, 2, 3, 5, 10, 20, 50, 100)\n"
          << "set xlabel 'simulations'\nset ylabel 'best cost / best known'\n";
     for (const auto& [problem, b] : report.best_known) {
       std::ostringstream plot;
       int curves = 0;
+      double top = 1.0;
+      for (const BenchRun& r : report.runs)
+        if (r.problem == problem && r.start == 0 && !r.history.empty())
+          top = std::max(top, r.history.front().best_cost / b);
       for (const BenchRun& r : report.runs) {
         if (r.problem != problem || r.start != 0) continue;
         const std::string file = join_path(data_dir, problem + "_" + r.optimizer + ".dat");
@@ -185,10 +190,12 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
           for (const HistoryEntry& h : r.history)
             out << h.evaluation << " " << h.best_cost / b << "\n";
         });
-        plot << (curves++ ? ", " : "plot ") << gnuplot_quote(file)
-             << " using 1:2 with steps lw 1.5 title " << gnuplot_quote(r.optimizer);
+        plot << (curves ? ", " : "plot ") << gnuplot_quote(file) << " using 1:2 with steps lw 1.5"
+             << gnuplot_line_style(curves) << " title " << gnuplot_quote(r.optimizer);
+        ++curves;
       }
-      body << "set title " << gnuplot_quote(problem) << "\n" << (curves ? plot.str() : "plot 1 notitle")
+      body << "set title " << gnuplot_quote(problem) << "\nset yrange [0.98:" << 1.05 * top << "]\n"
+           << (curves ? plot.str() : "plot 1 notitle")
            << "\n";
     }
     body << "unset multiplot\n";

@@ -36,6 +36,7 @@ struct IdentificationReport {
   Vector<double, 4> validation_rms_torque = Vector<double, 4>::Zero();
   std::size_t samples = 0;
   IdentificationData data;             //!< the data the estimate used
+  IdentificationData validation;       //!< the second trajectory it was validated on
   std::vector<ClosedLoopComparison> closed_loop;
   ScaraModel<double> model;            //!< the identified controller model
   std::string brief_report() const;

@@ -17,6 +17,10 @@ std::vector<std::string> render_figure(const std::string& dir, const std::string
                                        const std::string& body, int width = 900,
                                        int height = 600);
 
+//! Line style k of a palette of ten distinguishable colours, with a dash type that
+//! changes after the tenth: " lc rgb '#...' dt N".
+std::string gnuplot_line_style(int k);
+
 //! A string quoted for gnuplot ('…' with ' doubled).
 std::string gnuplot_quote(const std::string& s);
 

@@ -1,0 +1,53 @@
+// robotune report: the seed pipeline's figures and an index.html that shows them.
+
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/report/report.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct ReportOptions {
+  std::string problem, out = "report";
+  bool json = false;
+};
+
+int run_report(const ReportOptions& o) {
+  const Problem problem = load_problem_option(o.problem);
+  ReportSettings settings;
+  if (stderr_is_terminal())
+    settings.progress = [](const std::string& s) { std::cerr << "robotune report: " << s << "..." << std::endl; };
+  const ReportResult r = write_report(problem, o.out, settings);
+  if (o.json) {
+    nlohmann::json j;
+    j["index"] = r.index;
+    j["figures"] = nlohmann::json::array();
+    for (const Figure& f : r.figures) j["figures"].push_back({{"name", f.name}, {"files", f.files}});
+    print_json(j);
+  } else {
+    std::cout << "wrote " << r.figures.size() << " figures (PNG and SVG) and " << r.index << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_report(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "report",
+      "Run the seed pipeline (plan, CLIK, the three control cases, identification, tuning\n"
+      "with several optimizers, 1-D cost sweeps) and write its figures through gnuplot (PNG\n"
+      "and SVG) and an index.html that shows every figure with a caption and the metrics.");
+  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print the list of figures as JSON");
+  sub->callback([o] {
+    const int rc = run_report(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

@@ -1,0 +1,289 @@
+#include "robotune/report/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/gnuplot.hpp"
+
+namespace robotune {
+namespace {
+
+const char* kJointNames[4] = {"θ1 [rad]", "θ2 [rad]", "d3 [m]", "θ4 [rad]"};
+const char* kErrorUnits[4] = {"[rad]", "[rad]", "[m]", "[rad]"};
+const char* kTaskNames[4] = {"px [m]", "py [m]", "pz [m]", "φ [rad]"};
+const char* kTorqueNames[4] = {"τ1 [N m]", "τ2 [N m]", "f3 [N]", "τ4 [N m]"};
+
+// Common preamble: no enhanced text (names have underscores), a light grid.
+const char* kPreamble = "set termoption noenhanced\nset grid\nset key font ',9'\n";
+
+std::string data_file(const std::string& dir, const std::string& name) {
+  const std::string d = join_path(dir, "data");
+  ensure_directory(d);
+  return join_path(d, name + ".dat");
+}
+
+Figure render(const std::string& dir, const std::string& name, const std::string& title,
+              const std::string& caption, const std::string& body, int w = 1000, int h = 650) {
+  Figure f{name, title, caption, {}};
+  f.files = render_figure(dir, name, std::string(kPreamble) + body, w, h);
+  return f;
+}
+
+std::string q(const std::string& s) { return gnuplot_quote(s); }
+
+}  // namespace
+
+std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
+  const std::string path = data_file(dir, "plan");
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "# t px py pz phi vx vy vz vphi ax ay az aphi\n";
+    for (std::size_t k = 0; k < plan.samples.size(); ++k) {
+      const auto& s = plan.samples[k];
+      out << plan.times[k];
+      for (int i = 0; i < 4; ++i) out << " " << s.position(i);
+      for (int i = 0; i < 4; ++i) out << " " << s.velocity(i);
+      for (int i = 0; i < 4; ++i) out << " " << s.acceleration(i);
+      out << "\n";
+    }
+  });
+  const std::string wp = data_file(dir, "waypoints");
+  write_file_atomically(wp, [&](std::ostream& out) {
+    out << "# px py pz index\n";
+    for (std::size_t j = 0; j < plan.waypoints.size(); ++j)
+      out << plan.waypoints[j](0) << " " << plan.waypoints[j](1) << " " << plan.waypoints[j](2)
+          << " " << j << "\n";
+  });
+  std::vector<Figure> figs;
+  std::ostringstream b3;
+  b3 << "set title 'Operational-space path and its waypoints'\n"
+     << "set xlabel 'px [m]'\nset ylabel 'py [m]'\nset zlabel 'pz [m]' rotate parallel\n"
+     << "set view 60,35\nset ticslevel 0\nset key top left\n"
+     << "splot " << q(path) << " using 2:3:4 with lines lw 2 title 'path',"
+     << q(wp) << " using 1:2:3 with points pt 7 ps 1.5 title 'waypoints',"
+     << q(wp) << " using 1:2:3:(sprintf('p%d', $4)) with labels offset 1.5,1 notitle\n";
+  figs.push_back(render(dir, "path_3d", "3-D path",
+                        "The trapezoidal via-point path in operational space with its waypoints: "
+                        "it passes near, not through, the intermediate via points.",
+                        b3.str()));
+  std::ostringstream bp;
+  bp << "set title 'Position along each axis'\nset xlabel 't [s]'\nset ylabel 'position [m], φ [rad]'\n"
+     << "set arrow from " << plan.arrival_time << ", graph 0 to " << plan.arrival_time
+     << ", graph 1 nohead dt 2\n"
+     << "plot " << q(path) << " using 1:2 with lines lw 2 title 'px [m]', '' using 1:3 with lines lw 2 "
+     << "title 'py [m]', '' using 1:4 with lines lw 2 title 'pz [m]', '' using 1:5 with lines lw 2 "
+     << "title 'φ [rad]'\n";
+  figs.push_back(render(dir, "path_position", "Position along each axis",
+                        "px, py, pz and φ of the planned path against time; the dashed line marks "
+                        "the arrival at the last waypoint.",
+                        bp.str()));
+  std::ostringstream bv;
+  bv << "set title 'Velocity along each axis'\nset xlabel 't [s]'\nset ylabel 'velocity [m/s], [rad/s]'\n"
+     << "plot " << q(path) << " using 1:6 with lines lw 2 title 'vx [m/s]', '' using 1:7 with lines lw 2 "
+     << "title 'vy [m/s]', '' using 1:8 with lines lw 2 title 'vz [m/s]', '' using 1:9 with lines lw 2 "
+     << "title 'vφ [rad/s]'\n";
+  figs.push_back(render(dir, "path_velocity", "Velocity along each axis",
+                        "Velocities of the planned path: trapezoids per segment, overlapping "
+                        "during each anticipation.",
+                        bv.str()));
+  return figs;
+}
+
+std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik) {
+  const std::string path = data_file(dir, "clik");
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "# t q1..4 e1..4\n";
+    for (const auto& s : clik.samples) {
+      out << s.t;
+      for (int i = 0; i < 4; ++i) out << " " << s.q(i);
+      for (int i = 0; i < 4; ++i) out << " " << s.e(i);
+      out << "\n";
+    }
+  });
+  std::vector<Figure> figs;
+  std::ostringstream bq;
+  bq << "set multiplot layout 2,2 title 'CLIK joint variables'\nset xlabel 't [s]'\n";
+  for (int i = 0; i < 4; ++i)
+    bq << "set ylabel " << q(kJointNames[i]) << "\nplot " << q(path) << " using 1:" << 2 + i
+       << " with lines lw 2 title " << q(std::string("q") + std::to_string(i + 1)) << "\n";
+  bq << "unset multiplot\n";
+  figs.push_back(render(dir, "clik_joints", "CLIK joint variables",
+                        "Joint variables from the second-order CLIK along the path (the "
+                        "controllers' setpoints).",
+                        bq.str()));
+  std::ostringstream be;
+  be << "set multiplot layout 2,2 title 'CLIK operational-space errors e = x_d - k(q)'\n"
+     << "set xlabel 't [s]'\nset format y '%.1e'\n";
+  for (int i = 0; i < 4; ++i)
+    be << "set ylabel " << q(std::string("e") + std::to_string(i + 1) + " " + kErrorUnits[i])
+       << "\nplot " << q(path) << " using 1:" << 6 + i << " with lines lw 2 title "
+       << q(std::string("error in ") + kTaskNames[i]) << "\n";
+  be << "unset multiplot\n";
+  figs.push_back(render(dir, "clik_errors", "CLIK operational-space errors",
+                        "Operational-space error of the second-order CLIK (K_P = 2500, K_D = 100 "
+                        "by default): numerical round-off only, the error dynamics being exact.",
+                        be.str()));
+  return figs;
+}
+
+std::vector<Figure> plot_control(const std::string& dir, const std::vector<SeedCase>& cases) {
+  std::vector<std::string> files;
+  for (const SeedCase& c : cases) {
+    const std::string path = data_file(dir, "control_" + c.name);
+    write_file_atomically(path, [&](std::ostream& out) {
+      out << "# t e1..4 edot1..4 tau1..4\n";
+      for (const auto& r : c.result.log) {
+        out << r.t;
+        for (int i = 0; i < 4; ++i) out << " " << r.e(i);
+        for (int i = 0; i < 4; ++i) out << " " << r.ed(i);
+        for (int i = 0; i < 4; ++i) out << " " << r.tau(i);
+        out << "\n";
+      }
+    });
+    files.push_back(path);
+  }
+  auto panels = [&](const std::string& title, int column0, const char* const* ylabels,
+                    const std::string& prefix) {
+    std::ostringstream b;
+    b << "set multiplot layout 2,2 title " << q(title) << "\nset xlabel 't [s]'\n";
+    for (int i = 0; i < 4; ++i) {
+      b << "set ylabel " << q(prefix + std::to_string(i + 1) + " " + ylabels[i]) << "\nplot ";
+      for (std::size_t c = 0; c < cases.size(); ++c)
+        b << (c ? ", " : "") << q(files[c]) << " using 1:" << column0 + i
+          << " with lines lw 1.5 title " << q(cases[c].name);
+      b << "\n";
+    }
+    b << "unset multiplot\n";
+    return b.str();
+  };
+  const char* vel_units[4] = {"[rad/s]", "[rad/s]", "[m/s]", "[rad/s]"};
+  const char* torque_units[4] = {"[N m]", "[N m]", "[N]", "[N m]"};
+  std::vector<Figure> figs;
+  figs.push_back(render(dir, "control_position_errors", "Joint position errors",
+                        "Joint position errors q_d − q of inverse dynamics on the exact model "
+                        "(zero), inverse dynamics on the nominal model (largest on joint 3, the "
+                        "unmodelled payload) and robust control on the nominal model.",
+                        panels("Joint position errors q_d - q", 2, kErrorUnits, "e"), 1100, 700));
+  figs.push_back(render(dir, "control_velocity_errors", "Joint velocity errors",
+                        "Joint velocity errors of the same three cases.",
+                        panels("Joint velocity errors", 6, vel_units, "edot"), 1100, 700));
+  figs.push_back(render(dir, "control_torques", "Joint torques",
+                        "Applied joint torques and force of the three cases (saturated at τmax).",
+                        panels("Applied torques", 10, torque_units, "tau"), 1100, 700));
+  return figs;
+}
+
+std::vector<Figure> plot_identification(const std::string& dir, const IdentificationReport& id,
+                                        const IdentificationData& validation) {
+  const std::string path = data_file(dir, "identification_torque");
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "# t measured1..4 predicted1..4\n";
+    for (std::size_t k = 0; k < validation.size(); ++k) {
+      const Vector<double, 4> pred =
+          id.model.regressor(validation.q[k], validation.qd[k], validation.qdd[k]) * id.estimate.pi;
+      out << validation.t[k];
+      for (int i = 0; i < 4; ++i) out << " " << validation.tau[k](i);
+      for (int i = 0; i < 4; ++i) out << " " << pred(i);
+      out << "\n";
+    }
+  });
+  std::vector<Figure> figs;
+  std::ostringstream bt;
+  bt << "set multiplot layout 2,2 title 'Validation trajectory: measured and predicted torque'\n"
+     << "set xlabel 't [s]'\n";
+  for (int i = 0; i < 4; ++i)
+    bt << "set ylabel " << q(kTorqueNames[i]) << "\nplot " << q(path) << " using 1:" << 2 + i
+       << " with lines lw 1 lc rgb '#999999' title 'measured', '' using 1:" << 6 + i
+       << " with lines lw 1.5 lc rgb '#d62728' title 'predicted Y π̂'\n";
+  bt << "unset multiplot\n";
+  figs.push_back(render(dir, "identification_torque", "Measured and predicted torque",
+                        "Torque measured on a validation trajectory not used for fitting, and the "
+                        "torque the identified model predicts from the same (filtered) motion.",
+                        bt.str(), 1100, 700));
+  const std::string pp = data_file(dir, "identification_parameters");
+  const bool truth = id.generated;
+  write_file_atomically(pp, [&](std::ostream& out) {
+    out << "# index name estimate/ref std/ref truth/ref\n";
+    for (int i = 0; i < ScaraModel<double>::kNumBaseParameters; ++i) {
+      const double ref = truth && id.truth(i) != 0 ? id.truth(i) : std::abs(id.estimate.pi(i)) + 1e-300;
+      out << i << " " << ScaraModel<double>::kBaseParameterNames[i] << " "
+          << id.estimate.pi(i) / ref << " " << id.estimate.std_dev(i) / std::abs(ref) << " "
+          << (truth ? id.truth(i) / ref : 1.0) << "\n";
+    }
+  });
+  std::ostringstream bp;
+  bp << "set title 'Estimated base parameters (±1 std dev) relative to the truth'\n"
+     << "set ylabel 'estimate / truth'\nset xlabel 'base parameter'\n"
+     << "set xtics rotate by -45 font ',8'\nset xrange [-0.7:12.7]\nset yrange [0.9:1.1]\n"
+     << "set key top right\n"
+     << "plot " << q(pp) << " using 1:5:xtic(2) with points pt 5 ps 1.2 lc rgb '#2ca02c' title 'truth', "
+     << "'' using 1:3:4 with yerrorbars pt 7 ps 1 lc rgb '#1f77b4' title 'estimate ± std dev'\n";
+  figs.push_back(render(dir, "identification_parameters", "Estimated parameters",
+                        "Each base parameter's estimate with its standard deviation, relative to "
+                        "the truth (1). F11 and F22 (1e-4 N m s) lie below the torque noise and "
+                        "fall outside the ±10 % window.",
+                        bp.str()));
+  return figs;
+}
+
+std::vector<Figure> plot_tuning(const std::string& dir, const std::vector<TuningResult>& runs) {
+  double lo = INFINITY, hi = 0;
+  for (const TuningResult& r : runs)
+    for (const HistoryEntry& h : r.history) {
+      lo = std::min(lo, h.best_cost);
+      hi = std::max(hi, h.best_cost);
+    }
+  std::ostringstream b;
+  b << "set title 'Gain tuning: best cost so far'\nset xlabel 'simulations'\n"
+    << "set ylabel 'best cost'\nset logscale y\nset logscale x\nset key top right\n"
+    << "set format y '%.2e'\n";
+  if (hi > lo && lo > 0) b << "set yrange [" << 0.95 * lo << ":" << 1.05 * hi << "]\n";
+  b << "plot ";
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const std::string path = data_file(dir, "tuning_" + runs[r].optimizer);
+    write_file_atomically(path, [&](std::ostream& out) {
+      out << "# simulation cost best_cost\n";
+      for (const HistoryEntry& h : runs[r].history)
+        out << h.evaluation << " " << h.cost << " " << h.best_cost << "\n";
+    });
+    b << (r ? ", " : "") << q(path) << " using 1:3 with steps lw 2" << gnuplot_line_style(static_cast<int>(r))
+      << " title " << q(runs[r].optimizer);
+  }
+  b << "\n";
+  return {render(dir, "tuning_convergence", "Tuning convergence",
+                 "Best cost found against the simulations used, for each optimizer (gradient "
+                 "evaluations count as simulations).",
+                 b.str())};
+}
+
+std::vector<Figure> plot_sweeps(const std::string& dir, const std::vector<CostSweep>& sweeps) {
+  const int n = static_cast<int>(sweeps.size());
+  const int cols = n > 4 ? 4 : n, rows = (n + cols - 1) / cols;
+  std::ostringstream b;
+  b << "set multiplot layout " << rows << "," << cols << " title '1-D cost sweeps through the "
+    << "optimum (cost relative to the optimum)'\nset logscale x\nset yrange [0.99:1.5]\n"
+    << "unset key\n";
+  for (const CostSweep& s : sweeps) {
+    const std::string path = data_file(dir, "sweep_" + s.gain);
+    write_file_atomically(path, [&](std::ostream& out) {
+      out << "# value cost\n";
+      for (std::size_t k = 0; k < s.values.size(); ++k)
+        out << s.values[k] << " " << s.costs[k] / s.optimum_cost << "\n";
+    });
+    b << "set title " << q(s.gain) << "\nset xlabel " << q(s.gain + " (gain units)")
+      << "\nset ylabel 'cost / optimum'\n"
+      << "plot " << q(path) << " using 1:2 with linespoints pt 7 ps 0.5 lw 1.5, '-' using 1:2 "
+      << "with points pt 7 ps 1.5 lc rgb '#d62728'\n"
+      << s.optimum << " 1\ne\n";
+  }
+  b << "unset multiplot\n";
+  return {render(dir, "tuning_sweeps", "1-D cost sweeps",
+                 "The tuning cost, relative to its optimum, along each free gain through the "
+                 "tuned optimum (red), the others held; the x range is the gain's bounds. The "
+                 "minimum lies inside the bounds; rho and eps are nearly flat alone because "
+                 "only their ratio matters inside the boundary layer.",
+                 b.str(), 1400, 330 * rows)};
+}
+
+}  // namespace robotune
