@@ -9,13 +9,14 @@
 #include "robotune/identification/identify.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/model_file.hpp"
+#include "robotune/report/figures.hpp"
 
 namespace robotune::cli {
 namespace {
 
 struct IdentifyOptions {
   std::string data, excitation, noise_q, noise_tau, loss, problem, out = "out";
-  bool json = false, no_closed_loop = false;
+  bool json = false, no_closed_loop = false, plot = false;
 };
 
 int run_identify(const IdentifyOptions& o) {
@@ -44,6 +45,12 @@ int run_identify(const IdentifyOptions& o) {
 
   using Model = ScaraModel<double>;
   nlohmann::json j;
+  if (o.plot) {
+    std::vector<std::string> figures;
+    for (const Figure& f : plot_identification(o.out, report, report.validation))
+      figures.insert(figures.end(), f.files.begin(), f.files.end());
+    j["figures"] = figures;
+  }
   j["samples"] = report.samples;
   j["excitation"] = o.data.empty() ? section.excitation : "log";
   j["loss"] = section.loss;
@@ -126,6 +133,7 @@ void register_identify(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->add_flag("--plot", o->plot, "also write the torque and parameter figures (PNG and SVG)");
   sub->callback([o] {
     const int rc = run_identify(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

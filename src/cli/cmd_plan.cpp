@@ -8,6 +8,7 @@
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/problem/settings.hpp"
+#include "robotune/report/figures.hpp"
 #include "robotune/trajectory/plan.hpp"
 
 namespace robotune::cli {
@@ -15,7 +16,7 @@ namespace {
 
 struct PlanOptions {
   std::string problem, out = "out";
-  bool json = false;
+  bool json = false, plot = false;
 };
 
 void run_plan(const PlanOptions& o) {
@@ -24,6 +25,9 @@ void run_plan(const PlanOptions& o) {
   ensure_directory(o.out);
   const std::string file = join_path(o.out, "plan.csv");
   write_plan_csv(file, plan);
+  std::vector<std::string> figures;
+  if (o.plot)
+    for (const Figure& f : plot_plan(o.out, plan)) figures.insert(figures.end(), f.files.begin(), f.files.end());
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;
@@ -35,6 +39,7 @@ void run_plan(const PlanOptions& o) {
       j["closest_approach"].push_back(c.distance);
       j["closest_approach_time"].push_back(c.time);
     }
+    if (o.plot) j["figures"] = figures;
     print_json(j);
   } else {
     std::cout << plan.brief_report() << "\nwrote " << file << "\n";
@@ -44,7 +49,7 @@ void run_plan(const PlanOptions& o) {
 struct ClikOptions {
   std::string problem, out = "out", method;
   int order = 0;
-  bool json = false;
+  bool json = false, plot = false;
 };
 
 void run_clik_command(const ClikOptions& o) {
@@ -58,6 +63,9 @@ void run_clik_command(const ClikOptions& o) {
   ensure_directory(o.out);
   const std::string file = join_path(o.out, "clik.csv");
   write_clik_csv(file, result);
+  std::vector<std::string> figures;
+  if (o.plot)
+    for (const Figure& f : plot_clik(o.out, result)) figures.insert(figures.end(), f.files.begin(), f.files.end());
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;
@@ -69,6 +77,7 @@ void run_clik_command(const ClikOptions& o) {
     j["joint_limits_violated"] = result.limits_violated;
     j["damped_steps"] = result.damped_steps;
     j["finite"] = result.finite;
+    if (o.plot) j["figures"] = figures;
     print_json(j);
   } else {
     std::cout << result.brief_report() << "\nwrote " << file << "\n";
@@ -88,6 +97,7 @@ void register_plan(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->add_flag("--plot", o->plot, "also write the path figures (PNG and SVG, through gnuplot)");
   sub->callback([o] { run_plan(*o); });
 }
 
@@ -105,6 +115,7 @@ void register_clik(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->add_flag("--plot", o->plot, "also write the CLIK figures (PNG and SVG, through gnuplot)");
   sub->callback([o] { run_clik_command(*o); });
 }
 

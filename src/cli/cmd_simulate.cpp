@@ -8,6 +8,7 @@
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
+#include "robotune/report/figures.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
 #include "robotune/tuning/gains_file.hpp"
 #include "robotune/tuning/objective.hpp"
@@ -43,7 +44,7 @@ namespace {
 struct SimulateOptions {
   std::string controller, model, setpoints, kp, kd, gains, integrator, problem, out = "out";
   double rho = -1, eps = -1, dt = -1;
-  bool json = false;
+  bool json = false, plot = false;
 };
 
 // The problem with the command-line overrides applied to its sections.
@@ -133,6 +134,11 @@ int run_simulate(const SimulateOptions& o) {
       j[c.name] = metrics_json(c.result);
       j[c.name]["log"] = file;
     }
+    if (o.plot) {
+      std::vector<std::string> figures;
+      for (const Figure& f : plot_control(o.out, cases)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+      j["figures"] = figures;
+    }
     if (o.json) print_json(j);
     else print_table(cases);
     return kExitOk;
@@ -141,8 +147,17 @@ int run_simulate(const SimulateOptions& o) {
   const SimulationResult<double, 4> r = run_simulation(setup, true);
   const std::string file = join_path(o.out, "log.csv");
   write_log_csv(file, r);
+  std::vector<std::string> figures;
+  if (o.plot) {
+    const std::vector<SeedCase> one{{std::string(controller_type_name(setup.controller)) + "_" +
+                                         (setup.model_name == "nominal" || setup.model_name == "exact"
+                                              ? setup.model_name : std::string("model_file")),
+                                     r}};
+    for (const Figure& f : plot_control(o.out, one)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+  }
   if (o.json) {
     nlohmann::json j = metrics_json(r);
+    if (o.plot) j["figures"] = figures;
     j["controller"] = controller_type_name(setup.controller);
     j["model"] = setup.model_name;
     j["setpoints"] = setup.setpoint_source;
@@ -187,6 +202,7 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print the metrics as JSON");
+  sub->add_flag("--plot", o->plot, "also write the error and torque figures (PNG and SVG)");
   sub->callback([o] {
     const int rc = run_simulate(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -9,7 +9,9 @@
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
+#include "robotune/report/figures.hpp"
 #include "robotune/tuning/gains_file.hpp"
+#include "robotune/tuning/sweeps.hpp"
 #include "robotune/tuning/optimizer.hpp"
 #include "robotune/tuning/tuning_run.hpp"
 
@@ -20,7 +22,8 @@ struct TuneOptions {
   std::string optimizer, free, problem, out = "out";
   int max_evals = 0;
   int seed = -1;
-  bool json = false, constraints = false;
+  bool json = false, constraints = false, plot = false;
+  int sweep = 0;
 };
 
 extern "C" void on_sigint(int) { request_tuning_stop(); }
@@ -70,6 +73,18 @@ int run_tune(const TuneOptions& o) {
   write_history_csv(history_path, objective.space(), result);
 
   nlohmann::json j;
+  if (o.sweep > 0 || o.plot) {
+    const std::vector<CostSweep> sweeps = cost_sweeps(objective, result.best_x, o.sweep > 0 ? o.sweep : 15);
+    const std::string sweep_path = join_path(o.out, "sweep.csv");
+    write_sweeps_csv(sweep_path, sweeps);
+    j["sweep_file"] = sweep_path;
+    if (o.plot) {
+      std::vector<std::string> figures;
+      for (const Figure& f : plot_tuning(o.out, {result})) figures.insert(figures.end(), f.files.begin(), f.files.end());
+      for (const Figure& f : plot_sweeps(o.out, sweeps)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+      j["figures"] = figures;
+    }
+  }
   j["optimizer"] = name;
   j["status"] = result.status;
   j["message"] = result.message;
@@ -124,6 +139,11 @@ void register_tune(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->add_option("--sweep", o->sweep,
+                  "write sweep.csv: N-point 1-D cost sweeps through the tuned gains")
+      ->check(CLI::Range(3, 1000));
+  sub->add_flag("--plot", o->plot,
+                "also write the convergence and sweep figures (PNG and SVG; sweeps of 15 points)");
   sub->callback([o] {
     const int rc = run_tune(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);
