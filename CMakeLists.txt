@@ -61,6 +61,10 @@ add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})
 set_target_properties(robotune_cli PROPERTIES OUTPUT_NAME robotune)
 target_link_libraries(robotune_cli PRIVATE robotune CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_options(robotune_cli PRIVATE ${ROBOTUNE_WARNINGS})
+# Where `robotune bench` finds its suite when ./problems does not exist.
+target_compile_definitions(robotune_cli PRIVATE
+  ROBOTUNE_INSTALLED_PROBLEMS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/robotune/problems"
+  ROBOTUNE_SOURCE_PROBLEMS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/problems")
 
 # Installation and the exported CMake package.
 include(CMakePackageConfigHelpers)
@@ -69,7 +73,8 @@ install(TARGETS robotune robotune_cli EXPORT robotuneTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/robotune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES problems/scara_seed.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/problems)
+install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/problems
+  FILES_MATCHING PATTERN "*.yaml")
 install(EXPORT robotuneTargets NAMESPACE robotune::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
 configure_package_config_file(cmake/robotuneConfig.cmake.in

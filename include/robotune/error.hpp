@@ -13,4 +13,12 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+//! A numerical failure inside a step that has no result struct to carry it (the CLIK that
+//! makes a simulation's setpoints diverges, Ceres fails): not misuse, so not an Error.
+//! The CLI maps it to exit status 1.
+class NumericalFailure : public std::runtime_error {
+ public:
+  explicit NumericalFailure(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace robotune

@@ -1,6 +1,7 @@
 // robotune bench: the gain-tuning benchmark over a suite of problems.
 
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -14,12 +15,21 @@ namespace robotune::cli {
 namespace {
 
 struct BenchOptions {
-  std::string problems = "problems", optimizers, out = "out";
-  int starts = 2, max_evals = 0;
+  std::string problems, optimizers, out = "out";
+  int starts = 2, max_evals = -1;  // -1: each problem's budget
   bool json = false, no_figure = false;
 };
 
 extern "C" void on_bench_sigint(int) { request_tuning_stop(); }
+
+// --problems, or ./problems, or the installed suite, or the source tree's.
+std::string default_problems_dir(const std::string& given) {
+  if (!given.empty()) return given;
+  std::error_code ec;
+  for (const char* dir : {"problems", ROBOTUNE_INSTALLED_PROBLEMS_DIR, ROBOTUNE_SOURCE_PROBLEMS_DIR})
+    if (std::filesystem::is_directory(dir, ec)) return dir;
+  return "problems";
+}
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -32,14 +42,13 @@ std::vector<std::string> split_list(const std::string& s) {
 
 int run_bench_command(const BenchOptions& o) {
   BenchSettings settings;
-  settings.problems = bench_suite(o.problems);
+  settings.problems = bench_suite(default_problems_dir(o.problems));
   settings.optimizers = o.optimizers.empty() ? optimizer_names() : split_list(o.optimizers);
   for (const std::string& name : settings.optimizers) make_optimizer(name);  // validate first
   settings.starts = o.starts;
-  settings.max_evaluations = o.max_evals;
+  settings.max_evaluations = o.max_evals == -1 ? 0 : o.max_evals;
   if (o.starts < 1) throw Error("--starts must be >= 1");
-  if (o.max_evals < 0) throw Error("--max-evals must be >= 1");
-  ensure_directory(o.out);
+  if (o.max_evals != -1 && o.max_evals < 1) throw Error("--max-evals must be >= 1");
   const std::size_t total = settings.problems.size() * settings.optimizers.size() *
                             static_cast<std::size_t>(settings.starts);
   std::size_t done = 0;
@@ -52,6 +61,7 @@ int run_bench_command(const BenchOptions& o) {
   auto previous = std::signal(SIGINT, on_bench_sigint);
   const BenchReport report = run_bench(settings);
   std::signal(SIGINT, previous);
+  ensure_directory(o.out);
   const std::vector<std::string> files = write_bench_outputs(o.out, report, !o.no_figure);
   nlohmann::json j;
   j["problems"] = settings.problems;
@@ -87,7 +97,8 @@ void register_bench(CLI::App& app) {
       "the bounds). Writes bench.csv (problem, optimizer, start, final_cost, simulations,\n"
       "gradient_evaluations, wall_time_s, success, ...), bench.md and the convergence figure\n"
       "bench_convergence.png/.svg; success = within 1 % of the best cost known.");
-  sub->add_option("--problems", o->problems, "folder of problem files")->capture_default_str();
+  sub->add_option("--problems", o->problems,
+                  "folder of problem files (default: ./problems, else the installed suite)");
   sub->add_option("--optimizers", o->optimizers, "comma-separated optimizers (default: all)");
   sub->add_option("--starts", o->starts, "starts per optimizer and problem")->capture_default_str();
   sub->add_option("--max-evals", o->max_evals, "simulation budget per run (default: the problem's)");

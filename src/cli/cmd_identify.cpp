@@ -30,7 +30,7 @@ int run_identify(const IdentifyOptions& o) {
   if (!o.loss.empty()) section.loss = o.loss;
 
   const IdentificationReport report = identify(problem, section, o.data, !o.no_closed_loop);
-  ensure_directory(o.out);
+  ensure_directory(o.out);  // after the work: a failure leaves no empty folder
   const std::string model_file = join_path(o.out, "identified.yaml");
   std::string data_file;
   if (report.generated) {

@@ -83,7 +83,7 @@ void register_model(CLI::App& app) {
   sub->add_option("--qdd", o->qdd, "joint accelerations [rad/s^2, m/s^2] (default 0)");
   sub->add_option("--payload", o->payload,
                   "payload at the end effector [kg] (default: the problem's plant payload)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0));
   sub->add_option("--model", o->model,
                   "evaluate a model file (identified.yaml) instead of the problem's robot");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");

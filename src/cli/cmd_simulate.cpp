@@ -123,10 +123,10 @@ int run_simulate(const SimulateOptions& o) {
   }
   const Problem base = load_problem_option(o.problem);
   const Problem problem = apply_overrides(base, o);
-  ensure_directory(o.out);
   if (o.controller.empty()) {
     // The seed comparison of spec §8, with the command line's overrides.
     const std::vector<SeedCase> cases = run_seed_scenario(problem, true);
+    ensure_directory(o.out);
     nlohmann::json j;
     for (const SeedCase& c : cases) {
       const std::string file = join_path(o.out, "log_" + c.name + ".csv");
@@ -145,6 +145,7 @@ int run_simulate(const SimulateOptions& o) {
   }
   const SimulationSetup setup = make_simulation_setup(problem);
   const SimulationResult<double, 4> r = run_simulation(setup, true);
+  ensure_directory(o.out);
   const std::string file = join_path(o.out, "log.csv");
   write_log_csv(file, r);
   std::vector<std::string> figures;
@@ -189,16 +190,16 @@ void register_simulate(CLI::App& app) {
       ->check(CLI::IsMember({"clik", "ik"}));
   sub->add_option("--kp", o->kp, "K_P: V or V1,V2,V3,V4 [1/s^2]");
   sub->add_option("--kd", o->kd, "K_D: V or V1,V2,V3,V4 [1/s]");
-  sub->add_option("--rho", o->rho, "robust amplitude rho")->check(CLI::NonNegativeNumber);
+  sub->add_option("--rho", o->rho, "robust amplitude rho")->check(finite_number(0.0));
   sub->add_option("--eps", o->eps, "robust boundary layer epsilon (> 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0, true));
   sub->add_option("--gains", o->gains,
                   "evaluate a gains file from robotune tune exactly as the tuner did (its "
                   "settings and scenarios); prints the same cost");
   sub->add_option("--integrator", o->integrator, "rk4 (fixed step) or dopri5 (adaptive)")
       ->check(CLI::IsMember({"rk4", "dopri5"}));
-  sub->add_option("--dt", o->dt, "integration (RK4) or output (dopri5) step [s]")
-      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--dt", o->dt, "integration (RK4) or output (dopri5) step [s] (> 0)")
+      ->check(finite_number(0.0, true));
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print the metrics as JSON");

@@ -20,7 +20,7 @@ namespace {
 
 struct TuneOptions {
   std::string optimizer, free, problem, out = "out";
-  int max_evals = 0;
+  int max_evals = -1;  // -1: the problem's
   int seed = -1;
   bool json = false, constraints = false, plot = false;
   int sweep = 0;
@@ -37,14 +37,13 @@ int run_tune(const TuneOptions& o) {
   Problem problem = load_problem_option(o.problem);
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
-  if (o.max_evals < 0) throw Error("--max-evals must be >= 1");
+  if (o.max_evals != -1 && o.max_evals < 1) throw Error("--max-evals must be >= 1");
   TuningSettings settings;
   settings.max_evaluations = o.max_evals > 0 ? o.max_evals : problem.tuning.max_evaluations;
   settings.seed = o.seed >= 0 ? static_cast<unsigned>(o.seed) : problem.tuning.seed;
   settings.constraints = o.constraints || problem.tuning.constraint == "inequality";
   const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
   std::unique_ptr<Optimizer> optimizer = make_optimizer(name);
-  ensure_directory(o.out);
 
   TuningObjective objective(problem);
   const bool progress = stderr_is_terminal();
@@ -60,6 +59,7 @@ int run_tune(const TuneOptions& o) {
   std::signal(SIGINT, previous);
   if (progress) std::cerr << "\n";
 
+  ensure_directory(o.out);
   const std::string gains_path = join_path(o.out, "gains.yaml");
   const std::string history_path = join_path(o.out, "history.csv");
   GainsFile file;

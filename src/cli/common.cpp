@@ -32,6 +32,21 @@ Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_s
   return Vec4(values[0], values[1], values[2], values[3]);
 }
 
+CLI::Validator finite_number(double lower, bool strict) {
+  return CLI::Validator(
+      [lower, strict](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!parse_number(text, v) || !std::isfinite(v)) return "'" + text + "' is not a finite number";
+        if (strict ? !(v > lower) : !(v >= lower)) {
+          std::ostringstream s;
+          s << text << " must be " << (strict ? "> " : ">= ") << lower;
+          return s.str();
+        }
+        return "";
+      },
+      strict ? "NUMBER > " + std::to_string(lower) : "NUMBER");
+}
+
 nlohmann::json to_json(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
 
 namespace {

@@ -37,6 +37,10 @@ nlohmann::json matrix_to_json(const Eigen::MatrixBase<Derived>& m) {
   return rows;
 }
 
+//! A CLI11 check that the value is a finite number, optionally with a lower bound
+//! (`strict`: value > lower, else value >= lower).
+CLI::Validator finite_number(double lower = -1e300, bool strict = false);
+
 //! Prints a JSON object on stdout.
 void print_json(const nlohmann::json& j);
 

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   } catch (const robotune::Error& e) {
     std::cerr << "robotune: " << e.what() << std::endl;
     return kExitUsage;
+  } catch (const robotune::NumericalFailure& e) {
+    std::cerr << "robotune: " << e.what() << std::endl;
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "robotune: internal error: " << e.what() << std::endl;
     return kExitFailure;

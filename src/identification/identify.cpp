@@ -29,7 +29,7 @@ IdentificationData generate_identification_data(const Problem& problem,
   }
   const SimulationResult<double, 4> run = run_simulation(setup, true);
   if (run.status == SimulationStatus::kDiverged)
-    throw Error("identification: the excitation run diverged: " + run.message);
+    throw NumericalFailure("identification: the excitation run diverged: " + run.message);
 
   IdentificationData data;
   std::mt19937_64 rng(seed * 7919u + 17u);
@@ -111,7 +111,7 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
   report.baseline = estimate_least_squares(kinematics, report.data, settings);
   report.estimate = estimate_ceres(kinematics, report.data, settings);
   if (!report.estimate.success)
-    throw Error("identification: Ceres failed: " + report.estimate.message);
+    throw NumericalFailure("identification: Ceres failed: " + report.estimate.message);
   report.model = ScaraModel<double>(kinematics.d0(), kinematics.a1(), kinematics.a2(),
                                     kinematics.gravity(), report.estimate.pi,
                                     problem.robot.limits);

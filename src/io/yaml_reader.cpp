@@ -174,8 +174,17 @@ bool YamlReader::has(const std::string& key) const {
 }
 
 void YamlReader::check_keys(const std::vector<std::string>& allowed) const {
+  std::vector<std::pair<std::string, int>> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();
+    for (const auto& [k, line] : seen)
+      if (k == key) {
+        std::ostringstream s;
+        s << location(it->first) << ": duplicate key '" << key_path(key) << "' (first at line "
+          << line << ")";
+        throw Error(s.str());
+      }
+    seen.emplace_back(key, it->first.Mark().line + 1);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::ostringstream s;
     s << location(it->first) << ": unknown key '" << key_path(key) << "'";

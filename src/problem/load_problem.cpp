@@ -356,6 +356,9 @@ YAML::Node merge(YAML::Node base, const YAML::Node& over) {
 }
 
 std::string read_text(const std::string& path, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(path + ": is a folder, not a " + std::string(what));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the " + what);
   std::ostringstream buf;
@@ -373,8 +376,13 @@ YamlReader resolve_extends(const YamlReader& root, const std::string& source, in
   if (depth > 8) root.fail("extends", "more than 8 nested extends (a cycle?)");
   const std::string name = root.string_or("extends", "");
   const std::string base_path = name == "<seed>" ? name : relative_to(source, name);
-  const std::string base_text =
-      name == "<seed>" ? std::string(detail::seed_problem_text()) : read_text(base_path, "base problem file");
+  std::string base_text;
+  try {
+    base_text = name == "<seed>" ? std::string(detail::seed_problem_text())
+                                 : read_text(base_path, "base problem file");
+  } catch (const Error& e) {
+    root.fail("extends", e.what());
+  }
   parse_problem_at_depth(base_text, base_path, depth + 1);  // errors name the base file
   YAML::Node over = YAML::Clone(root.node());
   over.remove("extends");
@@ -416,6 +424,23 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
     read_identification(root.child("identification"), p.identification);
   if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning);
   p.has_tuning_section = root.has("tuning");
+  // Bounds that keep a run's memory and time finite (samples are stored per step).
+  auto limit_steps = [&](const char* section, const char* key, double duration, double step) {
+    constexpr double kMaxSteps = 2e7;
+    if (duration / step > kMaxSteps) {
+      std::ostringstream s;
+      s << source << ": " << section << "." << key << " = " << duration << " s at a step of "
+        << step << " s is " << duration / step << " steps; at most " << kMaxSteps
+        << " are allowed";
+      throw Error(s.str());
+    }
+  };
+  limit_steps("trajectory", "duration", p.trajectory.duration, p.trajectory.sample_step);
+  limit_steps("trajectory", "duration", p.trajectory.duration, p.clik.step);
+  limit_steps("simulation", "duration", p.simulation.duration, p.simulation.step);
+  limit_steps("identification", "duration", p.identification.duration, p.simulation.step);
+  limit_steps("identification", "validation_duration", p.identification.validation_duration,
+              p.simulation.step);
   if (p.controller.model != "nominal" && p.controller.model != "exact")
     p.controller.model = relative_to(source, p.controller.model);
   return p;

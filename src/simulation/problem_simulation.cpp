@@ -66,6 +66,12 @@ std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem
                                                           const std::string& source,
                                                           double step, double duration) {
   whole_multiple(duration, step, "simulation.duration");
+  if (duration / step > 2e7) {
+    std::ostringstream s;
+    s << "simulation.duration / simulation.step = " << duration / step
+      << " steps; at most 2e7 are allowed";
+    throw Error(s.str());
+  }
   const ScaraModel<double> model = nominal_model(problem);
   if (problem.trajectory.space == "joint") {
     const ViaPointPath<4> path = joint_path(problem);

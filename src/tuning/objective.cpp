@@ -75,7 +75,8 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
   }
   const TuningEvaluationResult b = evaluate_gains(space_->baseline());
   if (!std::isfinite(b.cost) || b.failed > 0)
-    throw Error("tuning: the baseline gains do not give a finite cost: " + b.note);
+    throw NumericalFailure("tuning: the baseline gains do not give a finite cost (" + b.note +
+                           "); start from gains whose simulation runs to the end");
   baseline_cost_ = b.cost > 0 ? b.cost : 1.0;
   reset();
 }

@@ -6,6 +6,7 @@
 //! so the exact-model inverse-dynamics error stays at round-off.
 
 #include <array>
+#include <sstream>
 #include <vector>
 
 #include "robotune/clik/clik.hpp"
@@ -47,6 +48,7 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
   table.task_nodes.reserve(table.steps + 1);
   table.substeps.reserve(table.steps + 4 * path.breakpoints().size());
   int node = 0;
+  if (table.steps > 20000000) throw Error("clik setpoints: more than 2e7 steps");
   integrate_clik(
       model, path, settings, q0, duration,
       [&](int k, const ClikSample<N>& s, bool) {
@@ -58,8 +60,14 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
       [&](double t, double h, const std::array<JointSetpoint<N>, 4>& stages) {
         table.substeps.push_back({t, h, node, stages});
       });
-  if (static_cast<int>(table.nodes.size()) != table.steps + 1)
-    throw Error("clik setpoints: the CLIK diverged before the end of the run");
+  if (static_cast<int>(table.nodes.size()) != table.steps + 1) {
+    std::ostringstream s;
+    s << "the second-order CLIK that makes the setpoints diverged at t = "
+      << (table.nodes.size() > 0 ? (table.nodes.size() - 1) * step : 0.0) << " s with the step "
+      << step << " s (simulation.step) and K_P = " << settings.kp.maxCoeff() << ", K_D = "
+      << settings.kd.maxCoeff() << " (clik.kp, clik.kd): RK4 needs step * sqrt(K_P) well below 2";
+    throw NumericalFailure(s.str());
+  }
   return table;
 }
 
