@@ -86,6 +86,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/robotuneConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/robotuneConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
 
+option(ROBOTUNE_FUZZ "Build only the libFuzzer targets (clang)" OFF)
+if(ROBOTUNE_FUZZ)
+  include(fuzz/fuzz.cmake)
+  return()
+endif()
+
 if(ROBOTUNE_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

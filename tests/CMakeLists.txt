@@ -18,7 +18,7 @@ endfunction()
 robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
 robotune_test(test_trajectory test_trajectory.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp
-              test_cli_report.cpp)
+              test_cli_report.cpp test_cli_bad_inputs.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)

@@ -165,6 +165,32 @@ TEST(TrajectoryErrors, NamesTheWaypointAndLine) {
   EXPECT_NE(msg.find("unreachable"), std::string::npos) << msg;
 }
 
+// Joint space: the same timing law per joint; point to point, each joint starts with its
+// own a_i = 4 k L_i / T² and arrives at T; via points join continuously.
+TEST(JointPath, PointToPointAndViaPointsFollowTheTimingLawPerJoint) {
+  const Vec4 a(0.1, -1.2, 0.4, 0.0), b(0.6, -0.4, 0.7, 2.0), c(0.2, -0.8, 0.5, -1.0);
+  const ViaPointPath<4> p2p({a, b}, {0.0, 2.0}, {}, 1.25);
+  for (int i = 0; i < 4; ++i) {
+    const double L = std::abs(b(i) - a(i)), sign = b(i) > a(i) ? 1 : -1;
+    EXPECT_NEAR(p2p.evaluate(1e-6).acceleration(i), sign * 4 * 1.25 * L / 4.0, 1e-12);
+  }
+  EXPECT_LT((p2p.evaluate(2.0).position - b).norm(), 1e-15);
+  const ViaPointPath<4> via({a, b, c}, {0.0, 2.0, 3.5}, {0.3}, 1.25);
+  EXPECT_NEAR(via.arrival_time(), 3.2, 1e-15);
+  for (double t : {via.segment_start(2), via.segment_end(1)}) {
+    EXPECT_LT((via.evaluate(t - 1e-9).position - via.evaluate(t + 1e-9).position).norm(), 1e-8);
+    EXPECT_LT((via.evaluate(t - 1e-9).velocity - via.evaluate(t + 1e-9).velocity).norm(), 1e-7);
+  }
+  // Through a problem file: a joint-space trajectory section plans and simulates.
+  Problem problem = seed_problem();
+  problem.trajectory.space = "joint";
+  problem.trajectory.joint_waypoints = {a, b, c};
+  problem.trajectory.joint_times = {0.0, 2.0, 3.5};
+  EXPECT_EQ(plan_problem(problem).samples.size(), 4001u);
+  problem.trajectory.joint_waypoints[1](2) = 1.2;  // d3 above its limit
+  EXPECT_THROW(plan_problem(problem), Error);
+}
+
 TEST(Clik, SecondOrderFollowsTheSeedPath) {
   const Problem problem = seed_problem();
   const ClikResult<4> r = run_problem_clik(problem, clik_settings(problem.clik));

@@ -77,6 +77,22 @@ TEST(TuningObjective, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ((one.gradient - two.gradient).norm(), 0.0);
 }
 
+TEST(TuningObjective, OneFailingScenarioDoesNotStopTheOthers) {
+  Problem p = small_problem(true);
+  p.simulation.saturate = false;
+  // The third plant is 50 times lighter than the model: the 500 Hz loop sees 50 times its
+  // gains and diverges.
+  p.tuning.scenarios = {{5.0, 1.0, 1}, {2.0, 1.0, 2}, {0.1, 0.02, 3}};
+  TuningObjective objective(p);
+  const TuningEvaluationResult r = objective.evaluate_gains(objective.space().baseline());
+  ASSERT_EQ(r.scenario_costs.size(), 3u);
+  EXPECT_EQ(r.failed, 1);
+  EXPECT_NE(r.note.find("diverged"), std::string::npos) << r.note;
+  EXPECT_GT(r.scenario_costs[2], 50 * r.scenario_costs[0]);
+  EXPECT_LT(r.scenario_costs[0], 1e-2);
+  EXPECT_LT(r.scenario_costs[1], 1e-2);
+}
+
 TEST(TuningObjective, DivergingCandidateGetsAFinitePenaltyAndANote) {
   Problem p = small_problem(true);
   p.simulation.saturate = false;  // saturation would bound the runaway

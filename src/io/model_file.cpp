@@ -18,7 +18,12 @@ ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>
                 "exact, or a model file written by 'robotune identify')");
   std::ostringstream buf;
   buf << in.rdbuf();
-  const YamlReader root = YamlReader::parse(buf.str(), path);
+  return with_yaml_errors(path, [&] { return parse_model(buf.str(), path, limits); });
+}
+
+ScaraModel<double> parse_model(const std::string& text, const std::string& path,
+                               const JointLimits<4>& limits) {
+  const YamlReader root = YamlReader::parse(text, path);
   root.check_keys({"robot", "kinematics", "g0", "base_parameters", "standard_deviations",
                    "source"});
   root.choice_or("robot", "scara", {"scara"});

@@ -176,7 +176,13 @@ bool YamlReader::has(const std::string& key) const {
 void YamlReader::check_keys(const std::vector<std::string>& allowed) const {
   std::vector<std::pair<std::string, int>> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    if (!it->first.IsScalar()) {
+      std::ostringstream s;
+      s << location(it->first) << ": " << (path_.empty() ? "the document" : path_)
+        << ": keys must be plain names, not lists or mappings";
+      throw Error(s.str());
+    }
+    const std::string key = it->first.Scalar();
     for (const auto& [k, line] : seen)
       if (k == key) {
         std::ostringstream s;

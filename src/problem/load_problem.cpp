@@ -398,7 +398,7 @@ YamlReader resolve_extends(const YamlReader& root, const std::string& source, in
 }  // namespace
 
 Problem parse_problem(std::string_view text, const std::string& source) {
-  return parse_problem_at_depth(text, source, 0);
+  return with_yaml_errors(source, [&] { return parse_problem_at_depth(text, source, 0); });
 }
 
 namespace {

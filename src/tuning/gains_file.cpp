@@ -14,7 +14,11 @@ GainsFile load_gains_file(const std::string& path) {
   if (!in) throw Error(path + ": cannot open the gains file");
   std::ostringstream buf;
   buf << in.rdbuf();
-  const YamlReader root = YamlReader::parse(buf.str(), path);
+  return with_yaml_errors(path, [&] { return parse_gains(buf.str(), path); });
+}
+
+GainsFile parse_gains(const std::string& text, const std::string& path) {
+  const YamlReader root = YamlReader::parse(text, path);
   root.check_keys({"problem", "controller", "optimizer", "baseline_cost", "tuned_cost", "gains"});
   GainsFile f;
   f.problem = root.string_or("problem", f.problem);

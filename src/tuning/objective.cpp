@@ -73,10 +73,25 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
     sc.settings.seed = s.noise_seed;
     scenarios_.push_back(sc);
   }
+  // The failure penalty is 100 times the mean cost of the baseline's scenarios that run
+  // to the end; the baseline must have at least one.
+  std::vector<double> costs;
+  std::vector<Vector<double, 4>> peaks;
+  std::vector<int> failed;
+  std::vector<std::string> notes;
+  run_scenarios<double>(space_->baseline(), costs, peaks, failed, notes);
+  double sum = 0.0;
+  int ok = 0;
+  for (std::size_t s = 0; s < costs.size(); ++s)
+    if (!failed[s]) {
+      sum += costs[s];
+      ++ok;
+    }
+  if (ok == 0)
+    throw NumericalFailure("tuning: no scenario runs to the end with the baseline gains (" +
+                           notes.front() + "); start from gains that do");
+  failure_cost_ = 100.0 * std::max(sum / ok, 1e-12);
   const TuningEvaluationResult b = evaluate_gains(space_->baseline());
-  if (!std::isfinite(b.cost) || b.failed > 0)
-    throw NumericalFailure("tuning: the baseline gains do not give a finite cost (" + b.note +
-                           "); start from gains whose simulation runs to the end");
   baseline_cost_ = b.cost > 0 ? b.cost : 1.0;
   reset();
 }
@@ -119,7 +134,7 @@ void TuningObjective::run_scenarios(const ControllerGains<Scalar, 4>& gains,
       failed[s] = 1;
       notes[s] = r.message.empty() ? "non-finite cost" : r.message;
       const double so_far = std::isfinite(value_of(r.metrics.cost)) ? value_of(r.metrics.cost) : 0.0;
-      costs[s] = Scalar(100.0 * baseline_cost_ + so_far);
+      costs[s] = Scalar(failure_cost_ + so_far);
       peaks[s] = Vector<Scalar, 4>::Zero();
     }
   };

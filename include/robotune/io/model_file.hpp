@@ -16,6 +16,10 @@
 
 namespace robotune {
 
+//! Parses model-file text; `path` names it in errors.
+ScaraModel<double> parse_model(const std::string& text, const std::string& path,
+                               const JointLimits<4>& limits);
+
 //! Loads a model file; errors name the file, line and key.
 ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>& limits);
 

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robotune/error.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
@@ -19,6 +20,18 @@ bool parse_number(const std::string& text, double& value);
 std::size_t edit_distance(const std::string& a, const std::string& b);
 //! The closest of `candidates` to `word`, or "" when none is close.
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+//! Runs `f`, turning any yaml-cpp exception it lets through into a robotune::Error that
+//! names the file and the line.
+template <class F>
+auto with_yaml_errors(const std::string& file, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const YAML::Exception& e) {
+    throw Error(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                ": malformed YAML: " + e.msg);
+  }
+}
 
 //! A YAML mapping node with its dotted key path, for error messages.
 class YamlReader {

@@ -24,6 +24,8 @@ struct GainsFile {
 };
 
 GainsFile load_gains_file(const std::string& path);
+//! Parses gains-file text; `path` names it in errors.
+GainsFile parse_gains(const std::string& text, const std::string& path);
 void write_gains_file(const std::string& path, const GainsFile& file);
 
 }  // namespace robotune

@@ -10,7 +10,8 @@
 //! per scenario, in double, or with ceres::Jet for the exact gradient (forward-mode
 //! automatic differentiation through the whole simulation). A scenario whose simulation
 //! fails (diverges, leaves the joint limits when asked to stop) costs a finite penalty,
-//! 100 J(baseline) + the cost so far, and is noted.
+//! 100 times the baseline's mean scenario cost plus its cost so far, and is noted; the
+//! other scenarios of the evaluation run as usual.
 
 #include <atomic>
 #include <functional>
@@ -118,6 +119,7 @@ class TuningObjective {
   bool exact_gradient_ = true;
   int threads_ = 1;
   double baseline_cost_ = 1.0;
+  double failure_cost_ = 1.0;  //!< cost of a scenario whose simulation fails
 
   int simulations_ = 0, gradient_evaluations_ = 0, failed_evaluations_ = 0;
   std::string first_failure_;
