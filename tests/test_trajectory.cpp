@@ -234,6 +234,26 @@ TEST(Clik, PerturbedStartConvergesAtTheRateOfItsGains) {
   }
 }
 
+// Near the elbow singularity (s2 → 0 as the arm stretches) the damped least-squares
+// inverse takes over and keeps the joint velocities bounded.
+TEST(Clik, DampedLeastSquaresNearTheStretchedArm) {
+  const Problem problem = seed_problem();
+  const ScaraModel<double> model = nominal_model(problem);
+  const Vec4 a(0.0, -0.8, 0.5, 0.0), b(0.0, -0.9995, 0.5, 0.0);  // radius 0.9995 m of 1 m
+  const ViaPointPath<4> path({a, b}, {0.0, 1.0}, {}, 1.25);
+  ClikSettings<4> s = clik_settings(problem.clik);
+  s.singularity_threshold = 0.1;
+  const Vec4 q0 = inverse_kinematics(model, a).solutions[0];
+  const ClikResult<4> r = run_clik(model, path, s, q0, 1.5, 1e-3);
+  EXPECT_TRUE(r.finite);
+  EXPECT_GT(r.damped_steps, 0);
+  EXPECT_LT(std::abs(std::sin(r.samples.back().q(1))), 0.1);
+  double peak = 0;
+  for (const auto& sample : r.samples) peak = std::max(peak, sample.qd.cwiseAbs().maxCoeff());
+  EXPECT_LT(peak, 5.0);  // rad/s: bounded through the near-singular stretch
+  EXPECT_LT(r.samples.back().e.head<2>().norm(), 1e-3);
+}
+
 TEST(Clik, TransposeMethodConvergesOnAReachableTarget) {
   const Problem problem = seed_problem();
   const ScaraModel<double> model = nominal_model(problem);

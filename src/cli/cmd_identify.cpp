@@ -47,8 +47,7 @@ int run_identify(const IdentifyOptions& o) {
   nlohmann::json j;
   if (o.plot) {
     std::vector<std::string> figures;
-    for (const Figure& f : plot_identification(o.out, report, report.validation))
-      figures.insert(figures.end(), f.files.begin(), f.files.end());
+    figures = figure_files(plot_identification(o.out, report, report.validation));
     j["figures"] = figures;
   }
   j["samples"] = report.samples;

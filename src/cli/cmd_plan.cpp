@@ -27,7 +27,7 @@ void run_plan(const PlanOptions& o) {
   write_plan_csv(file, plan);
   std::vector<std::string> figures;
   if (o.plot)
-    for (const Figure& f : plot_plan(o.out, plan)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+    figures = figure_files(plot_plan(o.out, plan));
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;
@@ -65,7 +65,7 @@ void run_clik_command(const ClikOptions& o) {
   write_clik_csv(file, result);
   std::vector<std::string> figures;
   if (o.plot)
-    for (const Figure& f : plot_clik(o.out, result)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+    figures = figure_files(plot_clik(o.out, result));
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;

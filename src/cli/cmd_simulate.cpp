@@ -136,7 +136,7 @@ int run_simulate(const SimulateOptions& o) {
     }
     if (o.plot) {
       std::vector<std::string> figures;
-      for (const Figure& f : plot_control(o.out, cases)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+      figures = figure_files(plot_control(o.out, cases));
       j["figures"] = figures;
     }
     if (o.json) print_json(j);
@@ -154,7 +154,7 @@ int run_simulate(const SimulateOptions& o) {
                                          (setup.model_name == "nominal" || setup.model_name == "exact"
                                               ? setup.model_name : std::string("model_file")),
                                      r}};
-    for (const Figure& f : plot_control(o.out, one)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+    figures = figure_files(plot_control(o.out, one));
   }
   if (o.json) {
     nlohmann::json j = metrics_json(r);

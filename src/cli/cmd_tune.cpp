@@ -80,8 +80,9 @@ int run_tune(const TuneOptions& o) {
     j["sweep_file"] = sweep_path;
     if (o.plot) {
       std::vector<std::string> figures;
-      for (const Figure& f : plot_tuning(o.out, {result})) figures.insert(figures.end(), f.files.begin(), f.files.end());
-      for (const Figure& f : plot_sweeps(o.out, sweeps)) figures.insert(figures.end(), f.files.begin(), f.files.end());
+      std::vector<Figure> all = plot_tuning(o.out, {result});
+      for (Figure& f : plot_sweeps(o.out, sweeps)) all.push_back(f);
+      figures = figure_files(all);
       j["figures"] = figures;
     }
   }

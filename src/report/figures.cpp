@@ -35,6 +35,12 @@ std::string q(const std::string& s) { return gnuplot_quote(s); }
 
 }  // namespace
 
+std::vector<std::string> figure_files(const std::vector<Figure>& figures) {
+  std::vector<std::string> out;
+  for (const Figure& f : figures) out.insert(out.end(), f.files.begin(), f.files.end());
+  return out;
+}
+
 std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
   const std::string path = data_file(dir, "plan");
   write_file_atomically(path, [&](std::ostream& out) {

@@ -66,10 +66,10 @@ std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem
                                                           const std::string& source,
                                                           double step, double duration) {
   whole_multiple(duration, step, "simulation.duration");
-  if (duration / step > 2e7) {
+  if (duration / step > 1e6) {
     std::ostringstream s;
     s << "simulation.duration / simulation.step = " << duration / step
-      << " steps; at most 2e7 are allowed";
+      << " steps; at most 1e6 are allowed";
     throw Error(s.str());
   }
   const ScaraModel<double> model = nominal_model(problem);

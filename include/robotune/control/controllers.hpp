@@ -36,6 +36,19 @@ struct ControllerGains {
 
 enum class ControllerType { kPdGravity, kInverseDynamics, kRobust };
 
+//! q̃ = q_d − q and q̃̇ = q̇_d − q̇ of a setpoint against a (Scalar) state.
+template <typename Scalar, int N>
+struct TrackingError {
+  Vector<Scalar, N> e, ed;
+  TrackingError(const JointSetpoint<N>& r, const Vector<Scalar, N>& q, const Vector<Scalar, N>& qd)
+      : e(r.q.template cast<Scalar>() - q), ed(r.qd.template cast<Scalar>() - qd) {}
+  //! y = q̈_d + K_D q̃̇ + K_P q̃.
+  Vector<Scalar, N> outer_loop(const JointSetpoint<N>& r, const Vector<Scalar, N>& kp,
+                               const Vector<Scalar, N>& kd) const {
+    return r.qdd.template cast<Scalar>() + kd.cwiseProduct(ed) + kp.cwiseProduct(e);
+  }
+};
+
 //! "pd-gravity", "inverse-dynamics" or "robust".
 ControllerType parse_controller_type(const std::string& name);
 const char* controller_type_name(ControllerType type);
@@ -48,8 +61,8 @@ class PdGravityController {
   PdGravityController(const Model& model, const ControllerGains<Scalar, N>& gains)
       : model_(model), gains_(gains) {}
   V torque(const JointSetpoint<N>& r, const V& q, const V& qd) const {
-    const V e = r.q.template cast<Scalar>() - q, ed = r.qd.template cast<Scalar>() - qd;
-    return gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed) + model_.gravity_torque(q);
+    const TrackingError<Scalar, N> t(r, q, qd);
+    return gains_.kp.cwiseProduct(t.e) + gains_.kd.cwiseProduct(t.ed) + model_.gravity_torque(q);
   }
 
  private:
@@ -65,10 +78,8 @@ class InverseDynamicsController {
   InverseDynamicsController(const Model& model, const ControllerGains<Scalar, N>& gains)
       : model_(model), gains_(gains) {}
   V torque(const JointSetpoint<N>& r, const V& q, const V& qd) const {
-    const V e = r.q.template cast<Scalar>() - q, ed = r.qd.template cast<Scalar>() - qd;
-    const V y = r.qdd.template cast<Scalar>() + gains_.kd.cwiseProduct(ed) +
-                gains_.kp.cwiseProduct(e);
-    return model_.inverse_dynamics(q, qd, y);
+    const TrackingError<Scalar, N> t(r, q, qd);
+    return model_.inverse_dynamics(q, qd, V(t.outer_loop(r, gains_.kp, gains_.kd)));
   }
 
  private:
@@ -102,10 +113,8 @@ class RobustController {
   }
 
   V torque(const JointSetpoint<N>& r, const V& q, const V& qd) const {
-    const V e = r.q.template cast<Scalar>() - q, ed = r.qd.template cast<Scalar>() - qd;
-    const V y = r.qdd.template cast<Scalar>() + gains_.kd.cwiseProduct(ed) +
-                gains_.kp.cwiseProduct(e) + robust_term(e, ed);
-    return model_.inverse_dynamics(q, qd, y);
+    const TrackingError<Scalar, N> t(r, q, qd);
+    return model_.inverse_dynamics(q, qd, V(t.outer_loop(r, gains_.kp, gains_.kd) + robust_term(t.e, t.ed)));
   }
 
   const V& q12() const { return q12_; }

@@ -22,6 +22,9 @@ struct Figure {
   std::vector<std::string> files;  //!< the PNG and SVG written
 };
 
+//! Every file of `figures`, in order (for JSON summaries).
+std::vector<std::string> figure_files(const std::vector<Figure>& figures);
+
 //! The 3-D path with its waypoints; position and velocity along each axis.
 std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan);
 

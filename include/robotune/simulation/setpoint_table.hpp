@@ -48,7 +48,7 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
   table.task_nodes.reserve(table.steps + 1);
   table.substeps.reserve(table.steps + 4 * path.breakpoints().size());
   int node = 0;
-  if (table.steps > 20000000) throw Error("clik setpoints: more than 2e7 steps");
+  if (table.steps > 1000000) throw Error("clik setpoints: more than 1e6 steps");
   integrate_clik(
       model, path, settings, q0, duration,
       [&](int k, const ClikSample<N>& s, bool) {
