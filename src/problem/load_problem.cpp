@@ -6,6 +6,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/yaml_reader.hpp"
+#include "robotune/step_count.hpp"
 
 namespace robotune {
 namespace detail {
@@ -426,7 +427,6 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   p.has_tuning_section = root.has("tuning");
   // Bounds that keep a run's memory and time finite (samples are stored per step).
   auto limit_steps = [&](const char* section, const char* key, double duration, double step) {
-    constexpr double kMaxSteps = 1e6;
     if (duration / step > kMaxSteps) {
       std::ostringstream s;
       s << source << ": " << section << "." << key << " = " << duration << " s at a step of "

@@ -9,6 +9,7 @@
 #include "robotune/io/model_file.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
 #include "robotune/problem/settings.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/simulation/dopri5.hpp"
 #include "robotune/trajectory/problem_path.hpp"
 
@@ -50,7 +51,7 @@ namespace {
 // Steps of `period` as a whole number of grid steps `step`.
 int whole_multiple(double period, double step, const std::string& what) {
   const double r = period / step;
-  const int m = static_cast<int>(std::lround(r));
+  const int m = step_count(period, step, what.c_str());
   if (m < 1 || std::abs(r - m) > 1e-9) {
     std::ostringstream s;
     s << what << " = " << period << " s must be a whole multiple of the simulation step "
@@ -66,12 +67,6 @@ std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem
                                                           const std::string& source,
                                                           double step, double duration) {
   whole_multiple(duration, step, "simulation.duration");
-  if (duration / step > 1e6) {
-    std::ostringstream s;
-    s << "simulation.duration / simulation.step = " << duration / step
-      << " steps; at most 1e6 are allowed";
-    throw Error(s.str());
-  }
   const ScaraModel<double> model = nominal_model(problem);
   if (problem.trajectory.space == "joint") {
     const ViaPointPath<4> path = joint_path(problem);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "robotune/io/csv.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/trajectory/problem_path.hpp"
 
 namespace robotune {
@@ -20,7 +21,7 @@ std::string PlanReport::brief_report() const {
 PlanReport plan_problem(const Problem& problem) {
   const TrajectorySection& tr = problem.trajectory;
   const ScaraModel<double> model = nominal_model(problem);
-  const int n = static_cast<int>(std::lround(tr.duration / tr.sample_step));
+  const int n = step_count(tr.duration, tr.sample_step, "trajectory.duration / sample_step");
   PlanReport report;
   report.times.reserve(n + 1);
   report.samples.reserve(n + 1);

@@ -25,6 +25,7 @@
 
 #include "robotune/clik/ik_setpoints.hpp"
 #include "robotune/error.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
 #include "robotune/types.hpp"
 
@@ -182,7 +183,7 @@ void integrate_clik(const Model& model, const Path& path,
     throw Error("clik: order must be 1 or 2, got " + std::to_string(settings.order));
   if (!(settings.step > 0.0)) throw Error("clik: step must be > 0");
   const double h = settings.step;
-  const int steps = static_cast<int>(std::lround(duration / h));
+  const int steps = step_count(duration, h, "clik");
   bool damped = false;
 
   auto rate = [&](double t, const V& q, const V& qd, V* e_out, V* edot_out) -> V {
@@ -283,7 +284,7 @@ ClikResult<Model::kDof> run_clik(const Model& model, const Path& path,
   constexpr int N = Model::kDof;
   using V = Vector<double, N>;
   const double ratio = output_step / settings.step;
-  const int stride = static_cast<int>(std::lround(ratio));
+  const int stride = step_count(output_step, settings.step, "clik output step");
   if (stride < 1 || std::abs(ratio - stride) > 1e-9)
     throw Error("clik: the output step must be a whole multiple of the CLIK step");
   ClikResult<N> result;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "robotune/simulation/simulator.hpp"
+#include "robotune/step_count.hpp"
 
 namespace robotune {
 
@@ -37,7 +38,7 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
   constexpr int N = Plant::kDof;
   using V = Vector<double, N>;
   using Y = Vector<double, 4 * N>;  // [q, q̇, q_d, q̇_d]
-  const int steps = static_cast<int>(std::lround(duration / step));
+  const int steps = step_count(duration, step, "dopri5 simulation");
   SimulationResult<double, N> result;
   RunRecorder<Plant, double, N> recorder(plant, settings, step, steps, result);
   MeasurementNoise<N> noise(settings.noise_q, settings.noise_qd, settings.seed);

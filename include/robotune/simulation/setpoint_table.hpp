@@ -11,6 +11,7 @@
 
 #include "robotune/clik/clik.hpp"
 #include "robotune/clik/ik_setpoints.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
 
 namespace robotune {
@@ -43,12 +44,11 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
   settings.step = step;
   SetpointTable<N> table;
   table.step = step;
-  table.steps = static_cast<int>(std::lround(duration / step));
+  table.steps = step_count(duration, step, "clik setpoints");
   table.nodes.reserve(table.steps + 1);
   table.task_nodes.reserve(table.steps + 1);
   table.substeps.reserve(table.steps + 4 * path.breakpoints().size());
   int node = 0;
-  if (table.steps > 1000000) throw Error("clik setpoints: more than 1e6 steps");
   integrate_clik(
       model, path, settings, q0, duration,
       [&](int k, const ClikSample<N>& s, bool) {
@@ -78,7 +78,7 @@ SetpointTable<N> timed_setpoint_table(const std::vector<double>& breakpoints, do
                                       double step, At&& at) {
   SetpointTable<N> table;
   table.step = step;
-  table.steps = static_cast<int>(std::lround(duration / step));
+  table.steps = step_count(duration, step, "setpoints");
   table.nodes.reserve(table.steps + 1);
   for (int k = 0; k <= table.steps; ++k) table.nodes.push_back(at(k * step));
   for_each_substep(breakpoints, table.steps, step, [&](int k, double t, double h) {
