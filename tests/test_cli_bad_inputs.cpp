@@ -100,6 +100,10 @@ TEST(BadInputs, DataLogs) {
   const std::string col = write_temp("col.csv", "t,q1,q2,q3,tau1,tau2,tau3,tau4\n0,1,2,3,4,5,6,7\n");
   const std::string time = write_temp("time.csv", header + rows + "0.05,0.1,-1,0.5,0,1,2,-140,0.1\n");
   const std::string junk = write_temp("junk.csv", std::string("\0\x01\x02\xff", 4));
+  std::string still_rows;  // 2 s without motion: enough samples, nothing excited
+  for (int k = 0; k < 2000; ++k) still_rows += std::to_string(0.001 * k) + ",0.1,-1,0.5,0,1,2,-140,0.1\n";
+  const std::string still = write_temp("still.csv", header + still_rows);
+  const std::string twice = write_temp("twice.csv", "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4,q1\n0,0,0,0,0,0,0,0,0,0\n");
   for (const BadInput& c : std::vector<BadInput>{
            {"log_nan", "identify --data " + nan + " --out {out}", "column 'q2'"},
            {"log_few", "identify --data " + few + " --out {out}", "too few"},
@@ -107,6 +111,8 @@ TEST(BadInputs, DataLogs) {
            {"log_time", "identify --data " + time + " --out {out}", "time must increase"},
            {"log_junk", "identify --data " + junk + " --out {out}", "junk.csv"},
            {"log_missing", "identify --data /nonexistent.csv --out {out}", "cannot open"},
+           {"log_still", "identify --data " + still + " --out {out}", "do not excite"},
+           {"log_twice", "identify --data " + twice + " --out {out}", "appears twice"},
            {"model_missing", "model --q 0,0,0.5,0 --model /nonexistent.yaml", "cannot open"},
            {"gains_missing", "simulate --gains /nonexistent.yaml --out {out}", "cannot open"},
        })

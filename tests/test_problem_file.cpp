@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "robotune/error.hpp"
+#include "robotune/io/yaml_reader.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/text_edit.hpp"
 
@@ -127,6 +128,20 @@ TEST(ProblemFile, SyntaxErrorEmptyAndNonFinite) {
             std::string::npos);
   EXPECT_NE(parse_error(replace_once(seed_text(), "ml1: 25.0", "ml1: 1e999")).find("finite"),
             std::string::npos);
+}
+
+TEST(ProblemFile, ExpressionsOfPiAndTheirDepthLimit) {
+  double v = 0;
+  EXPECT_TRUE(parse_number("-pi/2", v));
+  EXPECT_DOUBLE_EQ(v, -M_PI / 2);
+  EXPECT_TRUE(parse_number("2*(pi - 1)", v));
+  EXPECT_DOUBLE_EQ(v, 2 * (M_PI - 1));
+  EXPECT_FALSE(parse_number("pi pi", v));
+  EXPECT_FALSE(parse_number(std::string(100000, '(') + "1", v));  // no stack exhaustion
+  EXPECT_FALSE(parse_number(std::string(100000, '-') + "1", v));
+  const std::string msg =
+      parse_error(replace_once(seed_text(), "ml1: 25.0", "ml1: " + std::string(5000, '(') + "1"));
+  EXPECT_NE(msg.find("expected a number"), std::string::npos) << msg.substr(0, 200);
 }
 
 TEST(ProblemFile, MissingFileIsAnError) {

@@ -268,11 +268,17 @@ TEST_F(ScaraModelTest, JetInstantiationGivesDerivativesThatMatchFiniteDifference
       EXPECT_NEAR(x(i).v(k), dx(i), 1e-8);
     }
   }
-  // Forward dynamics through the Jet Cholesky solve.
-  const Vector<Jet, 4> qddj = model.forward_dynamics(qj, qd.cast<Jet>().eval(),
-                                                     model.inverse_dynamics(q, qd, qdd)
-                                                         .cast<Jet>().eval());
+  // Forward dynamics through the structured solve: value and ∂q̈/∂q by differences.
+  const Vec4 tau0 = model.inverse_dynamics(q, qd, qdd);
+  const Vector<Jet, 4> qddj = model.forward_dynamics(qj, qd.cast<Jet>().eval(), tau0.cast<Jet>().eval());
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(qddj(i).a, qdd(i), 1e-10);
+  for (int k = 0; k < 4; ++k) {
+    Vec4 e = Vec4::Zero();
+    e(k) = h;
+    const Vec4 d = (model.forward_dynamics(Vec4(q + e), qd, tau0) -
+                    model.forward_dynamics(Vec4(q - e), qd, tau0)) / (2 * h);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(qddj(i).v(k), d(i), 1e-6 * (1 + std::abs(d(i))));
+  }
   // A whole model instantiated on Jet (its parameters are Jets too).
   const ScaraModel<Jet> jm = model.cast<Jet>();
   const Vector<Jet, 4> tau2 = jm.inverse_dynamics(qj, qd.cast<Jet>().eval(),
@@ -289,6 +295,13 @@ TEST_F(ScaraModelTest, BaseParametersOfTheSeed) {
   EXPECT_NEAR(pi(4), 15 + 2500 * 0.01, 1e-12);
   EXPECT_NEAR(pi(8), 1 + 400 * 0.005, 1e-14);
   EXPECT_NEAR(pi(11), 2500 * 0.01, 1e-12);
+  // π1 = Il1+Il2+Il4 + Im1 kr1² + Im2+Im3+Im4 + ml1 l1² + ml2 (a1²+l2²) + m34 (a1²+a2²)
+  EXPECT_NEAR(pi(0), 5 + 5 + 1 + 1e-4 + 1e-4 + 0.01 + 0.005 + 25 * 0.0625 + 25 * 0.3125 + 15 * 0.5, 1e-12);
+  // π3 = Il2+Il4 + Im2 kr2 + Im3+Im4 + ml2 l2² + m34 a2², π4 the same with Im2 kr2²
+  EXPECT_NEAR(pi(2), 5 + 1 + 1e-4 + 0.01 + 0.005 + 25 * 0.0625 + 15 * 0.25, 1e-12);
+  EXPECT_NEAR(pi(3), pi(2), 1e-15);  // kr2 = 1
+  EXPECT_NEAR(pi(6), 50 * 0.01, 1e-15);     // kr3 Im3
+  EXPECT_NEAR(pi(7), 1 + 20 * 0.005, 1e-15);  // Il4 + kr4 Im4
 }
 
 }  // namespace

@@ -84,10 +84,15 @@ TEST_F(SeedPathTest, MatchesAnIndependentImplementationOfTheSpec) {
 }
 
 TEST_F(SeedPathTest, ContinuousAtJoinsAndAccelerationBounded) {
+  // At most two segments overlap (each starts after the one two back has ended), so |ẍ|
+  // is bounded by the largest sum of two adjacent segments' accelerations a_j = 5 L_j/T_j².
+  auto accel = [&](int j) {
+    return 5.0 / std::pow(path.times()[j] - path.times()[j - 1], 2) *
+           (path.points()[j] - path.points()[j - 1]).norm();
+  };
   double bound = 0;
   for (int j = 1; j <= path.segment_count(); ++j)
-    bound += 5.0 / std::pow(path.times()[j] - path.times()[j - 1], 2) *
-             (path.points()[j] - path.points()[j - 1]).norm();
+    bound = std::max(bound, accel(j) + (j > 1 ? accel(j - 1) : 0.0));
   for (int j = 1; j <= path.segment_count(); ++j) {
     for (double tj : {path.segment_start(j), path.segment_end(j)}) {
       const auto a = path.evaluate(tj - 1e-9), b = path.evaluate(tj + 1e-9);

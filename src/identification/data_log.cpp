@@ -33,7 +33,12 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   if (line.find('\0') != std::string::npos) throw Error(path + ": not a text CSV file");
   const std::vector<std::string> header = split(line);
   std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (col.count(header[i]))
+      throw Error(path + ":1: column '" + header[i] + "' appears twice (columns " +
+                  std::to_string(col[header[i]] + 1) + " and " + std::to_string(i + 1) + ")");
+    col[header[i]] = i;
+  }
   auto require = [&](const std::string& name) {
     if (!col.count(name))
       throw Error(path + ":1: missing column '" + name +
@@ -143,7 +148,8 @@ std::vector<double> zero_phase_lowpass(const std::vector<double>& x, double cuto
   const double b0 = (1.0 - cw) / 2.0 / a0, b1 = (1.0 - cw) / a0, b2 = b0;
   const double a1 = -2.0 * cw / a0, a2 = (1.0 - alpha) / a0;
   // Odd reflection padding keeps the ends free of start-up transients.
-  const std::size_t pad = std::min<std::size_t>(n - 1, static_cast<std::size_t>(3.0 * rate / cutoff) + 6);
+  const double pad_samples = std::min(static_cast<double>(n - 1), 3.0 * rate / cutoff + 6.0);
+  const std::size_t pad = static_cast<std::size_t>(pad_samples);
   std::vector<double> y(n + 2 * pad);
   for (std::size_t i = 0; i < pad; ++i) {
     y[i] = 2.0 * x[0] - x[pad - i];
@@ -178,6 +184,8 @@ void estimate_derivatives(IdentificationData& data, double cutoff) {
       throw Error("estimate_derivatives: the time step must be uniform (row " +
                   std::to_string(k + 2) + ")");
   const double rate = 1.0 / h;
+  if (!std::isfinite(rate) || !(cutoff > 0.0) || !std::isfinite(cutoff))
+    throw Error("estimate_derivatives: the time step and the filter cutoff must be finite and > 0");
   std::vector<double> ch(n);
   data.qd.assign(n, Vector<double, 4>::Zero());
   data.qdd.assign(n, Vector<double, 4>::Zero());
@@ -198,7 +206,8 @@ void estimate_derivatives(IdentificationData& data, double cutoff) {
   data.has_derivatives = true;
   // The filter's edges (about two time constants, 2 / cutoff) carry the reflection's
   // curvature error into q̈: drop them.
-  const std::size_t trim = std::min((n - 5) / 2, static_cast<std::size_t>(std::ceil(2.0 * rate / cutoff)));
+  const std::size_t trim = static_cast<std::size_t>(
+      std::min(static_cast<double>((n - 5) / 2), std::ceil(2.0 * rate / cutoff)));
   auto cut = [&](auto& v) {
     v.erase(v.end() - static_cast<std::ptrdiff_t>(trim), v.end());
     v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(trim));

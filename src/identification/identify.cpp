@@ -109,6 +109,13 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
   }
   report.samples = report.data.size();
   report.baseline = estimate_least_squares(kinematics, report.data, settings);
+  if (!report.baseline.success) {
+    const std::string why = "the data do not excite every base parameter (" +
+                            report.baseline.message + "): record a motion of every joint at "
+                            "varying speeds and accelerations";
+    if (data_path.empty()) throw NumericalFailure("identification: " + why);
+    throw Error(data_path + ": " + why);
+  }
   report.estimate = estimate_ceres(kinematics, report.data, settings);
   if (!report.estimate.success)
     throw NumericalFailure("identification: Ceres failed: " + report.estimate.message);

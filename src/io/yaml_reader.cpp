@@ -52,6 +52,11 @@ class Arithmetic {
   bool factor(double& v) {
     skip();
     if (i_ >= s_.size()) return false;
+    if (++depth_ > kMaxDepth) return false;  // no stack exhaustion on "((((…" or "----…"
+    struct Leave {
+      int& d;
+      ~Leave() { --d; }
+    } leave{depth_};
     if (s_[i_] == '-' || s_[i_] == '+') {
       const bool neg = s_[i_++] == '-';
       if (!factor(v)) return false;
@@ -80,8 +85,10 @@ class Arithmetic {
     return true;
   }
 
+  static constexpr int kMaxDepth = 64;
   const std::string& s_;
   std::size_t i_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -246,7 +246,7 @@ void read_identification(const YamlReader& r, IdentificationSection& s) {
   s.loss_scale = r.number_or("loss_scale", s.loss_scale);
   r.require_min("loss_scale", s.loss_scale, 0.0, true);
   s.filter_cutoff = r.number_or("filter_cutoff", s.filter_cutoff);
-  r.require_min("filter_cutoff", s.filter_cutoff, 0.0, true);
+  r.require_min("filter_cutoff", s.filter_cutoff, 0.01, false);
   s.physically_consistent = r.boolean_or("physically_consistent", s.physically_consistent);
 }
 
@@ -271,7 +271,8 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       g.log_scale = f.boolean_or("log_scale", true);
       if (g.lower >= g.upper) f.fail("lower", "must be below upper");
       if (g.log_scale && g.lower <= 0.0) f.fail("lower", "must be > 0 on a log scale");
-      if (g.lower < 0.0) f.fail("lower", "gains must be >= 0");
+      if (g.lower < 0.0 || (g.lower == 0.0 && g.name != "rho"))
+        f.fail("lower", g.name == "rho" ? "must be >= 0" : "must be > 0 (a zero gain is singular)");
       t.free.push_back(g);
     }
   }

@@ -224,7 +224,10 @@ void integrate_clik(const Model& model, const Path& path,
   V q = q0, qd = V::Zero();
   int node = 0;
   damped = false;
-  if (!on_node(0, node_sample(0, q, qd), damped)) return;
+  {
+    const ClikSample<N> first = node_sample(0, q, qd);  // sets `damped`: evaluate it first
+    if (!on_node(0, first, damped)) return;
+  }
   std::array<JointSetpoint<N>, 4> stages;
   bool damped_step = false;
   for_each_substep(path.breakpoints(), steps, h, [&](int k, double t, double dt) {
@@ -264,12 +267,12 @@ void integrate_clik(const Model& model, const Path& path,
     damped_step = damped_step || damped;
     on_substep(t, dt, stages);
     if (t + dt >= (k + 1) * h - 1e-9 * h) {  // the substep that closes grid step k
+      const bool finite = q.allFinite() && qd.allFinite();
+      ClikSample<N> sample;
+      if (finite) sample = node_sample(k + 1, q, qd);  // before reading `damped`
       damped = damped_step;
       damped_step = false;
-      if (!q.allFinite() || !qd.allFinite() || !on_node(k + 1, node_sample(k + 1, q, qd), damped))
-        node = -1;
-      else
-        node = k + 1;
+      node = finite && on_node(k + 1, sample, damped) ? k + 1 : -1;
     }
   });
 }

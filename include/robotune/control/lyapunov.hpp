@@ -15,8 +15,8 @@ Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& H, const Eigen::MatrixXd& 
 double lyapunov_residual(const Eigen::MatrixXd& H, const Eigen::MatrixXd& Q,
                          const Eigen::MatrixXd& P);
 
-//! The blocks Q21 = Q22-row coefficients of one joint of the decoupled robust-control
-//! Lyapunov problem: with H_i = [0 1; −kp −kd] and P_i = p I₂, the 2×2 solution is
+//! One joint's 2×2 block of the decoupled robust-control Lyapunov problem: with
+//! H_i = [0 1; −kp −kd] and P_i = p I₂, the solution Q_i = [q11 q12; q12 q22] is
 //!   q12 = p / (2 kp),  q22 = (p + 2 q12) / (2 kd),  q11 = kp q22 + kd q12,
 //! so that z_i = (Dᵀ Q ξ)_i = q12 q̃_i + q22 q̃̇_i. Templated for ceres::Jet gains.
 template <typename Scalar>

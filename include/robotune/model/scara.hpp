@@ -191,7 +191,7 @@ class ScaraModel {
     return Jd;
   }
 
-  //! sin θ2: J_A is singular where it vanishes (arm stretched or folded); det J_A = a1 a2 s2.
+  //! det J_A = −a1 a2 sin θ2: J_A is singular where it vanishes (arm stretched or folded).
   template <typename T>
   T jacobian_determinant(const Vector<T, kDof>& q) const {
     using std::sin;

@@ -13,7 +13,9 @@
 //! with W = diag(cost.weights), λ = cost.effort_weight, μ = cost.chattering_weight, τ the
 //! applied (saturated) torque (the effort and chattering terms are dimensionless: τ over
 //! τmax, and chattering in units of τmax per second), and every ∫ the trapezoidal rule
-//! over the nodes. This cost
+//! over the nodes. A run that stops early (diverged, left its limits) keeps the sums over
+//! the nodes it reached, still divided by the full horizon T; its status says it stopped,
+//! and the tuning objective adds its failure penalty to it. This cost
 //! is what gain tuning minimizes. Templated on Scalar so that it carries derivatives.
 
 #include <cmath>

@@ -103,7 +103,7 @@ class RunRecorder {
     }
     if (!finite || largest > s_.divergence_threshold) {
       r_.status = SimulationStatus::kDiverged;
-      r_.end_time = t;  // where the run stopped; the metrics cover [0, t − h]
+      r_.end_time = t;  // where the run stopped; the sums cover the nodes before t
       r_.steps = k;
       std::ostringstream m;
       m << "diverged at t = " << t << " s ("
