@@ -120,26 +120,30 @@ SimulationSetup seed_setup() {
   return make_simulation_setup(p);
 }
 
-void BM_SeedSimulation_robotune(benchmark::State& state) {
-  const SimulationSetup setup = seed_setup();
-  const RobustController<Model, double> ctrl(setup.controller_model, setup.gains);
+// The timed loop shared by the closed-loop benchmarks: one whole run per iteration.
+template <class Plant, class Controller, typename Scalar = double>
+void time_runs(benchmark::State& state, const Plant& plant, const Controller& ctrl,
+               const SimulationSetup& setup) {
+  const Vector<Scalar, 4> q0 = setup.q0.template cast<Scalar>();
+  const Vector<Scalar, 4> qd0 = setup.qd0.template cast<Scalar>();
   for (auto _ : state) {
-    auto r = simulate_rk4<Model, RobustController<Model, double>, double>(
-        setup.plant, ctrl, *setup.setpoints, setup.settings, setup.q0, setup.qd0);
+    auto r = simulate_rk4<Plant, Controller, Scalar>(plant, ctrl, *setup.setpoints,
+                                                     setup.settings, q0, qd0);
     benchmark::DoNotOptimize(r.metrics.cost);
   }
+}
+
+void BM_SeedSimulation_robotune(benchmark::State& state) {
+  const SimulationSetup setup = seed_setup();
+  time_runs(state, setup.plant, RobustController<Model, double>(setup.controller_model, setup.gains),
+            setup);
 }
 
 // The same loop on the rotor-free chain: robotune and KDL side by side.
 void BM_SeedSimulation_robotune_same_chain(benchmark::State& state) {
   const SimulationSetup setup = seed_setup();
   SameChain& c = same_chain();
-  const RobustController<Model, double> ctrl(c.nominal, setup.gains);
-  for (auto _ : state) {
-    auto r = simulate_rk4<Model, RobustController<Model, double>, double>(
-        c.plant, ctrl, *setup.setpoints, setup.settings, setup.q0, setup.qd0);
-    benchmark::DoNotOptimize(r.metrics.cost);
-  }
+  time_runs(state, c.plant, RobustController<Model, double>(c.nominal, setup.gains), setup);
 }
 
 void BM_SeedSimulation_kdl(benchmark::State& state) {
@@ -148,11 +152,7 @@ void BM_SeedSimulation_kdl(benchmark::State& state) {
   const bench::KdlPlant plant(c.plant_chain, c.problem.robot.limits, 9.81);
   const bench::KdlRobustController ctrl(c.nominal_chain, 9.81, setup.gains.kp, setup.gains.kd,
                                         setup.gains.rho, setup.gains.eps);
-  for (auto _ : state) {
-    auto r = simulate_rk4<bench::KdlPlant, bench::KdlRobustController, double>(
-        plant, ctrl, *setup.setpoints, setup.settings, setup.q0, setup.qd0);
-    benchmark::DoNotOptimize(r.metrics.cost);
-  }
+  time_runs(state, plant, ctrl, setup);
 }
 
 // The seed cost and its exact gradient with respect to 10 gains (K_P, K_D per joint, ρ, ε).
@@ -167,13 +167,8 @@ void BM_SeedGradient(benchmark::State& state) {
   g.rho = Jet(setup.gains.rho, 8);
   g.eps = Jet(setup.gains.eps, 9);
   g.p_scale = Jet(1.0);
-  const RobustController<Model, Jet> ctrl(setup.controller_model, g);
-  const Vector<Jet, 4> q0 = setup.q0.cast<Jet>(), qd0 = setup.qd0.cast<Jet>();
-  for (auto _ : state) {
-    auto r = simulate_rk4<Model, RobustController<Model, Jet>, Jet>(setup.plant, ctrl, *setup.setpoints,
-                                                                    setup.settings, q0, qd0);
-    benchmark::DoNotOptimize(r.metrics.cost);
-  }
+  time_runs<Model, RobustController<Model, Jet>, Jet>(
+      state, setup.plant, RobustController<Model, Jet>(setup.controller_model, g), setup);
 }
 
 // Regressor build and QR solve on 4 s of noiseless data (4001 samples).
@@ -234,12 +229,8 @@ void BM_SeedSimulationHorizon(benchmark::State& state) {
   p.simulation.duration = static_cast<double>(state.range(0)) / 1000.0;
   p.trajectory.duration = std::max(p.trajectory.duration, p.simulation.duration);
   const SimulationSetup setup = make_simulation_setup(p);
-  const RobustController<Model, double> ctrl(setup.controller_model, setup.gains);
-  for (auto _ : state) {
-    auto r = simulate_rk4<Model, RobustController<Model, double>, double>(
-        setup.plant, ctrl, *setup.setpoints, setup.settings, setup.q0, setup.qd0);
-    benchmark::DoNotOptimize(r.metrics.cost);
-  }
+  time_runs(state, setup.plant, RobustController<Model, double>(setup.controller_model, setup.gains),
+            setup);
 }
 
 // Growth with the scenario set: one cost evaluation over range(0) scenarios, 2 threads.
