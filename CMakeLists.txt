@@ -43,6 +43,8 @@ add_library(robotune::robotune ALIAS robotune)
 target_include_directories(robotune PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Private headers (the YAML reader) stay out of the installed interface.
+target_include_directories(robotune PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(robotune
   PUBLIC Eigen3::Eigen Ceres::ceres
   PRIVATE yaml-cpp NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads)
@@ -60,6 +62,7 @@ file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})
 set_target_properties(robotune_cli PROPERTIES OUTPUT_NAME robotune)
 target_link_libraries(robotune_cli PRIVATE robotune CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_include_directories(robotune_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(robotune_cli PRIVATE ${ROBOTUNE_WARNINGS})
 # Where `robotune bench` finds its suite when ./problems does not exist.
 target_compile_definitions(robotune_cli PRIVATE

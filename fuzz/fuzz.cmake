@@ -14,7 +14,7 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/model/scara_inverse_kinematics.cpp
   ${PROJECT_SOURCE_DIR}/src/identification/data_log.cpp
   ${SEED_CPP})
-target_include_directories(robotune_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(robotune_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(robotune_fuzz_io PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_options(robotune_fuzz_io PUBLIC ${FUZZ_FLAGS})
 foreach(target fuzz_problem fuzz_csv)

@@ -8,6 +8,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
+#include "robotune/types.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/kdl_scara.hpp"
 
@@ -47,7 +48,7 @@ TEST_P(KdlOracleTest, KinematicsAndDynamicsAgree) {
     EXPECT_NEAR(frame.p.x(), x(0), 1e-12);
     EXPECT_NEAR(frame.p.y(), x(1), 1e-12);
     EXPECT_NEAR(frame.p.z(), x(2), 1e-12);
-    EXPECT_NEAR(std::remainder(yaw - x(3), 2 * M_PI), 0.0, 1e-12);
+    EXPECT_NEAR(std::remainder(yaw - x(3), 2 * kPi), 0.0, 1e-12);
 
     KDL::Jacobian J(4);
     ASSERT_GE(jac.JntToJac(kq, J), 0);

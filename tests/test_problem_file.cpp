@@ -3,8 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include "robotune/types.hpp"
 #include "robotune/error.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/text_edit.hpp"
 
@@ -32,9 +33,9 @@ TEST(ProblemFile, SeedHasTheSpecNumbers) {
   EXPECT_EQ(p.robot.scara.ml1, 25.0);
   EXPECT_EQ(p.robot.scara.kr[2], 50.0);
   EXPECT_EQ(p.robot.scara.Im[3], 0.005);
-  EXPECT_DOUBLE_EQ(p.robot.limits.lower[0], -M_PI / 2);
-  EXPECT_DOUBLE_EQ(p.robot.limits.upper[1], M_PI / 4);
-  EXPECT_DOUBLE_EQ(p.robot.limits.lower[3], -2 * M_PI);
+  EXPECT_DOUBLE_EQ(p.robot.limits.lower[0], -kPi / 2);
+  EXPECT_DOUBLE_EQ(p.robot.limits.upper[1], kPi / 4);
+  EXPECT_DOUBLE_EQ(p.robot.limits.lower[3], -2 * kPi);
   EXPECT_EQ(p.robot.limits.effort[2], 700.0);
   EXPECT_EQ(p.plant_payload, 5.0);
   EXPECT_EQ(p.controller_model_payload, 0.0);
@@ -133,9 +134,9 @@ TEST(ProblemFile, SyntaxErrorEmptyAndNonFinite) {
 TEST(ProblemFile, ExpressionsOfPiAndTheirDepthLimit) {
   double v = 0;
   EXPECT_TRUE(parse_number("-pi/2", v));
-  EXPECT_DOUBLE_EQ(v, -M_PI / 2);
+  EXPECT_DOUBLE_EQ(v, -kPi / 2);
   EXPECT_TRUE(parse_number("2*(pi - 1)", v));
-  EXPECT_DOUBLE_EQ(v, 2 * (M_PI - 1));
+  EXPECT_DOUBLE_EQ(v, 2 * (kPi - 1));
   EXPECT_FALSE(parse_number("pi pi", v));
   EXPECT_FALSE(parse_number(std::string(100000, '(') + "1", v));  // no stack exhaustion
   EXPECT_FALSE(parse_number(std::string(100000, '-') + "1", v));

@@ -8,6 +8,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "robotune/types.hpp"
 #include "robotune/model/scara.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
 #include "robotune/problem/load_problem.hpp"
@@ -127,7 +128,7 @@ TEST_F(ScaraModelTest, InverseKinematicsRoundTripAcrossTheWorkspace) {
     bool found = false;
     for (int s = 0; s < ik.count; ++s) {
       Vec4 dx = model.forward_kinematics(ik.solutions[s]) - x;
-      dx(3) = std::remainder(dx(3), 2 * M_PI);  // θ4 may be shifted by 2π into its limits
+      dx(3) = std::remainder(dx(3), 2 * kPi);  // θ4 may be shifted by 2π into its limits
       EXPECT_LT(dx.norm(), 1e-12);
       for (int i = 0; i < 4; ++i)
         EXPECT_TRUE(problem.robot.limits.contains(i, ik.solutions[s](i), 1e-9));

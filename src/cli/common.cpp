@@ -5,7 +5,7 @@
 #include <unistd.h>
 
 #include "robotune/error.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 #include "robotune/problem/load_problem.hpp"
 
 namespace robotune::cli {

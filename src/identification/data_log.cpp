@@ -1,3 +1,4 @@
+#include "robotune/types.hpp"
 #include "robotune/identification/data_log.hpp"
 
 #include <cmath>
@@ -142,7 +143,7 @@ std::vector<double> zero_phase_lowpass(const std::vector<double>& x, double cuto
   const std::size_t n = x.size();
   if (n < 4) return x;
   // Bilinear-transform Butterworth, 2nd order (RBJ cookbook low-pass with Q = 1/√2).
-  const double w0 = 2.0 * M_PI * std::min(cutoff, 0.45 * rate) / rate;
+  const double w0 = 2.0 * kPi * std::min(cutoff, 0.45 * rate) / rate;
   const double alpha = std::sin(w0) / std::sqrt(2.0), cw = std::cos(w0);
   const double a0 = 1.0 + alpha;
   const double b0 = (1.0 - cw) / 2.0 / a0, b1 = (1.0 - cw) / a0, b2 = b0;

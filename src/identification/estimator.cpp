@@ -1,3 +1,4 @@
+#include "robotune/types.hpp"
 #include "robotune/identification/estimator.hpp"
 
 #include <chrono>
@@ -85,8 +86,8 @@ std::string EstimationResult::brief_report() const {
 bool inertia_positive_definite(const Model& kin, const BaseVector& pi) {
   const Model m(kin.d0(), kin.a1(), kin.a2(), kin.gravity(), pi, kin.joint_limits());
   const auto& lim = kin.joint_limits();
-  const double lo = std::isfinite(lim.lower[1]) ? lim.lower[1] : -M_PI;
-  const double hi = std::isfinite(lim.upper[1]) ? lim.upper[1] : M_PI;
+  const double lo = std::isfinite(lim.lower[1]) ? lim.lower[1] : -kPi;
+  const double hi = std::isfinite(lim.upper[1]) ? lim.upper[1] : kPi;
   for (int k = 0; k <= 64; ++k) {
     const double q2 = lo + (hi - lo) * k / 64.0;
     if (m.inertia_matrix(Vector<double, 4>(0, q2, 0, 0)).llt().info() != Eigen::Success)

@@ -1,3 +1,4 @@
+#include "robotune/types.hpp"
 #include "robotune/identification/excitation.hpp"
 
 #include <cmath>
@@ -19,7 +20,7 @@ FourierExcitation::FourierExcitation(double period, Vector<double, 4> centre,
 PathSample<4> FourierExcitation::evaluate(double t) const {
   PathSample<4> s;
   s.position = centre_;
-  const double w = 2.0 * M_PI / period_;
+  const double w = 2.0 * kPi / period_;
   for (std::size_t l = 0; l < a_.size(); ++l) {
     const double wl = w * static_cast<double>(l + 1);
     const double sn = std::sin(wl * t), cs = std::cos(wl * t);

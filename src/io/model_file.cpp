@@ -1,3 +1,4 @@
+#include "robotune/types.hpp"
 #include "robotune/io/model_file.hpp"
 
 #include <fstream>
@@ -5,7 +6,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace robotune {
 
@@ -41,7 +42,7 @@ ScaraModel<double> parse_model(const std::string& text, const std::string& path,
   for (int i = 0; i < Model::kNumBaseParameters; ++i) pi(i) = bp.number(names[i]);
   const Model model(d0, a1, a2, g0, pi, limits);
   // B̂ must be positive definite for the controller (and for the plant's forward dynamics).
-  for (double q2 : {-M_PI, -M_PI / 2, 0.0, M_PI / 2}) {
+  for (double q2 : {-kPi, -kPi / 2, 0.0, kPi / 2}) {
     const Matrix<double, 4> B = model.inertia_matrix(Vector<double, 4>(0, q2, 0, 0));
     if (B.llt().info() != Eigen::Success) {
       std::ostringstream s;

@@ -1,4 +1,4 @@
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "robotune/types.hpp"
 #include "robotune/error.hpp"
 
 namespace robotune {
@@ -73,7 +74,7 @@ class Arithmetic {
     }
     if (s_.compare(i_, 2, "pi") == 0) {
       i_ += 2;
-      v = M_PI;
+      v = kPi;
       return true;
     }
     const char* begin = s_.c_str() + i_;

@@ -1,3 +1,4 @@
+#include "robotune/types.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
 
 #include <cmath>
@@ -59,12 +60,12 @@ IkResult inverse_kinematics(const ScaraModel<double>& model, const Vector<double
     Vector<double, 4> q;
     q(1) = std::atan2(s2, c2c);
     q(0) = std::atan2(py, px) - std::atan2(a2 * s2, a1 + a2 * c2c);
-    q(0) = std::remainder(q(0), 2.0 * M_PI);
+    q(0) = std::remainder(q(0), 2.0 * kPi);
     q(2) = d3;
     q(3) = phi - q(0) - q(1);
     // θ4 is defined modulo 2π: bring it inside its limits if a multiple does.
     for (int k = 0; k < 3 && !lim.contains(3, q(3), tol); ++k)
-      q(3) += (q(3) > lim.upper[3]) ? -2.0 * M_PI : 2.0 * M_PI;
+      q(3) += (q(3) > lim.upper[3]) ? -2.0 * kPi : 2.0 * kPi;
     const int bad = first_violation(lim, q, tol);
     if (bad < 0) {
       result.solutions[result.count++] = q;

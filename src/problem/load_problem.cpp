@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 #include "robotune/step_count.hpp"
 
 namespace robotune {

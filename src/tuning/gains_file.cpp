@@ -5,7 +5,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace robotune {
 

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
-#include "robotune/io/yaml_reader.hpp"
+#include "io/yaml_reader.hpp"
 
 namespace robotune {
 namespace {

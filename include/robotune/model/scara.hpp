@@ -36,8 +36,8 @@
 namespace robotune {
 
 namespace detail {
-//! sin and cos of one angle: one libm call for double, two for other Scalars (ceres::Jet).
-inline void sin_cos(double x, double* s, double* c) { ::sincos(x, s, c); }
+//! sin and cos of one angle. For double, GCC and Clang fuse the two calls into one
+//! sincos at -O1 and above where the C library has it; ceres::Jet gets two calls.
 template <typename T>
 void sin_cos(const T& x, T* s, T* c) {
   using std::cos;
