@@ -2,6 +2,8 @@
 // truth from noiseless data, consistency between Ceres and QR, robustness to outliers,
 // and clear errors on bad logs.
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 
@@ -51,47 +53,117 @@ TEST(Regressor, ReproducesTheInverseDynamicsForRandomRobots) {
 
 TEST(Excitation, StaysInsideTheJointAndEffortLimits) {
   const Problem p = seed_problem();
-  const Model m = nominal_model(p);
-  const FourierExcitation ex = design_fourier_excitation(m, 4.0, 3, 7, 0.7, 0.6);
+  const Model nominal = nominal_model(p), plant = plant_model(p);
+  const double range_fraction = 0.7, effort_fraction = 0.6;
+  const FourierExcitation ex =
+      design_fourier_excitation(nominal, 4.0, 3, 7, range_fraction, effort_fraction);
   const auto& lim = p.robot.limits;
-  for (int k = 0; k <= 4000; ++k) {
+  Vector<double, 4> peak_nominal = Vector<double, 4>::Zero(), peak_plant = peak_nominal;
+  for (int k = 0; k <= 4000; ++k) {  // 10 times finer than the design's grid
     const PathSample<4> s = ex.evaluate(k * 1e-3);
     for (int i = 0; i < 4; ++i) {
-      EXPECT_TRUE(lim.contains(i, s.position(i))) << i << " " << s.position(i);
+      // Inside the central range_fraction of each joint range. The design measures the
+      // peak on a 400-point grid (spacing T/400); between grid points a peak can rise by
+      // (ω_max T/400)²/8 = (3·2π/4 · 0.01)²/8 ≈ 2.8e-4 relative, hence the 1e-3.
+      const double centre = 0.5 * (lim.lower[i] + lim.upper[i]);
+      EXPECT_LE(std::abs(s.position(i) - centre),
+                0.5 * range_fraction * (lim.upper[i] - lim.lower[i]) * (1 + 1e-3))
+          << i << " " << s.position(i);
     }
-    // Periodic: the series repeats after one period.
-    if (k % 500 == 0)
-      EXPECT_LT((ex.evaluate(k * 1e-3 + 4.0).position - s.position).norm(), 1e-12);
+    peak_nominal = peak_nominal.cwiseMax(
+        nominal.inverse_dynamics(s.position, s.velocity, s.acceleration).cwiseAbs());
+    peak_plant = peak_plant.cwiseMax(
+        plant.inverse_dynamics(s.position, s.velocity, s.acceleration).cwiseAbs());
+  }
+  for (int i = 0; i < 4; ++i) {
+    // The design holds the nominal torque under effort_fraction of τmax on its 400-point
+    // grid; between its points the peak may rise a little (2 % allowed).
+    EXPECT_LE(peak_nominal(i), 1.02 * effort_fraction * lim.effort[i]) << i;
+    // The plant, 5 kg heavier, still needs less than the actuators give.
+    EXPECT_LE(peak_plant(i), lim.effort[i]) << i;
   }
 }
 
-TEST(Identification, NoiselessDataRecoverTheTruth) {
+// The generated log holds q, q̇ and τ only; q̈ comes from central differences of q̇, whose
+// error is h² q⁽⁴⁾/6. Noiseless data therefore recover the truth up to that error, which must
+// fall by 4 when the step halves (second order).
+TEST(Identification, NoiselessDataRecoverTheTruthToSecondOrderInTheStep) {
+  const auto error_at = [](double step, double* validation_rms) {
+    Problem p = quick_problem();
+    p.simulation.step = step;
+    IdentificationSection s = p.identification;
+    s.noise_q.setZero();
+    s.noise_tau.setZero();
+    s.physically_consistent = false;
+    const IdentificationReport r = identify(p, s, "", false);
+    const BaseVector truth = Model::base_parameters(p.robot.scara, p.plant_payload);
+    // Ceres (started at the nominal model) and QR solve the same linear problem.
+    EXPECT_LT(relative_norm(r.estimate.pi, r.baseline.pi, false), 1e-9);
+    *validation_rms = r.validation_rms_torque.maxCoeff();
+    return relative_norm(r.baseline.pi, truth, false);
+  };
+  double rms_coarse = 0.0, rms_fine = 0.0;
+  const double coarse = error_at(1e-3, &rms_coarse), fine = error_at(5e-4, &rms_fine);
+  // Observed 8.3e-6 at h = 1 ms, 2.1e-6 at 0.5 ms (ratio 3.97); the bound leaves a factor 3.
+  EXPECT_LT(coarse, 2.5e-5);
+  // Second order: ratio 4; [3, 5.5] leaves room for the h⁴ term.
+  EXPECT_GT(coarse / fine, 3.0);
+  EXPECT_LT(coarse / fine, 5.5);
+  // The prediction error on the validation run (observed 1.44e-3 and 3.6e-4 N m) falls as h².
+  EXPECT_LT(rms_coarse, 5e-3);
+  EXPECT_GT(rms_coarse / rms_fine, 3.0);
+}
+
+// The same log through the zero-phase filter (the path of noisy encoders) with exact q:
+// the filter and the second differences of q are what limit the accuracy.
+TEST(Identification, FilteredDerivativesOfExactLogRecoverTheTruth) {
   Problem p = quick_problem();
   IdentificationSection s = p.identification;
-  s.noise_q.setZero();
+  s.noise_q = Vec4::Constant(1e-12);  // takes the filter path; negligible noise
   s.noise_tau.setZero();
   s.physically_consistent = false;
   const IdentificationReport r = identify(p, s, "", false);
   const BaseVector truth = Model::base_parameters(p.robot.scara, p.plant_payload);
-  EXPECT_LT(relative_norm(r.baseline.pi, truth, false), 1e-10);
-  EXPECT_LT(relative_norm(r.estimate.pi, truth, false), 1e-10);
-  for (int i = 0; i < Model::kNumBaseParameters; ++i) {  // each to 1e-8 (1e-11 absolute)
-    const double tol = std::max(1e-8 * std::abs(truth(i)), 1e-11);
-    EXPECT_NEAR(r.baseline.pi(i), truth(i), tol) << i;
-    EXPECT_NEAR(r.estimate.pi(i), truth(i), tol) << i;
-  }
-  EXPECT_LT(r.validation_rms_torque.maxCoeff(), 1e-9);
+  // Observed 1.0e-5: the 20 Hz Butterworth passes the excitation's harmonics (≤ 0.75 Hz)
+  // with gain 1/(1+(0.75/20)⁴) ≈ 1 − 2e-6 and filters τ alike; the second difference of q
+  // adds h² q⁽⁴⁾/12. The bound leaves a factor 5.
+  EXPECT_LT(relative_norm(r.baseline.pi, truth, true), 5e-5);
 }
 
 TEST(Identification, CeresMatchesQrOnCleanData) {
   Problem p = quick_problem();
   IdentificationSection s = p.identification;
-  s.noise_q.setZero();  // exact derivatives, noisy torques
+  s.noise_q.setZero();  // exact encoders, noisy torques
   s.physically_consistent = false;
   const IdentificationReport r = identify(p, s, "", false);
+  // Ceres starts at the nominal model (no payload), far from the solution: its cost there
+  // is orders of magnitude above the final one (observed 6e31×: the compressed residual
+  // R π − z vanishes at the solution up to round-off, 7 iterations), so the agreement below
+  // is Ceres' own work, not its starting point.
+  EXPECT_GT(r.estimate.initial_cost, 1e3 * r.estimate.final_cost);
+  EXPECT_GT(r.estimate.iterations, 1);
+  // A linear least-squares problem has one minimiser: both solvers reach it to the
+  // solvers' tolerances (Ceres' are 1e-14 relative; observed 9e-16).
   EXPECT_LT((r.estimate.pi - r.baseline.pi).norm(), 1e-9 * r.baseline.pi.norm());
   for (int i = 0; i < Model::kNumBaseParameters; ++i)
     EXPECT_NEAR(r.estimate.std_dev(i), r.baseline.std_dev(i), 1e-6 * r.baseline.std_dev(i) + 1e-15);
+}
+
+// Spec §8: a model identified from data brings the controllers close to the exact-model
+// result, far from the nominal one. "Close": within 5 % of the nominal model's excess cost
+// over the exact one (observed 8e-6 of it with the seed's noise, for both controllers).
+TEST(Identification, ControlOnTheIdentifiedModelComesCloseToTheExactModel) {
+  const Problem p = seed_problem();
+  const IdentificationReport r = identify(p, p.identification, "", true);
+  ASSERT_EQ(r.closed_loop.size(), 2u);
+  for (const ClosedLoopComparison& c : r.closed_loop) {
+    ASSERT_GT(c.nominal, 2.0 * c.exact) << c.controller;  // the payload matters
+    EXPECT_LT(std::abs(c.identified - c.exact), 0.05 * (c.nominal - c.exact)) << c.controller;
+    // Joint 3 carries the payload's weight: its error shrinks likewise.
+    EXPECT_LT(c.identified_max_error(2), c.exact_max_error(2) +
+                                             0.05 * (c.nominal_max_error(2) - c.exact_max_error(2)))
+        << c.controller;
+  }
 }
 
 TEST(Identification, ErrorShrinksAsTheDataGrow) {
@@ -211,6 +283,97 @@ TEST(DataLog, BadLogsNameTheRowAndColumn) {
   EXPECT_NE(load_error("/nonexistent/log.csv").find("cannot open"), std::string::npos);
   EXPECT_NE(load_error(write_log("half.csv", "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4,qd1\n"))
                 .find("qd1..qd4"), std::string::npos);
+}
+
+// Gain of the forward-backward 2nd-order Butterworth at frequency f: the bilinear design
+// with prewarped cutoff has |H|² = 1/(1 + Ω⁴), Ω = tan(π f / fs) / tan(π fc / fs), and running
+// it twice squares |H| and cancels the phase.
+double zero_phase_gain(double f, double fc, double fs) {
+  const double w = std::tan(kPi * f / fs) / std::tan(kPi * fc / fs);
+  return 1.0 / (1.0 + std::pow(w, 4));
+}
+
+TEST(DataLog, ZeroPhaseLowpassHasTheButterworthGainAndNoPhaseShift) {
+  const double fs = 1000.0, fc = 20.0;
+  for (double f : {2.0, 10.0, 20.0, 40.0}) {
+    std::vector<double> x(4000);
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = std::sin(2 * kPi * f * k / fs + 0.3);
+    const std::vector<double> y = zero_phase_lowpass(x, fc, fs);
+    ASSERT_EQ(y.size(), x.size());
+    const double g = zero_phase_gain(f, fc, fs);  // 0.5 at the cutoff
+    double worst = 0.0;
+    for (std::size_t k = 1000; k < 3000; ++k) worst = std::max(worst, std::abs(y[k] - g * x[k]));
+    // Away from the ends the output is g·x to round-off (observed ≤ 2.6e-14); a phase lag
+    // of one sample would show as 2π f g / fs ≥ 6e-3.
+    EXPECT_LT(worst, 1e-12) << f << " Hz";
+  }
+}
+
+TEST(DataLog, EstimatedDerivativesOfSinusoidsMatchTheAnalyticOnes) {
+  const double fs = 1000.0, fc = 20.0, h = 1.0 / fs;
+  IdentificationData d;
+  const Vector<double, 4> f(0.5, 1.0, 2.0, 3.0), amp(1.0, 0.5, 0.1, 2.0);
+  const std::size_t n = 5000;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = k * h;
+    Vector<double, 4> q, tau;
+    for (int i = 0; i < 4; ++i) {
+      q(i) = amp(i) * std::sin(2 * kPi * f(i) * t);
+      tau(i) = std::cos(2 * kPi * f(i) * t);
+    }
+    d.t.push_back(t);
+    d.q.push_back(q);
+    d.tau.push_back(tau);
+  }
+  estimate_derivatives(d, fc);
+  // The filter's two edges, 2 / fc seconds each, are dropped.
+  const std::size_t trim = static_cast<std::size_t>(std::ceil(2.0 * fs / fc));
+  ASSERT_EQ(d.size(), n - 2 * trim);
+  EXPECT_NEAR(d.t.front(), trim * h, 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    const double w = 2 * kPi * f(i), g = zero_phase_gain(f(i), fc, fs);
+    double eq = 0, eqd = 0, eqdd = 0, etau = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const double t = d.t[k];
+      eq = std::max(eq, std::abs(d.q[k](i) - g * amp(i) * std::sin(w * t)));
+      eqd = std::max(eqd, std::abs(d.qd[k](i) - g * amp(i) * w * std::cos(w * t)));
+      eqdd = std::max(eqdd, std::abs(d.qdd[k](i) + g * amp(i) * w * w * std::sin(w * t)));
+      etau = std::max(etau, std::abs(d.tau[k](i) - g * std::cos(w * t)));
+    }
+    // Central differences have the relative truncation errors (ωh)²/6 for q̇ and (ωh)²/12
+    // for q̈ (observed to 4 digits: 5.92e-5 and 2.96e-5 at 3 Hz); the bounds add 10 % and the
+    // filter's residue at the kept ends (observed ≤ 3e-8 relative in q, 1.6e-6 in τ).
+    const double wh2 = (w * h) * (w * h);
+    EXPECT_LT(eq, 1e-7 * amp(i)) << i;
+    EXPECT_LT(eqd, (1.1 * wh2 / 6.0 + 1e-7) * amp(i) * w) << i;
+    EXPECT_LT(eqdd, (1.1 * wh2 / 12.0 + 1e-7) * amp(i) * w * w) << i;
+    EXPECT_LT(etau, 1e-5) << i;
+  }
+}
+
+TEST(DataLog, CentralDifferencesOfLoggedVelocityAreSecondOrder) {
+  auto worst_error = [](double h) {
+    IdentificationData d;
+    const double w = 2 * kPi * 1.5;
+    for (int k = 0; k * h <= 2.0; ++k) {
+      const double t = k * h;
+      d.t.push_back(t);
+      d.q.push_back(Vector<double, 4>::Constant(-std::cos(w * t) / w));
+      d.qd.push_back(Vector<double, 4>::Constant(std::sin(w * t)));
+      d.tau.push_back(Vector<double, 4>::Zero());
+    }
+    const std::size_t n = d.size();
+    differentiate_logged_velocity(d);
+    EXPECT_EQ(d.size(), n - 2);  // the two ends have no centred difference
+    double e = 0;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      e = std::max(e, (d.qdd[k] - Vector<double, 4>::Constant(w * std::cos(w * d.t[k]))).cwiseAbs().maxCoeff());
+    return e;
+  };
+  const double e1 = worst_error(1e-3), e2 = worst_error(5e-4);
+  const double w = 2 * kPi * 1.5;
+  EXPECT_LT(e1, 1.01 * 1e-6 * w * w * w / 6.0);  // the truncation error h² ω³ / 6 (observed 0.999996 of it)
+  EXPECT_NEAR(e1 / e2, 4.0, 0.05);
 }
 
 TEST(DataLog, WrittenLogReadsBack) {

@@ -220,4 +220,29 @@ void estimate_derivatives(IdentificationData& data, double cutoff) {
   cut(data.tau);
 }
 
+void differentiate_logged_velocity(IdentificationData& data) {
+  const std::size_t n = data.size();
+  if (n < 3) throw Error("differentiate_logged_velocity: at least 3 samples are needed");
+  if (data.qd.size() != n) throw Error("differentiate_logged_velocity: the log has no joint velocities");
+  const double h = (data.t.back() - data.t.front()) / static_cast<double>(n - 1);
+  for (std::size_t k = 1; k < n; ++k)
+    if (std::abs(data.t[k] - data.t[k - 1] - h) > 1e-6 * h)
+      throw Error("differentiate_logged_velocity: the time step must be uniform (row " +
+                  std::to_string(k + 2) + ")");
+  // q̈_k = (q̇_{k+1} − q̇_{k−1}) / 2h, error h² q⁽⁴⁾ / 6; the two end samples have no
+  // centred difference and are dropped.
+  data.qdd.assign(n, Vector<double, 4>::Zero());
+  for (std::size_t k = 1; k + 1 < n; ++k) data.qdd[k] = (data.qd[k + 1] - data.qd[k - 1]) / (2.0 * h);
+  auto cut = [&](auto& v) {
+    v.pop_back();
+    v.erase(v.begin());
+  };
+  cut(data.t);
+  cut(data.q);
+  cut(data.qd);
+  cut(data.qdd);
+  cut(data.tau);
+  data.has_derivatives = true;
+}
+
 }  // namespace robotune

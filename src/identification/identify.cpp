@@ -31,24 +31,31 @@ IdentificationData generate_identification_data(const Problem& problem,
   if (run.status == SimulationStatus::kDiverged)
     throw NumericalFailure("identification: the excitation run diverged: " + run.message);
 
+  // The log holds what a robot's sensors give: q (encoders, with noise), q̇ (as robots log
+  // it) and τ (with noise). No model evaluation fills it: q̈ is estimated from the log.
   IdentificationData data;
   std::mt19937_64 rng(seed * 7919u + 17u);
   std::normal_distribution<double> normal(0.0, 1.0);
   const bool noisy_q = (section.noise_q.array() > 0.0).any();
+  data.t.reserve(run.log.size());
+  data.q.reserve(run.log.size());
+  data.qd.reserve(run.log.size());
+  data.tau.reserve(run.log.size());
   for (const LogRow<4>& row : run.log) {
     Vector<double, 4> q = row.q, tau = row.tau;
-    data.t.push_back(row.t);
-    data.qd.push_back(row.qd);
-    data.qdd.push_back(setup.plant.forward_dynamics(row.q, row.qd, row.tau));
     for (int i = 0; i < 4; ++i) {
       if (section.noise_q(i) > 0) q(i) += section.noise_q(i) * normal(rng);
       if (section.noise_tau(i) > 0) tau(i) += section.noise_tau(i) * normal(rng);
     }
+    data.t.push_back(row.t);
     data.q.push_back(q);
+    data.qd.push_back(row.qd);
     data.tau.push_back(tau);
   }
-  data.has_derivatives = true;
+  // Noisy encoders: q̇ and q̈ from the filtered q. Exact ones: q̈ by central differences of
+  // the logged q̇ (second order in the step).
   if (noisy_q) estimate_derivatives(data, section.filter_cutoff);
+  else differentiate_logged_velocity(data);
   return data;
 }
 

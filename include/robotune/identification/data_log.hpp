@@ -34,4 +34,9 @@ std::vector<double> zero_phase_lowpass(const std::vector<double>& x, double cuto
 //! effects spoil q̈, are dropped. Requires a uniform time step.
 void estimate_derivatives(IdentificationData& data, double cutoff);
 
+//! For a log with exact joint velocities (q, q̇, τ): fills q̈ by central differences of q̇,
+//! q̈_k = (q̇_{k+1} − q̇_{k−1}) / 2h (error h² q⁽⁴⁾/6), and drops the first and last samples.
+//! Requires a uniform time step.
+void differentiate_logged_velocity(IdentificationData& data);
+
 }  // namespace robotune

@@ -39,6 +39,8 @@ struct EstimationResult {
   std::vector<int> poorly_excited;           //!< parameters with relative std dev > 10 %
   double residual_rms = 0.0;                 //!< weighted residual RMS
   int iterations = 0;
+  double initial_cost = 0.0;                 //!< Ceres' cost ½‖r‖² at its starting point
+  double final_cost = 0.0;                   //!< and at the solution (same residuals)
   bool physically_consistent = false;        //!< B̂ ≻ 0 over the joint range, bounds hold
   double solve_time_s = 0.0;
   std::string brief_report() const;

@@ -14,8 +14,9 @@
 namespace robotune {
 
 //! Simulates the plant tracking the section's excitation (seed path or Fourier series)
-//! for `duration` and records q and τ with measurement noise (seed `seed`); when the
-//! noise is zero the exact q̇, q̈ are kept, otherwise they are estimated from the measured q.
+//! for `duration` and logs what sensors give: q and τ with measurement noise (seed `seed`)
+//! and the exact q̇. With noisy q, q̇ and q̈ are estimated from q by the zero-phase filter;
+//! with exact q, q̈ comes from central differences of q̇. No model evaluation fills the log.
 IdentificationData generate_identification_data(const Problem& problem,
                                                 const IdentificationSection& section,
                                                 double duration, unsigned seed);
