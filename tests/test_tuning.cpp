@@ -36,6 +36,8 @@ TEST(TuningObjective, ExactGradientMatchesFiniteDifferences) {
     xp(j) += h;
     xm(j) -= h;
     const double fd = (objective.evaluate(xp).value - objective.evaluate(xm).value) / (2 * h);
+    // Central differences with h = 1e-5 carry a truncation error h² |f⁽³⁾|/6 and a round-off
+    // error of about 1e-16 |f| / h = 1e-11 |f|: 1e-4 relative plus 1e-6 |f| bounds both.
     EXPECT_NEAR(r.gradient(j), fd, 1e-4 * std::abs(fd) + 1e-6 * std::abs(r.value)) << space.parameters()[j].name;
   }
   EXPECT_EQ(objective.gradient_evaluations(), 1);
@@ -88,6 +90,9 @@ TEST(TuningObjective, OneFailingScenarioDoesNotStopTheOthers) {
   ASSERT_EQ(r.scenario_costs.size(), 3u);
   EXPECT_EQ(r.failed, 1);
   EXPECT_NE(r.note.find("diverged"), std::string::npos) << r.note;
+  // Observed: 1.43e-4 and 7.7e-5 for the two that run, 4.8e4 (the divergence penalty) for
+  // the third. A healthy 1 s run of this controller costs O(1e-4): 1e-2 is a factor 70 above,
+  // and the penalty is more than 8 orders above it.
   EXPECT_GT(r.scenario_costs[2], 50 * r.scenario_costs[0]);
   EXPECT_LT(r.scenario_costs[0], 1e-2);
   EXPECT_LT(r.scenario_costs[1], 1e-2);
@@ -105,6 +110,7 @@ TEST(TuningObjective, DivergingCandidateGetsAFinitePenaltyAndANote) {
   const TuningEvaluationResult r = objective.evaluate_gains(g);
   EXPECT_GT(r.failed, 0);
   EXPECT_TRUE(std::isfinite(r.cost));
+  // The penalty (observed 5.5e7) must dominate any real cost (baseline 1.4e-4).
   EXPECT_GT(r.cost, 50 * objective.baseline_cost());
   EXPECT_FALSE(r.note.empty());
 }
@@ -129,12 +135,29 @@ TEST(Tuning, TunedGainsReproduceTheirCostThroughTheGainsFile) {
   }
 }
 
+// The best feasible point along ρ alone, with K_P, K_D and ε at the baseline: a log-spaced
+// grid of 61 values over ρ's box. An independent reference that optimizers moving all four
+// gains under the constraint must at least match.
+double best_feasible_cost_along_rho(const Problem& p, double lo, double hi) {
+  TuningObjective objective(p);
+  ControllerGains<double, 4> g = objective.space().baseline();
+  double best = INFINITY;
+  for (int k = 0; k <= 60; ++k) {
+    g.rho = lo * std::pow(hi / lo, k / 60.0);
+    const TuningEvaluationResult e = objective.evaluate_gains(g);
+    if (e.peak_command_ratio.maxCoeff() <= 1.0) best = std::min(best, e.cost);
+  }
+  return best;
+}
+
 TEST(Tuning, InequalityConstraintOnThePeakCommandIsRespected) {
   Problem p = small_problem(false);
   // ρ and ε free with shared K_P, K_D; the baseline's robust term (ρ/ε = 1167 on noisy
   // measurements) commands far more than τmax, so the constraint is active.
   p.tuning.free = {{"kp_shared", 10, 5000, true}, {"kd_shared", 1, 500, true},
                    {"rho", 1, 1000, true}, {"eps", 1e-3, 10, true}};
+  const double reference = best_feasible_cost_along_rho(p, 1, 1000);
+  ASSERT_TRUE(std::isfinite(reference));
   for (const char* name : {"LN_COBYLA", "LD_SLSQP", "ipopt"}) {
     TuningObjective objective(p);
     TuningSettings s;
@@ -142,8 +165,15 @@ TEST(Tuning, InequalityConstraintOnThePeakCommandIsRespected) {
     s.constraints = true;
     const TuningResult r = make_optimizer(name)->minimize(objective, s);
     const TuningEvaluationResult e = objective.evaluate_gains(r.best_gains);
-    EXPECT_LE(e.peak_command_ratio.maxCoeff(), 1.0 + 2e-3) << name << ": " << r.brief_report();
-    EXPECT_LE(r.best_cost, r.baseline_cost * (1 + 1e-12)) << name;
+    // Feasible within the solvers' constraint tolerances: NLopt's 1e-6 (nlopt_optimizer.cpp)
+    // and Ipopt's default constr_viol_tol 1e-4. Observed 0.66 for all three: the constraint
+    // is active at the baseline, not at the optimum.
+    EXPECT_LE(e.peak_command_ratio.maxCoeff(), 1.0 + 1e-4) << name << ": " << r.brief_report();
+    // A real improvement, not the baseline that finish_result keeps when nothing is better:
+    // at least as good as the best feasible ρ-only point (observed 1.093e-4 against the
+    // reference 1.283e-4 and the baseline 1.427e-4).
+    EXPECT_TRUE(r.improved) << name;
+    EXPECT_LE(r.best_cost, reference) << name << ": " << r.brief_report();
   }
 }
 
@@ -183,6 +213,8 @@ TEST_P(EveryBackend, ReachesTheGridMinimumOfASmallProblem) {
   s.max_evaluations = global ? 1500 : 300;
   const TuningResult r = make_optimizer(GetParam())->minimize(objective, s);
   EXPECT_LT(r.best_cost, r.baseline_cost) << r.brief_report();
+  // Within 2 % of the refined grid minimum: observed 1.0000 for the local methods and
+  // ipopt, 1.0003 for GN_ISRES within its 1500 evaluations.
   EXPECT_LT(r.best_cost, 1.02 * reference_minimum()) << r.brief_report();
   EXPECT_LE(r.simulations, s.max_evaluations + 2);
   if (make_optimizer(GetParam())->uses_gradient()) EXPECT_GT(r.gradient_evaluations, 0);
