@@ -48,6 +48,9 @@ TEST(CliPlan, PlanCsvMatchesTheSpecAtEverySample) {
     Eigen::Vector3d x, v, a;
     spec.eval(row[0], x, v, a);
     for (int i = 0; i < 3; ++i) {
+      // plan.csv holds every digit (round trip); the reference is tests/support/spec_path.hpp,
+      // written from the spec with the unsimplified formulas: they agree to round-off, and
+      // 1e-9 leaves room for the reference's different operation order.
       EXPECT_NEAR(row[1 + i], x(i), 1e-9);
       EXPECT_NEAR(row[5 + i], v(i), 1e-9);
       EXPECT_NEAR(row[9 + i], a(i), 1e-9);
@@ -60,7 +63,9 @@ TEST(CliClik, SecondOrderErrorBelowBoundWithinLimits) {
   const auto r = run_command(cli() + " clik --order 2 --json --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (int i = 0; i < 4; ++i) EXPECT_LT(j["max_abs_error"][i].get<double>(), 1e-3);
+  // The library's RK4 CLIK reaches 2.1e-10 at the seed's 1 ms step (fourth order, see
+  // Clik.SecondOrderFollowsTheSeedPath); the CLI must report the same order of magnitude.
+  for (int i = 0; i < 4; ++i) EXPECT_LT(j["max_abs_error"][i].get<double>(), 1e-8);
   EXPECT_FALSE(j["joint_limits_violated"].get<bool>());
   std::string header;
   const auto rows = read_csv(out + "/clik.csv", &header);

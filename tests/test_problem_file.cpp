@@ -1,6 +1,9 @@
 // Problem files: the seed parses to the spec's numbers, and each class of bad input is an
 // error that names the file, line, key and value.
 
+#include <fstream>
+#include <iterator>
+
 #include <gtest/gtest.h>
 
 #include "robotune/types.hpp"
@@ -47,10 +50,13 @@ TEST(ProblemFile, SeedHasTheSpecNumbers) {
 }
 
 TEST(ProblemFile, EmbeddedSeedIsTheShippedFile) {
-  const Problem file = load_problem(ROBOTUNE_SOURCE_DIR "/problems/scara_seed.yaml");
-  const Problem seed = seed_problem();
-  EXPECT_EQ(file.robot.scara.Il4, seed.robot.scara.Il4);
-  EXPECT_EQ(file.trajectory.waypoints.size(), seed.trajectory.waypoints.size());
+  std::ifstream in(ROBOTUNE_SOURCE_DIR "/problems/scara_seed.yaml", std::ios::binary);
+  ASSERT_TRUE(in) << "cannot open the shipped seed file";
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string embedded(seed_problem_text());
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(embedded.size(), file.size());
+  EXPECT_TRUE(embedded == file) << "the binary embeds a different seed problem than problems/scara_seed.yaml";
 }
 
 TEST(ProblemFile, MisspeltKeyNamesLineKeyAndSuggestion) {

@@ -200,7 +200,17 @@ TEST(Clik, SecondOrderFollowsTheSeedPath) {
   const Problem problem = seed_problem();
   const ClikResult<4> r = run_problem_clik(problem, clik_settings(problem.clik));
   EXPECT_TRUE(r.finite);
-  EXPECT_LT(r.max_abs_error.maxCoeff(), 1e-3);
+  // RK4's global error is O(h⁴): observed 2.1e-10 at h = 1 ms and 1/16 of it at h/2 (below).
+  // 1e-8 leaves a factor 50 and is 10⁵ tighter than the 1e-3 m this test used to accept.
+  EXPECT_LT(r.max_abs_error.maxCoeff(), 1e-8);
+  {
+    ClikSettings<4> fine = clik_settings(problem.clik);
+    fine.step /= 2;
+    const double ratio = r.max_abs_error.maxCoeff() /
+                         run_problem_clik(problem, fine).max_abs_error.maxCoeff();
+    EXPECT_GT(ratio, 12.0);  // fourth order: 16 (observed 16.35)
+    EXPECT_LT(ratio, 20.0);
+  }
   EXPECT_FALSE(r.limits_violated) << r.brief_report();
   EXPECT_EQ(r.samples.size(), 4001u);
   // The CLIK's own kinematics agree with the closed-form IK of the path.
@@ -240,23 +250,42 @@ TEST(Clik, PerturbedStartConvergesAtTheRateOfItsGains) {
 }
 
 // Near the elbow singularity (s2 → 0 as the arm stretches) the damped least-squares
-// inverse takes over and keeps the joint velocities bounded.
+// inverse takes over and keeps the joint velocities bounded. The target lies 1e-7 m inside
+// the workspace boundary (|sin θ2| ≈ 9e-4 there): the exact inverse amplifies the CLIK's
+// correction by 1/|sin θ2| and the undamped run blows up (observed peak |q̇| 3e125 rad/s,
+// stopping after 1008 of 1501 samples), while the path itself needs about 2 rad/s: with
+// r = cos(θ2/2) and a trapezoidal arrival ṙ = √(2 a d), d ≈ θ2²/8, θ̇2 tends to 2√a, and
+// a = 4 k L / T² = 1 m/s² here (the review's Appendix B finds 2.004 rad/s at 0.9995 m).
 TEST(Clik, DampedLeastSquaresNearTheStretchedArm) {
   const Problem problem = seed_problem();
   const ScaraModel<double> model = nominal_model(problem);
-  const Vec4 a(0.0, -0.8, 0.5, 0.0), b(0.0, -0.9995, 0.5, 0.0);  // radius 0.9995 m of 1 m
+  const Vec4 a(0.0, -0.8, 0.5, 0.0), b(0.0, -0.9999999, 0.5, 0.0);  // 1e-7 m inside reach
   const ViaPointPath<4> path({a, b}, {0.0, 1.0}, {}, 1.25);
-  ClikSettings<4> s = clik_settings(problem.clik);
-  s.singularity_threshold = 0.1;
   const Vec4 q0 = inverse_kinematics(model, a).solutions[0];
-  const ClikResult<4> r = run_clik(model, path, s, q0, 1.5, 1e-3);
-  EXPECT_TRUE(r.finite);
-  EXPECT_GT(r.damped_steps, 0);
-  EXPECT_LT(std::abs(std::sin(r.samples.back().q(1))), 0.1);
-  double peak = 0;
-  for (const auto& sample : r.samples) peak = std::max(peak, sample.qd.cwiseAbs().maxCoeff());
-  EXPECT_LT(peak, 5.0);  // rad/s: bounded through the near-singular stretch
-  EXPECT_LT(r.samples.back().e.head<2>().norm(), 1e-3);
+  const std::size_t expected_samples = 1501;  // 1.5 s at 1 ms
+  auto peak_speed = [](const ClikResult<4>& r) {
+    double peak = 0;
+    for (const auto& sample : r.samples) peak = std::max(peak, sample.qd.cwiseAbs().maxCoeff());
+    return peak;
+  };
+  const double bound = 5.0;  // rad/s: 2.5 times what the path needs
+  ClikSettings<4> s = clik_settings(problem.clik);
+  s.singularity_threshold = 0.0;  // exact inverse everywhere
+  const ClikResult<4> undamped = run_clik(model, path, s, q0, 1.5, 1e-3);
+  EXPECT_EQ(undamped.damped_steps, 0);
+  EXPECT_TRUE(!undamped.finite || undamped.samples.size() < expected_samples ||
+              peak_speed(undamped) > bound)
+      << "the undamped CLIK should not survive this target";
+
+  s.singularity_threshold = 0.1;
+  const ClikResult<4> damped = run_clik(model, path, s, q0, 1.5, 1e-3);
+  EXPECT_TRUE(damped.finite);
+  EXPECT_EQ(damped.samples.size(), expected_samples);
+  EXPECT_GT(damped.damped_steps, 0);
+  EXPECT_LT(peak_speed(damped), bound);  // observed 2.02 rad/s
+  EXPECT_LT(std::abs(std::sin(damped.samples.back().q(1))), 0.1);
+  // Damping trades accuracy for boundedness: observed final error 2.0e-5 m.
+  EXPECT_LT(damped.samples.back().e.head<2>().norm(), 1e-4);
 }
 
 TEST(Clik, TransposeMethodConvergesOnAReachableTarget) {
