@@ -4,6 +4,8 @@ project(robotune VERSION 0.1.0 LANGUAGES CXX)
 option(ROBOTUNE_BUILD_TESTS "Build the test suite" ON)
 option(ROBOTUNE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(ROBOTUNE_BUILD_EXAMPLES "Build the examples" ON)
+option(ROBOTUNE_WITH_IPOPT "Build the Ipopt tuning backend" ON)
+option(ROBOTUNE_WITH_NLOPT "Build the NLopt tuning backends" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -16,13 +18,17 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
-find_package(NLopt REQUIRED)
+if(ROBOTUNE_WITH_NLOPT)
+  find_package(NLopt REQUIRED)
+endif()
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+if(ROBOTUNE_WITH_IPOPT)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+endif()
 
 set(ROBOTUNE_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -38,30 +44,53 @@ add_custom_command(
 
 file(GLOB_RECURSE ROBOTUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/cli/")
+# Optional backends live in leaf files, compiled only when their option is on.
+if(NOT ROBOTUNE_WITH_IPOPT)
+  list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/ipopt_optimizer.cpp$")
+endif()
+if(NOT ROBOTUNE_WITH_NLOPT)
+  list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/nlopt_optimizer.cpp$")
+endif()
+# robotune/config.hpp tells code using the library which backends it has.
+configure_file(cmake/config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/robotune/config.hpp @ONLY)
 add_library(robotune ${ROBOTUNE_SOURCES} ${SEED_CPP})
 add_library(robotune::robotune ALIAS robotune)
+target_compile_features(robotune PUBLIC cxx_std_17)
 target_include_directories(robotune PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Private headers (the YAML reader) stay out of the installed interface.
 target_include_directories(robotune PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(robotune
   PUBLIC Eigen3::Eigen Ceres::ceres
-  PRIVATE yaml-cpp NLopt::nlopt PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+if(ROBOTUNE_WITH_NLOPT)
+  target_link_libraries(robotune PRIVATE NLopt::nlopt)
+endif()
+if(ROBOTUNE_WITH_IPOPT)
+  target_link_libraries(robotune PRIVATE PkgConfig::IPOPT)
+endif()
 target_compile_options(robotune PRIVATE ${ROBOTUNE_WARNINGS})
 # Eigen leaves its small kernels to GCC's inliner, which gives up on the expressions of
 # ceres::Jet; forcing them inline makes a Jet<double, 10> simulation 7x faster (see
-# BENCHMARKS.md). Public, so that code instantiating robotune's templates gets it too.
+# BENCHMARKS.md). It redefines an Eigen macro, so it is private to robotune's own targets;
+# code that instantiates robotune's Jet templates itself can opt in by linking
+# robotune::fast_jet.
 option(ROBOTUNE_FORCE_INLINE "Force Eigen's kernels inline (fast ceres::Jet)" ON)
+add_library(robotune_fast_jet INTERFACE)
+add_library(robotune::fast_jet ALIAS robotune_fast_jet)
+set_target_properties(robotune_fast_jet PROPERTIES EXPORT_NAME fast_jet)
 if(ROBOTUNE_FORCE_INLINE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_definitions(robotune PUBLIC
+  target_compile_definitions(robotune_fast_jet INTERFACE
     "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 endif()
+target_link_libraries(robotune PRIVATE $<BUILD_INTERFACE:robotune_fast_jet>)
 
 file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})
 set_target_properties(robotune_cli PROPERTIES OUTPUT_NAME robotune)
-target_link_libraries(robotune_cli PRIVATE robotune CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(robotune_cli PRIVATE robotune robotune_fast_jet CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_include_directories(robotune_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(robotune_cli PRIVATE ${ROBOTUNE_WARNINGS})
 # Where `robotune bench` finds its suite when ./problems does not exist.
@@ -71,11 +100,13 @@ target_compile_definitions(robotune_cli PRIVATE
 
 # Installation and the exported CMake package.
 include(CMakePackageConfigHelpers)
-install(TARGETS robotune robotune_cli EXPORT robotuneTargets
+install(TARGETS robotune robotune_fast_jet robotune_cli EXPORT robotuneTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/robotune DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/robotune/config.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/robotune)
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/problems
   FILES_MATCHING PATTERN "*.yaml")
 install(EXPORT robotuneTargets NAMESPACE robotune::
@@ -95,11 +126,13 @@ if(ROBOTUNE_FUZZ)
   return()
 endif()
 
+if(ROBOTUNE_BUILD_TESTS)
+  enable_testing()
+endif()
 if(ROBOTUNE_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(ROBOTUNE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(ROBOTUNE_BUILD_BENCHMARKS)

@@ -5,7 +5,7 @@ include(GoogleTest)
 # One executable per family keeps the build within two cores.
 function(robotune_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE robotune::robotune GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE robotune::robotune robotune::fast_jet GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -20,7 +20,7 @@ robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
 target_include_directories(test_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_model PRIVATE yaml-cpp)
 robotune_test(test_trajectory test_trajectory.cpp)
-robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp
+robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
               test_cli_report.cpp test_cli_bad_inputs.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).

@@ -2,6 +2,7 @@
 // against single runs, reproducible costs, bounds and constraints, and every backend on
 // one small problem against an independent grid search.
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -158,7 +159,9 @@ TEST(Tuning, InequalityConstraintOnThePeakCommandIsRespected) {
                    {"rho", 1, 1000, true}, {"eps", 1e-3, 10, true}};
   const double reference = best_feasible_cost_along_rho(p, 1, 1000);
   ASSERT_TRUE(std::isfinite(reference));
+  const std::vector<std::string> built = optimizer_names();
   for (const char* name : {"LN_COBYLA", "LD_SLSQP", "ipopt"}) {
+    if (std::find(built.begin(), built.end(), name) == built.end()) continue;  // backend off
     TuningObjective objective(p);
     TuningSettings s;
     s.max_evaluations = 150;

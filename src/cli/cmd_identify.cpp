@@ -68,6 +68,7 @@ int run_identify(const IdentifyOptions& o) {
     j["parameters"].push_back(p);
   }
   j["validation_rms_torque"] = to_json(report.validation_rms_torque);
+  j["validation_source"] = report.validation_source;
   j["condition_number"] = report.estimate.condition_number;
   j["poorly_excited"] = nlohmann::json::array();
   for (int i : report.estimate.poorly_excited)

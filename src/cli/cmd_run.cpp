@@ -36,7 +36,7 @@ int run_pipeline(const RunOptions& o) {
   const Problem problem = load_problem_option(o.problem);
   ensure_directory(o.out);
   const bool progress = stderr_is_terminal() && !o.json;
-  auto step = [&](const char* what) {
+  auto step = [&](const std::string& what) {
     if (progress) std::cerr << "robotune run: " << what << "..." << std::endl;
   };
   nlohmann::json summary;
@@ -71,7 +71,8 @@ int run_pipeline(const RunOptions& o) {
   for (const auto& c : id.closed_loop)
     summary["identify"]["closed_loop"][c.controller] = {
         {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
-  step("tuning the robust controller");
+  step(problem.has_tuning_section ? "tuning the " + problem.tuning.controller + " controller"
+                                   : std::string("no tuning section: tuning skipped"));
   TuningResult tuned;
   if (problem.has_tuning_section) {
     TuningObjective objective(problem);

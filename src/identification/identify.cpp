@@ -70,6 +70,18 @@ std::string IdentificationReport::brief_report() const {
 
 namespace {
 
+IdentificationData slice(const IdentificationData& d, std::size_t begin, std::size_t end) {
+  IdentificationData out;
+  const auto b = static_cast<std::ptrdiff_t>(begin), e = static_cast<std::ptrdiff_t>(end);
+  out.t.assign(d.t.begin() + b, d.t.begin() + e);
+  out.q.assign(d.q.begin() + b, d.q.begin() + e);
+  out.qd.assign(d.qd.begin() + b, d.qd.begin() + e);
+  out.qdd.assign(d.qdd.begin() + b, d.qdd.begin() + e);
+  out.tau.assign(d.tau.begin() + b, d.tau.begin() + e);
+  out.has_derivatives = d.has_derivatives;
+  return out;
+}
+
 EstimationSettings estimation_settings(const IdentificationSection& section) {
   EstimationSettings s;
   s.loss = section.loss;
@@ -111,8 +123,18 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
     report.generated = true;
     report.data = generate_identification_data(problem, section, section.duration, section.seed);
   } else {
-    report.data = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
-    if (!report.data.has_derivatives) estimate_derivatives(report.data, section.filter_cutoff);
+    IdentificationData log = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
+    if (!log.has_derivatives) estimate_derivatives(log, section.filter_cutoff);
+    // The last fifth of the log, a stretch of time the fit never sees, validates it.
+    const std::size_t fit = log.size() * 4 / 5;
+    if (fit * 4 < 2 * static_cast<std::size_t>(ScaraModel<double>::kNumBaseParameters) ||
+        log.size() - fit < 1)
+      throw Error(data_path + ": " + std::to_string(log.size()) +
+                  " usable samples, too few to fit 13 base parameters on 80 % of the log and "
+                  "validate on the other 20 %");
+    report.data = slice(log, 0, fit);
+    report.validation = slice(log, fit, log.size());
+    report.validation_source = "held-out log (the last 20 % of the samples)";
   }
   report.samples = report.data.size();
   report.baseline = estimate_least_squares(kinematics, report.data, settings);
@@ -136,9 +158,11 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
                                      ? (report.estimate.pi(i) - report.truth(i)) / std::abs(report.truth(i))
                                      : report.estimate.pi(i);
   }
-  // Validation on a second trajectory, not used for fitting.
-  report.validation = generate_identification_data(problem, section, section.validation_duration,
-                                                   section.seed + 1000u);
+  if (report.generated) {  // validation on a second simulated trajectory, not used for fitting
+    report.validation = generate_identification_data(problem, section,
+                                                     section.validation_duration, section.seed + 1000u);
+    report.validation_source = "simulated validation trajectory";
+  }
   report.validation_rms_torque =
       torque_prediction_rms(kinematics, report.validation, report.estimate.pi);
   if (closed_loop) {

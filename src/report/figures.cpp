@@ -33,6 +33,61 @@ Figure render(const std::string& dir, const std::string& name, const std::string
 
 std::string q(const std::string& s) { return gnuplot_quote(s); }
 
+std::string number(double v, int digits = 3) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// Captions state what this run's data show, computed from them, never a fixed finding.
+std::string path_caption(const PlanReport& plan) {
+  std::string c = "The trapezoidal via-point path in operational space with its waypoints.";
+  if (plan.closest.size() < 3) return c;
+  double widest = 0.0;
+  std::string list;
+  for (std::size_t j = 1; j + 1 < plan.closest.size(); ++j) {
+    widest = std::max(widest, plan.closest[j].distance);
+    list += (list.empty() ? "" : ", ") + number(plan.closest[j].distance);
+  }
+  if (widest < 1e-9) return c + " It passes through every intermediate waypoint.";
+  return c + " Closest approach to the intermediate waypoints: " + list + " m (the anticipation " +
+         "makes the path pass near, not through, those with a non-zero distance).";
+}
+
+std::string clik_error_caption(const ClikResult<4>& clik) {
+  Vector<double, 4> peak = Vector<double, 4>::Zero();
+  for (const auto& s : clik.samples) peak = peak.cwiseMax(s.e.cwiseAbs());
+  std::string c = "Operational-space error of the CLIK along the path: peak |e| = [";
+  for (int i = 0; i < 4; ++i) c += (i ? ", " : "") + number(peak(i));
+  c += "] (m, m, m, rad)";
+  if (!clik.finite) c += "; the run became non-finite and stopped";
+  return c + ".";
+}
+
+std::string control_error_caption(const std::vector<SeedCase>& cases) {
+  std::string c = "Joint position errors q_d − q of each case; peak |q̃| and the joint where it "
+                  "is largest:";
+  for (const SeedCase& k : cases) {
+    const auto& e = k.result.metrics.max_abs_joint_error;
+    int worst = 0;
+    e.maxCoeff(&worst);
+    c += " " + k.name + " " + number(e.maxCoeff()) +
+         (e.maxCoeff() > 0 ? " (joint " + std::to_string(worst + 1) + ")" : "") + ";";
+    if (!k.result.ok()) c += " (" + k.result.brief_report() + ")";
+  }
+  c.back() = '.';
+  return c;
+}
+
+std::string torque_caption(const std::vector<SeedCase>& cases) {
+  std::string c = "Applied joint torques and force of each case; time at a torque limit (τmax):";
+  for (const SeedCase& k : cases)
+    c += " " + k.name + " " + number(k.result.metrics.saturation_time) + " s;";
+  c.back() = '.';
+  return c;
+}
+
 }  // namespace
 
 std::vector<std::string> figure_files(const std::vector<Figure>& figures) {
@@ -69,10 +124,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
      << "splot " << q(path) << " using 2:3:4 with lines lw 2 title 'path',"
      << q(wp) << " using 1:2:3 with points pt 7 ps 1.5 title 'waypoints',"
      << q(wp) << " using 1:2:3:(sprintf('p%d', $4)) with labels offset 1.5,1 notitle\n";
-  figs.push_back(render(dir, "path_3d", "3-D path",
-                        "The trapezoidal via-point path in operational space with its waypoints: "
-                        "it passes near, not through, the intermediate via points.",
-                        b3.str()));
+  figs.push_back(render(dir, "path_3d", "3-D path", path_caption(plan), b3.str()));
   std::ostringstream bp;
   bp << "set title 'Position along each axis'\nset xlabel 't [s]'\nset ylabel 'position [m], φ [rad]'\n"
      << "set arrow from " << plan.arrival_time << ", graph 0 to " << plan.arrival_time
@@ -127,9 +179,7 @@ std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik)
        << q(std::string("error in ") + kTaskNames[i]) << "\n";
   be << "unset multiplot\n";
   figs.push_back(render(dir, "clik_errors", "CLIK operational-space errors",
-                        "Operational-space error of the second-order CLIK (K_P = 2500, K_D = 100 "
-                        "by default): numerical round-off only, the error dynamics being exact.",
-                        be.str()));
+                        clik_error_caption(clik), be.str()));
   return figs;
 }
 
@@ -167,15 +217,13 @@ std::vector<Figure> plot_control(const std::string& dir, const std::vector<SeedC
   const char* torque_units[4] = {"[N m]", "[N m]", "[N]", "[N m]"};
   std::vector<Figure> figs;
   figs.push_back(render(dir, "control_position_errors", "Joint position errors",
-                        "Joint position errors q_d − q of inverse dynamics on the exact model "
-                        "(zero), inverse dynamics on the nominal model (largest on joint 3, the "
-                        "unmodelled payload) and robust control on the nominal model.",
+                        control_error_caption(cases),
                         panels("Joint position errors q_d - q", 2, kErrorUnits, "e"), 1100, 700));
   figs.push_back(render(dir, "control_velocity_errors", "Joint velocity errors",
-                        "Joint velocity errors of the same three cases.",
+                        "Joint velocity errors of the same cases.",
                         panels("Joint velocity errors", 6, vel_units, "edot"), 1100, 700));
   figs.push_back(render(dir, "control_torques", "Joint torques",
-                        "Applied joint torques and force of the three cases (saturated at τmax).",
+                        torque_caption(cases),
                         panels("Applied torques", 10, torque_units, "tau"), 1100, 700));
   return figs;
 }
@@ -225,10 +273,22 @@ std::vector<Figure> plot_identification(const std::string& dir, const Identifica
      << "set key top right\n"
      << "plot " << q(pp) << " using 1:5:xtic(2) with points pt 5 ps 1.2 lc rgb '#2ca02c' title 'truth', "
      << "'' using 1:3:4 with yerrorbars pt 7 ps 1 lc rgb '#1f77b4' title 'estimate ± std dev'\n";
-  figs.push_back(render(dir, "identification_parameters", "Estimated parameters",
-                        "Each base parameter's estimate with its standard deviation, relative to "
-                        "the truth (1). F11 and F22 (1e-4 N m s) lie below the torque noise and "
-                        "fall outside the ±10 % window.",
+  std::string caption = truth ? "Each base parameter's estimate with its standard deviation, "
+                                "relative to the truth (1)."
+                              : "Each base parameter's estimate with its standard deviation, "
+                                "relative to the estimate (the truth of a log is unknown).";
+  std::string outside, poor;
+  for (int i = 0; i < ScaraModel<double>::kNumBaseParameters; ++i) {
+    const double ref = truth && id.truth(i) != 0 ? id.truth(i) : std::abs(id.estimate.pi(i)) + 1e-300;
+    if (std::abs(id.estimate.pi(i) / ref - 1.0) > 0.1)
+      outside += std::string(outside.empty() ? "" : ", ") + ScaraModel<double>::kBaseParameterNames[i];
+  }
+  for (int i : id.estimate.poorly_excited)
+    poor += std::string(poor.empty() ? "" : ", ") + ScaraModel<double>::kBaseParameterNames[i];
+  if (!outside.empty()) caption += " Outside the ±10 % window: " + outside + ".";
+  caption += poor.empty() ? " Every parameter is well excited (std dev ≤ 10 % of its value)."
+                          : " Poorly excited (std dev > 10 % of the value): " + poor + ".";
+  figs.push_back(render(dir, "identification_parameters", "Estimated parameters", caption,
                         bp.str()));
   return figs;
 }
@@ -284,12 +344,24 @@ std::vector<Figure> plot_sweeps(const std::string& dir, const std::vector<CostSw
       << s.optimum << " 1\ne\n";
   }
   b << "unset multiplot\n";
-  return {render(dir, "tuning_sweeps", "1-D cost sweeps",
-                 "The tuning cost, relative to its optimum, along each free gain through the "
-                 "tuned optimum (red), the others held; the x range is the gain's bounds. The "
-                 "minimum lies inside the bounds; rho and eps are nearly flat alone because "
-                 "only their ratio matters inside the boundary layer.",
-                 b.str(), 1400, 330 * rows)};
+  std::string caption = "The tuning cost, relative to its optimum, along each free gain through "
+                        "the tuned optimum (red), the others held; the x range is the gain's "
+                        "bounds.";
+  std::string lower_than_optimum, flat;
+  for (const CostSweep& s : sweeps) {
+    if (s.costs.empty() || !(s.optimum_cost > 0)) continue;
+    const double lo = *std::min_element(s.costs.begin(), s.costs.end());
+    const double hi = *std::max_element(s.costs.begin(), s.costs.end());
+    if (lo < s.optimum_cost * (1 - 1e-9))
+      lower_than_optimum += (lower_than_optimum.empty() ? "" : ", ") + s.gain;
+    if (hi < s.optimum_cost * 1.01) flat += (flat.empty() ? "" : ", ") + s.gain;
+  }
+  caption += lower_than_optimum.empty()
+                 ? " No sweep finds a lower cost than the optimum."
+                 : " Lower costs than the optimum along: " + lower_than_optimum +
+                       " (the optimizer stopped short there).";
+  if (!flat.empty()) caption += " Within 1 % over the whole range: " + flat + ".";
+  return {render(dir, "tuning_sweeps", "1-D cost sweeps", caption, b.str(), 1400, 330 * rows)};
 }
 
 }  // namespace robotune

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "robotune/config.hpp"
 #include "robotune/error.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -16,15 +17,23 @@ const std::vector<std::string> kNlopt{"LN_BOBYQA", "LN_COBYLA",  "LN_NELDERMEAD"
 }  // namespace
 
 std::vector<std::string> optimizer_names() {
-  std::vector<std::string> out{"ipopt"};
-  out.insert(out.end(), kNlopt.begin(), kNlopt.end());
+  std::vector<std::string> out;
+  if (ROBOTUNE_WITH_IPOPT) out.push_back("ipopt");
+  if (ROBOTUNE_WITH_NLOPT) out.insert(out.end(), kNlopt.begin(), kNlopt.end());
   return out;
 }
 
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name) {
+  const bool nlopt_name = std::find(kNlopt.begin(), kNlopt.end(), name) != kNlopt.end();
+#if ROBOTUNE_WITH_IPOPT
   if (name == "ipopt") return make_ipopt_optimizer();
-  if (std::find(kNlopt.begin(), kNlopt.end(), name) != kNlopt.end())
-    return make_nlopt_optimizer(name);
+#endif
+#if ROBOTUNE_WITH_NLOPT
+  if (nlopt_name) return make_nlopt_optimizer(name);
+#endif
+  if (name == "ipopt" || nlopt_name)
+    throw Error("optimizer '" + name + "': this robotune was built without " +
+                (nlopt_name ? "NLopt (ROBOTUNE_WITH_NLOPT=OFF)" : "Ipopt (ROBOTUNE_WITH_IPOPT=OFF)"));
   const std::vector<std::string> all = optimizer_names();
   std::string msg = "unknown optimizer '" + name + "'";
   const std::string hint = closest_match(name, all);

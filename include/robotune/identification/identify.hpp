@@ -37,14 +37,17 @@ struct IdentificationReport {
   Vector<double, 4> validation_rms_torque = Vector<double, 4>::Zero();
   std::size_t samples = 0;
   IdentificationData data;             //!< the data the estimate used
-  IdentificationData validation;       //!< the second trajectory it was validated on
+  IdentificationData validation;       //!< the data it was validated on (never fitted)
+  std::string validation_source;       //!< a simulated trajectory, or the held-out end of a log
   std::vector<ClosedLoopComparison> closed_loop;
   ScaraModel<double> model;            //!< the identified controller model
   std::string brief_report() const;
 };
 
 //! Identifies the problem's plant from `data_path` (a CSV log) or, when it is empty, from
-//! generated data; `closed_loop` also runs the seed scenario on the identified model.
+//! generated data; `closed_loop` also runs the seed scenario on the identified model. A
+//! log is fitted on its first 80 % and validated on the held-out last 20 %; generated data
+//! are validated on a second simulated trajectory.
 IdentificationReport identify(const Problem& problem, const IdentificationSection& section,
                               const std::string& data_path, bool closed_loop);
 
