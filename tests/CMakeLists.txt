@@ -43,3 +43,5 @@ robotune_test(test_tuning test_tuning.cpp)
 
 # Report captions computed from each run's data (writes figures through gnuplot).
 robotune_test(test_report test_report_captions.cpp)
+# Issue 17: identification memory per sample, measured on CLI children.
+robotune_test(test_identification_memory test_identification_memory.cpp)
