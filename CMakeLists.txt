@@ -57,6 +57,7 @@ if(ROBOTUNE_FORCE_INLINE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_definitions(robotune PUBLIC
     "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 endif()
+include(cmake/robot_deps.cmake)  # urdfdom (robot loaders), kdl_parser and DART (peers)
 
 file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})

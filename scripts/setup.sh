@@ -15,6 +15,9 @@ packages=(
   libcli11-dev             # command line
   nlohmann-json3-dev       # --json output
   liborocos-kdl-dev        # Orocos KDL: test oracle and benchmark peer
+  liburdfdom-dev           # URDF parser of the robot loader
+  libkdl-parser-dev        # URDF → KDL tree for the chain tests and benchmarks
+  libdart-dev libdart-utils-urdf-dev  # DART: benchmark peer reading the same URDF
   gnuplot-nox              # figures (pngcairo, svg)
   clang                    # libFuzzer targets
 )
