@@ -1,6 +1,10 @@
 find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
-add_executable(robotune_bench robotune_bench.cpp)
+# chain_bench.cpp: the chain dynamics against KDL (kdl_parser) and DART on the same URDF
+# (issue 12); its peers come from cmake/robot_deps.cmake.
+add_executable(robotune_bench robotune_bench.cpp chain_bench.cpp)
 target_include_directories(robotune_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(robotune_bench PRIVATE robotune::robotune benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_link_libraries(robotune_bench PRIVATE robotune::robotune benchmark::benchmark ${orocos_kdl_LIBRARIES}
+                      robotune_kdl_parser dart dart-utils-urdf)
+target_compile_definitions(robotune_bench PRIVATE ROBOTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
