@@ -44,5 +44,5 @@ robotune_test(test_tuning test_tuning.cpp)
 # Issue 12: the URDF loader and the chain against Orocos KDL reading the same URDF through
 # kdl_parser (target robotune_kdl_parser, cmake/robot_deps.cmake). KDL-facing code is built
 # without -march=native (Debian's KDL crashed with it).
-robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp)
+robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp test_chain_kdl.cpp)
 target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser)

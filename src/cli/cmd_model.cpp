@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cmd_model_robot.hpp"
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/model_file.hpp"
@@ -14,9 +15,11 @@ namespace {
 struct ModelOptions {
   std::string q, qd, qdd, problem, model;
   double payload = -1.0;
+  RobotModelOptions robot;  // --robot FILE: any serial chain (cmd_model_robot.cpp)
 };
 
 void run_model(const ModelOptions& o) {
+  if (!o.robot.robot.empty()) return run_model_robot(o.robot, o.q, o.qd, o.qdd, o.payload);
   const Problem problem = load_problem_option(o.problem);
   if (o.payload < -0.0 && o.payload != -1.0) throw Error("--payload must be >= 0");
   const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
@@ -87,6 +90,7 @@ void register_model(CLI::App& app) {
   sub->add_option("--model", o->model,
                   "evaluate a model file (identified.yaml) instead of the problem's robot");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  add_robot_model_options(sub, o->robot);
   sub->callback([o] { run_model(*o); });
 }
 

@@ -1,0 +1,101 @@
+// robotune model --robot FILE [--base LINK] [--tip LINK] --q … [--qd …] [--qdd …] [--payload KG]
+
+#include "cmd_model_robot.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "common.hpp"
+#include "io/yaml_reader.hpp"
+#include "robotune/error.hpp"
+#include "robotune/model/serial_chain.hpp"
+#include "robotune/robot/urdf_loader.hpp"
+
+namespace robotune::cli {
+namespace {
+
+using Chain = SerialChain<double, Eigen::Dynamic>;
+
+//! "V1,V2,…" given to `option` → exactly `n` finite numbers.
+Eigen::VectorXd parse_joint_vector(const std::string& option, const std::string& text, int n) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0.0;
+    if (!parse_number(item, v) || !std::isfinite(v))
+      throw Error(option + " " + text + ": '" + item + "' is not a finite number");
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != n)
+    throw Error(option + " " + text + ": " + std::to_string(values.size()) +
+                " values given, the robot has " + std::to_string(n) + " joints (expected " +
+                std::to_string(n) + " comma-separated numbers)");
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+}
+
+nlohmann::json vector_json(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+ChainDescription load_robot(const RobotModelOptions& o) {
+  if (is_urdf_path(o.robot)) return load_urdf(o.robot, {o.base, o.tip});
+  if (!o.base.empty() || !o.tip.empty())
+    throw Error(o.robot + ": --base and --tip select links of a URDF; a DH file is one chain");
+  return load_dh(o.robot);
+}
+
+}  // namespace
+
+void add_robot_model_options(CLI::App* sub, RobotModelOptions& o) {
+  CLI::Option* robot = sub->add_option(
+      "--robot", o.robot,
+      "evaluate the serial chain of a robot file (URDF, or a DH table in YAML)\n"
+      "instead of the problem's robot; prints pose, J, Jdot_qd, B, C, g, F, n, tau");
+  for (const char* other : {"--model", "--problem"})
+    if (CLI::Option* opt = sub->get_option_no_throw(other)) robot->excludes(opt);
+  sub->add_option("--base", o.base, "with --robot FILE.urdf: the chain's base link (default: the root)");
+  sub->add_option("--tip", o.tip, "with --robot FILE.urdf: the chain's tip link (default: the only leaf)");
+}
+
+void run_model_robot(const RobotModelOptions& o, const std::string& q_text, const std::string& qd_text,
+                     const std::string& qdd_text, double payload) {
+  const ChainDescription d = load_robot(o);
+  for (const std::string& w : d.warnings) std::cerr << "robotune model: warning: " << w << std::endl;
+  Chain chain(d);
+  if (payload > 0.0) chain = chain.with_payload(payload, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
+  const int n = chain.dof();
+  const Eigen::VectorXd q = parse_joint_vector("--q", q_text, n);
+  const Eigen::VectorXd qd = qd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_joint_vector("--qd", qd_text, n);
+  const Eigen::VectorXd qdd = qdd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_joint_vector("--qdd", qdd_text, n);
+
+  const auto pose = chain.tool_pose(q);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = pose.rotation;
+  T.topRightCorner<3, 1>() = pose.position;
+  nlohmann::json j;
+  j["robot"] = o.robot;
+  j["base"] = d.base_link;
+  j["tip"] = d.tip_link;
+  j["joints"] = chain.joint_names();
+  j["payload"] = payload > 0.0 ? payload : 0.0;
+  j["q"] = vector_json(q);
+  j["qd"] = vector_json(qd);
+  j["qdd"] = vector_json(qdd);
+  j["pose"] = matrix_to_json(T);
+  j["J"] = matrix_to_json(chain.geometric_jacobian(q));
+  j["Jdot_qd"] = vector_json(chain.jacobian_derivative_times_qd(q, qd));
+  j["B"] = matrix_to_json(chain.inertia_matrix(q));
+  j["C"] = matrix_to_json(chain.coriolis_matrix(q, qd));
+  j["g"] = vector_json(chain.gravity_torque(q));
+  j["F"] = matrix_to_json(chain.friction_matrix());
+  j["n"] = vector_json(chain.nonlinear_terms(q, qd));
+  j["tau"] = vector_json(chain.inverse_dynamics(q, qd, qdd));
+  j["warnings"] = d.warnings;
+  print_json(j);
+}
+
+}  // namespace robotune::cli

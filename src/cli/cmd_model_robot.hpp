@@ -1,0 +1,23 @@
+#pragma once
+// robotune model --robot FILE: the model of any serial chain read from a URDF or a DH file.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace robotune::cli {
+
+struct RobotModelOptions {
+  std::string robot, base, tip;  //!< --robot FILE, --base LINK, --tip LINK
+};
+
+//! Adds --robot, --base and --tip to the `model` subcommand.
+void add_robot_model_options(CLI::App* sub, RobotModelOptions& o);
+
+//! Evaluates the chain of `o.robot` at (q, q̇, q̈) given as comma-separated lists (q̇, q̈
+//! empty: zero) with a point payload of `payload` kg on the tool frame (< 0: none), and
+//! prints one JSON object: pose (4×4), J (6×N), Jdot_qd, B, C, g, F, n, tau.
+void run_model_robot(const RobotModelOptions& o, const std::string& q, const std::string& qd,
+                     const std::string& qdd, double payload);
+
+}  // namespace robotune::cli

@@ -1,0 +1,215 @@
+// Every chain algorithm against Orocos KDL reading the same URDF through kdl_parser
+// (issue 12, item 7), at random states for the UR5, the Panda, the Puma 560 and a user's arm
+// that is not in robots/: tool pose, geometric Jacobian, B, g, C q̇, τ and forward dynamics,
+// to 1e-9 relative to max(1, ‖·‖∞), motors and friction off (KDL models neither). The
+// `robotune model --robot` JSON is checked against KDL the same way.
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "robotune/model/serial_chain.hpp"
+#include "robotune/robot/motor_overrides.hpp"
+#include "robotune/robot/urdf_loader.hpp"
+#include "support/kdl_urdf.hpp"
+#include "support/run_command.hpp"
+#include "support/user_arm_urdf.hpp"
+
+namespace robotune {
+namespace {
+
+using Chain = SerialChain<double, Eigen::Dynamic>;
+const std::string kRobots = std::string(ROBOTUNE_SOURCE_DIR) + "/robots/";
+// The tolerance of issue 12: both sides are O(1e-16)-exact recursions on the same data;
+// 1e-9 relative leaves room for B's conditioning in forward dynamics (cond(B) ≲ 1e5 here).
+constexpr double kTol = 1e-9;
+
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+struct State {
+  Eigen::VectorXd q, qd, qdd, tau;
+};
+
+State random_state(const ChainDescription& d, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = static_cast<int>(d.joints.size());
+  State s{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  for (int i = 0; i < n; ++i) {
+    const auto& j = d.joints[static_cast<std::size_t>(i)];
+    const double lo = std::isfinite(j.lower) ? j.lower : -3.0, hi = std::isfinite(j.upper) ? j.upper : 3.0;
+    s.q(i) = 0.5 * (lo + hi) + 0.5 * (hi - lo) * u(rng);
+    s.qd(i) = 2.0 * u(rng);
+    s.qdd(i) = 3.0 * u(rng);
+    s.tau(i) = 10.0 * u(rng);
+  }
+  return s;
+}
+
+Eigen::Matrix4d pose_matrix(const Chain& c, const Eigen::VectorXd& q) {
+  const auto p = c.tool_pose(q);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = p.rotation;
+  T.topRightCorner<3, 1>() = p.position;
+  return T;
+}
+
+//! Compares every algorithm at `count` random states; `what` names the robot in messages.
+void compare_with_kdl(const ChainDescription& d, const KDL::Chain& kchain, const std::string& what,
+                      int count = 40) {
+  const Chain chain(d);
+  test::KdlSolvers kdl(kchain, d.gravity);
+  ASSERT_EQ(kdl.dof(), chain.dof()) << what;
+  std::mt19937 rng(20261215);
+  for (int k = 0; k < count; ++k) {
+    const State s = random_state(d, rng);
+    SCOPED_TRACE(what + " state " + std::to_string(k));
+    EXPECT_LT(rel(pose_matrix(chain, s.q), kdl.tool_pose(s.q)), kTol);
+    EXPECT_LT(rel(chain.geometric_jacobian(s.q), kdl.jacobian(s.q)), kTol);
+    EXPECT_LT(rel(chain.inertia_matrix(s.q), kdl.inertia_matrix(s.q)), kTol);
+    EXPECT_LT(rel(chain.gravity_torque(s.q), kdl.gravity_torque(s.q)), kTol);
+    EXPECT_LT(rel(chain.coriolis_matrix(s.q, s.qd) * s.qd, kdl.coriolis_times_qd(s.q, s.qd)), kTol);
+    EXPECT_LT(rel(chain.inverse_dynamics(s.q, s.qd, s.qdd), kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
+    EXPECT_LT(rel(chain.forward_dynamics(s.q, s.qd, s.tau), kdl.forward_dynamics(s.q, s.qd, s.tau)), kTol);
+  }
+}
+
+struct RobotCase {
+  std::string name, file, base, tip;
+};
+
+class ChainVsKdl : public ::testing::TestWithParam<RobotCase> {};
+
+TEST_P(ChainVsKdl, EveryAlgorithmAtRandomStates) {
+  const RobotCase& c = GetParam();
+  ChainDescription d = load_urdf(kRobots + c.file, {c.base, c.tip});
+  strip_motors_and_friction(d);
+  compare_with_kdl(d, test::kdl_chain_from_urdf(kRobots + c.file, c.base, c.tip), c.name);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Robots, ChainVsKdl,
+    ::testing::Values(RobotCase{"ur5", "ur5.urdf", "base_link", "tool0"},
+                      RobotCase{"panda", "panda.urdf", "panda_link0", "panda_link8"},
+                      RobotCase{"puma560", "puma560.urdf", "base_link", "tool0"}),
+    [](const ::testing::TestParamInfo<RobotCase>& i) { return i.param.name; });
+
+TEST(ChainVsKdl, UserArmWithPrismaticJointAndOddAxes) {
+  ChainDescription d = parse_urdf(test::user_arm_urdf(), "user_arm.urdf");
+  strip_motors_and_friction(d);
+  compare_with_kdl(d, test::kdl_chain_from_urdf(test::user_arm_urdf(), "world", "gripper", true), "user_arm");
+}
+
+TEST(ChainVsKdl, SubChainChosenByBaseAndTip) {
+  // The Panda from link 2 to link 6: four joints, the base moved; KDL cuts the same chain.
+  ChainDescription d = load_urdf(kRobots + "panda.urdf", {"panda_link2", "panda_link6"});
+  strip_motors_and_friction(d);
+  ASSERT_EQ(d.joints.size(), 4u);
+  compare_with_kdl(d, test::kdl_chain_from_urdf(kRobots + "panda.urdf", "panda_link2", "panda_link6"),
+                   "panda 2-6", 10);
+}
+
+// ---- robotune model --robot: the JSON against KDL ----
+
+Eigen::MatrixXd json_matrix(const nlohmann::json& j) {
+  Eigen::MatrixXd m(static_cast<int>(j.size()), static_cast<int>(j[0].size()));
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) m(r, c) = j[r][c].get<double>();
+  return m;
+}
+Eigen::VectorXd json_vector(const nlohmann::json& j) {
+  Eigen::VectorXd v(static_cast<int>(j.size()));
+  for (int i = 0; i < v.size(); ++i) v(i) = j[i].get<double>();
+  return v;
+}
+std::string csv(const Eigen::VectorXd& v) {
+  std::ostringstream s;
+  s.precision(17);
+  for (int i = 0; i < v.size(); ++i) s << (i ? "," : "") << v(i);
+  return s.str();
+}
+
+TEST(CliModelRobot, JsonAgreesWithKdl) {
+  for (const RobotCase& c : {RobotCase{"ur5", "ur5.urdf", "base_link", "tool0"},
+                             RobotCase{"panda", "panda.urdf", "panda_link0", "panda_link8"},
+                             RobotCase{"puma560", "puma560.urdf", "base_link", "tool0"}}) {
+    const ChainDescription d = load_urdf(kRobots + c.file);
+    test::KdlSolvers kdl(test::kdl_chain_from_urdf(kRobots + c.file, c.base, c.tip), d.gravity);
+    std::mt19937 rng(7);
+    for (int k = 0; k < 3; ++k) {
+      const State s = random_state(d, rng);
+      const auto r = testing::run_command(testing::cli() + " model --robot " + kRobots + c.file + " --q " +
+                                          csv(s.q) + " --qd " + csv(s.qd) + " --qdd " + csv(s.qdd));
+      ASSERT_EQ(r.status, 0) << r.err;
+      const nlohmann::json j = nlohmann::json::parse(r.out);
+      SCOPED_TRACE(c.name);
+      for (const char* key : {"pose", "J", "Jdot_qd", "B", "C", "g", "F", "n", "tau"})
+        EXPECT_TRUE(j.contains(key)) << key;
+      EXPECT_LT(rel(json_matrix(j["pose"]), kdl.tool_pose(s.q)), kTol);
+      EXPECT_LT(rel(json_matrix(j["J"]), kdl.jacobian(s.q)), kTol);
+      EXPECT_LT(rel(json_matrix(j["B"]), kdl.inertia_matrix(s.q)), kTol);
+      EXPECT_LT(rel(json_vector(j["g"]), kdl.gravity_torque(s.q)), kTol);
+      EXPECT_LT(rel(json_matrix(j["C"]) * s.qd, kdl.coriolis_times_qd(s.q, s.qd)), kTol);
+      // The robot files carry no motors; the Puma's <dynamics> friction is on, so τ is
+      // compared to KDL's plus that friction (F q̇ + n − C q̇ − g is the friction torque).
+      const Eigen::VectorXd friction = json_vector(j["n"]) - json_matrix(j["C"]) * s.qd - json_vector(j["g"]);
+      EXPECT_LT(rel(json_vector(j["tau"]) - friction, kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
+      if (c.name != "puma560") EXPECT_LT(friction.cwiseAbs().maxCoeff(), 1e-15);
+    }
+  }
+}
+
+TEST(CliModelRobot, UserUrdfWorksTheSameWay) {
+  const std::string path = testing::write_temp("user_arm.urdf", test::user_arm_urdf());
+  ChainDescription d = load_urdf(path);
+  test::KdlSolvers kdl(test::kdl_chain_from_urdf(path, "world", "gripper"), d.gravity);
+  const Eigen::VectorXd q = (Eigen::VectorXd(3) << 0.3, 0.1, -1.2).finished();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(3);
+  const auto r = testing::run_command(testing::cli() + " model --robot " + path + " --q " + csv(q));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LT(rel(json_matrix(j["B"]), kdl.inertia_matrix(q)), kTol);
+  EXPECT_LT(rel(json_vector(j["tau"]), kdl.inverse_dynamics(q, zero, zero)), kTol);  // q̇ = 0: no friction
+}
+
+TEST(CliModelRobot, BadInputsExitTwoWithClearMessages) {
+  const std::string ur5 = kRobots + "ur5.urdf";
+  auto r = testing::run_command(testing::cli() + " model --robot " + ur5 + " --q 0,0,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--q 0,0,0,0,0: 5 values given, the robot has 6 joints"), std::string::npos) << r.err;
+  r = testing::run_command(testing::cli() + " model --robot " + ur5 + " --q 0,0,0,0,0,0 --qdd 1,2,3,4,5,6,7");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--qdd 1,2,3,4,5,6,7: 7 values given, the robot has 6 joints"), std::string::npos) << r.err;
+  r = testing::run_command(testing::cli() + " model --robot " + ur5 + " --tip nowhere --q 0,0,0,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no link named 'nowhere' (--tip)"), std::string::npos) << r.err;
+  r = testing::run_command(testing::cli() + " model --robot /nonexistent.urdf --q 0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/nonexistent.urdf: cannot open"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  // Two leaves and no --tip: the message lists them.
+  std::string two = test::user_arm_urdf();
+  two.replace(two.find("</robot>"), 8,
+              "<joint name=\"cam\" type=\"fixed\"><parent link=\"wrist\"/><child link=\"camera\"/></joint>"
+              "<link name=\"camera\"/></robot>");
+  const std::string path = testing::write_temp("two_leaves.urdf", two);
+  r = testing::run_command(testing::cli() + " model --robot " + path + " --q 0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("camera, gripper"), std::string::npos) << r.err;
+  r = testing::run_command(testing::cli() + " model --robot " + path + " --tip camera --q 0,0,0");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(CliModelRobot, PumaWarningsGoToStderr) {
+  const auto r = testing::run_command(testing::cli() + " model --robot " + kRobots + "puma560.urdf --q 0,0,0,0,0,0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos);
+  EXPECT_NE(r.err.find("link 'link3'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace robotune
