@@ -3,11 +3,13 @@
 // benchmarks. DART's API is stateful: a state is set on the skeleton, then an algorithm
 // runs on it; the setters are part of each timed call, as in any use of DART.
 
+#include <iostream>
 #include <stdexcept>
 #include <string>
 
 #include <dart/dynamics/Skeleton.hpp>
 #include <dart/utils/urdf/DartLoader.hpp>
+#include <urdf_parser/urdf_parser.h>
 
 namespace robotune::bench {
 
@@ -17,6 +19,18 @@ inline dart::dynamics::SkeletonPtr dart_skeleton_from_urdf(const std::string& pa
   dart::utils::DartLoader loader(options);
   dart::dynamics::SkeletonPtr skel = loader.parseSkeleton("file://" + path);
   if (!skel) throw std::runtime_error("DART could not read " + path);
+  // DART gives a link without <inertial> a mass of 1 kg and a unit inertia; URDF (and KDL,
+  // and robotune) read it as massless. Make those links massless in DART too.
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
+  if (!model) throw std::runtime_error("urdfdom could not read " + path);
+  // DART warns about each zero mass and moment on std::cerr; those are intended here.
+  std::streambuf* const cerr_buffer = std::cerr.rdbuf(nullptr);
+  for (const auto& kv : model->links_) {
+    if (kv.second->inertial) continue;
+    if (dart::dynamics::BodyNode* body = skel->getBodyNode(kv.first))
+      body->setInertia(dart::dynamics::Inertia(0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()));
+  }
+  std::cerr.rdbuf(cerr_buffer);
   skel->setGravity(Eigen::Vector3d(0.0, 0.0, -9.81));
   return skel;
 }

@@ -76,7 +76,10 @@ INSTANTIATE_TEST_SUITE_P(Robots, UrdfFramesVsKdl,
                          ::testing::Values(RobotCase{"ur5.urdf", "base_link", "tool0", 6},
                                            RobotCase{"panda.urdf", "panda_link0", "panda_link8", 7},
                                            RobotCase{"puma560.urdf", "base_link", "tool0", 6},
-                                           RobotCase{"scara_seed.urdf", "base_link", "tool", 4}));
+                                           RobotCase{"scara_seed.urdf", "base_link", "tool", 4}),
+                         [](const ::testing::TestParamInfo<RobotCase>& i) {
+                           return i.param.file.substr(0, i.param.file.find('.'));
+                         });
 
 TEST(UrdfLoader, DefaultChainIsRootToOnlyLeaf) {
   const ChainDescription d = load_urdf(kRobots + "panda.urdf");
