@@ -40,3 +40,6 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 robotune_test(test_simulation test_simulation.cpp)
 robotune_test(test_identification test_identification.cpp)
 robotune_test(test_tuning test_tuning.cpp)
+
+# ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
+robotune_test(test_serial_chain test_serial_chain.cpp)
