@@ -158,7 +158,9 @@ TEST(CliModelRobot, JsonAgreesWithKdl) {
       // compared to KDL's plus that friction (F q̇ + n − C q̇ − g is the friction torque).
       const Eigen::VectorXd friction = json_vector(j["n"]) - json_matrix(j["C"]) * s.qd - json_vector(j["g"]);
       EXPECT_LT(rel(json_vector(j["tau"]) - friction, kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
-      if (c.name != "puma560") EXPECT_LT(friction.cwiseAbs().maxCoeff(), 1e-15);
+      // No friction in the UR5 and Panda files: n − C q̇ − g is rounding of three algorithms.
+      if (c.name != "puma560") EXPECT_LT(rel(friction, Eigen::VectorXd::Zero(friction.size())) /
+                                      std::max(1.0, json_vector(j["n"]).cwiseAbs().maxCoeff()), 1e-12);
     }
   }
 }

@@ -45,7 +45,9 @@ ChainDescription load_robot(const RobotModelOptions& o) {
   if (is_urdf_path(o.robot)) return load_urdf(o.robot, {o.base, o.tip});
   if (!o.base.empty() || !o.tip.empty())
     throw Error(o.robot + ": --base and --tip select links of a URDF; a DH file is one chain");
-  return load_dh(o.robot);
+  // DH tables in YAML: B1's DH loader (src/robot/dh_*) is not on this branch yet.
+  throw Error(o.robot + ": not a URDF file (a .urdf, or text with a <robot> element); DH robot "
+                        "files are not readable by this build");
 }
 
 }  // namespace
