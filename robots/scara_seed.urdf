@@ -9,8 +9,9 @@
   joint-4 axis: Il3 = 0), ml4 = 0 kg; Il1 = Il2 = 5 kg m^2, Il4 = 1 kg m^2 about the vertical
   through the centre of mass. The spec gives only these vertical moments; every link turns
   about z only (joints 1, 2, 4 vertical, joint 3 a translation), so Ixx and Iyy do not enter
-  the dynamics and are set equal to Izz (a physical body). Link 4 has zero mass and a
-  non-zero inertia, as in the seed: the loader warns about it. The 5 kg payload is not part
+  the dynamics and are set equal to Izz (a physical body). As in the seed, link 3 is a point
+  mass and link 4 has zero mass and a non-zero inertia: the loader warns about both (numbers
+  that no body with volume has; the dynamics are well defined). The 5 kg payload is not part
   of the robot file (it is the problem's, and `robotune model` takes it with payload).
   Limits: theta1 in [-pi/2, pi/2], theta2 in [-pi/2, pi/4], d3 in [0.25, 1], theta4 in
   [-2 pi, 2 pi]; efforts 100, 60, 700, 10 (N m, N m, N, N m). Velocity limits are not given

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "robotune/model/scara.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
@@ -111,6 +112,43 @@ TEST(ChainVsKdl, SubChainChosenByBaseAndTip) {
   ASSERT_EQ(d.joints.size(), 4u);
   compare_with_kdl(d, test::kdl_chain_from_urdf(kRobots + "panda.urdf", "panda_link2", "panda_link6"),
                    "panda 2-6", 10);
+}
+
+TEST(ScaraUrdf, WithTheProblemsMotorsEqualsScaraModel) {
+  // robots/scara_seed.urdf has the seed's links only; the motors come as the problem's drive
+  // data (full rotor model, F_v = kr² Fm, spec §1), the payload on the tool frame. Together
+  // they must give ScaraModel's closed forms (spec §4) to rounding.
+  const ScaraParameters p;  // the seed values
+  ChainDescription d = load_urdf(kRobots + "scara_seed.urdf");
+  std::vector<JointDriveOverride> drives;
+  for (int i = 0; i < 4; ++i) {
+    JointDriveOverride o;
+    o.joint = "joint" + std::to_string(i + 1);
+    o.gear_ratio = p.kr[i];
+    o.rotor_inertia = p.Im[i];
+    o.armature_only = false;
+    o.viscous = p.kr[i] * p.kr[i] * p.Fm[i];
+    drives.push_back(o);
+  }
+  apply_drive_overrides(d, drives, "scara_seed.yaml");
+  for (double payload : {0.0, 5.0}) {
+    const SerialChain<double, 4> chain = SerialChain<double, 4>(d).with_payload(payload, Eigen::Vector3d::Zero());
+    const ScaraModel<double> scara = ScaraModel<double>::from_physical(p, payload, JointLimits<4>());
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int k = 0; k < 100; ++k) {
+      const Vector<double, 4> q(1.5 * u(rng), 1.5 * u(rng), 0.6 + 0.3 * u(rng), 3.0 * u(rng));
+      const Vector<double, 4> qd(2 * u(rng), 2 * u(rng), 2 * u(rng), 2 * u(rng));
+      const Vector<double, 4> qdd(5 * u(rng), 5 * u(rng), 5 * u(rng), 5 * u(rng));
+      EXPECT_LT(rel(chain.inertia_matrix(q), scara.inertia_matrix(q)), 1e-12);
+      EXPECT_LT(rel(chain.coriolis_matrix(q, qd), scara.coriolis_matrix(q, qd)), 1e-12);
+      EXPECT_LT(rel(chain.gravity_torque(q), scara.gravity_torque(q)), 1e-12);
+      EXPECT_LT(rel(chain.friction_matrix(), scara.friction_matrix()), 1e-12);
+      EXPECT_LT(rel(chain.inverse_dynamics(q, qd, qdd), scara.inverse_dynamics(q, qd, qdd)), 1e-12);
+      const auto pose = chain.tool_pose(q);
+      EXPECT_LT((pose.position - scara.forward_kinematics(q).head<3>()).norm(), 1e-12);
+    }
+  }
 }
 
 // ---- robotune model --robot: the JSON against KDL ----

@@ -12,7 +12,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/robot/motor_overrides.hpp"
-#include "robotune/robot/rigid_body.hpp"
+#include "robotune/model/rigid_body_inertia.hpp"
 #include "robotune/robot/urdf_loader.hpp"
 #include "support/kdl_urdf.hpp"
 #include "support/user_arm_urdf.hpp"
@@ -124,7 +124,7 @@ TEST(UrdfLoader, UserArmAgainstKdlAndMergedMasses) {
   }
 }
 
-TEST(UrdfLoader, MergeBodiesIsTheParallelAxisTheorem) {
+TEST(UrdfLoader, FixedJointMergeIsTheParallelAxisTheorem) {
   // Two 1 kg point masses at ±0.5 m on x: m = 2, c = 0, I = diag(0, 0.5, 0.5).
   RigidBodyInertia a, b;
   a.mass = b.mass = 1.0;
@@ -132,7 +132,7 @@ TEST(UrdfLoader, MergeBodiesIsTheParallelAxisTheorem) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(0.5, 0, 0);
   T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const RigidBodyInertia m = merge_bodies(a, b, T);
+  const RigidBodyInertia m = merge_inertia(a, b, T);
   EXPECT_DOUBLE_EQ(m.mass, 2.0);
   EXPECT_LT(m.com.norm(), 1e-15);
   EXPECT_LT((m.inertia - Eigen::Vector3d(0, 0.5, 0.5).asDiagonal().toDenseMatrix()).norm(), 1e-15);
@@ -142,24 +142,13 @@ TEST(UrdfLoader, PumaLoadsWithWarningsNamingItsImpossibleLinks) {
   const ChainDescription d = load_urdf(kRobots + "puma560.urdf");
   ASSERT_EQ(d.warnings.size(), 2u);
   EXPECT_NE(d.warnings[0].find("link 'link1'"), std::string::npos) << d.warnings[0];
-  EXPECT_NE(d.warnings[0].find("zero mass"), std::string::npos) << d.warnings[0];
+  EXPECT_NE(d.warnings[0].find("not a physical body"), std::string::npos) << d.warnings[0];
   EXPECT_NE(d.warnings[1].find("link 'link3'"), std::string::npos) << d.warnings[1];
   EXPECT_NE(d.warnings[1].find("triangle inequality"), std::string::npos) << d.warnings[1];
   EXPECT_NE(d.warnings[1].find("puma560.urdf:"), std::string::npos) << d.warnings[1];
   // Link-side friction from <dynamics>: G² B and |G| (Tc+ − Tc−)/2 of joint 1.
   EXPECT_NEAR(d.joints[0].friction.viscous, 62.6111 * 62.6111 * 1.48e-3, 1e-8);
   EXPECT_NEAR(d.joints[0].friction.coulomb, 62.6111 * 0.415, 1e-6);
-}
-
-TEST(UrdfLoader, ConsistencyCheckFlagsABadPseudoInertiaOnly) {
-  RigidBodyInertia body;
-  body.mass = 2.0;
-  body.inertia = Eigen::Vector3d(0.1, 0.2, 0.25).asDiagonal();
-  EXPECT_EQ(physical_consistency_problem(body), "");
-  body.inertia = Eigen::Vector3d(0.1, 0.2, 0.35).asDiagonal();  // 0.1 + 0.2 < 0.35
-  EXPECT_NE(physical_consistency_problem(body).find("triangle"), std::string::npos);
-  RigidBodyInertia frame;  // a massless, inertia-free link is a frame, not an error
-  EXPECT_EQ(physical_consistency_problem(frame), "");
 }
 
 TEST(UrdfLoader, DriveOverridesReplaceUrdfDynamicsAndNameBadValues) {

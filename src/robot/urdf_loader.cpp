@@ -15,7 +15,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "robotune/error.hpp"
-#include "robotune/robot/rigid_body.hpp"
+#include "robotune/model/rigid_body_inertia.hpp"
 
 namespace robotune {
 namespace {
@@ -109,8 +109,9 @@ RigidBodyInertia link_inertia(const urdf::Link& link, const Context& ctx,
   body.mass = in.mass;
   body.com = frame.translation();
   body.inertia = frame.linear() * I * frame.linear().transpose();
-  const std::string why = physical_consistency_problem(body);
-  if (!why.empty()) warnings.push_back(ctx.where("link", link.name) + why);
+  // The same plausibility test as the DH loader's (model/rigid_body_inertia.hpp).
+  const std::string why = inertia_warning(body);
+  if (!why.empty()) warnings.push_back(ctx.where("link", link.name) + why + ": not a physical body");
   return body;
 }
 
@@ -188,7 +189,7 @@ void merge_fixed_subtree(const urdf::Link& link, const Eigen::Isometry3d& T_acc_
       continue;
     }
     const Eigen::Isometry3d T = T_acc_link * to_eigen(j->parent_to_joint_origin_transform);
-    acc = merge_bodies(acc, link_inertia(*child, ctx, warnings), T);
+    acc = merge_inertia(acc, link_inertia(*child, ctx, warnings), T);
     merge_fixed_subtree(*child, T, nullptr, acc, ctx, warnings);
   }
 }
@@ -252,7 +253,7 @@ ChainDescription build_chain(const urdf::ModelInterface& model, const Context& c
       pending = pending * T_joint;
       const RigidBodyInertia body = link_inertia(link, ctx, warnings);
       if (current) {
-        current->link = merge_bodies(current->link, body, pending);
+        current->link = merge_inertia(current->link, body, pending);
         merge_fixed_subtree(link, pending, next, current->link, ctx, warnings);
       } else {
         RigidBodyInertia ignored;
