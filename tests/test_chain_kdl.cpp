@@ -82,6 +82,7 @@ void compare_with_kdl(const ChainDescription& d, const KDL::Chain& kchain, const
 struct RobotCase {
   std::string name, file, base, tip;
 };
+void PrintTo(const RobotCase& c, std::ostream* os) { *os << c.file; }
 
 class ChainVsKdl : public ::testing::TestWithParam<RobotCase> {};
 
@@ -194,6 +195,10 @@ TEST(CliModelRobot, JsonAgreesWithKdl) {
       EXPECT_LT(rel(json_matrix(j["C"]) * s.qd, kdl.coriolis_times_qd(s.q, s.qd)), kTol);
       // The robot files carry no motors; the Puma's <dynamics> friction is on, so τ is
       // compared to KDL's plus that friction (F q̇ + n − C q̇ − g is the friction torque).
+      // J̇ q̇ against a central difference of KDL's Jacobian along q̇ (error O(h²) ≈ 1e-10).
+      const double h = 1e-5;
+      const Eigen::MatrixXd dJ = (kdl.jacobian(s.q + h * s.qd) - kdl.jacobian(s.q - h * s.qd)) / (2 * h);
+      EXPECT_LT(rel(json_vector(j["Jdot_qd"]), dJ * s.qd), 1e-7);
       const Eigen::VectorXd friction = json_vector(j["n"]) - json_matrix(j["C"]) * s.qd - json_vector(j["g"]);
       EXPECT_LT(rel(json_vector(j["tau"]) - friction, kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
       // No friction in the UR5 and Panda files: n − C q̇ − g is rounding of three algorithms.
@@ -201,6 +206,22 @@ TEST(CliModelRobot, JsonAgreesWithKdl) {
                                       std::max(1.0, json_vector(j["n"]).cwiseAbs().maxCoeff()), 1e-12);
     }
   }
+}
+
+TEST(CliModelRobot, PayloadIsAPointMassOnTheToolFrame) {
+  // KDL reads the same UR5 with a 2 kg point mass given as tool0's <inertial>.
+  std::string text = testing::read_text(kRobots + "ur5.urdf");
+  text.replace(text.find("<link name=\"tool0\"/>"), 20,
+               "<link name=\"tool0\"><inertial><mass value=\"2\"/>"
+               "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>");
+  test::KdlSolvers kdl(test::kdl_chain_from_urdf(text, "base_link", "tool0", true), Eigen::Vector3d(0, 0, -9.81));
+  const Eigen::VectorXd q = (Eigen::VectorXd(6) << 0.3, -1.1, 0.8, -0.4, 1.3, 0.2).finished();
+  const auto r = testing::run_command(testing::cli() + " model --robot " + kRobots + "ur5.urdf --payload 2 --q " + csv(q));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LT(rel(json_matrix(j["B"]), kdl.inertia_matrix(q)), kTol);
+  EXPECT_LT(rel(json_vector(j["g"]), kdl.gravity_torque(q)), kTol);
+  EXPECT_DOUBLE_EQ(j["payload"].get<double>(), 2.0);
 }
 
 TEST(CliModelRobot, UserUrdfWorksTheSameWay) {

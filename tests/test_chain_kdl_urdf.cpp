@@ -54,6 +54,7 @@ struct RobotCase {
   std::string file, base, tip;
   int dof;
 };
+void PrintTo(const RobotCase& c, std::ostream* os) { *os << c.file; }
 
 class UrdfFramesVsKdl : public ::testing::TestWithParam<RobotCase> {};
 
