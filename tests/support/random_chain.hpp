@@ -39,6 +39,7 @@ inline ChainDescription random_chain_description(int n, std::mt19937& rng, bool 
     j.motor.armature_only = (i % 4 == 3);
     j.friction.viscous = 0.5 * pos(rng);
     j.friction.coulomb = coulomb ? 0.3 * pos(rng) : 0.0;
+    if (coulomb && i % 2 == 1) j.friction.coulomb_negative = 0.5 * pos(rng);
   }
   d.tool = Eigen::Translation3d(0.1, 0.05, 0.2) * Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2).normalized();
   return d;

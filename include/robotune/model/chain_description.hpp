@@ -42,7 +42,10 @@ struct MotorDescription {
 //! Joint friction: τ_f = F_v q̇ + F_c sgn(q̇) + offset, the sign smoothed for gradients.
 struct FrictionDescription {
   double viscous = 0.0;   //!< F_v [N m s/rad] or [N s/m]
-  double coulomb = 0.0;   //!< F_c [N m] or [N]
+  double coulomb = 0.0;   //!< F_c [N m] or [N] (for q̇ > 0 when coulomb_negative is set)
+  //! Added for issue 12: the magnitude of the Coulomb friction for q̇ < 0 when it differs
+  //! from `coulomb` (Corke's Puma 560 set); NaN: the same as `coulomb`.
+  double coulomb_negative = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! One moving joint and the link it carries.

@@ -180,7 +180,8 @@ class SerialChain {
     Eigen::Matrix<Scalar, 3, 3> inertia_origin;   //!< I_O about frame i's origin [kg m²]
     Scalar gear_ratio{1}, rotor_inertia{0};
     bool armature_only = true;
-    Scalar viscous{0}, coulomb{0};
+    Scalar viscous{0};
+    Scalar coulomb{0}, coulomb_negative{0};  //!< magnitudes for q̇ > 0 and q̇ < 0
   };
 
   SerialChain() = default;
@@ -218,7 +219,10 @@ class SerialChain {
       }
       if (jd.motor.rotor_inertia < 0.0) throw Error(where + ": negative rotor inertia");
       if (!std::isfinite(jd.motor.gear_ratio)) throw Error(where + ": gear ratio is not finite");
-      if (jd.friction.viscous < 0.0 || jd.friction.coulomb < 0.0) throw Error(where + ": negative friction");
+      const double c_neg = std::isnan(jd.friction.coulomb_negative) ? jd.friction.coulomb : jd.friction.coulomb_negative;
+      if (!(jd.friction.viscous >= 0.0) || !(jd.friction.coulomb >= 0.0) || !(c_neg >= 0.0)) {
+        throw Error(where + ": friction coefficients must be finite and >= 0");
+      }
       Joint& j = joints_[static_cast<std::size_t>(i)];
       j.type = jd.type;
       j.origin_rotation = jd.origin_rotation.normalized().toRotationMatrix().template cast<Scalar>();
@@ -232,6 +236,7 @@ class SerialChain {
       j.armature_only = jd.motor.armature_only;
       j.viscous = Scalar(jd.friction.viscous);
       j.coulomb = Scalar(jd.friction.coulomb);
+      j.coulomb_negative = Scalar(c_neg);
       const bool bounded = jd.type != JointType::kContinuous;
       limits_.lower[i] = bounded ? jd.lower : -JointLimits<N>::kInf;
       limits_.upper[i] = bounded ? jd.upper : JointLimits<N>::kInf;
@@ -267,6 +272,7 @@ class SerialChain {
       b.armature_only = a.armature_only;
       b.viscous = NewScalar(a.viscous);
       b.coulomb = NewScalar(a.coulomb);
+      b.coulomb_negative = NewScalar(a.coulomb_negative);
     }
     out.tool_rotation_ = tool_rotation_.template cast<NewScalar>();
     out.tool_position_ = tool_position_.template cast<NewScalar>();
@@ -414,15 +420,25 @@ class SerialChain {
     return rnea<T>(q, z, z, true, false);
   }
 
-  //! Friction torque F_v q̇ + F_c tanh(q̇/w).
+  //! Friction torque F_v q̇ + F_c+ σ+(q̇) + F_c− σ−(q̇) with t = tanh(q̇/w),
+  //! σ± = ½ (t ± t²): F_c+ for q̇ ≫ w, −F_c− for q̇ ≪ −w, F_c tanh(q̇/w) when symmetric.
   template <typename T>
   TV<T> friction_torque(const TV<T>& qd) const {
-    using std::tanh;
     TV<T> f(n_);
     for (int i = 0; i < n_; ++i) {
-      f(i) = joint(i).viscous * qd(i) + joint(i).coulomb * tanh(qd(i) / T(kCoulombWidth));
+      const Joint& j = joint(i);
+      const T t = smoothed_sign(qd(i));
+      f(i) = j.viscous * qd(i) + T(0.5) * (j.coulomb + j.coulomb_negative) * t +
+             T(0.5) * (j.coulomb - j.coulomb_negative) * t * t;
     }
     return f;
+  }
+
+  //! tanh(v / kCoulombWidth).
+  template <typename T>
+  static T smoothed_sign(const T& v) {
+    using std::tanh;
+    return tanh(v / T(kCoulombWidth));
   }
 
   //! Viscous friction matrix F_v = diag(F_v,i).
