@@ -48,4 +48,5 @@ robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp test_chain_kdl.cpp)
 target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser)
 
 # ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
-robotune_test(test_serial_chain test_serial_chain.cpp)
+robotune_test(test_serial_chain test_serial_chain.cpp test_serial_chain_identities.cpp
+              test_serial_chain_dh.cpp)
