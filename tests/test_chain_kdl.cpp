@@ -13,6 +13,7 @@
 
 #include "robotune/model/scara.hpp"
 #include "robotune/model/serial_chain.hpp"
+#include "robotune/robot/dh_loader.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
 #include "support/kdl_urdf.hpp"
@@ -104,6 +105,14 @@ TEST(ChainVsKdl, UserArmWithPrismaticJointAndOddAxes) {
   ChainDescription d = parse_urdf(test::user_arm_urdf(), "user_arm.urdf");
   strip_motors_and_friction(d);
   compare_with_kdl(d, test::kdl_chain_from_urdf(test::user_arm_urdf(), "world", "gripper", true), "user_arm");
+}
+
+TEST(ChainVsKdl, PumaDhFileIsTheRobotOfPumaUrdf) {
+  // robots/puma560.yaml (the DH loader) and robots/puma560.urdf (this loader) are written
+  // separately from the same table; motors and friction off, both must be KDL's Puma.
+  ChainDescription d = load_dh_file(kRobots + "puma560.yaml");
+  strip_motors_and_friction(d);
+  compare_with_kdl(d, test::kdl_chain_from_urdf(kRobots + "puma560.urdf", "base_link", "tool0"), "puma560.yaml");
 }
 
 TEST(ChainVsKdl, SubChainChosenByBaseAndTip) {
@@ -263,6 +272,17 @@ TEST(CliModelRobot, BadInputsExitTwoWithClearMessages) {
   EXPECT_NE(r.err.find("camera, gripper"), std::string::npos) << r.err;
   r = testing::run_command(testing::cli() + " model --robot " + path + " --tip camera --q 0,0,0");
   EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(CliModelRobot, DhFileGivesTheSameKeys) {
+  const auto r = testing::run_command(testing::cli() + " model --robot " + kRobots +
+                                      "puma560.yaml --q 0.1,0.2,0.3,0.4,0.5,0.6 --qd 1,1,1,1,1,1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"pose", "J", "Jdot_qd", "B", "C", "g", "F", "n", "tau"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["B"].size(), 6u);
+  // --base/--tip select URDF links only.
+  EXPECT_EQ(testing::run_command(testing::cli() + " model --robot " + kRobots + "puma560.yaml --tip link3 --q 0").status, 2);
 }
 
 TEST(CliModelRobot, PumaWarningsGoToStderr) {

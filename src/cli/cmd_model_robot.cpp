@@ -10,6 +10,7 @@
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
 #include "robotune/model/serial_chain.hpp"
+#include "robotune/robot/dh_loader.hpp"
 #include "robotune/robot/urdf_loader.hpp"
 
 namespace robotune::cli {
@@ -45,9 +46,7 @@ ChainDescription load_robot(const RobotModelOptions& o) {
   if (is_urdf_path(o.robot)) return load_urdf(o.robot, {o.base, o.tip});
   if (!o.base.empty() || !o.tip.empty())
     throw Error(o.robot + ": --base and --tip select links of a URDF; a DH file is one chain");
-  // DH tables in YAML: B1's DH loader (src/robot/dh_*) is not on this branch yet.
-  throw Error(o.robot + ": not a URDF file (a .urdf, or text with a <robot> element); DH robot "
-                        "files are not readable by this build");
+  return load_dh_file(o.robot);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Motor and friction data applied to a loaded chain (see robotune/robot/motor_overrides.hpp).
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "robotune/error.hpp"
@@ -45,7 +46,10 @@ void apply_drive_overrides(ChainDescription& chain, const std::vector<JointDrive
     if (o.rotor_mass) joint->motor.rotor_mass = *o.rotor_mass;
     if (o.armature_only) joint->motor.armature_only = *o.armature_only;
     if (o.viscous) joint->friction.viscous = *o.viscous;
-    if (o.coulomb) joint->friction.coulomb = *o.coulomb;
+    if (o.coulomb) {  // symmetric: replaces an asymmetric pair too
+      joint->friction.coulomb = *o.coulomb;
+      joint->friction.coulomb_negative = std::numeric_limits<double>::quiet_NaN();
+    }
   }
 }
 
