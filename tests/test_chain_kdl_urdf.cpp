@@ -95,6 +95,8 @@ TEST(UrdfLoader, DefaultChainIsRootToOnlyLeaf) {
   // The flange is the tool frame: 0.107 m along the last z.
   EXPECT_LT((d.tool.translation() - Eigen::Vector3d(0, 0, 0.107)).norm(), 1e-15);
   EXPECT_TRUE(d.warnings.empty());
+  // With a base and no tip: the only leaf below that base.
+  EXPECT_EQ(load_urdf(kRobots + "panda.urdf", {"panda_link3", ""}).joints.size(), 4u);
 }
 
 TEST(UrdfLoader, UserArmAgainstKdlAndMergedMasses) {
@@ -237,7 +239,7 @@ TEST(UrdfLoaderErrors, EachBadFileFailsClearly) {
       {"several leaves",
        edited("<link name=\"gripper\">", "<link name=\"gripper\"/><joint name=\"cam\" type=\"fixed\">"
               "<parent link=\"wrist\"/><child link=\"camera\"/></joint><link name=\"camera\">"),
-       "", "", "2 leaves, so the tip link must be given (--tip): camera, gripper", {}},
+       "", "", "below 'world' has 2 leaves, so the tip link must be given (--tip): camera, gripper", {}},
       {"no moving joint", test::user_arm_urdf(), "", "", "no moving joint between base link 'world'",
        {"world", "pedestal"}},
       {"broken XML", edited("</robot>", "</robo>"), "", "", "not a valid URDF", {}},

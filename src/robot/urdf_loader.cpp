@@ -194,12 +194,21 @@ void merge_fixed_subtree(const urdf::Link& link, const Eigen::Isometry3d& T_acc_
   }
 }
 
-std::string leaf_list(const urdf::ModelInterface& model) {
+//! The leaves (links without child joints) below `under` (empty: the whole tree), sorted.
+std::vector<std::string> leaves_below(const urdf::ModelInterface& model, const std::string& under) {
   std::vector<std::string> leaves;
-  for (const auto& kv : model.links_)
-    if (kv.second->child_joints.empty()) leaves.push_back(kv.first);
+  for (const auto& kv : model.links_) {
+    if (!kv.second->child_joints.empty()) continue;
+    bool below = under.empty();
+    for (urdf::LinkConstSharedPtr l = kv.second; l && !below; l = l->getParent()) below = l->name == under;
+    if (below) leaves.push_back(kv.first);
+  }
+  return leaves;  // links_ is a std::map: already sorted
+}
+
+std::string leaf_list(const urdf::ModelInterface& model, const std::string& under = "") {
   std::string s;
-  for (const auto& l : leaves) s += (s.empty() ? "" : ", ") + l;
+  for (const auto& l : leaves_below(model, under)) s += (s.empty() ? "" : ", ") + l;
   return s;
 }
 
@@ -214,12 +223,10 @@ ChainDescription build_chain(const urdf::ModelInterface& model, const Context& c
   if (!model.getLink(base))
     ctx.fail("", "", "no link named '" + base + "' (--base); the leaves are: " + leaf_list(model));
   if (tip.empty()) {
-    std::vector<std::string> leaves;
-    for (const auto& kv : model.links_)
-      if (kv.second->child_joints.empty()) leaves.push_back(kv.first);
+    const std::vector<std::string> leaves = leaves_below(model, base);
     if (leaves.size() != 1)
-      ctx.fail("", "", "the URDF tree has " + std::to_string(leaves.size()) +
-                           " leaves, so the tip link must be given (--tip): " + leaf_list(model));
+      ctx.fail("", "", "the URDF tree below '" + base + "' has " + std::to_string(leaves.size()) +
+                           " leaves, so the tip link must be given (--tip): " + leaf_list(model, base));
     tip = leaves.front();
   }
   if (!model.getLink(tip))
