@@ -154,9 +154,10 @@ class SerialChain {
   //! Standard parameters per link: m, m c_x, m c_y, m c_z, Ixx, Ixy, Ixz, Iyy, Iyz, Izz
   //! (inertia about the link frame origin, link-frame axes).
   static constexpr int kLinkParameters = 10;
-  //! Per joint: 10 link parameters, then (after all links) N rotor inertias, N viscous
-  //! and N Coulomb friction coefficients.
-  static constexpr int kNumParameters = N == Eigen::Dynamic ? Eigen::Dynamic : 13 * N;
+  //! 10 link parameters per link, then (after all links) N rotor inertias I_m, N viscous
+  //! F_v, N Coulomb F_c+ and N Coulomb F_c− coefficients: 14 N in all.
+  static constexpr int kParametersPerJoint = 14;
+  static constexpr int kNumParameters = N == Eigen::Dynamic ? Eigen::Dynamic : kParametersPerJoint * N;
   static constexpr const char* kTypeName = "serial_chain";
 
   using JointVector = Vector<Scalar, N>;
@@ -318,6 +319,60 @@ class SerialChain {
       j.mass *= Scalar(s);
       j.first_moment *= Scalar(s);
       j.inertia_origin *= Scalar(s);
+    }
+    return out;
+  }
+
+  int num_parameters() const { return kParametersPerJoint * n_; }
+
+  //! The full parameter vector π in the order of `regressor` (τ = Y π).
+  Parameters parameters() const {
+    Parameters pi(num_parameters());
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = joint(i);
+      const auto& I = j.inertia_origin;
+      pi.template segment<10>(10 * i) << j.mass, j.first_moment(0), j.first_moment(1), j.first_moment(2), I(0, 0),
+          I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2);
+      pi(10 * n_ + i) = j.rotor_inertia;
+      pi(11 * n_ + i) = j.viscous;
+      pi(12 * n_ + i) = j.coulomb;
+      pi(13 * n_ + i) = j.coulomb_negative;
+    }
+    return pi;
+  }
+
+  //! A copy with the parameters π (the order of `regressor`); kinematics, motor types and
+  //! gear ratios unchanged. π need not be physical (an identified model).
+  SerialChain with_parameters(const Parameters& pi) const {
+    if (pi.size() != num_parameters()) throw Error("with_parameters: " + std::to_string(pi.size()) +
+                                                   " parameters given, the chain has " + std::to_string(num_parameters()));
+    SerialChain out = *this;
+    for (int i = 0; i < n_; ++i) {
+      Joint& j = out.joints_[static_cast<std::size_t>(i)];
+      const auto p = pi.template segment<10>(10 * i);
+      j.mass = p(0);
+      j.first_moment << p(1), p(2), p(3);
+      j.inertia_origin << p(4), p(5), p(6), p(5), p(7), p(8), p(6), p(8), p(9);
+      j.rotor_inertia = pi(10 * n_ + i);
+      j.viscous = pi(11 * n_ + i);
+      j.coulomb = pi(12 * n_ + i);
+      j.coulomb_negative = pi(13 * n_ + i);
+    }
+    return out;
+  }
+
+  //! Readable names of π's entries: m1, mx1, my1, mz1, Ixx1, Ixy1, Ixz1, Iyy1, Iyz1, Izz1
+  //! (first moments m c, inertia about the link frame origin), Im1, Fv1, Fc+1, Fc-1, …
+  std::vector<std::string> parameter_names() const {
+    static const char* link[10] = {"m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz"};
+    std::vector<std::string> out(static_cast<std::size_t>(num_parameters()));
+    for (int i = 0; i < n_; ++i) {
+      const std::string k = std::to_string(i + 1);
+      for (int c = 0; c < 10; ++c) out[static_cast<std::size_t>(10 * i + c)] = link[c] + k;
+      out[static_cast<std::size_t>(10 * n_ + i)] = "Im" + k;
+      out[static_cast<std::size_t>(11 * n_ + i)] = "Fv" + k;
+      out[static_cast<std::size_t>(12 * n_ + i)] = "Fc+" + k;
+      out[static_cast<std::size_t>(13 * n_ + i)] = "Fc-" + k;
     }
     return out;
   }
@@ -570,6 +625,85 @@ class SerialChain {
       U -= g.dot(h);
     }
     return U;
+  }
+
+  //! Regressor Y(q, q̇, q̈) with τ = Y π (π from `parameters()`). Link i's Newton–Euler
+  //! wrench in its own frame is linear in its 10 parameters, f_i = Ψ(a_i, v_i) π_i with
+  //!   n = K(α) I + [ω]× K(ω) I + h × (a + ω × v),   f = m (a + ω × v) + α × h + ω × (ω × h)
+  //! (α, a, ω, v the link frame's spatial acceleration and velocity, K(u) I = I_O u), and
+  //! τ_j = Σ_{i ≥ j} S_j⁽ⁱ⁾ᵀ f_i with S_j⁽ⁱ⁾ joint j's axis in frame i (Atkeson, An,
+  //! Hollerbach 1986). Rotor, viscous and Coulomb columns follow from `inverse_dynamics`.
+  template <typename T>
+  Matrix<T, N, kNumParameters> regressor(const TV<T>& q, const TV<T>& qd, const TV<T>& qdd) const {
+    using namespace chain_detail;
+    auto frames = Slots<FramePose<T>, N>::make(n_);
+    auto S = Slots<V6<T>, N>::make(n_);
+    link_frames(q, frames.data());
+    Matrix<T, N, kNumParameters> Y = Matrix<T, N, kNumParameters>::Zero(n_, num_parameters());
+    V6<T> v = V6<T>::Zero(), a = V6<T>::Zero();
+    a.template tail<3>() = -gravity_.template cast<T>();
+    auto skew = [](const V3<T>& w) {
+      M3<T> K;
+      K << T(0), -w(2), w(1), w(2), T(0), -w(0), -w(1), w(0), T(0);
+      return K;
+    };
+    auto Kmat = [](const V3<T>& u) {
+      Eigen::Matrix<T, 3, 6> K = Eigen::Matrix<T, 3, 6>::Zero();
+      K(0, 0) = u(0); K(0, 1) = u(1); K(0, 2) = u(2);
+      K(1, 1) = u(0); K(1, 3) = u(1); K(1, 4) = u(2);
+      K(2, 2) = u(0); K(2, 4) = u(1); K(2, 5) = u(2);
+      return K;
+    };
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = joint(i);
+      S[i] = motion_axis(i, frames[i]);
+      const T kr(j.gear_ratio);
+      const V3<T> z = world_axis(i, frames[i]);
+      // Rotor i (unit I_m), carried by link i−1.
+      const int col_rotor = 10 * n_ + i;
+      if (j.armature_only) {
+        Y(i, col_rotor) = kr * kr * qdd(i);
+      } else {
+        const V3<T> w_prev = v.template head<3>();
+        const V3<T> wm = w_prev + kr * qd(i) * z;
+        const T axial_acc = z.dot(V3<T>(a.template head<3>())) + kr * qdd(i);
+        const V3<T> moment = axial_acc * z + z.dot(wm) * wm.cross(z);
+        Y(i, col_rotor) = kr * axial_acc;
+        for (int jj = 0; jj < i; ++jj) Y(jj, col_rotor) = V3<T>(S[jj].template head<3>()).dot(moment);
+      }
+      const V6<T> vJ = S[i] * qd(i);
+      v += vJ;
+      a += S[i] * qdd(i) + cross_motion<T>(v, vJ);
+      // Link frame quantities: ω^L = Rᵀ ω, v^L = Rᵀ (v_O + ω × p).
+      const M3<T>& R = frames[i].rotation;
+      const V3<T>& p = frames[i].position;
+      auto to_link = [&](const V6<T>& m, V3<T>* ang, V3<T>* lin) {
+        const V3<T> w = m.template head<3>();
+        *ang = R.transpose() * w;
+        *lin = R.transpose() * (V3<T>(m.template tail<3>()) + w.cross(p));
+      };
+      V3<T> w, vl, al, av;
+      to_link(v, &w, &vl);
+      to_link(a, &al, &av);
+      const V3<T> acc = av + w.cross(vl);
+      Eigen::Matrix<T, 6, 10> Psi = Eigen::Matrix<T, 6, 10>::Zero();
+      Psi.template block<3, 3>(0, 1) = -skew(acc);
+      Psi.template block<3, 6>(0, 4) = Kmat(al) + skew(w) * Kmat(w);
+      Psi.template block<3, 1>(3, 0) = acc;
+      Psi.template block<3, 3>(3, 1) = skew(al) + skew(w) * skew(w);
+      for (int jj = 0; jj <= i; ++jj) {
+        V3<T> sa, sl;
+        to_link(S[jj], &sa, &sl);
+        V6<T> s6;
+        s6 << sa, sl;
+        Y.template block<1, 10>(jj, 10 * i) = s6.transpose() * Psi;
+      }
+      const T t = smoothed_sign(qd(i));
+      Y(i, 11 * n_ + i) = qd(i);
+      Y(i, 12 * n_ + i) = T(0.5) * (t + t * t);
+      Y(i, 13 * n_ + i) = T(0.5) * (t - t * t);
+    }
+    return Y;
   }
 
  private:
