@@ -86,6 +86,7 @@ if(ROBOTUNE_FORCE_INLINE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 endif()
 target_link_libraries(robotune PRIVATE $<BUILD_INTERFACE:robotune_fast_jet>)
+include(cmake/robot_deps.cmake)  # urdfdom (robot loaders), kdl_parser and DART (peers)
 
 file(GLOB ROBOTUNE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(robotune_cli ${ROBOTUNE_CLI_SOURCES})

@@ -45,3 +45,13 @@ robotune_test(test_tuning test_tuning.cpp)
 robotune_test(test_report test_report_captions.cpp)
 # Issue 17: identification memory per sample, measured on CLI children.
 robotune_test(test_identification_memory test_identification_memory.cpp)
+
+# Issue 12: the URDF loader and the chain against Orocos KDL reading the same URDF through
+# kdl_parser (target robotune_kdl_parser, cmake/robot_deps.cmake). KDL-facing code is built
+# without -march=native (Debian's KDL crashed with it).
+robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp test_chain_kdl.cpp)
+target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser)
+
+# ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
+robotune_test(test_serial_chain test_serial_chain.cpp test_serial_chain_identities.cpp
+              test_serial_chain_dh.cpp test_serial_chain_regressor.cpp)
