@@ -9,6 +9,8 @@
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/interrupt.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/tuning/benchmark.hpp"
 
 namespace robotune::cli {
@@ -20,8 +22,6 @@ struct BenchOptions {
   bool json = false, no_figure = false;
 };
 
-extern "C" void on_bench_sigint(int) { request_tuning_stop(); }
-
 // --problems, or ./problems, or the installed suite, or the source tree's.
 std::string default_problems_dir(const std::string& given) {
   if (!given.empty()) return given;
@@ -31,19 +31,11 @@ std::string default_problems_dir(const std::string& given) {
   return "problems";
 }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 int run_bench_command(const BenchOptions& o) {
   BenchSettings settings;
   settings.problems = bench_suite(default_problems_dir(o.problems));
-  settings.optimizers = o.optimizers.empty() ? optimizer_names() : split_list(o.optimizers);
+  settings.optimizers =
+      o.optimizers.empty() ? optimizer_names() : split_option_list("--optimizers", o.optimizers);
   for (const std::string& name : settings.optimizers) make_optimizer(name);  // validate first
   settings.starts = o.starts;
   settings.max_evaluations = o.max_evals == -1 ? 0 : o.max_evals;
@@ -57,12 +49,11 @@ int run_bench_command(const BenchOptions& o) {
     ++done;
     if (progress) std::cerr << "[" << done << "/" << total << "] " << line << std::endl;
   };
-  clear_tuning_stop();
-  auto previous = std::signal(SIGINT, on_bench_sigint);
+  OutputFolder out(o.out, "bench");  // writable and locked before the work
   const BenchReport report = run_bench(settings);
-  std::signal(SIGINT, previous);
-  ensure_directory(o.out);
-  const std::vector<std::string> files = write_bench_outputs(o.out, report, !o.no_figure);
+  std::vector<std::string> files = write_bench_outputs(out.staging_dir(), report, !o.no_figure);
+  for (std::string& f : files) f = out.published(f);
+  out.commit(true);  // an interrupted bench keeps its table, marked INCOMPLETE in bench.md
   nlohmann::json j;
   j["problems"] = settings.problems;
   j["optimizers"] = settings.optimizers;
@@ -74,7 +65,7 @@ int run_bench_command(const BenchOptions& o) {
   for (const auto& [p, b] : report.best_known) j["best_known"][p] = b;
   j["wall_time_s"] = report.wall_time_s;
   j["files"] = files;
-  j["interrupted"] = tuning_stop_requested();
+  j["interrupted"] = report.interrupted;
   if (o.json) {
     print_json(j);
   } else {
@@ -83,7 +74,13 @@ int run_bench_command(const BenchOptions& o) {
     for (const auto& f : files) std::cout << " " << f;
     std::cout << "\n";
   }
-  return tuning_stop_requested() ? kExitInterrupted : kExitOk;
+  if (report.interrupted) {
+    std::cerr << "robotune bench: interrupted by " << report.interrupted_by << " after "
+              << report.runs.size() << " of " << report.planned_runs
+              << " runs; bench.md is marked INCOMPLETE" << std::endl;
+    return kExitInterrupted;
+  }
+  return kExitOk;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "robotune/identification/identify.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/model_file.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/report/figures.hpp"
 
 namespace robotune::cli {
@@ -29,25 +30,36 @@ int run_identify(const IdentifyOptions& o) {
     throw Error("--noise-q and --noise-tau must be >= 0");
   if (!o.loss.empty()) section.loss = o.loss;
 
+  OutputFolder out(o.out, "identify");  // writable and locked before the work
   const IdentificationReport report = identify(problem, section, o.data, !o.no_closed_loop);
-  ensure_directory(o.out);  // after the work: a failure leaves no empty folder
-  const std::string model_file = join_path(o.out, "identified.yaml");
+  const std::string model_file = out.final_path("identified.yaml");
   std::string data_file;
   if (report.generated) {
-    data_file = join_path(o.out, "data.csv");
-    write_data_csv(data_file, report.data);
+    data_file = out.final_path("data.csv");
+    write_data_csv(out.stage("data.csv"), report.data);
   }
-  write_model_file(model_file, report.model, &report.estimate.std_dev,
+  write_model_file(out.stage("identified.yaml"), report.model, &report.estimate.std_dev,
                    "identified by robotune identify from " +
                        (o.data.empty() ? std::string("generated data (") + section.excitation +
                                              " excitation)"
                                        : o.data));
+  // A model file that the model loader would reject is a failed identification, not an
+  // output: nothing is written and the status is 1.
+  try {
+    load_model_file(out.stage("identified.yaml"), problem.robot.limits);
+  } catch (const Error& e) {
+    throw NumericalFailure(std::string("identify: the identified model is not usable as a "
+                                       "controller model (") + e.what() +
+                           "); nothing was written. Excite the robot more (a longer or richer "
+                           "excitation) or lower the noise");
+  }
 
   using Model = ScaraModel<double>;
   nlohmann::json j;
   if (o.plot) {
     std::vector<std::string> figures;
-    figures = figure_files(plot_identification(o.out, report, report.validation));
+    figures = figure_files(plot_identification(out.staging_dir(), report, report.validation));
+    for (std::string& f : figures) f = out.published(f);
     j["figures"] = figures;
   }
   j["samples"] = report.samples;
@@ -83,6 +95,7 @@ int run_identify(const IdentifyOptions& o) {
                                       {"max_abs_joint_error_identified", to_json(c.identified_max_error)},
                                       {"max_abs_joint_error_nominal", to_json(c.nominal_max_error)},
                                       {"max_abs_joint_error_exact", to_json(c.exact_max_error)}};
+  out.commit();
   if (o.json) {
     print_json(j);
     return kExitOk;

@@ -14,11 +14,27 @@ Problem load_problem_option(const std::string& path) {
   return path.empty() ? seed_problem() : load_problem(path);
 }
 
+std::vector<std::string> split_option_list(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', begin);
+    std::string item = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
+    if (item.empty())
+      throw Error(option + " '" + text + "': item " + std::to_string(out.size() + 1) +
+                  " is empty (a list is comma-separated values, without empty items)");
+    out.push_back(item);
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  return out;
+}
+
 Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_scalar) {
   std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  for (const std::string& item : split_option_list(option, text)) {
     double v = 0.0;
     if (!parse_number(item, v) || !std::isfinite(v))
       throw Error(option + " " + text + ": '" + item + "' is not a finite number");

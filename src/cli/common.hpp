@@ -22,6 +22,10 @@ enum ExitStatus : int {
 //! The problem named by --problem, or the embedded seed problem when it is empty.
 Problem load_problem_option(const std::string& path);
 
+//! Splits a comma-separated option value; an empty item ("a,,b", "a,", ",") is an error
+//! naming the option.
+std::vector<std::string> split_option_list(const std::string& option, const std::string& text);
+
 //! Parses "V" or "V1,V2,V3,V4" given to `option` into a 4-vector; one value fills all.
 Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_scalar);
 

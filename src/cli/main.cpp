@@ -1,17 +1,70 @@
 // robotune: trajectory planning, control, identification and gain tuning of manipulators.
 
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "common.hpp"
+#include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
+#include "robotune/io/interrupt.hpp"
+
+namespace {
+
+// Every option that takes a value refuses an empty one ("--kp ''" is a mistake, not "use
+// the default").
+void refuse_empty_values(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    for (CLI::Option* opt : sub->get_options([](const CLI::Option* o) {
+           return o->get_type_size_max() > 0 && o->get_expected_min() > 0;
+         }))
+      opt->check(CLI::Validator(
+          [](std::string& v) { return v.empty() ? std::string("an empty value is not allowed") : std::string(); },
+          ""));
+    refuse_empty_values(*sub);
+  }
+}
+
+// "robotune frobnicate": CLI11 would say "A subcommand is required".
+int unknown_subcommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return 0;
+  std::vector<std::string> names;
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (sub->get_name() == argv[1]) return 0;
+    names.push_back(sub->get_name());
+  }
+  std::string msg = std::string("robotune: unknown subcommand '") + argv[1] + "'";
+  const std::string hint = robotune::closest_match(argv[1], names);
+  if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
+  msg += "; the subcommands are:";
+  for (const auto& n : names) msg += " " + n;
+  std::cerr << msg << "\n(see robotune --help)" << std::endl;
+  return robotune::cli::kExitUsage;
+}
+
+// The result of model, ik, --json … lives on stdout: a failed write is a failed run.
+int check_stdout(int rc) {
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "robotune: cannot write to standard output: " << std::strerror(errno) << std::endl;
+    return rc == robotune::cli::kExitOk ? robotune::cli::kExitFailure : rc;
+  }
+  return rc;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace robotune::cli;
+  // Before anything else: a Ctrl-C or a SIGTERM from now on sets the stop flag that every
+  // long loop polls (see robotune/io/interrupt.hpp).
+  robotune::install_stop_handlers();
   CLI::App app{
       "robotune: trajectory planning, control, dynamic-parameter identification and gain\n"
       "tuning of robot manipulators. Without --problem every command uses the embedded\n"
       "seed problem (the 4-DOF SCARA of problems/scara_seed.yaml).\n"
-      "Exit status: 0 success, 1 numerical failure, 2 usage or input error, 130 interrupted."};
+      "Exit status: 0 success, 1 numerical failure (or a failed write to standard output),\n"
+      "2 usage or input error, 130 interrupted (SIGINT or SIGTERM)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "robotune 0.1.0");
   register_run(app);
@@ -24,28 +77,42 @@ int main(int argc, char** argv) {
   register_tune(app);
   register_bench(app);
   register_report(app);
+  refuse_empty_values(app);
+  if (const int rc = unknown_subcommand(app, argc, argv)) return rc;
+  int rc = kExitOk;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return check_stdout(app.exit(e));
   } catch (const CLI::RuntimeError& e) {
-    return e.get_exit_code();
+    rc = e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     std::cerr << "robotune: " << e.what() << "\n(see robotune --help)" << std::endl;
     return kExitUsage;
-  } catch (const robotune::Error& e) {
+  } catch (const robotune::Interrupted& e) {
     std::cerr << "robotune: " << e.what() << std::endl;
-    return kExitUsage;
-  } catch (const robotune::NumericalFailure& e) {
-    std::cerr << "robotune: " << e.what() << std::endl;
-    return kExitFailure;
+    rc = kExitInterrupted;
   } catch (const std::exception& e) {
-    std::cerr << "robotune: internal error: " << e.what() << std::endl;
-    return kExitFailure;
+    // Work cut short by a stop request may fail for that reason (too few samples …):
+    // report the interruption, not its side effect.
+    if (robotune::stop_requested()) {
+      std::cerr << "robotune: interrupted by " << robotune::stop_signal_name()
+                << "; nothing was written (" << e.what() << ")" << std::endl;
+      rc = kExitInterrupted;
+    } else if (dynamic_cast<const robotune::Error*>(&e)) {
+      std::cerr << "robotune: " << e.what() << std::endl;
+      rc = kExitUsage;
+    } else if (dynamic_cast<const robotune::NumericalFailure*>(&e)) {
+      std::cerr << "robotune: " << e.what() << std::endl;
+      rc = kExitFailure;
+    } else {
+      std::cerr << "robotune: internal error: " << e.what() << std::endl;
+      rc = kExitFailure;
+    }
   }
-  return kExitOk;
+  return check_stdout(rc);
 }

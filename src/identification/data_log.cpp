@@ -8,6 +8,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/csv.hpp"
+#include "robotune/io/input_file.hpp"
 
 namespace robotune {
 namespace {
@@ -27,10 +28,12 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 IdentificationData load_data_csv(const std::string& path, std::size_t min_samples) {
+  check_input_file(path, "data file", kMaxDataFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the data file");
   std::string line;
   if (!std::getline(in, line)) throw Error(path + ": the data file is empty");
+  if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
   if (line.find('\0') != std::string::npos) throw Error(path + ": not a text CSV file");
   const std::vector<std::string> header = split(line);
   std::map<std::string, std::size_t> col;
@@ -66,9 +69,16 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   IdentificationData data;
   data.has_derivatives = deriv == 8;
   std::size_t row = 1;
+  double first_step = 0.0;
   while (std::getline(in, line)) {
     ++row;
     if (line.empty() || line == "\r") continue;
+    if (data.size() >= kMaxLogRows) {
+      std::ostringstream s;
+      s << path << ":" << row << ": more than " << kMaxLogRows
+        << " samples; the limit of a log is " << kMaxLogRows << " rows (one hour at 1 kHz)";
+      throw Error(s.str());
+    }
     const std::vector<std::string> cells = split(line);
     if (cells.size() != header.size()) {
       std::ostringstream s;
@@ -102,6 +112,27 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
       if (data.has_derivatives) {
         qd(i) = value(cqd[i]);
         qdd(i) = value(cqdd[i]);
+      }
+    }
+    if (!data.has_derivatives && !data.t.empty()) {
+      // q̇ and q̈ will be estimated by filtering and central differences: the step must be
+      // uniform (to 1e-7 of the first step, inside estimate_derivatives' 1e-6 of the mean)
+      // and no shorter than kMinLogStep.
+      const double step = t - data.t.back();
+      if (data.t.size() == 1) {
+        first_step = step;
+        if (!(step >= kMinLogStep)) {
+          std::ostringstream s;
+          s << path << ":" << row << ": column 't' = " << t << ": the time step " << step
+            << " s is below the shortest allowed log step of " << kMinLogStep << " s";
+          throw Error(s.str());
+        }
+      } else if (std::abs(step - first_step) > 1e-7 * first_step) {
+        std::ostringstream s;
+        s << path << ":" << row << ": column 't' = " << t << ": the time step " << step
+          << " s differs from the log's step " << first_step
+          << " s; a log without qd/qdd columns needs a uniform step (to 1e-7 of it)";
+        throw Error(s.str());
       }
     }
     data.t.push_back(t);

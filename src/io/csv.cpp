@@ -4,6 +4,15 @@
 
 namespace robotune {
 
+std::string csv_field(const std::string& text) {
+  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
+  if (!quote) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::vector<std::string> numbered_columns(const std::string& prefix, int n) {
   std::vector<std::string> out;
   for (int i = 1; i <= n; ++i) out.push_back(prefix + std::to_string(i));
@@ -11,7 +20,7 @@ std::vector<std::string> numbered_columns(const std::string& prefix, int n) {
 }
 
 void CsvWriter::header(const std::vector<std::string>& names) {
-  for (std::size_t i = 0; i < names.size(); ++i) out_ << (i ? "," : "") << names[i];
+  for (std::size_t i = 0; i < names.size(); ++i) out_ << (i ? "," : "") << csv_field(names[i]);
   out_ << "\n";
 }
 

@@ -6,6 +6,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/input_file.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace robotune {
@@ -13,13 +14,14 @@ namespace robotune {
 using Model = ScaraModel<double>;
 
 ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(path + ": cannot open the model file (the controller model must be nominal, "
-                "exact, or a model file written by 'robotune identify')");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return with_yaml_errors(path, [&] { return parse_model(buf.str(), path, limits); });
+  std::string text;
+  try {
+    text = read_input_file(path, "model file");
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
+                "model file written by 'robotune identify')");
+  }
+  return with_yaml_errors(path, [&] { return parse_model(text, path, limits); });
 }
 
 ScaraModel<double> parse_model(const std::string& text, const std::string& path,

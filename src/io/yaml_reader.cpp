@@ -1,5 +1,7 @@
 #include "io/yaml_reader.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -126,31 +128,145 @@ std::string closest_match(const std::string& word, const std::vector<std::string
   return best;
 }
 
-YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+namespace {
 
-YamlReader YamlReader::parse(const std::string& text, const std::string& file) {
+// The deepest flow nesting of `text` outside quotes and comments, with the line where the
+// limit is first passed (0 when it is not).
+int flow_nesting_overflow(const std::string& text, int limit) {
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false;
+  char prev = '\n';
+  for (char c : text) {
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      if (quote == 0) prev = c;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
+      comment = true;
+    } else if (c == '"' || c == '\'') {
+      if (prev == ' ' || prev == '\t' || prev == '\n' || prev == '[' || prev == '{' ||
+          prev == ',' || prev == ':')
+        quote = c;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return line;
+    } else if (c == ']' || c == '}') {
+      if (depth > 0) --depth;
+    }
+    prev = c;
+  }
+  return 0;
+}
+
+void check_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path,
+                          int depth) {
+  if (depth > 4 * kMaxYamlNesting) return;  // yaml-cpp's own depth guard stops far sooner
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_duplicate_keys(n[i], file, path + "[" + std::to_string(i) + "]", depth + 1);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    if (!it->first.IsScalar()) continue;  // reported by check_keys where keys are read
+    const std::string key = it->first.Scalar();
+    const std::string full = path.empty() ? key : path + "." + key;
+    for (const auto& [k, line] : seen)
+      if (k == key) {
+        std::ostringstream s;
+        s << file << ":" << it->first.Mark().line + 1 << ":" << it->first.Mark().column + 1
+          << ": duplicate key '" << full << "' (first at line " << line << ")";
+        throw Error(s.str());
+      }
+    seen.emplace_back(key, it->first.Mark().line + 1);
+    check_duplicate_keys(it->second, file, full, depth + 1);
+  }
+}
+
+// Whether `n` is `root` or one of its descendants (node identity).
+bool contains(const YAML::Node& root, const YAML::Node& n, int depth) {
+  if (root.is(n)) return true;
+  if (depth > 4 * kMaxYamlNesting) return false;
+  if (root.IsMap()) {
+    for (auto it = root.begin(); it != root.end(); ++it)
+      if (contains(it->first, n, depth + 1) || contains(it->second, n, depth + 1)) return true;
+  } else if (root.IsSequence()) {
+    for (auto it = root.begin(); it != root.end(); ++it)
+      if (contains(*it, n, depth + 1)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+YAML::Node parse_yaml_document(const std::string& text, const std::string& file) {
   if (text.find('\0') != std::string::npos)
     throw Error(file + ": not a text file (it contains a NUL byte)");
-  YAML::Node root;
+  if (const int line = flow_nesting_overflow(text, kMaxYamlNesting))
+    throw Error(file + ":" + std::to_string(line) + ": nesting deeper than " +
+                std::to_string(kMaxYamlNesting) + " levels of [ ] or { } (the limit)");
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {
+    std::ostringstream s;
+    s << file << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
+      << ": YAML nesting deeper than the parser's limit of 2000 levels";
+    throw Error(s.str());
   } catch (const YAML::Exception& e) {
     std::ostringstream s;
     s << file << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
       << ": YAML syntax error: " << e.msg;
     throw Error(s.str());
   }
-  if (!root || root.IsNull()) throw Error(file + ": the file is empty");
-  YamlReader r(root, file);
+  if (docs.size() > 1) {
+    std::ostringstream s;
+    s << file;
+    if (docs[1].Mark().line >= 0) s << ":" << docs[1].Mark().line + 1;
+    s << ": a second YAML document (after '---'); the file must hold exactly one";
+    throw Error(s.str());
+  }
+  if (docs.empty() || !docs[0] || docs[0].IsNull()) throw Error(file + ": the file is empty");
+  check_duplicate_keys(docs[0], file, "", 0);
+  return docs[0];
+}
+
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string path,
+                       std::shared_ptr<const YamlOrigins> origins)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
+      origins_(std::move(origins)) {}
+
+YamlReader YamlReader::parse(const std::string& text, const std::string& file) {
+  YamlReader r(parse_yaml_document(text, file), file);
   r.require_map();
   return r;
 }
 
-std::string YamlReader::location(const YAML::Node& n) const {
+std::string YamlReader::location(const YAML::Node& node) const {
+  YAML::Node n = node;
+  std::string file = file_;
+  if (origins_ && n.IsDefined()) {
+    for (const auto& [built, over] : origins_->merged)
+      if (n.is(built)) {
+        n = over;
+        break;
+      }
+    for (const auto& [name, root] : origins_->files)
+      if (contains(root, n, 0)) {
+        file = name;
+        break;
+      }
+  }
   std::ostringstream s;
-  s << file_;
-  if (n && n.Mark().line >= 0) s << ":" << n.Mark().line + 1 << ":" << n.Mark().column + 1;
+  s << file;
+  if (n.IsDefined() && n.Mark().line >= 0)
+    s << ":" << n.Mark().line + 1 << ":" << n.Mark().column + 1;
   return s.str();
 }
 
@@ -212,7 +328,12 @@ void YamlReader::check_keys(const std::vector<std::string>& allowed) const {
 
 YamlReader YamlReader::child(const std::string& key) const {
   const YAML::Node& n = node_;
-  YamlReader c(n[key], file_, key_path(key));
+  if (!has(key)) {
+    std::ostringstream s;
+    s << location(node_) << ": " << key_path(key) << ": missing section";
+    throw Error(s.str());
+  }
+  YamlReader c(n[key], file_, key_path(key), origins_);
   c.require_map();
   return c;
 }
@@ -251,7 +372,8 @@ double YamlReader::number_or(const std::string& key, double fallback) const {
 int YamlReader::integer_or(const std::string& key, int fallback) const {
   if (!has(key)) return fallback;
   const double v = number(key);
-  if (v != std::floor(v) || std::abs(v) > 1e9) fail(key, "expected a whole number");
+  if (v != std::floor(v)) fail(key, "expected a whole number");
+  if (std::abs(v) > 1e9) fail(key, "out of range: whole numbers from -1e9 to 1e9 are allowed");
   return static_cast<int>(v);
 }
 
@@ -322,7 +444,7 @@ std::vector<YamlReader> YamlReader::sequence(const std::string& key) const {
   std::vector<YamlReader> out;
   const YAML::Node list = n[key];
   for (std::size_t i = 0; i < list.size(); ++i)
-    out.emplace_back(list[i], file_, key_path(key) + "[" + std::to_string(i) + "]");
+    out.emplace_back(list[i], file_, key_path(key) + "[" + std::to_string(i) + "]", origins_);
   return out;
 }
 

@@ -3,6 +3,7 @@
 //! and value, and unknown-key detection with a did-you-mean suggestion.
 
 #include <initializer_list>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,10 +34,26 @@ auto with_yaml_errors(const std::string& file, F&& f) -> decltype(f()) {
   }
 }
 
+//! The deepest flow nesting ([…], {…}) a YAML file may have.
+inline constexpr int kMaxYamlNesting = 64;
+
+//! Where the nodes of a tree merged from several files (`extends:`) come from: the parsed
+//! tree of each file, and for each map built by the merge the file's map it stands for.
+//! Only searched when an error is reported.
+struct YamlOrigins {
+  std::vector<std::pair<std::string, YAML::Node>> files;
+  std::vector<std::pair<YAML::Node, YAML::Node>> merged;  //!< (built map, its overriding map)
+};
+
+//! Parses one YAML document: NUL bytes, flow nesting deeper than kMaxYamlNesting, a second
+//! document and duplicate keys at any level are errors naming the file and line.
+YAML::Node parse_yaml_document(const std::string& text, const std::string& file);
+
 //! A YAML mapping node with its dotted key path, for error messages.
 class YamlReader {
  public:
-  YamlReader(YAML::Node node, std::string file, std::string path = "");
+  YamlReader(YAML::Node node, std::string file, std::string path = "",
+             std::shared_ptr<const YamlOrigins> origins = nullptr);
 
   //! Parses text; syntax errors name file and line.
   static YamlReader parse(const std::string& text, const std::string& file);
@@ -78,6 +95,7 @@ class YamlReader {
   YAML::Node node_;
   std::string file_;
   std::string path_;
+  std::shared_ptr<const YamlOrigins> origins_;
 };
 
 }  // namespace robotune

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
+#include "robotune/io/input_file.hpp"
+#include "robotune/simulation/dopri5.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/step_count.hpp"
 
@@ -195,9 +197,9 @@ void read_simulation(const YamlReader& r, SimulationSection& s) {
   s.duration = r.number_or("duration", s.duration);
   r.require_min("duration", s.duration, 0.0, true);
   s.rel_tol = r.number_or("rel_tol", s.rel_tol);
-  r.require_min("rel_tol", s.rel_tol, 0.0, true);
+  r.require_min("rel_tol", s.rel_tol, kMinDopri5RelTol, false);
   s.abs_tol = r.number_or("abs_tol", s.abs_tol);
-  r.require_min("abs_tol", s.abs_tol, 0.0, true);
+  r.require_min("abs_tol", s.abs_tol, kMinDopri5AbsTol, false);
   s.saturate = r.boolean_or("saturate", s.saturate);
   s.noise_q = r.vec4_or("noise_q", s.noise_q);
   s.noise_qd = r.vec4_or("noise_qd", s.noise_qd);
@@ -344,38 +346,56 @@ std::string relative_to(const std::string& source, const std::string& path) {
   return (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
 }
 
-// Deep merge: maps merge key by key, anything else in `over` replaces `base`.
-YAML::Node merge(YAML::Node base, const YAML::Node& over) {
-  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
-  for (auto it = over.begin(); it != over.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
-    if (base[key] && base[key].IsMap() && it->second.IsMap())
-      base[key] = merge(base[key], it->second);
-    else
-      base[key] = YAML::Clone(it->second);
-  }
-  return base;
-}
-
 std::string read_text(const std::string& path, const char* what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(path + ": is a folder, not a " + std::string(what));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the " + what);
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw Error(path + ": cannot read the " + what);
-  return buf.str();
+  return read_input_file(path, what, kMaxYamlFileBytes);
 }
 
-Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth);
+// Deep merge into new maps: maps merge key by key, anything else in `over` replaces
+// `base`. No node of either tree is written to (an alias shared by two sections of the
+// base stays intact), and nodes keep their identity, so that an error can still be traced
+// to its file and line (YamlOrigins).
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over, YamlOrigins& origins) {
+  if (!base.IsMap() || !over.IsMap()) return over;
+  auto find = [](const YAML::Node& map, const std::string& key) -> YAML::Node {
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+    return YAML::Node(YAML::NodeType::Undefined);
+  };
+  YAML::Node out(YAML::NodeType::Map);
+  for (auto it = base.begin(); it != base.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const YAML::Node o = find(over, it->first.Scalar());
+    if (!o.IsDefined()) out[it->first] = it->second;
+    else if (o.IsMap() && it->second.IsMap()) out[it->first] = merge(it->second, o, origins);
+  }
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const YAML::Node b = find(base, it->first.Scalar());
+    if (b.IsDefined() && b.IsMap() && it->second.IsMap()) continue;  // merged above
+    out[it->first] = it->second;
+  }
+  origins.merged.emplace_back(out, over);
+  return out;
+}
 
-// A problem that `extends` another: the base is validated on its own, then this file's
-// keys are merged over it.
-YamlReader resolve_extends(const YamlReader& root, const std::string& source, int depth) {
-  if (!root.has("extends")) return root;
-  if (depth > 8) root.fail("extends", "more than 8 nested extends (a cycle?)");
+// A problem file's tree with its `extends:` chain merged under it (each file read and
+// parsed once), the origins of its nodes, and the text of every file for the hash.
+struct ResolvedTree {
+  YAML::Node tree;
+  std::shared_ptr<YamlOrigins> origins = std::make_shared<YamlOrigins>();
+  std::string texts;
+};
+
+ResolvedTree resolve(std::string_view text, const std::string& source, int depth) {
+  ResolvedTree r;
+  const YamlReader root = YamlReader::parse(std::string(text), source);
+  r.origins->files.emplace_back(source, root.node());
+  r.texts = std::string(text);
+  if (!root.has("extends")) {
+    r.tree = root.node();
+    return r;
+  }
+  if (depth >= 8) root.fail("extends", "more than 8 nested extends (the limit; a cycle?)");
   const std::string name = root.string_or("extends", "");
   const std::string base_path = name == "<seed>" ? name : relative_to(source, name);
   std::string base_text;
@@ -385,19 +405,32 @@ YamlReader resolve_extends(const YamlReader& root, const std::string& source, in
   } catch (const Error& e) {
     root.fail("extends", e.what());
   }
-  parse_problem_at_depth(base_text, base_path, depth + 1);  // errors name the base file
-  YAML::Node over = YAML::Clone(root.node());
-  over.remove("extends");
-  YAML::Node base = YAML::Load(base_text);
-  if (base["extends"]) {  // the base's own base, merged first
-    const YamlReader inner = resolve_extends(YamlReader(base, base_path), base_path, depth + 1);
-    base = YAML::Clone(inner.node());
-    base.remove("extends");
-  }
-  return YamlReader(merge(base, over), source);
+  ResolvedTree base = resolve(base_text, base_path, depth + 1);
+  YAML::Node over(YAML::NodeType::Map);  // this file without its `extends:` key
+  for (auto it = root.node().begin(); it != root.node().end(); ++it)
+    if (!(it->first.IsScalar() && it->first.Scalar() == "extends")) over[it->first] = it->second;
+  r.origins->merged.emplace_back(over, root.node());
+  for (auto& f : base.origins->files) r.origins->files.push_back(f);
+  for (auto& m : base.origins->merged) r.origins->merged.push_back(m);
+  r.tree = merge(base.tree, over, *r.origins);
+  r.origins->merged.emplace_back(r.tree, root.node());
+  r.texts += "\n--- extends " + base_path + "\n" + base.texts;
+  return r;
 }
 
+Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth);
 }  // namespace
+
+std::string content_hash_of(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64 offset basis
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;  // FNV prime
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 
 Problem parse_problem(std::string_view text, const std::string& source) {
   return with_yaml_errors(source, [&] { return parse_problem_at_depth(text, source, 0); });
@@ -406,12 +439,13 @@ Problem parse_problem(std::string_view text, const std::string& source) {
 namespace {
 
 Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth) {
-  const YamlReader root =
-      resolve_extends(YamlReader::parse(std::string(text), source), source, depth);
+  const ResolvedTree resolved = resolve(text, source, depth);
+  const YamlReader root(resolved.tree, source, "", resolved.origins);
   root.check_keys({"name", "extends", "robot", "plant", "controller_model", "trajectory", "clik",
                    "controller", "simulation", "cost", "identification", "tuning"});
   Problem p;
   p.source = source;
+  p.content_hash = content_hash_of(resolved.texts);
   p.name = root.string_or("name", p.name);
   if (!root.has("robot")) root.fail("robot", "missing section (the robot must be described)");
   read_robot(root.child("robot"), p.robot);
@@ -427,21 +461,47 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning);
   p.has_tuning_section = root.has("tuning");
   // Bounds that keep a run's memory and time finite (samples are stored per step).
-  auto limit_steps = [&](const char* section, const char* key, double duration, double step) {
+  // The message names both keys, with the line of the one the file sets.
+  auto limit_steps = [&](const char* section, const char* key, double duration,
+                         const char* step_key, double step) {
     if (duration / step > kMaxSteps) {
       std::ostringstream s;
-      s << source << ": " << section << "." << key << " = " << duration << " s at a step of "
-        << step << " s is " << duration / step << " steps; at most " << kMaxSteps
-        << " are allowed";
-      throw Error(s.str());
+      s << "at " << step_key << " = " << step << " s this is " << duration / step
+        << " steps; at most " << kMaxSteps << " are allowed (shorten " << section << "."
+        << key << " or lengthen " << step_key << ")";
+      if (root.has(section) && root.child(section).has(key)) root.child(section).fail(key, s.str());
+      std::ostringstream m;
+      m << source << ": " << section << "." << key << " = " << duration << " s (default) " << s.str();
+      throw Error(m.str());
     }
   };
-  limit_steps("trajectory", "duration", p.trajectory.duration, p.trajectory.sample_step);
-  limit_steps("trajectory", "duration", p.trajectory.duration, p.clik.step);
-  limit_steps("simulation", "duration", p.simulation.duration, p.simulation.step);
-  limit_steps("identification", "duration", p.identification.duration, p.simulation.step);
-  limit_steps("identification", "validation_duration", p.identification.validation_duration,
+  limit_steps("trajectory", "duration", p.trajectory.duration, "trajectory.sample_step",
+              p.trajectory.sample_step);
+  limit_steps("trajectory", "duration", p.trajectory.duration, "clik.step", p.clik.step);
+  limit_steps("simulation", "duration", p.simulation.duration, "simulation.step",
               p.simulation.step);
+  limit_steps("identification", "duration", p.identification.duration, "simulation.step",
+              p.simulation.step);
+  limit_steps("identification", "validation_duration", p.identification.validation_duration,
+              "simulation.step", p.simulation.step);
+  // Whole multiples, checked here so that the message has the file and the line.
+  auto whole_multiple = [&](const char* section, const char* key, double duration,
+                            const char* step_key, double step) {
+    const double n = duration / step;
+    if (std::abs(n - std::round(n)) > 1e-9 || std::round(n) < 1) {
+      std::ostringstream s;
+      s << "must be a whole multiple (at least 1) of " << step_key << " = " << step
+        << " s (it is " << n << " steps)";
+      if (root.has(section) && root.child(section).has(key)) root.child(section).fail(key, s.str());
+      throw Error(source + ": " + section + "." + key + " = " + std::to_string(duration) +
+                  " s (default) " + s.str());
+    }
+  };
+  whole_multiple("simulation", "duration", p.simulation.duration, "simulation.step",
+                 p.simulation.step);
+  if (p.controller.sample_period > 0)
+    whole_multiple("controller", "sample_period", p.controller.sample_period, "simulation.step",
+                   p.simulation.step);
   if (p.controller.model != "nominal" && p.controller.model != "exact")
     p.controller.model = relative_to(source, p.controller.model);
   return p;

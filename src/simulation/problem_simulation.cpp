@@ -20,6 +20,7 @@ const char* simulation_status_name(SimulationStatus s) {
     case SimulationStatus::kOk: return "ok";
     case SimulationStatus::kDiverged: return "diverged";
     case SimulationStatus::kJointLimit: return "joint_limit";
+    case SimulationStatus::kInterrupted: return "interrupted";
   }
   return "unknown";
 }

@@ -13,6 +13,7 @@
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/gnuplot.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/problem/load_problem.hpp"
 
 namespace robotune {
@@ -52,9 +53,18 @@ BenchReport run_bench(const BenchSettings& settings) {
   std::vector<std::unique_ptr<Optimizer>> optimizers;
   for (const std::string& name : settings.optimizers) optimizers.push_back(make_optimizer(name));
   BenchReport report;
+  report.planned_runs = settings.problems.size() * settings.optimizers.size() *
+                        static_cast<std::size_t>(settings.starts);
   for (const std::string& path : settings.problems) {
     const Problem problem = load_problem(path);
-    TuningObjective objective(problem);
+    if (tuning_stop_requested()) break;
+    std::unique_ptr<TuningObjective> objective_ptr;
+    try {
+      objective_ptr = std::make_unique<TuningObjective>(problem);
+    } catch (const Interrupted&) {
+      break;  // stopped during the baseline simulations
+    }
+    TuningObjective& objective = *objective_ptr;
     const GainSpace& space = objective.space();
     for (const auto& optimizer : optimizers) {
       for (int s = 0; s < settings.starts; ++s) {
@@ -104,7 +114,11 @@ BenchReport run_bench(const BenchSettings& settings) {
     auto it = best.find(r.problem);
     if (it == best.end() || r.final_cost < it->second) best[r.problem] = r.final_cost;
   }
-  for (BenchRun& r : report.runs) r.success = r.final_cost <= 1.01 * best[r.problem];
+  // A run cut short by the stop request is not a success, whatever its cost so far.
+  for (BenchRun& r : report.runs)
+    r.success = r.status != "interrupted" && r.final_cost <= 1.01 * best[r.problem];
+  report.interrupted = tuning_stop_requested();
+  if (report.interrupted) report.interrupted_by = stop_signal_name();
   for (const auto& kv : best) report.best_known.push_back(kv);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
@@ -118,16 +132,23 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
     out << "problem,optimizer,start,final_cost,simulations,gradient_evaluations,wall_time_s,"
            "success,baseline_cost,status\n";
     for (const BenchRun& r : report.runs)
-      out << r.problem << "," << r.optimizer << "," << r.start << "," << r.final_cost << ","
-          << r.simulations << "," << r.gradient_evaluations << "," << r.wall_time_s << ","
-          << (r.success ? 1 : 0) << "," << r.baseline_cost << "," << r.status << "\n";
+      out << csv_field(r.problem) << "," << csv_field(r.optimizer) << "," << r.start << ","
+          << r.final_cost << "," << r.simulations << "," << r.gradient_evaluations << ","
+          << r.wall_time_s << "," << (r.success ? 1 : 0) << "," << r.baseline_cost << ","
+          << csv_field(r.status) << "\n";
   });
   files.push_back(csv);
 
   const std::string md = join_path(dir, "bench.md");
   write_file_atomically(md, [&](std::ostream& out) {
     out.precision(4);
-    out << "# Gain-tuning benchmark\n\n"
+    out << "# Gain-tuning benchmark\n\n";
+    if (report.interrupted)
+      out << "**INCOMPLETE: interrupted by " << report.interrupted_by << " after "
+          << report.runs.size() << " of " << report.planned_runs
+          << " runs; a run cut short by the interruption is not counted as a success, and "
+             "the best known costs are those of the runs that were made.**\n\n";
+    out
         << "Each optimizer from each start; success = final cost within 1 % of the best cost "
            "known for the problem (the best of this benchmark). Costs are relative to the "
            "best known; times are medians over the starts.\n\n";

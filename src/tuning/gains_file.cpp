@@ -5,16 +5,14 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/input_file.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace robotune {
 
 GainsFile load_gains_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the gains file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return with_yaml_errors(path, [&] { return parse_gains(buf.str(), path); });
+  const std::string text = read_input_file(path, "gains file");
+  return with_yaml_errors(path, [&] { return parse_gains(text, path); });
 }
 
 GainsFile parse_gains(const std::string& text, const std::string& path) {

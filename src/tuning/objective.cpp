@@ -9,11 +9,10 @@
 #include <ceres/jet.h>
 
 #include "robotune/error.hpp"
+#include "robotune/io/interrupt.hpp"
 
 namespace robotune {
 namespace {
-
-std::atomic<bool> g_stop{false};
 
 using TuningJet = ceres::Jet<double, kGainSlots>;
 
@@ -30,9 +29,10 @@ ScaraParameters scaled(ScaraParameters p, double s) {
 
 }  // namespace
 
-void request_tuning_stop() { g_stop.store(true); }
-void clear_tuning_stop() { g_stop.store(false); }
-bool tuning_stop_requested() { return g_stop.load(); }
+// The process-wide stop flag (SIGINT, SIGTERM): the simulator polls it at every node.
+void request_tuning_stop() { request_stop(); }
+void clear_tuning_stop() { clear_stop(); }
+bool tuning_stop_requested() { return stop_requested(); }
 
 Problem tuning_problem(const Problem& problem) {
   Problem p = problem;
@@ -80,6 +80,7 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
   std::vector<int> failed;
   std::vector<std::string> notes;
   run_scenarios<double>(space_->baseline(), costs, peaks, failed, notes);
+  throw_if_stop_requested("tuning (during the baseline simulations)");
   double sum = 0.0;
   int ok = 0;
   for (std::size_t s = 0; s < costs.size(); ++s)
@@ -92,6 +93,7 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
                            notes.front() + "); start from gains that do");
   failure_cost_ = 100.0 * std::max(sum / ok, 1e-12);
   const TuningEvaluationResult b = evaluate_gains(space_->baseline());
+  throw_if_stop_requested("tuning (during the baseline simulations)");
   baseline_cost_ = b.cost > 0 ? b.cost : 1.0;
   reset();
 }
@@ -242,6 +244,7 @@ void TuningObjective::record(const Eigen::VectorXd& x, const TuningEvaluationRes
 TuningEvaluationResult TuningObjective::evaluate(const Eigen::VectorXd& x) {
   if (tuning_stop_requested()) throw TuningStopped();
   const TuningEvaluationResult r = evaluate_gains(space_->to_gains(x.data()));
+  if (tuning_stop_requested()) throw TuningStopped();  // cut short: not a cost to keep
   record(x, r, false);
   return r;
 }
@@ -290,6 +293,7 @@ TuningEvaluationResult TuningObjective::evaluate_with_gradient(const Eigen::Vect
       r.peak_command_gradient.col(j) = (a.peak_command_ratio - b.peak_command_ratio) / (2 * h);
     }
   }
+  if (tuning_stop_requested()) throw TuningStopped();  // cut short: not a cost to keep
   record(x, r, true);
   return r;
 }

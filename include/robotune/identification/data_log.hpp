@@ -10,6 +10,12 @@
 
 namespace robotune {
 
+//! The row limit of a log: one hour at 1 kHz (3.6·10⁶ rows), with margin.
+inline constexpr std::size_t kMaxLogRows = 4000000;
+
+//! The shortest time step of a log without derivative columns [s] (1 MHz).
+inline constexpr double kMinLogStep = 1e-6;
+
 struct IdentificationData {
   std::vector<double> t;
   std::vector<Vector<double, 4>> q, qd, qdd, tau;

@@ -10,6 +10,10 @@
 
 namespace robotune {
 
+//! A text field for CSV (RFC 4180): quoted, with quotes doubled, when it holds a comma, a
+//! quote, a line break or leading/trailing space; unchanged otherwise.
+std::string csv_field(const std::string& text);
+
 //! Column names "prefix1".."prefixN".
 std::vector<std::string> numbered_columns(const std::string& prefix, int n);
 

@@ -15,6 +15,8 @@ Problem load_problem(const std::string& path);
 Problem parse_problem(std::string_view text, const std::string& source);
 //! The embedded seed problem (problems/scara_seed.yaml compiled into the library).
 Problem seed_problem();
+//! FNV-1a 64 hash of `text`, 16 hex digits (Problem::content_hash).
+std::string content_hash_of(std::string_view text);
 //! The text of the embedded seed problem.
 std::string_view seed_problem_text();
 

@@ -176,6 +176,9 @@ struct TuningSection {
 struct Problem {
   //! Where it was read from ("<seed>" for the embedded seed problem).
   std::string source = "<seed>";
+  //! FNV-1a 64 hash (16 hex digits) of the text of the problem file and of every file it
+  //! extends: a gains file records it to check that it is evaluated on its own problem.
+  std::string content_hash;
   std::string name = "scara_seed";
   RobotSection robot;
   double plant_payload = 5.0;             //!< payload the simulated plant carries [kg]

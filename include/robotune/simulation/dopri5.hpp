@@ -29,6 +29,12 @@ struct ReferenceOde {
   std::vector<double> breakpoints;
 };
 
+//! The tightest tolerances the adaptive integrator accepts: a local error estimate below
+//! about 10³ ε|y| (ε = 2.2·10⁻¹⁶) is round-off, so a tighter tolerance only drives the
+//! step to its floor (the review's 1e-300 never finished; 1e-13 takes 0.12 s on the seed).
+inline constexpr double kMinDopri5RelTol = 1e-13;
+inline constexpr double kMinDopri5AbsTol = 1e-13;
+
 template <class Plant, class Controller>
 SimulationResult<double, Plant::kDof> simulate_dopri5(
     const Plant& plant, const Controller& controller, const ReferenceOde<Plant::kDof>& ref,
@@ -39,6 +45,8 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
   using V = Vector<double, N>;
   using Y = Vector<double, 4 * N>;  // [q, q̇, q_d, q̇_d]
   const int steps = step_count(duration, step, "dopri5 simulation");
+  rel_tol = std::max(rel_tol, kMinDopri5RelTol);  // problem files reject less (load_problem)
+  abs_tol = std::max(abs_tol, kMinDopri5AbsTol);
   SimulationResult<double, N> result;
   RunRecorder<Plant, double, N> recorder(plant, settings, step, steps, result);
   MeasurementNoise<N> noise(settings.noise_q, settings.noise_qd, settings.seed);
@@ -102,7 +110,9 @@ SimulationResult<double, Plant::kDof> simulate_dopri5(
   for (int k = 0; k < steps; ++k) {
     double t = k * step;
     const double t_end = (k + 1) * step;
+    long substeps = 0;
     while (t < t_end - 1e-12 * step) {
+      if ((++substeps & 1023) == 0 && stop_requested()) break;  // the recorder reports it
       while (next_break < ref.breakpoints.size() && ref.breakpoints[next_break] <= t + 1e-9 * step)
         ++next_break;
       double stop = t_end;

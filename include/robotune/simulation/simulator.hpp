@@ -16,13 +16,15 @@
 #include <string>
 #include <vector>
 
+#include "robotune/io/interrupt.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/simulation/metrics.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
 
 namespace robotune {
 
-enum class SimulationStatus { kOk, kDiverged, kJointLimit };
+//! kInterrupted: a stop request (SIGINT, SIGTERM; robotune/io/interrupt.hpp) ended the run.
+enum class SimulationStatus { kOk, kDiverged, kJointLimit, kInterrupted };
 const char* simulation_status_name(SimulationStatus s);
 
 template <int N>
@@ -94,6 +96,13 @@ class RunRecorder {
     using std::abs;
     const double t = k * h_;
     const auto& lim = plant_.joint_limits();
+    if (stop_requested()) {  // polled at every node: Ctrl-C acts within one step
+      r_.status = SimulationStatus::kInterrupted;
+      r_.end_time = t;
+      r_.steps = k;
+      r_.message = "interrupted by " + stop_signal_name() + " at t = " + std::to_string(t) + " s";
+      return false;
+    }
     bool finite = true;
     double largest = 0.0;
     for (int i = 0; i < N; ++i) {

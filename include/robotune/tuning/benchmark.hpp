@@ -36,6 +36,9 @@ struct BenchReport {
   std::vector<BenchRun> runs;
   std::vector<std::pair<std::string, double>> best_known;  //!< per problem
   double wall_time_s = 0.0;
+  bool interrupted = false;        //!< a stop request (SIGINT, SIGTERM) cut the run short
+  std::string interrupted_by;      //!< "SIGINT", "SIGTERM"
+  std::size_t planned_runs = 0;    //!< problems × optimizers × starts
 };
 
 //! The problem files of `dir` that have a tuning section, sorted by name.
