@@ -8,6 +8,7 @@
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/problem/settings.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/report/figures.hpp"
 #include "robotune/trajectory/plan.hpp"
 
@@ -21,13 +22,16 @@ struct PlanOptions {
 
 void run_plan(const PlanOptions& o) {
   const Problem problem = load_problem_option(o.problem);
+  OutputFolder out(o.out, "plan");  // writable and locked before the work
   const PlanReport plan = plan_problem(problem);
-  ensure_directory(o.out);
-  const std::string file = join_path(o.out, "plan.csv");
-  write_plan_csv(file, plan);
+  const std::string file = out.final_path("plan.csv");
+  write_plan_csv(out.stage("plan.csv"), plan);
   std::vector<std::string> figures;
-  if (o.plot)
-    figures = figure_files(plot_plan(o.out, plan));
+  if (o.plot) {
+    figures = figure_files(plot_plan(out.staging_dir(), plan));
+    for (std::string& f : figures) f = out.published(f);
+  }
+  out.commit();
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;
@@ -59,13 +63,18 @@ void run_clik_command(const ClikOptions& o) {
   if (!o.method.empty())
     settings.method = o.method == "transpose" ? ClikSettings<4>::Method::kTranspose
                                               : ClikSettings<4>::Method::kInverse;
+  OutputFolder out(o.out, "clik");  // writable and locked before the work
   const ClikResult<4> result = run_problem_clik(problem, settings);
-  ensure_directory(o.out);
-  const std::string file = join_path(o.out, "clik.csv");
-  write_clik_csv(file, result);
+  const std::string file = out.final_path("clik.csv");
   std::vector<std::string> figures;
-  if (o.plot)
-    figures = figure_files(plot_clik(o.out, result));
+  if (result.finite) {  // a diverged CLIK is a failure: the previous outputs stay
+    write_clik_csv(out.stage("clik.csv"), result);
+    if (o.plot) {
+      figures = figure_files(plot_clik(out.staging_dir(), result));
+      for (std::string& f : figures) f = out.published(f);
+    }
+    out.commit();
+  }
   if (o.json) {
     nlohmann::json j;
     j["file"] = file;
@@ -80,9 +89,14 @@ void run_clik_command(const ClikOptions& o) {
     if (o.plot) j["figures"] = figures;
     print_json(j);
   } else {
-    std::cout << result.brief_report() << "\nwrote " << file << "\n";
+    std::cout << result.brief_report() << "\n"
+              << (result.finite ? "wrote " + file : std::string("nothing was written")) << "\n";
   }
-  if (!result.finite) throw CLI::RuntimeError(kExitFailure);
+  if (!result.finite) {
+    std::cerr << "robotune clik: the CLIK diverged (non-finite state after "
+              << result.samples.size() << " samples); nothing was written" << std::endl;
+    throw CLI::RuntimeError(kExitFailure);
+  }
 }
 
 }  // namespace

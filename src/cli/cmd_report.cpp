@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "common.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/report/report.hpp"
 
 namespace robotune::cli {
@@ -19,7 +20,12 @@ int run_report(const ReportOptions& o) {
   ReportSettings settings;
   if (stderr_is_terminal())
     settings.progress = [](const std::string& s) { std::cerr << "robotune report: " << s << "..." << std::endl; };
-  const ReportResult r = write_report(problem, o.out, settings);
+  OutputFolder out(o.out, "report");  // writable and locked before the work; all or nothing
+  ReportResult r = write_report(problem, out.staging_dir(), settings);
+  r.index = out.published(r.index);
+  for (Figure& f : r.figures)
+    for (std::string& file : f.files) file = out.published(file);
+  out.commit();  // throws Interrupted (nothing written) after a stop request
   if (o.json) {
     nlohmann::json j;
     j["index"] = r.index;

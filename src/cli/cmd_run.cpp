@@ -12,6 +12,7 @@
 #include "robotune/identification/identify.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/model_file.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/problem/settings.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
 #include "robotune/trajectory/plan.hpp"
@@ -34,7 +35,7 @@ int run_pipeline(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const Problem problem = load_problem_option(o.problem);
-  ensure_directory(o.out);
+  OutputFolder out(o.out, "run");  // writable and locked before the work; all or nothing
   const bool progress = stderr_is_terminal() && !o.json;
   auto step = [&](const char* what) {
     if (progress) std::cerr << "robotune run: " << what << "..." << std::endl;
@@ -44,27 +45,27 @@ int run_pipeline(const RunOptions& o) {
 
   step("planning the via-point path");
   const PlanReport plan = plan_problem(problem);
-  write_plan_csv(join_path(o.out, "plan.csv"), plan);
+  write_plan_csv(out.stage("plan.csv"), plan);
   summary["plan"]["arrival_time"] = plan.arrival_time;
   for (const auto& c : plan.closest) summary["plan"]["closest_approach"].push_back(c.distance);
 
   step("second-order CLIK");
   const ClikResult<4> clik = run_problem_clik(problem, clik_settings(problem.clik));
-  write_clik_csv(join_path(o.out, "clik.csv"), clik);
+  write_clik_csv(out.stage("clik.csv"), clik);
   summary["clik"]["max_abs_error"] = to_json(clik.max_abs_error);
   summary["clik"]["joint_limits_violated"] = clik.limits_violated;
 
   step("simulating the three control cases");
   const std::vector<SeedCase> cases = run_seed_scenario(problem, true);
   for (const SeedCase& c : cases) {
-    write_log_csv(join_path(o.out, "log_" + c.name + ".csv"), c.result);
+    write_log_csv(out.stage("log_" + c.name + ".csv"), c.result);
     summary["simulate"][c.name] = metrics_json(c.result);
   }
 
   step("identifying the plant with Ceres");
   const IdentificationReport id = identify(problem, problem.identification, "", true);
-  write_data_csv(join_path(o.out, "data.csv"), id.data);
-  write_model_file(join_path(o.out, "identified.yaml"), id.model, &id.estimate.std_dev,
+  write_data_csv(out.stage("data.csv"), id.data);
+  write_model_file(out.stage("identified.yaml"), id.model, &id.estimate.std_dev,
                    "identified by robotune run");
   summary["identify"]["max_relative_error"] = id.relative_error.cwiseAbs().maxCoeff();
   summary["identify"]["validation_rms_torque"] = to_json(id.validation_rms_torque);
@@ -80,14 +81,16 @@ int run_pipeline(const RunOptions& o) {
     ts.seed = problem.tuning.seed;
     ts.constraints = problem.tuning.constraint == "inequality";
     tuned = make_optimizer(problem.tuning.optimizer)->minimize(objective, ts);
-    write_gains_file(join_path(o.out, "gains.yaml"),
-                     {problem.source, problem.tuning.controller, problem.tuning.optimizer,
-                      tuned.baseline_cost, tuned.best_cost, tuned.best_gains});
-    write_history_csv(join_path(o.out, "history.csv"), objective.space(), tuned);
+    GainsFile gains{problem_reference(problem.source, out.final_path("gains.yaml")),
+                    problem.tuning.controller, problem.tuning.optimizer, tuned.baseline_cost,
+                    tuned.best_cost, tuned.best_gains, problem.content_hash};
+    write_gains_file(out.stage("gains.yaml"), gains);
+    write_history_csv(out.stage("history.csv"), objective.space(), tuned);
     summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", tuned.status},
                        {"baseline_cost", tuned.baseline_cost}, {"tuned_cost", tuned.best_cost},
                        {"simulations", tuned.simulations}, {"wall_time_s", tuned.wall_time_s}};
   }
+  out.commit();  // throws Interrupted (nothing written) after a stop request
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   summary["wall_time_s"] = seconds;
   summary["out"] = o.out;

@@ -7,6 +7,9 @@
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/interrupt.hpp"
+#include "robotune/io/output_folder.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
 #include "robotune/report/figures.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
@@ -64,6 +67,15 @@ Problem apply_overrides(Problem p, const SimulateOptions& o) {
   if (!o.integrator.empty()) p.simulation.integrator = o.integrator;
   if (o.dt >= 0) {
     if (o.dt == 0) throw Error("--dt must be > 0");
+    const double n = p.simulation.duration / o.dt;
+    if (n > kMaxSteps)
+      throw Error("--dt " + std::to_string(o.dt) + ": simulation.duration = " +
+                  std::to_string(p.simulation.duration) + " s would take " + std::to_string(n) +
+                  " steps; at most " + std::to_string(kMaxSteps) + " are allowed");
+    if (std::abs(n - std::round(n)) > 1e-9 || std::round(n) < 1)
+      throw Error("--dt " + std::to_string(o.dt) + ": simulation.duration = " +
+                  std::to_string(p.simulation.duration) +
+                  " s must be a whole multiple (at least 1) of the step given by --dt");
     p.simulation.step = o.dt;
   }
   return p;
@@ -92,6 +104,16 @@ int run_gains(const SimulateOptions& o) {
   const std::string source = !o.problem.empty() ? o.problem
                              : gains.problem == "<seed>" ? std::string() : gains.problem;
   Problem problem = load_problem_option(source);
+  // The gains were tuned on one problem: evaluating them on another is a mistake, whether
+  // it comes from --problem or from a different file found under the recorded name.
+  if (!gains.problem_hash.empty() && gains.problem_hash != problem.content_hash)
+    throw Error(o.gains + ": the gains were tuned on a problem with hash " + gains.problem_hash +
+                " (" + gains.problem + "), but " + problem.source + " has hash " +
+                problem.content_hash + ": not the same problem (edited, or another file)");
+  if (gains.problem_hash.empty())
+    std::cerr << "robotune simulate: warning: " << o.gains
+              << " has no problem_hash (written by an older robotune); cannot check that "
+              << problem.source << " is the problem it was tuned on" << std::endl;
   problem.tuning.controller = gains.controller;
   const TuningObjective objective(problem);
   const TuningEvaluationResult r = objective.evaluate_gains(gains.gains);
@@ -111,6 +133,11 @@ int run_gains(const SimulateOptions& o) {
     std::cout << "cost " << std::setprecision(10) << r.cost << " over "
               << r.scenario_costs.size() << " scenario(s) (tuned_cost in the file: "
               << gains.tuned_cost << ", baseline " << objective.baseline_cost() << ")\n";
+  if (!std::isfinite(r.cost)) {
+    std::cerr << "robotune simulate: the cost is not finite (" << r.cost << ")"
+              << (r.note.empty() ? "" : ": " + r.note) << std::endl;
+    return kExitFailure;
+  }
   return r.failed > 0 ? kExitFailure : kExitOk;
 }
 
@@ -125,37 +152,52 @@ int run_simulate(const SimulateOptions& o) {
   const Problem problem = apply_overrides(base, o);
   if (o.controller.empty()) {
     // The seed comparison of spec §8, with the command line's overrides.
+    OutputFolder out(o.out, "simulate");  // writable and locked before the work
     const std::vector<SeedCase> cases = run_seed_scenario(problem, true);
-    ensure_directory(o.out);
     nlohmann::json j;
+    std::string failed;
     for (const SeedCase& c : cases) {
-      const std::string file = join_path(o.out, "log_" + c.name + ".csv");
-      write_log_csv(file, c.result);
+      const std::string file = out.final_path("log_" + c.name + ".csv");
+      write_log_csv(out.stage("log_" + c.name + ".csv"), c.result);
       j[c.name] = metrics_json(c.result);
       j[c.name]["log"] = file;
+      // A joint-limit excursion the problem asks to record is not a failure (status ok).
+      if (!c.result.ok() || !std::isfinite(c.result.metrics.cost))
+        failed += (failed.empty() ? "" : ", ") + c.name + " (" +
+                  simulation_status_name(c.result.status) + ")";
     }
-    if (o.plot) {
-      std::vector<std::string> figures;
-      figures = figure_files(plot_control(o.out, cases));
+    if (o.plot && failed.empty()) {
+      std::vector<std::string> figures = figure_files(plot_control(out.staging_dir(), cases));
+      for (std::string& f : figures) f = out.published(f);
       j["figures"] = figures;
     }
+    if (failed.empty()) out.commit();
+    else throw_if_stop_requested("robotune simulate (nothing was written)");
     if (o.json) print_json(j);
     else print_table(cases);
+    if (!failed.empty()) {
+      std::cerr << "robotune simulate: failed cases: " << failed << "; nothing was written"
+                << std::endl;
+      return kExitFailure;
+    }
     return kExitOk;
   }
+  OutputFolder out(o.out, "simulate");  // writable and locked before the work
   const SimulationSetup setup = make_simulation_setup(problem);
   const SimulationResult<double, 4> r = run_simulation(setup, true);
-  ensure_directory(o.out);
-  const std::string file = join_path(o.out, "log.csv");
-  write_log_csv(file, r);
+  const std::string file = out.final_path("log.csv");
+  write_log_csv(out.stage("log.csv"), r);
   std::vector<std::string> figures;
-  if (o.plot) {
+  if (o.plot && r.ok()) {
     const std::vector<SeedCase> one{{std::string(controller_type_name(setup.controller)) + "_" +
                                          (setup.model_name == "nominal" || setup.model_name == "exact"
                                               ? setup.model_name : std::string("model_file")),
                                      r}};
-    figures = figure_files(plot_control(o.out, one));
+    figures = figure_files(plot_control(out.staging_dir(), one));
+    for (std::string& f : figures) f = out.published(f);
   }
+  if (r.ok()) out.commit();
+  else throw_if_stop_requested("robotune simulate (nothing was written)");
   if (o.json) {
     nlohmann::json j = metrics_json(r);
     if (o.plot) j["figures"] = figures;
@@ -166,7 +208,9 @@ int run_simulate(const SimulateOptions& o) {
     j["log"] = file;
     print_json(j);
   } else {
-    std::cout << r.brief_report() << "\nwrote " << file << "\n";
+    std::cout << r.brief_report() << "\n"
+              << (r.ok() ? "wrote " + file : std::string("nothing was written (the run failed)"))
+              << "\n";
   }
   return r.ok() ? kExitOk : kExitFailure;
 }

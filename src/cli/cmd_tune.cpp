@@ -1,6 +1,6 @@
 // robotune tune: gain tuning with NLopt or Ipopt; Ctrl-C stops cleanly with the best so far.
 
-#include <csignal>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -9,6 +9,8 @@
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
+#include "robotune/io/interrupt.hpp"
+#include "robotune/io/output_folder.hpp"
 #include "robotune/report/figures.hpp"
 #include "robotune/tuning/gains_file.hpp"
 #include "robotune/tuning/sweeps.hpp"
@@ -22,11 +24,9 @@ struct TuneOptions {
   std::string optimizer, free, problem, out = "out";
   int max_evals = -1;  // -1: the problem's
   int seed = -1;
-  bool json = false, constraints = false, plot = false;
+  bool json = false, constraints = false, plot = false, progress = false;
   int sweep = 0;
 };
-
-extern "C" void on_sigint(int) { request_tuning_stop(); }
 
 nlohmann::json gains_json(const ControllerGains<double, 4>& g) {
   return {{"kp", to_json(g.kp)}, {"kd", to_json(g.kd)}, {"rho", g.rho}, {"eps", g.eps},
@@ -37,57 +37,71 @@ int run_tune(const TuneOptions& o) {
   Problem problem = load_problem_option(o.problem);
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
-  if (o.max_evals != -1 && o.max_evals < 1) throw Error("--max-evals must be >= 1");
   TuningSettings settings;
   settings.max_evaluations = o.max_evals > 0 ? o.max_evals : problem.tuning.max_evaluations;
   settings.seed = o.seed >= 0 ? static_cast<unsigned>(o.seed) : problem.tuning.seed;
   settings.constraints = o.constraints || problem.tuning.constraint == "inequality";
   const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
   std::unique_ptr<Optimizer> optimizer = make_optimizer(name);
+  OutputFolder out(o.out, "tune");  // writable and locked before any simulation
 
+  // The stop handlers are installed in main(), before this point: a signal during the
+  // baseline simulations below ends the run with status 130 and writes nothing.
   TuningObjective objective(problem);
-  const bool progress = stderr_is_terminal();
-  if (progress)
+  // --progress: one line per evaluation, also when stderr is not a terminal; on a
+  // terminal the line is rewritten in place.
+  const bool terminal = stderr_is_terminal();
+  if (o.progress || terminal)
     objective.on_evaluation = [&](const TuningEvaluationResult&) {
-      std::cerr << "\rrobotune tune: " << name << " simulation " << objective.simulations() << "/"
-                << settings.max_evaluations << ", best cost " << std::setprecision(5)
-                << objective.best_cost() << "   " << std::flush;
+      std::cerr << (o.progress ? "" : "\r") << "robotune tune: " << name << " simulation "
+                << objective.simulations() << "/" << settings.max_evaluations << ", best cost "
+                << std::setprecision(5) << objective.best_cost() << (o.progress ? "\n" : "   ")
+                << std::flush;
     };
-  clear_tuning_stop();
-  auto previous = std::signal(SIGINT, on_sigint);
   const TuningResult result = optimizer->minimize(objective, settings);
-  std::signal(SIGINT, previous);
-  if (progress) std::cerr << "\n";
+  if (terminal && !o.progress) std::cerr << "\n";
+  const bool interrupted = result.status == "interrupted" || stop_requested();
+  if (!std::isfinite(result.best_cost))
+    throw NumericalFailure("tune: no evaluation gave a finite cost (best cost " +
+                           std::to_string(result.best_cost) + "); nothing was written");
 
-  ensure_directory(o.out);
-  const std::string gains_path = join_path(o.out, "gains.yaml");
-  const std::string history_path = join_path(o.out, "history.csv");
+  const std::string gains_path = out.final_path("gains.yaml");
+  const std::string history_path = out.final_path("history.csv");
   GainsFile file;
-  file.problem = problem.source;
+  file.problem = problem_reference(problem.source, gains_path);
+  file.problem_hash = problem.content_hash;
   file.controller = problem.tuning.controller;
   file.optimizer = name;
   file.baseline_cost = result.baseline_cost;
   file.tuned_cost = result.best_cost;
   file.gains = result.best_gains;
-  write_gains_file(gains_path, file);
-  write_history_csv(history_path, objective.space(), result);
 
   nlohmann::json j;
-  if (o.sweep > 0 || o.plot) {
-    const std::vector<CostSweep> sweeps = cost_sweeps(objective, result.best_x, o.sweep > 0 ? o.sweep : 15);
-    const std::string sweep_path = join_path(o.out, "sweep.csv");
-    write_sweeps_csv(sweep_path, sweeps);
-    j["sweep_file"] = sweep_path;
+  std::vector<CostSweep> sweeps;
+  if ((o.sweep > 0 || o.plot) && !interrupted) {
+    sweeps = cost_sweeps(objective, result.best_x, o.sweep > 0 ? o.sweep : 15);
+    if (stop_requested()) sweeps.clear();  // cut short: not written
+  }
+  write_gains_file(out.stage("gains.yaml"), file);
+  write_history_csv(out.stage("history.csv"), objective.space(), result);
+  if (!sweeps.empty()) {
+    write_sweeps_csv(out.stage("sweep.csv"), sweeps);
+    j["sweep_file"] = out.final_path("sweep.csv");
     if (o.plot) {
-      std::vector<std::string> figures;
-      std::vector<Figure> all = plot_tuning(o.out, {result});
-      for (Figure& f : plot_sweeps(o.out, sweeps)) all.push_back(f);
-      figures = figure_files(all);
+      std::vector<Figure> all = plot_tuning(out.staging_dir(), {result});
+      for (Figure& f : plot_sweeps(out.staging_dir(), sweeps)) all.push_back(f);
+      std::vector<std::string> figures = figure_files(all);
+      for (std::string& f : figures) f = out.published(f);
       j["figures"] = figures;
     }
   }
+  out.commit(true);  // an interrupted tune keeps the best gains found so far
+  if (interrupted)
+    std::cerr << "robotune tune: interrupted by " << stop_signal_name() << " after "
+              << result.simulations << " simulations; kept the best gains so far (cost "
+              << std::setprecision(10) << result.best_cost << ") in " << gains_path << std::endl;
   j["optimizer"] = name;
-  j["status"] = result.status;
+  j["status"] = interrupted ? std::string("interrupted") : result.status;
   j["message"] = result.message;
   j["baseline_cost"] = result.baseline_cost;
   j["tuned_cost"] = result.best_cost;
@@ -112,7 +126,7 @@ int run_tune(const TuneOptions& o) {
               << ", eps = " << result.best_gains.eps << "\nwrote " << gains_path << " and "
               << history_path << "\n";
   }
-  if (result.status == "interrupted") return kExitInterrupted;
+  if (interrupted) return kExitInterrupted;
   return kExitOk;
 }
 
@@ -133,8 +147,13 @@ void register_tune(CLI::App& app) {
   sub->add_option("--free", o->free,
                   "free gains, e.g. kp,kd,rho,eps (kp/kd: one per joint; kp_shared, kp1.., "
                   "p_scale also)");
-  sub->add_option("--max-evals", o->max_evals, "simulation budget (default: the problem's)");
-  sub->add_option("--seed", o->seed, "seed of the global optimizers' randomness");
+  sub->add_option("--max-evals", o->max_evals, "simulation budget (default: the problem's)")
+      ->check(CLI::Range(1, 1000000000));
+  sub->add_option("--seed", o->seed, "seed of the global optimizers' randomness")
+      ->check(CLI::Range(0, 1000000000));
+  sub->add_flag("--progress", o->progress,
+                "print one progress line per simulation on stderr (also when it is not a "
+                "terminal)");
   sub->add_flag("--constraints", o->constraints,
                 "take peak |u| <= tau_max as inequalities where the solver can (else a penalty)");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");

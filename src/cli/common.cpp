@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -93,9 +94,30 @@ void write_json(std::ostream& out, const nlohmann::json& j, int indent) {
 }
 }  // namespace
 
+namespace {
+void non_finite_paths(const nlohmann::json& j, const std::string& path, std::vector<std::string>& out) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) out.push_back(path.empty() ? "." : path);
+  else if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it)
+      non_finite_paths(it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
+  else if (j.is_array())
+    for (std::size_t k = 0; k < j.size(); ++k)
+      non_finite_paths(j[k], path + "[" + std::to_string(k) + "]", out);
+}
+}  // namespace
+
 void print_json(const nlohmann::json& j) {
   write_json(std::cout, j, 0);
   std::cout << std::endl;
+  // JSON has no NaN or Inf (they print as null): a result that holds one is a failure.
+  std::vector<std::string> bad;
+  non_finite_paths(j, "", bad);
+  if (!bad.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < bad.size() && k < 8; ++k) list += (k ? ", " : "") + bad[k];
+    if (bad.size() > 8) list += ", … (" + std::to_string(bad.size()) + " in all)";
+    throw NumericalFailure("non-finite values in the result (printed as null): " + list);
+  }
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }

@@ -51,6 +51,7 @@ void rewrite_paths(const fs::path& file, const std::string& from, const std::str
 OutputFolder::OutputFolder(std::string dir, std::string command)
     : dir_(dir.empty() ? std::string(".") : std::move(dir)), command_(std::move(command)) {
   std::error_code ec;
+  created_ = !fs::exists(dir_, ec);
   fs::create_directories(dir_, ec);
   if (ec) throw Error(dir_ + ": cannot create the output folder: " + ec.message());
   if (!fs::is_directory(dir_)) throw Error(dir_ + ": exists and is not a folder (--out must be a folder)");
@@ -76,6 +77,10 @@ OutputFolder::OutputFolder(std::string dir, std::string command)
 OutputFolder::~OutputFolder() {
   std::error_code ec;
   if (!staging_.empty()) fs::remove_all(staging_, ec);
+  if (created_ && !committed_) {  // a failed first run leaves no folder behind
+    fs::remove((fs::path(dir_) / kLockName), ec);
+    fs::remove(dir_, ec);  // only if empty
+  }
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 

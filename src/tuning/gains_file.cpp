@@ -1,5 +1,7 @@
 #include "robotune/tuning/gains_file.hpp"
 
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -10,16 +12,48 @@
 
 namespace robotune {
 
+namespace {
+
+bool is_hex16(const std::string& s) {
+  if (s.size() != 16) return false;
+  for (char c : s)
+    if (!std::isxdigit(static_cast<unsigned char>(c))) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string problem_reference(const std::string& problem_path, const std::string& gains_path) {
+  namespace fs = std::filesystem;
+  if (problem_path.empty() || problem_path[0] == '<') return problem_path;
+  std::error_code ec;
+  const fs::path problem = fs::absolute(problem_path, ec).lexically_normal();
+  if (ec) return problem_path;
+  const fs::path folder = fs::absolute(fs::path(gains_path).parent_path(), ec).lexically_normal();
+  if (ec) return problem.string();
+  const fs::path rel = problem.lexically_relative(folder);
+  return rel.empty() ? problem.string() : rel.string();
+}
+
 GainsFile load_gains_file(const std::string& path) {
   const std::string text = read_input_file(path, "gains file");
-  return with_yaml_errors(path, [&] { return parse_gains(text, path); });
+  GainsFile f = with_yaml_errors(path, [&] { return parse_gains(text, path); });
+  if (!f.problem.empty() && f.problem[0] != '<' && !std::filesystem::path(f.problem).is_absolute())
+    f.problem = (std::filesystem::path(path).parent_path() / f.problem).lexically_normal().string();
+  return f;
 }
 
 GainsFile parse_gains(const std::string& text, const std::string& path) {
   const YamlReader root = YamlReader::parse(text, path);
-  root.check_keys({"problem", "controller", "optimizer", "baseline_cost", "tuned_cost", "gains"});
+  root.check_keys({"problem", "problem_hash", "controller", "optimizer", "baseline_cost",
+                   "tuned_cost", "gains"});
   GainsFile f;
+  if (!root.has("problem"))
+    root.fail("problem", "missing value (the problem the gains were tuned on: <seed> or a path)");
   f.problem = root.string_or("problem", f.problem);
+  f.problem_hash = root.string_or("problem_hash", "");
+  if (!f.problem_hash.empty() && !is_hex16(f.problem_hash))
+    root.fail("problem_hash", "expected 16 hexadecimal digits (as robotune tune writes it)");
   f.controller = root.choice_or("controller", f.controller, {"pd-gravity", "inverse-dynamics", "robust"});
   f.optimizer = root.string_or("optimizer", "");
   f.baseline_cost = root.number_or("baseline_cost", 0.0);
@@ -41,23 +75,36 @@ GainsFile parse_gains(const std::string& text, const std::string& path) {
 }
 
 void write_gains_file(const std::string& path, const GainsFile& f) {
-  write_file_atomically(path, [&](std::ostream& out) {
-    auto vec = [&](const Vector<double, 4>& v) {
-      out << "[" << v(0) << ", " << v(1) << ", " << v(2) << ", " << v(3) << "]";
-    };
-    out << "# robotune gains file: evaluate with robotune simulate --gains " << path << "\n"
-        << "problem: \"" << f.problem << "\"\n"
-        << "controller: " << f.controller << "\n";
-    if (!f.optimizer.empty()) out << "optimizer: " << f.optimizer << "\n";
-    out << "baseline_cost: " << f.baseline_cost << "\n"
-        << "tuned_cost: " << f.tuned_cost << "\n"
-        << "gains:\n  kp: ";
-    vec(f.gains.kp);
-    out << "   # [1/s^2]\n  kd: ";
-    vec(f.gains.kd);
-    out << "   # [1/s]\n  rho: " << f.gains.rho << "\n  eps: " << f.gains.eps
-        << "\n  p_scale: " << f.gains.p_scale << "\n";
-  });
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  auto vec = [&](const char* key, const Vector<double, 4>& v) {
+    e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < 4; ++i) e << v(i);
+    e << YAML::EndSeq;
+  };
+  e << YAML::Comment("robotune gains file: evaluate with robotune simulate --gains <this file>");
+  e << YAML::BeginMap;
+  e << YAML::Key << "problem" << YAML::Value << YAML::DoubleQuoted << f.problem;
+  if (!f.problem_hash.empty())
+    e << YAML::Key << "problem_hash" << YAML::Value << YAML::DoubleQuoted << f.problem_hash;
+  e << YAML::Key << "controller" << YAML::Value << YAML::DoubleQuoted << f.controller;
+  if (!f.optimizer.empty())
+    e << YAML::Key << "optimizer" << YAML::Value << YAML::DoubleQuoted << f.optimizer;
+  e << YAML::Key << "baseline_cost" << YAML::Value << f.baseline_cost;
+  e << YAML::Key << "tuned_cost" << YAML::Value << f.tuned_cost;
+  e << YAML::Key << "gains" << YAML::Value << YAML::BeginMap;
+  vec("kp", f.gains.kp);
+  e << YAML::Comment("[1/s^2]");
+  vec("kd", f.gains.kd);
+  e << YAML::Comment("[1/s]");
+  e << YAML::Key << "rho" << YAML::Value << f.gains.rho;
+  e << YAML::Key << "eps" << YAML::Value << f.gains.eps;
+  e << YAML::Key << "p_scale" << YAML::Value << f.gains.p_scale;
+  e << YAML::EndMap << YAML::EndMap;
+  if (!e.good()) throw Error(path + ": cannot write the gains file: " + e.GetLastError());
+  const std::string text = std::string(e.c_str()) + "\n";
+  parse_gains(text, path);  // what we write, we can read
+  write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace robotune

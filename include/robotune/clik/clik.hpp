@@ -269,10 +269,17 @@ void integrate_clik(const Model& model, const Path& path,
     if (t + dt >= (k + 1) * h - 1e-9 * h) {  // the substep that closes grid step k
       const bool finite = q.allFinite() && qd.allFinite();
       ClikSample<N> sample;
-      if (finite) sample = node_sample(k + 1, q, qd);  // before reading `damped`
+      if (finite) {
+        sample = node_sample(k + 1, q, qd);  // before reading `damped`
+      } else {  // on_node sees the non-finite state, so that a run reports its divergence
+        sample.t = (k + 1) * h;
+        sample.q = q;
+        sample.qd = qd;
+        sample.qdd = V::Constant(std::numeric_limits<double>::quiet_NaN());
+      }
       damped = damped_step;
       damped_step = false;
-      node = finite && on_node(k + 1, sample, damped) ? k + 1 : -1;
+      node = on_node(k + 1, sample, damped) && finite ? k + 1 : -1;
     }
   });
 }

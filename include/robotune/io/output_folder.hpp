@@ -49,6 +49,7 @@ class OutputFolder {
   std::string dir_, command_, staging_;
   int lock_fd_ = -1;
   bool committed_ = false;
+  bool created_ = false;  //!< the folder did not exist before this run
   std::vector<std::string> files_;
 };
 

@@ -52,6 +52,7 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
   integrate_clik(
       model, path, settings, q0, duration,
       [&](int k, const ClikSample<N>& s, bool) {
+        if (!s.q.allFinite() || !s.qd.allFinite() || !s.qdd.allFinite()) return false;
         table.nodes.push_back({s.q, s.qd, s.qdd});
         table.task_nodes.push_back(path.evaluate(k * step).position);
         node = k;
