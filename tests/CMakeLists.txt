@@ -40,3 +40,5 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 robotune_test(test_simulation test_simulation.cpp)
 robotune_test(test_identification test_identification.cpp)
 robotune_test(test_tuning test_tuning.cpp)
+# Issue 17: one test per reliability class, through the CLI.
+robotune_test(test_reliability test_reliability_cli.cpp)

@@ -1,10 +1,13 @@
 // robotune tune / simulate --gains / bench through the CLI.
 
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/child_process.hpp"
 #include "support/run_command.hpp"
 
 namespace robotune {
@@ -43,17 +46,34 @@ TEST(CliTune, BadOptionsExitTwo) {
   EXPECT_FALSE(std::ifstream(out + "/gains.yaml").good());
 }
 
+// Issue 15 item 7: the child is started directly (a shell's `&` makes it ignore SIGINT);
+// the test waits for a --progress line, so the handler (installed before any work) is in
+// place; a handled stop exits 130 by itself (WIFEXITED), which death by the default
+// handler (WIFSIGNALED) cannot fake; the kept gains reproduce their cost.
 TEST(CliTune, InterruptKeepsTheBestGainsSoFar) {
   const std::string out = ::testing::TempDir() + "robotune_tune_int";
-  std::remove((out + "/gains.yaml").c_str());
-  const auto r = run_command("sh -c '" + cli() + " tune --optimizer GN_ISRES --max-evals 1000000 --out " +
-                             out + " & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo rc=$?'");
-  EXPECT_NE(r.out.find("rc=130"), std::string::npos) << r.out << r.err;
-  std::ifstream gains(out + "/gains.yaml");
-  ASSERT_TRUE(gains.good());
-  std::stringstream ss;
-  ss << gains.rdbuf();
-  EXPECT_NE(ss.str().find("tuned_cost"), std::string::npos);
+  std::filesystem::remove_all(out);
+  const std::string json = out + ".json";
+  testing::ChildProcess child({cli(), "tune", "--optimizer", "GN_ISRES", "--max-evals", "1000000",
+                               "--progress", "--json", "--out", out},
+                              json);
+  ASSERT_TRUE(child.wait_for("simulation 5/", 60)) << child.stderr_text();
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int status = child.wait_exit(30);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << child.stderr_text();
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_NE(child.stderr_text().find("interrupted by SIGINT"), std::string::npos) << child.stderr_text();
+  EXPECT_NE(child.stderr_text().find("kept the best gains"), std::string::npos) << child.stderr_text();
+  const auto j = nlohmann::json::parse(testing::read_text(json));
+  EXPECT_EQ(j["status"], "interrupted");
+  const double tuned = j["tuned_cost"];
+  ASSERT_TRUE(std::filesystem::exists(out + "/gains.yaml"));
+  // The kept gains are those of an evaluation that ran to the end: simulate --gains
+  // recomputes the same cost (the objective is deterministic; 1e-9 relative covers the
+  // thread-order of the scenario sum).
+  const auto s = run_command(cli() + " simulate --gains " + out + "/gains.yaml --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_NEAR(nlohmann::json::parse(s.out)["cost"].get<double>(), tuned, 1e-9 * tuned);
 }
 
 TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {

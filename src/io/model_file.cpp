@@ -1,6 +1,7 @@
 #include "robotune/types.hpp"
 #include "robotune/io/model_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -36,12 +37,19 @@ ScaraModel<double> parse_model(const std::string& text, const std::string& path,
   kin.require_min("a1", a1, 0.0, true);
   kin.require_min("a2", a2, 0.0, true);
   const double g0 = root.number_or("g0", 9.81);
+  root.require_min("g0", g0, 0.0, false);  // as robot.parameters.g0 in a problem file
   const YamlReader bp = root.child("base_parameters");
   std::vector<std::string> names(Model::kBaseParameterNames.begin(),
                                  Model::kBaseParameterNames.end());
   bp.check_keys(names);
   Model::BaseParameters pi;
   for (int i = 0; i < Model::kNumBaseParameters; ++i) pi(i) = bp.number(names[i]);
+  // Viscous friction F_ii = kr_i² Fm_i: >= 0 as Fm_i in a problem file (a negative one
+  // is an energy source).
+  for (const char* f : {"F11", "F22", "F33", "F44"}) {
+    const int i = static_cast<int>(std::find(names.begin(), names.end(), f) - names.begin());
+    if (pi(i) < 0.0) bp.fail(f, "viscous friction must be >= 0 (a negative one feeds energy in)");
+  }
   const Model model(d0, a1, a2, g0, pi, limits);
   // B̂ must be positive definite for the controller (and for the plant's forward dynamics).
   for (double q2 : {-kPi, -kPi / 2, 0.0, kPi / 2}) {

@@ -9,6 +9,7 @@
 #include "robotune/simulation/dopri5.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/step_count.hpp"
+#include "robotune/tuning/gain_space.hpp"
 
 namespace robotune {
 namespace detail {
@@ -275,7 +276,15 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       if (g.log_scale && g.lower <= 0.0) f.fail("lower", "must be > 0 on a log scale");
       if (g.lower < 0.0 || (g.lower == 0.0 && g.name != "rho"))
         f.fail("lower", g.name == "rho" ? "must be >= 0" : "must be > 0 (a zero gain is singular)");
+      if ((g.name == "rho" || g.name == "eps" || g.name == "p_scale") && t.controller != "robust")
+        f.fail("name", "a gain of the robust controller; tuning.controller is " + t.controller +
+                           " (it would spend a dimension on a gain that does nothing)");
       t.free.push_back(g);
+    }
+    try {  // overlaps (kd with kd2, kp with kp_shared): the same check as the tuner's
+      GainSpace(t.free, ControllerGains<double, 4>{});
+    } catch (const Error& e) {
+      r.fail("free", e.what());
     }
   }
   t.optimizer = r.string_or("optimizer", t.optimizer);
@@ -484,24 +493,24 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
               p.simulation.step);
   limit_steps("identification", "validation_duration", p.identification.validation_duration,
               "simulation.step", p.simulation.step);
-  // Whole multiples, checked here so that the message has the file and the line.
-  auto whole_multiple = [&](const char* section, const char* key, double duration,
-                            const char* step_key, double step) {
-    const double n = duration / step;
-    if (std::abs(n - std::round(n)) > 1e-9 || std::round(n) < 1) {
-      std::ostringstream s;
-      s << "must be a whole multiple (at least 1) of " << step_key << " = " << step
-        << " s (it is " << n << " steps)";
-      if (root.has(section) && root.child(section).has(key)) root.child(section).fail(key, s.str());
-      throw Error(source + ": " + section + "." + key + " = " + std::to_string(duration) +
-                  " s (default) " + s.str());
-    }
+  // Whole multiples, checked here so that the message has the file and the line (of the
+  // key that sets the finer grid when the file sets it).
+  auto whole_multiple = [&](const char* what, double period, const char* section,
+                            const char* key, double step) {
+    const double n = period / step;
+    if (std::abs(n - std::round(n)) <= 1e-9 && std::round(n) >= 1) return;
+    std::ostringstream s;
+    s << what << " = " << period << " s must be a whole multiple (at least 1) of simulation.step = "
+      << step << " s (it is " << n << " steps)";
+    if (root.has(section) && root.child(section).has(key)) root.child(section).fail(key, s.str());
+    throw Error(source + ": " + s.str());
   };
-  whole_multiple("simulation", "duration", p.simulation.duration, "simulation.step",
-                 p.simulation.step);
+  const bool sets_step = root.has("simulation") && root.child("simulation").has("step");
+  whole_multiple("simulation.duration", p.simulation.duration, "simulation",
+                 sets_step ? "step" : "duration", p.simulation.step);
   if (p.controller.sample_period > 0)
-    whole_multiple("controller", "sample_period", p.controller.sample_period, "simulation.step",
-                   p.simulation.step);
+    whole_multiple("controller.sample_period", p.controller.sample_period, "controller",
+                   "sample_period", p.simulation.step);
   if (p.controller.model != "nominal" && p.controller.model != "exact")
     p.controller.model = relative_to(source, p.controller.model);
   return p;

@@ -34,8 +34,9 @@ PlanReport plan_problem(const Problem& problem) {
       report.samples.push_back(path.evaluate(t));
     }
     report.waypoints = path.points();
-    for (const Vec4& w : path.points())
-      report.closest.push_back(closest_approach(path, w, 3, 0.0, tr.duration, tr.sample_step));
+    for (int j = 0; j < static_cast<int>(path.points().size()); ++j)
+      report.closest.push_back(
+          closest_approach_to_waypoint(path, j, 3, 0.0, tr.duration, tr.sample_step));
   } else {
     // Joint path: x = k(q), ẋ = J q̇, ẍ = J q̈ + J̇ q̇.
     const ViaPointPath<4> path = joint_path(problem);
@@ -54,11 +55,18 @@ PlanReport plan_problem(const Problem& problem) {
       report.times.push_back(t);
       report.samples.push_back(to_task(path.evaluate(t)));
     }
-    for (const Vec4& qw : path.points()) {
-      const Vec4 w = model.forward_kinematics(qw);
+    for (int j = 0; j < static_cast<int>(path.points().size()); ++j) {
+      const Vec4 w = model.forward_kinematics(path.points()[j]);
       report.waypoints.push_back(w);
       ClosestApproach best{1e300, 0.0};
-      for (std::size_t k = 0; k < report.samples.size(); ++k) {
+      // Only the samples of the waypoint's window: O(samples) for all waypoints together.
+      const auto [lo, hi] = path.waypoint_window(j);
+      const std::size_t k0 = lo <= 0.0 ? 0 : static_cast<std::size_t>(std::min<double>(
+                                                  n, std::floor(lo / tr.sample_step)));
+      const std::size_t k1 = hi >= tr.duration ? report.samples.size()
+                                               : static_cast<std::size_t>(std::min<double>(
+                                                     n, std::ceil(hi / tr.sample_step))) + 1;
+      for (std::size_t k = k0; k < k1; ++k) {
         const double d = (report.samples[k].position - w).head<3>().norm();
         if (d < best.distance) best = {d, report.times[k]};
       }

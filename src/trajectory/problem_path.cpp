@@ -1,5 +1,6 @@
 #include "robotune/trajectory/problem_path.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "robotune/error.hpp"
@@ -14,6 +15,18 @@ std::string where(const Problem& problem, int line, int index) {
   if (line > 0) s << ":" << line;
   s << ": trajectory.waypoints[" << index << "]";
   return s.str();
+}
+
+// A path that arrives after trajectory.duration would be cut short without a word.
+void check_arrival(const Problem& problem, const ViaPointPath<4>& path, int last_line) {
+  const double T = problem.trajectory.duration;
+  if (path.arrival_time() <= T + 1e-9 * std::max(1.0, T)) return;
+  const int last = static_cast<int>(path.points().size()) - 1;
+  std::ostringstream s;
+  s << where(problem, last_line, last) << ": the path reaches its last waypoint at t = "
+    << path.arrival_time() << " s, after trajectory.duration = " << T
+    << " s (it would be cut short); lengthen trajectory.duration or move the waypoint earlier";
+  throw Error(s.str());
 }
 
 }  // namespace
@@ -39,7 +52,9 @@ ViaPointPath<4> operational_path(const Problem& problem, const ScaraModel<double
     times.push_back(w.time);
   }
   try {
-    return ViaPointPath<4>(points, times, t.anticipation, t.acceleration_factor, 3);
+    ViaPointPath<4> path(points, times, t.anticipation, t.acceleration_factor, 3);
+    check_arrival(problem, path, t.waypoints.empty() ? 0 : t.waypoints.back().line);
+    return path;
   } catch (const PathError& e) {
     const int j = e.waypoint();
     const int line = j < static_cast<int>(t.waypoints.size()) ? t.waypoints[j].line : 0;
@@ -65,8 +80,10 @@ ViaPointPath<4> joint_path(const Problem& problem) {
     }
   }
   try {
-    return ViaPointPath<4>(t.joint_waypoints, t.joint_times, t.anticipation,
-                           t.acceleration_factor);
+    ViaPointPath<4> path(t.joint_waypoints, t.joint_times, t.anticipation,
+                         t.acceleration_factor);
+    check_arrival(problem, path, t.joint_lines.empty() ? 0 : t.joint_lines.back());
+    return path;
   } catch (const PathError& e) {
     const int j = e.waypoint();
     const int line = j < static_cast<int>(t.joint_lines.size()) ? t.joint_lines[j] : 0;

@@ -57,6 +57,13 @@ std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector
     out.push_back(it != known.end() ? *it : default_bounds(name));
   }
   if (out.empty()) throw Error("--free: no gain named");
+  try {  // overlaps (kp with kp1), named as the option's
+    GainSpace(out, ControllerGains<double, 4>{});
+  } catch (const Error& e) {
+    std::string m = e.what();
+    if (m.rfind("tuning.free", 0) == 0) m = "--free " + list + m.substr(11);
+    throw Error(m);
+  }
   return out;
 }
 

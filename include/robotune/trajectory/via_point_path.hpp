@@ -117,20 +117,47 @@ class ViaPointPath {
       if (seg.length == 0.0) seg.length = seg.delta.norm();
       seg.profile = TrapezoidalProfile::from_acceleration_factor(1.0, T, k);
     }
+    // Finished segments contribute their whole δ (s = 1): prefix sums in the order the
+    // segments are added, so that evaluate() need not walk them.
+    reached_.assign(static_cast<std::size_t>(m) + 1, points_.front());
+    for (int j = 1; j <= m; ++j) reached_[j] = reached_[j - 1] + 1.0 * segments_[j - 1].delta;
+    starts_.resize(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) starts_[j] = segments_[j].start;
   }
 
-  //! x, ẋ, ẍ at time t [s].
+  //! x, ẋ, ẍ at time t [s]: the sum over the segments started by t of s_j(t) δ_j. Starts
+  //! and ends increase with j and a segment starts only once the one two before it has
+  //! ended, so a binary search finds the started ones and at most two are still moving:
+  //! O(log m) per call, not O(m).
   PathSample<N> evaluate(double t) const {
     PathSample<N> out;
-    out.position = points_.front();
-    for (const Segment& seg : segments_) {
-      if (t <= seg.start) break;  // later segments start later still
+    // Segments [0, started) have start < t.
+    const std::size_t started = static_cast<std::size_t>(
+        std::lower_bound(starts_.begin(), starts_.end(), t) - starts_.begin());
+    std::size_t first = started;  // segments [0, first) have finished
+    while (first > 0) {
+      const Segment& seg = segments_[first - 1];
+      if (t - seg.start >= seg.profile.duration()) break;
+      --first;
+    }
+    out.position = reached_[first];
+    for (std::size_t j = first; j < started; ++j) {
+      const Segment& seg = segments_[j];
       const ProfileSample p = seg.profile.evaluate(t - seg.start);
       out.position += p.s * seg.delta;
       out.velocity += p.sd * seg.delta;
       out.acceleration += p.sdd * seg.delta;
     }
     return out;
+  }
+
+  //! The time window in which the path passes waypoint j (0-based): from the start of
+  //! the segment that ends there to the end of the one that leaves it.
+  std::pair<double, double> waypoint_window(int j) const {
+    const int m = static_cast<int>(segments_.size());
+    const double lo = j >= 1 ? segments_[j - 1].start : -INFINITY;
+    const double hi = j < m ? segments_[j].end : INFINITY;
+    return {lo, hi};
   }
 
   //! Travelled length s_j and its rate ṡ_j of segment j (1-based) at time t.
@@ -177,6 +204,8 @@ class ViaPointPath {
   std::vector<Point> points_;
   std::vector<double> times_;
   std::vector<Segment> segments_;
+  std::vector<Point> reached_;   //!< reached_[j]: the position once segments 1..j are done
+  std::vector<double> starts_;   //!< segment start times, increasing
 };
 
 //! Distance of the closest approach of the path's first `dims` coordinates to `point`
@@ -185,6 +214,23 @@ struct ClosestApproach {
   double distance = 0.0;  //!< [m]
   double time = 0.0;      //!< [s]
 };
+
+//! Golden-section refinement inside the bracket around the best grid sample.
+template <class Dist>
+ClosestApproach refine_closest_approach(const Dist& dist, ClosestApproach best, double t0,
+                                        double t1, double step) {
+  double a = std::max(t0, best.time - step), b = std::min(t1, best.time + step);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a);
+  for (int it = 0; it < 80; ++it) {
+    if (dist(c) < dist(d)) b = d; else a = c;
+    c = b - g * (b - a);
+    d = a + g * (b - a);
+  }
+  const double tm = 0.5 * (a + b);
+  if (dist(tm) < best.distance) best = {dist(tm), tm};
+  return best;
+}
 
 template <int N>
 ClosestApproach closest_approach(const ViaPointPath<N>& path, const Vector<double, N>& point,
@@ -199,18 +245,31 @@ ClosestApproach closest_approach(const ViaPointPath<N>& path, const Vector<doubl
     const double d = dist(t);
     if (d < best.distance) best = {d, t};
   }
-  // Golden-section refinement inside the bracket around the best sample.
-  double a = std::max(t0, best.time - step), b = std::min(t1, best.time + step);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - g * (b - a), d = a + g * (b - a);
-  for (int it = 0; it < 80; ++it) {
-    if (dist(c) < dist(d)) b = d; else a = c;
-    c = b - g * (b - a);
-    d = a + g * (b - a);
+  return refine_closest_approach(dist, best, t0, t1, step);
+}
+
+//! The closest approach to waypoint `j` of the path, searched on the grid t0 + i·step in
+//! the waypoint's window (waypoint_window) only, so that all waypoints together cost
+//! O(samples), not O(samples × waypoints).
+template <int N>
+ClosestApproach closest_approach_to_waypoint(const ViaPointPath<N>& path, int j, int dims,
+                                             double t0, double t1, double step) {
+  const Vector<double, N>& point = path.points()[static_cast<std::size_t>(j)];
+  auto dist = [&](double t) {
+    return (path.evaluate(t).position - point).head(dims).norm();
+  };
+  const auto [lo, hi] = path.waypoint_window(j);
+  const int n = static_cast<int>(std::ceil((t1 - t0) / step));
+  const int i0 = lo <= t0 ? 0 : std::min(n, static_cast<int>(std::floor((lo - t0) / step)));
+  const int i1 = hi >= t1 ? n : std::min(n, static_cast<int>(std::ceil((hi - t0) / step)));
+  auto grid = [&](int i) { return i == 0 ? t0 : std::min(t1, t0 + i * step); };
+  ClosestApproach best{dist(grid(i0)), grid(i0)};
+  for (int i = i0 + 1; i <= i1; ++i) {
+    const double t = grid(i);
+    const double d = dist(t);
+    if (d < best.distance) best = {d, t};
   }
-  const double tm = 0.5 * (a + b);
-  if (dist(tm) < best.distance) best = {dist(tm), tm};
-  return best;
+  return refine_closest_approach(dist, best, t0, t1, step);
 }
 
 }  // namespace robotune
