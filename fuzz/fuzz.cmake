@@ -1,4 +1,4 @@
-# libFuzzer targets (clang only): the problem-file loader and the CSV loader, built with the
+# libFuzzer targets (clang only): the problem-file, model-file, gains-file and CSV loaders, built with the
 # few library sources they need, instrumented for coverage, ASan and UBSan.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ROBOTUNE_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
@@ -8,6 +8,10 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/io/yaml_reader.cpp
   ${PROJECT_SOURCE_DIR}/src/io/csv.cpp
   ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/input_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/model_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/tuning/gain_space.cpp
+  ${PROJECT_SOURCE_DIR}/src/tuning/gains_file.cpp
   ${PROJECT_SOURCE_DIR}/src/problem/load_problem.cpp
   ${PROJECT_SOURCE_DIR}/src/trajectory/problem_path.cpp
   ${PROJECT_SOURCE_DIR}/src/trajectory/trapezoidal_profile.cpp
@@ -17,7 +21,7 @@ add_library(robotune_fuzz_io STATIC
 target_include_directories(robotune_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(robotune_fuzz_io PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_options(robotune_fuzz_io PUBLIC ${FUZZ_FLAGS})
-foreach(target fuzz_problem fuzz_csv)
+foreach(target fuzz_problem fuzz_model fuzz_gains fuzz_csv)
   add_executable(${target} ${PROJECT_SOURCE_DIR}/fuzz/${target}.cpp)
   target_link_libraries(${target} PRIVATE robotune_fuzz_io)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)

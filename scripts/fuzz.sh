@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer run of the problem-file and CSV loaders (clang, ASan, UBSan).
+# Bounded libFuzzer run of the problem-file, model-file, gains-file and CSV loaders
+# (clang, ASan, UBSan).
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 30)
 # A crash stops with a non-zero status and leaves the input in build-fuzz/artifacts/;
 # add it to tests/bad_inputs/ so that it becomes a regression test.
@@ -9,9 +10,9 @@ seconds="${1:-30}"
 cmake -S . -B build-fuzz -DROBOTUNE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROBOTUNE_BUILD_TESTS=OFF \
   -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF > build-fuzz.log
-cmake --build build-fuzz -j2 --target fuzz_problem fuzz_csv >> build-fuzz.log
+cmake --build build-fuzz -j2 --target fuzz_problem fuzz_model fuzz_gains fuzz_csv >> build-fuzz.log
 mkdir -p build-fuzz/artifacts
-for target in problem csv; do
+for target in problem model gains csv; do
   work="build-fuzz/corpus-$target"
   rm -rf "$work" && mkdir -p "$work" && cp fuzz/corpus/$target/* "$work"/
   echo "fuzz: $target for ${seconds}s" >&2
