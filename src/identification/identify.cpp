@@ -31,24 +31,31 @@ IdentificationData generate_identification_data(const Problem& problem,
   if (run.status == SimulationStatus::kDiverged)
     throw NumericalFailure("identification: the excitation run diverged: " + run.message);
 
+  // The log holds what a robot's sensors give: q (encoders, with noise), q̇ (as robots log
+  // it) and τ (with noise). No model evaluation fills it: q̈ is estimated from the log.
   IdentificationData data;
   std::mt19937_64 rng(seed * 7919u + 17u);
   std::normal_distribution<double> normal(0.0, 1.0);
   const bool noisy_q = (section.noise_q.array() > 0.0).any();
+  data.t.reserve(run.log.size());
+  data.q.reserve(run.log.size());
+  data.qd.reserve(run.log.size());
+  data.tau.reserve(run.log.size());
   for (const LogRow<4>& row : run.log) {
     Vector<double, 4> q = row.q, tau = row.tau;
-    data.t.push_back(row.t);
-    data.qd.push_back(row.qd);
-    data.qdd.push_back(setup.plant.forward_dynamics(row.q, row.qd, row.tau));
     for (int i = 0; i < 4; ++i) {
       if (section.noise_q(i) > 0) q(i) += section.noise_q(i) * normal(rng);
       if (section.noise_tau(i) > 0) tau(i) += section.noise_tau(i) * normal(rng);
     }
+    data.t.push_back(row.t);
     data.q.push_back(q);
+    data.qd.push_back(row.qd);
     data.tau.push_back(tau);
   }
-  data.has_derivatives = true;
+  // Noisy encoders: q̇ and q̈ from the filtered q. Exact ones: q̈ by central differences of
+  // the logged q̇ (second order in the step).
   if (noisy_q) estimate_derivatives(data, section.filter_cutoff);
+  else differentiate_logged_velocity(data);
   return data;
 }
 
@@ -62,6 +69,18 @@ std::string IdentificationReport::brief_report() const {
 }
 
 namespace {
+
+IdentificationData slice(const IdentificationData& d, std::size_t begin, std::size_t end) {
+  IdentificationData out;
+  const auto b = static_cast<std::ptrdiff_t>(begin), e = static_cast<std::ptrdiff_t>(end);
+  out.t.assign(d.t.begin() + b, d.t.begin() + e);
+  out.q.assign(d.q.begin() + b, d.q.begin() + e);
+  out.qd.assign(d.qd.begin() + b, d.qd.begin() + e);
+  out.qdd.assign(d.qdd.begin() + b, d.qdd.begin() + e);
+  out.tau.assign(d.tau.begin() + b, d.tau.begin() + e);
+  out.has_derivatives = d.has_derivatives;
+  return out;
+}
 
 EstimationSettings estimation_settings(const IdentificationSection& section) {
   EstimationSettings s;
@@ -104,8 +123,18 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
     report.generated = true;
     report.data = generate_identification_data(problem, section, section.duration, section.seed);
   } else {
-    report.data = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
-    if (!report.data.has_derivatives) estimate_derivatives(report.data, section.filter_cutoff);
+    IdentificationData log = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
+    if (!log.has_derivatives) estimate_derivatives(log, section.filter_cutoff);
+    // The last fifth of the log, a stretch of time the fit never sees, validates it.
+    const std::size_t fit = log.size() * 4 / 5;
+    if (fit * 4 < 2 * static_cast<std::size_t>(ScaraModel<double>::kNumBaseParameters) ||
+        log.size() - fit < 1)
+      throw Error(data_path + ": " + std::to_string(log.size()) +
+                  " usable samples, too few to fit 13 base parameters on 80 % of the log and "
+                  "validate on the other 20 %");
+    report.data = slice(log, 0, fit);
+    report.validation = slice(log, fit, log.size());
+    report.validation_source = "held-out log (the last 20 % of the samples)";
   }
   report.samples = report.data.size();
   report.baseline = estimate_least_squares(kinematics, report.data, settings);
@@ -129,9 +158,11 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
                                      ? (report.estimate.pi(i) - report.truth(i)) / std::abs(report.truth(i))
                                      : report.estimate.pi(i);
   }
-  // Validation on a second trajectory, not used for fitting.
-  report.validation = generate_identification_data(problem, section, section.validation_duration,
-                                                   section.seed + 1000u);
+  if (report.generated) {  // validation on a second simulated trajectory, not used for fitting
+    report.validation = generate_identification_data(problem, section,
+                                                     section.validation_duration, section.seed + 1000u);
+    report.validation_source = "simulated validation trajectory";
+  }
   report.validation_rms_torque =
       torque_prediction_rms(kinematics, report.validation, report.estimate.pi);
   if (closed_loop) {
