@@ -43,10 +43,17 @@ std::string write(const std::string& path, const std::string& text) {
   return path;
 }
 
+#ifdef __SANITIZE_ADDRESS__
+// ASan reserves terabytes of address space: no memory cap, and slower code.
+constexpr double kSlow = 4.0;
+std::string capped(const std::string& command) { return "timeout 30 " + command; }
+#else
+constexpr double kSlow = 1.0;
 // Memory cap for commands that, before the fix, read /dev/zero until memory ran out.
 std::string capped(const std::string& command) {
   return "sh -c 'ulimit -v 3000000; timeout 30 " + command + "'";
 }
+#endif
 
 double seconds_of(const std::function<void()>& f) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -84,7 +91,7 @@ TEST(Reliability1Resources, SpecialFoldersAndOversizedInputsAreRefusedAtOnce) {
     t = seconds_of([&] { r = run_command(capped(c.command)); });
     EXPECT_EQ(r.status, 2) << c.command << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.command << "\n" << r.err;
-    EXPECT_LT(t, 10.0) << c.command;  // refused at once, not after reading gigabytes
+    EXPECT_LT(t, 10.0 * kSlow) << c.command;  // refused at once, not after reading gigabytes
   }
 }
 
@@ -113,7 +120,7 @@ TEST(Reliability1Resources, PlanIsLinearInTheWaypoints) {
     r = run_command("timeout 60 " + cli() + " plan --json --problem " + p + " --out " + d + "/o");
   });
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_LT(t, 5.0);
+  EXPECT_LT(t, 5.0 * kSlow);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["closest_approach"].size(), 2000u);
   // Every waypoint is passed exactly (anticipation 0: the path stops at each one).
@@ -156,7 +163,7 @@ TEST(Reliability2Interruption, SigtermDuringTheBaselineSimulationsIsHandledAtOnc
   ASSERT_TRUE(WIFEXITED(status)) << "died by signal " << WTERMSIG(status) << "\n" << child.stderr_text();
   EXPECT_EQ(WEXITSTATUS(status), 130) << child.stderr_text();
   EXPECT_NE(child.stderr_text().find("SIGTERM"), std::string::npos) << child.stderr_text();
-  EXPECT_LT(t, 2.0);  // the simulator polls the stop flag at every step
+  EXPECT_LT(t, 2.0 * kSlow);  // the simulator polls the stop flag at every step
   EXPECT_FALSE(fs::exists(d + "/o/gains.yaml"));
 }
 
@@ -219,7 +226,7 @@ TEST(Reliability3Outputs, AnUnusableOutIsRefusedBeforeTheWork) {
     r = run_command("timeout 60 " + cli() + " tune --optimizer GN_ISRES --max-evals 100000 --out " + d + "/file/sub");
   });
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_LT(t, 5.0);  // before: the whole tuning first
+  EXPECT_LT(t, 5.0 * kSlow);  // before: the whole tuning first
 }
 
 TEST(Reliability3Outputs, LeftoversOfAKilledRunAreRemovedAndNotTakenForOutputs) {
