@@ -99,7 +99,8 @@ void OutputFolder::remove_stale_leftovers() {
     } else if (it->is_regular_file(ec) && std::regex_match(name, tmp_file)) {
       doomed.push_back(it->path());
     }
-    if (it.depth() > 4) it.disable_recursion_pending();
+    // The folder and its direct subfolders (data/, bench_data/) hold what we write.
+    if (it.depth() >= 1) it.disable_recursion_pending();
   }
   for (const fs::path& p : doomed) fs::remove_all(p, ec);
 }
