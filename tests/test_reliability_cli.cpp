@@ -183,6 +183,19 @@ TEST(Reliability2Interruption, CtrlCInALongSimulationKeepsThePreviousLog) {
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+TEST(Reliability2Interruption, AnInterruptedBenchSaysSoInItsReport) {
+  const std::string d = fresh("bench_int");
+  testing::ChildProcess child({cli(), "bench", "--problems", ROBOTUNE_SOURCE_DIR "/problems",
+                               "--optimizers", "GN_ISRES", "--max-evals", "100000", "--no-figure",
+                               "--out", d + "/o"});
+  ::usleep(1500000);
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int status = child.wait_exit(30);
+  ASSERT_TRUE(WIFEXITED(status)) << "died by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << child.stderr_text();
+  EXPECT_NE(read_text(d + "/o/bench.md").find("INCOMPLETE: interrupted by SIGINT"), std::string::npos);
+}
+
 // ---- 3. Transactional outputs ---------------------------------------------------------
 
 TEST(Reliability3Outputs, AFailedRunLeavesThePreviousOutputsUntouched) {
@@ -410,6 +423,17 @@ TEST(Reliability6Messages, LimitsSectionsFoldersAndOptionsAreNamed) {
       {cli() + " model --q 0,0,0.5,0,", 2, "item 5 is empty"},
       {cli() + " bench --optimizers ',,,' --no-figure" + o, 2, "is empty"},
   });
+  // Data logs: a step that is not uniform is named at its line, with the file; a UTF-8
+  // byte-order mark is not part of the first column's name.
+  const std::string header = "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4\n";
+  write(d + "/gap.csv", header + "0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0\n0.003,0,0,0,0,0,0,0,0\n");
+  write(d + "/bom.csv", "\xEF\xBB\xBF" + header + "0,0,0,0,0,0,0,0,0\n");
+  expect_messages({
+      {cli() + " identify --no-closed-loop --data " + d + "/gap.csv" + o, 2, "gap.csv:4: column 't' = 0.003"},
+  });
+  const auto bom = run_command(cli() + " identify --no-closed-loop --data " + d + "/bom.csv" + o);
+  EXPECT_EQ(bom.status, 2);
+  EXPECT_EQ(bom.err.find("missing column"), std::string::npos) << bom.err;
 }
 
 }  // namespace
