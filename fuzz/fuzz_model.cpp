@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const robotune::ScaraModel<double> m =
         robotune::parse_model(text, "fuzz_model.yaml", robotune::JointLimits<4>{});
-    (void)m.inertia_matrix(robotune::Vector<double, 4>::Zero());
+    const robotune::Vector<double, 4> q = robotune::Vector<double, 4>::Zero();
+    (void)m.inertia_matrix(q);
   } catch (const robotune::Error&) {
   }
   return 0;
