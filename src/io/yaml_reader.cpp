@@ -211,9 +211,30 @@ YAML::Node parse_yaml_document(const std::string& text, const std::string& file)
   if (const int line = flow_nesting_overflow(text, kMaxYamlNesting))
     throw Error(file + ":" + std::to_string(line) + ": nesting deeper than " +
                 std::to_string(kMaxYamlNesting) + " levels of [ ] or { } (the limit)");
+  // A second document: a `---` line after content. (Detected by scanning, not with
+  // YAML::LoadAll, which loops forever on some malformed input in yaml-cpp 0.7.)
+  {
+    bool content = false;
+    int line = 0;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+      const std::size_t end = std::min(text.find('\n', pos), text.size());
+      const std::string l = text.substr(pos, end - pos);
+      ++line;
+      const bool marker = l.compare(0, 3, "---") == 0 &&
+                          (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+      if (marker && content) {
+        throw Error(file + ":" + std::to_string(line) +
+                    ": a second YAML document (after '---'); the file must hold exactly one");
+      }
+      const auto first = l.find_first_not_of(" \t\r");
+      if (!marker && first != std::string::npos && l[first] != '#' && l[first] != '%') content = true;
+      pos = end + 1;
+    }
+  }
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    docs.push_back(YAML::Load(text));
   } catch (const YAML::DeepRecursion& e) {
     std::ostringstream s;
     s << file << ":" << e.mark.line + 1 << ":" << e.mark.column + 1
