@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -14,11 +15,27 @@ Problem load_problem_option(const std::string& path) {
   return path.empty() ? seed_problem() : load_problem(path);
 }
 
+std::vector<std::string> split_option_list(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', begin);
+    std::string item = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+    item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
+    if (item.empty())
+      throw Error(option + " '" + text + "': item " + std::to_string(out.size() + 1) +
+                  " is empty (a list is comma-separated values, without empty items)");
+    out.push_back(item);
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  return out;
+}
+
 Vec4 parse_vec4(const std::string& option, const std::string& text, bool allow_scalar) {
   std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  for (const std::string& item : split_option_list(option, text)) {
     double v = 0.0;
     if (!parse_number(item, v) || !std::isfinite(v))
       throw Error(option + " " + text + ": '" + item + "' is not a finite number");
@@ -77,9 +94,30 @@ void write_json(std::ostream& out, const nlohmann::json& j, int indent) {
 }
 }  // namespace
 
+namespace {
+void non_finite_paths(const nlohmann::json& j, const std::string& path, std::vector<std::string>& out) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) out.push_back(path.empty() ? "." : path);
+  else if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it)
+      non_finite_paths(it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
+  else if (j.is_array())
+    for (std::size_t k = 0; k < j.size(); ++k)
+      non_finite_paths(j[k], path + "[" + std::to_string(k) + "]", out);
+}
+}  // namespace
+
 void print_json(const nlohmann::json& j) {
   write_json(std::cout, j, 0);
   std::cout << std::endl;
+  // JSON has no NaN or Inf (they print as null): a result that holds one is a failure.
+  std::vector<std::string> bad;
+  non_finite_paths(j, "", bad);
+  if (!bad.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < bad.size() && k < 8; ++k) list += (k ? ", " : "") + bad[k];
+    if (bad.size() > 8) list += ", … (" + std::to_string(bad.size()) + " in all)";
+    throw NumericalFailure("non-finite values in the result (printed as null): " + list);
+  }
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }

@@ -1,11 +1,13 @@
 #include "robotune/types.hpp"
 #include "robotune/io/model_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/input_file.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace robotune {
@@ -13,13 +15,14 @@ namespace robotune {
 using Model = ScaraModel<double>;
 
 ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(path + ": cannot open the model file (the controller model must be nominal, "
-                "exact, or a model file written by 'robotune identify')");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return with_yaml_errors(path, [&] { return parse_model(buf.str(), path, limits); });
+  std::string text;
+  try {
+    text = read_input_file(path, "model file");
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
+                "model file written by 'robotune identify')");
+  }
+  return with_yaml_errors(path, [&] { return parse_model(text, path, limits); });
 }
 
 ScaraModel<double> parse_model(const std::string& text, const std::string& path,
@@ -34,12 +37,19 @@ ScaraModel<double> parse_model(const std::string& text, const std::string& path,
   kin.require_min("a1", a1, 0.0, true);
   kin.require_min("a2", a2, 0.0, true);
   const double g0 = root.number_or("g0", 9.81);
+  root.require_min("g0", g0, 0.0, false);  // as robot.parameters.g0 in a problem file
   const YamlReader bp = root.child("base_parameters");
   std::vector<std::string> names(Model::kBaseParameterNames.begin(),
                                  Model::kBaseParameterNames.end());
   bp.check_keys(names);
   Model::BaseParameters pi;
   for (int i = 0; i < Model::kNumBaseParameters; ++i) pi(i) = bp.number(names[i]);
+  // Viscous friction F_ii = kr_i² Fm_i: >= 0 as Fm_i in a problem file (a negative one
+  // is an energy source).
+  for (const char* f : {"F11", "F22", "F33", "F44"}) {
+    const int i = static_cast<int>(std::find(names.begin(), names.end(), f) - names.begin());
+    if (pi(i) < 0.0) bp.fail(f, "viscous friction must be >= 0 (a negative one feeds energy in)");
+  }
   const Model model(d0, a1, a2, g0, pi, limits);
   // B̂ must be positive definite for the controller (and for the plant's forward dynamics).
   for (double q2 : {-kPi, -kPi / 2, 0.0, kPi / 2}) {
