@@ -35,11 +35,17 @@ TEST(CliReport, EveryFigureIsAValidImageShownByTheIndex) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const std::string index = read_text(out + "/index.html");
+  // Observed 12 figures; 10 is a floor, not a count (an exact count would tie the test to
+  // the figure list), so it catches a report that lost a section's figures.
   ASSERT_GE(j["figures"].size(), 10u);
   for (const auto& f : j["figures"]) {
     const std::string name = f["name"];
     const std::string png = read_text(out + "/" + name + ".png");
     const auto [w, h] = png_size(png);
+    // Smoke bounds, not measurements of quality: the smallest figure is observed at
+    // 1000×650 px and 23.7 kB. A blank 1000×650 pngcairo canvas is 3.4 kB, so 5 kB catches
+    // a blank or truncated image; it does not catch empty axes (measured 8.6 kB at
+    // 1000×650 and 13.8 kB at 1400×990, titles and labels only).
     EXPECT_GT(w, 100u) << name;
     EXPECT_GT(h, 100u) << name;
     EXPECT_GT(png.size(), 5000u) << name << ": an image with something drawn";

@@ -63,19 +63,22 @@ TEST(CliSimulate, SeedComparisonJsonAndLogs) {
     EXPECT_EQ(header.substr(0, 20), "t,q_d1,q_d2,q_d3,q_d") << c;
     EXPECT_EQ(rows, 4001) << c;
   }
+  // The exact model tracks to round-off (test_simulation's identity; observed exactly 0 with
+  // the seed's CLIK setpoints), 1e4 below the nominal model's 1.9e-2.
   for (int i = 0; i < 4; ++i)
     EXPECT_LT(j["inverse_dynamics_exact"]["max_abs_joint_error"][i].get<double>(), 1e-8);
   const double id3 = j["inverse_dynamics_nominal"]["max_abs_joint_error"][2].get<double>();
   const double rb3 = j["robust_nominal"]["max_abs_joint_error"][2].get<double>();
-  EXPECT_GT(id3, rb3);
-  EXPECT_GT(id3, 1e-3);  // the unmodelled 5 kg payload sags the quill
-  // The CLI's numbers are the library's.
+  EXPECT_GT(id3, rb3);    // spec §8 (observed 0.0191 against 0.0149 m)
+  EXPECT_GT(id3, 1e-3);  // the unmodelled 5 kg payload sags the quill (observed 19 mm)
+  // The CLI's numbers are the library's: the same code, printed with round-trip precision
+  // (observed equal bit for bit). Tightened from 1e-6 to 1e-12 relative.
   const std::vector<SeedCase> lib = run_seed_scenario(seed_problem(), false);
   for (const SeedCase& c : lib)
     for (int i = 0; i < 4; ++i)
       EXPECT_NEAR(j[c.name]["max_abs_joint_error"][i].get<double>(),
                   c.result.metrics.max_abs_joint_error(i),
-                  1e-6 * c.result.metrics.max_abs_joint_error(i) + 1e-15)
+                  1e-12 * c.result.metrics.max_abs_joint_error(i) + 1e-15)
           << c.name << " joint " << i + 1;
 }
 
@@ -109,7 +112,8 @@ TEST(CliSimulate, SingleRobustRunWithIkSetpoints) {
   problem.controller.type = "robust";
   problem.controller.setpoints = "ik";
   const SimulationResult<double, 4> lib = run_simulation(make_simulation_setup(problem), false);
-  EXPECT_NEAR(j["cost"].get<double>(), lib.metrics.cost, 1e-6 * lib.metrics.cost);
+  // Same code path, round-trip JSON: observed equal bit for bit. Tightened from 1e-6 to 1e-12.
+  EXPECT_NEAR(j["cost"].get<double>(), lib.metrics.cost, 1e-12 * lib.metrics.cost);
 }
 
 TEST(CliSimulate, BadOptionsExitTwo) {

@@ -40,6 +40,9 @@ TEST_P(KdlOracleTest, KinematicsAndDynamicsAgree) {
       kq(i) = q(i);
       kqd(i) = qd(i);
     }
+    // KDL solvers return an error code, ≥ 0 on success. FK and J_A are products of O(1)
+    // factors on both sides: round-off ~1e-16 (observed max 8.9e-16 for all of them), so
+    // 1e-12 is pure round-off margin.
     KDL::Frame frame;
     ASSERT_GE(fk.JntToCart(kq, frame), 0);
     const Vec4 x = model.forward_kinematics(q);
@@ -68,10 +71,14 @@ TEST_P(KdlOracleTest, KinematicsAndDynamicsAgree) {
     const Matrix<double, 4> B = model.inertia_matrix(q);
     const Vec4 Cqd = model.coriolis_matrix(q, qd) * qd;
     const Vec4 g = model.gravity_torque(q);
+    // KDL's recursive Newton–Euler against the closed forms: round-off only, observed max
+    // 2.1e-14 absolute (≤ 2.2e-15 of 1 + |value|). Tightened from 1e-9 to 1e-12 relative,
+    // which still leaves a factor 450.
     for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 4; ++j) EXPECT_NEAR(M(i, j), B(i, j), 1e-9 * (1 + std::abs(B(i, j))));
-      EXPECT_NEAR(cor(i), Cqd(i), 1e-9 * (1 + std::abs(Cqd(i))));
-      EXPECT_NEAR(grav(i), g(i), 1e-9 * (1 + std::abs(g(i))));
+      for (int j = 0; j < 4; ++j)
+        EXPECT_NEAR(M(i, j), B(i, j), 1e-12 * (1 + std::abs(B(i, j))));
+      EXPECT_NEAR(cor(i), Cqd(i), 1e-12 * (1 + std::abs(Cqd(i))));
+      EXPECT_NEAR(grav(i), g(i), 1e-12 * (1 + std::abs(g(i))));
     }
   }
 }

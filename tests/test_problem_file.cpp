@@ -36,6 +36,7 @@ TEST(ProblemFile, SeedHasTheSpecNumbers) {
   EXPECT_EQ(p.robot.scara.ml1, 25.0);
   EXPECT_EQ(p.robot.scara.kr[2], 50.0);
   EXPECT_EQ(p.robot.scara.Im[3], 0.005);
+  // pi expressions evaluated in double: within gtest's 4 ULPs of the same constant.
   EXPECT_DOUBLE_EQ(p.robot.limits.lower[0], -kPi / 2);
   EXPECT_DOUBLE_EQ(p.robot.limits.upper[1], kPi / 4);
   EXPECT_DOUBLE_EQ(p.robot.limits.lower[3], -2 * kPi);

@@ -40,6 +40,8 @@ class ScaraModelTest : public ::testing::Test {
 TEST_F(ScaraModelTest, InertiaMatrixIsSymmetricPositiveDefinite) {
   for (int k = 0; k < 200; ++k) {
     const Matrix<double, 4> B = model.inertia_matrix(random_q());
+    // Symmetry holds by construction (b_ij is written once for both entries): observed 0
+    // exactly; 1e-14 is a few ULPs of |B| ≈ 30. PD: smallest eigenvalue observed 2.34.
     EXPECT_LT((B - B.transpose()).norm(), 1e-14);
     Eigen::SelfAdjointEigenSolver<Matrix<double, 4>> eig(B);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
@@ -55,6 +57,8 @@ TEST_F(ScaraModelTest, BdotMinusTwoCIsSkewSymmetric) {
         (model.inertia_matrix(Vec4(q + h * qd)) - model.inertia_matrix(Vec4(q - h * qd))) /
         (2 * h);
     const Matrix<double, 4> N = Bdot - 2.0 * model.coriolis_matrix(q, qd);
+    // Central differences at h = 1e-6: truncation h²B'''/6 ≈ 1e-12, round-off ε|B|/h ≈
+    // 2e-16·30/1e-6 ≈ 7e-9 per entry. Observed max 8.9e-9 (‖N+Nᵀ‖) and 4.5e-9 (below).
     EXPECT_LT((N + N.transpose()).norm(), 1e-7) << N;
     // Christoffel C also satisfies Ḃ = C + Cᵀ.
     const Matrix<double, 4> C = model.coriolis_matrix(q, qd);
@@ -78,6 +82,7 @@ TEST_F(ScaraModelTest, ChristoffelSymbolsFromFiniteDifferencesOfB) {
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
           C(i, j) += 0.5 * (dB[k](i, j) + dB[j](i, k) - dB[i](j, k)) * qd(k);
+    // Round-off of the central differences as above (ε|B|/h ≈ 7e-9): observed max 3.9e-9.
     EXPECT_LT((C - model.coriolis_matrix(q, qd)).norm(), 1e-7);
   }
 }
@@ -94,6 +99,8 @@ TEST_F(ScaraModelTest, JacobianMatchesFiniteDifferencesOfKinematics) {
           (model.forward_kinematics(Vec4(q + e)) - model.forward_kinematics(Vec4(q - e))) /
           (2 * h);
     }
+    // |k(q)| ≈ 1 m: round-off ε|k|/h ≈ 2e-10 per entry, truncation h²/6 ≈ 2e-13.
+    // Observed max 5.3e-10.
     EXPECT_LT((J_fd - model.analytic_jacobian(q)).norm(), 1e-8);
   }
 }
@@ -105,11 +112,16 @@ TEST_F(ScaraModelTest, JacobianDerivativeMatchesFiniteDifferencesOfJacobian) {
     const Matrix<double, 4> Jd_fd = (model.analytic_jacobian(Vec4(q + h * qd)) -
                                      model.analytic_jacobian(Vec4(q - h * qd))) /
                                     (2 * h);
-    EXPECT_LT((Jd_fd - model.jacobian_derivative(q, qd)).norm(), 1e-7);
+    // |J| ≈ 1: round-off ε|J|/h ≈ 2e-10. Observed max 2.1e-10; 1e-8 (tightened from
+    // 1e-7) leaves a factor 47.
+    EXPECT_LT((Jd_fd - model.jacobian_derivative(q, qd)).norm(), 1e-8);
   }
 }
 
 TEST_F(ScaraModelTest, JacobianDeterminantVanishesAtTheElbowSingularity) {
+  // det is a sum of products of O(1) entries: round-off ~1e-16 (observed 2.8e-17), so
+  // 1e-12 is pure round-off margin. At θ2 = 0 the two planar columns are parallel: observed
+  // exactly 0.
   for (int trial = 0; trial < 20; ++trial) {
     const Vec4 q = random_q();
     EXPECT_NEAR(model.analytic_jacobian(q).determinant(), model.jacobian_determinant(q), 1e-12);
@@ -118,6 +130,10 @@ TEST_F(ScaraModelTest, JacobianDeterminantVanishesAtTheElbowSingularity) {
 }
 
 TEST_F(ScaraModelTest, InverseKinematicsRoundTripAcrossTheWorkspace) {
+  // Closed-form IK then FK on |x| ≈ 1: round-off only, observed max 9.2e-16 < 1e-12. The
+  // limits and the "same q" match allow 1e-9 for acos/atan2 round-off near the limits.
+  // Skipping |sin θ2| < 1e-3 drops about 0.1 % of the draws (observed 1998 of 2000 solved;
+  // 1900 allows 5 %).
   int solved = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     const Vec4 q = random_q();
@@ -166,6 +182,9 @@ TEST_F(ScaraModelTest, MatchesTheSeedReportExpressions) {
   // b11 lists Im1 kr1², b33 uses m34 = ml3 + ml4, c12 multiplies (θ̇1 + θ̇2)).
   const ScaraParameters& p = problem.robot.scara;
   const double m34 = p.ml3 + p.ml4 + problem.plant_payload;
+  // Tolerances are round-off of the two formulas: 1e-12 where a sum of terms of size up to
+  // ~30 is compared (observed max 1.4e-14), 1e-15 where both sides are the same one or two
+  // products (observed 0 exactly).
   for (int trial = 0; trial < 20; ++trial) {
     const Vec4 q = random_q(), qd = random_vec(2.0);
     const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
@@ -200,11 +219,13 @@ TEST_F(ScaraModelTest, ForwardDynamicsInvertsInverseDynamics) {
   for (int trial = 0; trial < 100; ++trial) {
     const Vec4 q = random_q(), qd = random_vec(2.0), qdd = random_vec(5.0);
     const Vec4 tau = model.inverse_dynamics(q, qd, qdd);
-    EXPECT_LT((model.forward_dynamics(q, qd, tau) - qdd).norm(), 1e-10);
+    // LDLᵀ solve, λmin(B) ≥ 2.3, |q̈| ≤ 10: round-off ~1e-14 (observed max 8.9e-15).
+    // Tightened from 1e-10 to 1e-12.
+    EXPECT_LT((model.forward_dynamics(q, qd, tau) - qdd).norm(), 1e-12);
     // n = C q̇ + F q̇ + g, computed without forming C.
     const Vec4 n = model.coriolis_matrix(q, qd) * qd + model.friction_matrix() * qd +
                    model.gravity_torque(q);
-    EXPECT_LT((model.nonlinear_terms(q, qd) - n).norm(), 1e-12);
+    EXPECT_LT((model.nonlinear_terms(q, qd) - n).norm(), 1e-12);  // observed 3.6e-15
   }
 }
 
@@ -213,6 +234,7 @@ TEST_F(ScaraModelTest, PayloadAddsOnlyToTheQuillMass) {
   const Vec4 q = random_q();
   const Matrix<double, 4> dB = model.inertia_matrix(q) - empty.inertia_matrix(q);
   const double m = problem.plant_payload, a1 = 0.5, a2 = 0.5;
+  // Differences of two B's of size ~30: round-off ~1e-14 (observed 1.8e-15, 0, 0).
   EXPECT_NEAR(dB(0, 0), m * (a1 * a1 + a2 * a2 + 2 * a1 * a2 * std::cos(q(1))), 1e-12);
   EXPECT_NEAR(dB(2, 2), m, 1e-12);
   EXPECT_NEAR(dB(3, 3), 0.0, 1e-15);
@@ -244,8 +266,11 @@ TEST_F(ScaraModelTest, PowerBalanceAlongAnUnforcedMotion) {
                 k4 = f(s + h * k3);
     s += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
-  EXPECT_GT(s(8), 1.0);  // friction did measurable work
-  EXPECT_NEAR(energy(s) - E0, -s(8), 1e-8 * std::abs(E0));
+  EXPECT_GT(s(8), 1.0);  // friction did measurable work (observed 17.3 J)
+  // RK4 at h = 1e-4: global error O(h⁴) ≈ 1e-16 times the state's fourth derivatives, plus
+  // round-off of 5000 steps on E0 ≈ 117 J. Observed |Δ| = 2.5e-13 J; 1e-11·|E0| = 1.2e-9 J
+  // (tightened from 1e-8·|E0|) still leaves a factor 4700 for other platforms' libm.
+  EXPECT_NEAR(energy(s) - E0, -s(8), 1e-11 * std::abs(E0));
 }
 
 TEST_F(ScaraModelTest, JetInstantiationGivesDerivativesThatMatchFiniteDifferences) {
@@ -264,6 +289,8 @@ TEST_F(ScaraModelTest, JetInstantiationGivesDerivativesThatMatchFiniteDifference
                        model.inverse_dynamics(Vec4(q - e), qd, qdd)) / (2 * h);
     const Vec4 dx =
         (model.forward_kinematics(Vec4(q + e)) - model.forward_kinematics(Vec4(q - e))) / (2 * h);
+    // Central differences at h = 1e-6: round-off ε|τ|/h with |τ| up to ~500 N m gives
+    // ~1e-7; observed max 2.5e-9 (∂τ/∂q, bound 3.6e-5 there) and 1.4e-10 (∂x/∂q, |x| ≈ 1).
     for (int i = 0; i < 4; ++i) {
       EXPECT_NEAR(tau(i).v(k), dtau(i), 1e-6 * (1 + std::abs(dtau(i))));
       EXPECT_NEAR(x(i).v(k), dx(i), 1e-8);
@@ -272,6 +299,8 @@ TEST_F(ScaraModelTest, JetInstantiationGivesDerivativesThatMatchFiniteDifference
   // Forward dynamics through the structured solve: value and ∂q̈/∂q by differences.
   const Vec4 tau0 = model.inverse_dynamics(q, qd, qdd);
   const Vector<Jet, 4> qddj = model.forward_dynamics(qj, qd.cast<Jet>().eval(), tau0.cast<Jet>().eval());
+  // The value part is the double computation: round-off as in FD∘ID (observed 8.9e-16);
+  // the derivative part is FD round-off as above (observed 6.1e-10).
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(qddj(i).a, qdd(i), 1e-10);
   for (int k = 0; k < 4; ++k) {
     Vec4 e = Vec4::Zero();
@@ -284,12 +313,16 @@ TEST_F(ScaraModelTest, JetInstantiationGivesDerivativesThatMatchFiniteDifference
   const ScaraModel<Jet> jm = model.cast<Jet>();
   const Vector<Jet, 4> tau2 = jm.inverse_dynamics(qj, qd.cast<Jet>().eval(),
                                                   qdd.cast<Jet>().eval());
+  // Same code with Jet parameters whose derivative parts are zero: observed equal bit for
+  // bit; 1e-12 is round-off margin only (a compile-and-plumbing check, not an oracle).
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(tau2(i).v(k), tau(i).v(k), 1e-12);
 }
 
 TEST_F(ScaraModelTest, BaseParametersOfTheSeed) {
-  // Hand computation from spec §2 with the 5 kg payload (m34 = 15).
+  // Hand computation from spec §2 with the 5 kg payload (m34 = 15). Tolerances are a few
+  // ULPs of each value (1e-15 for O(1), 1e-14 for ~10, 1e-12 for sums up to ~40); every
+  // one is observed equal exactly.
   const auto pi = Model::base_parameters(problem.robot.scara, 5.0);
   EXPECT_NEAR(pi(5), 15.0, 1e-15);
   EXPECT_NEAR(pi(1), 0.5 * (25 * 0.25 + 15 * 0.5), 1e-14);

@@ -57,11 +57,15 @@ TEST(Simulation, InverseDynamicsOnTheExactModelTracksToRoundOff) {
     setup.controller_model = plant_model(problem);
     const SimulationResult<double, 4> r = run_simulation(setup, false);
     EXPECT_EQ(r.status, SimulationStatus::kOk) << source << ": " << r.brief_report();
+    // 4000 steps of 1 ms: round-off of k·h (observed exactly 4.0).
     EXPECT_NEAR(r.end_time, 4.0, 1e-12) << source;
     EXPECT_EQ(r.steps, 4000) << source;
+    // Round-off driving a stable linear error system: observed max 8.4e-12 rad (ik) and 0
+    // (clik). 1e-8 is 1e4 below the 1.9e-2 m of the nominal-model case it must tell apart.
     for (int i = 0; i < 4; ++i)
       EXPECT_LT(r.metrics.max_abs_joint_error(i), 1e-8) << source << " joint " << i + 1;
-    // The trajectory is not trivial: the controller does work against gravity and inertia.
+    // The trajectory is not trivial: the controller does work against gravity and inertia
+    // (observed peak 454 N on the quill; gravity alone is 15 kg · 9.81 = 147 N).
     EXPECT_GT(r.metrics.peak_torque(2), 100.0) << source;
   }
 }
@@ -97,14 +101,16 @@ TEST(Simulation, Rk4ConvergesWithOrderFour) {
   for (double h : {4e-3, 2e-3, 1e-3}) {
     const SimulationResult<double, 4> r = constant_setpoint_run(h);
     ASSERT_EQ(r.status, SimulationStatus::kOk);
-    ASSERT_NEAR(r.log.back().t, 0.3, 1e-12);
+    ASSERT_NEAR(r.log.back().t, 0.3, 1e-12);  // round-off of k·h (observed exactly 0.3)
     err.push_back((r.log.back().q - q_ref).cwiseAbs().maxCoeff());
   }
   // The run is not trivially exact: the nominal model misses the payload, so the closed
-  // loop is nonlinear and the state moves a lot.
+  // loop is nonlinear and the state moves a lot. Observed err(1 ms) = 6.4e-12, above the
+  // ~1e-14 round-off floor of the reference at h/16, so the ratios below are not noise.
   EXPECT_GT(err[2], 1e-12);
   for (std::size_t k = 0; k + 1 < err.size(); ++k) {
     const double ratio = err[k] / err[k + 1];
+    // Fourth order: 2⁴ = 16 ± 4 (observed 16.28 and 16.55).
     EXPECT_NEAR(ratio, 16.0, 4.0) << "err(2h)/err(h) at step " << k << ": " << err[k] << " / "
                                   << err[k + 1];
   }
@@ -125,9 +131,12 @@ TEST(Simulation, Rk4AgreesWithDormandPrince) {
     const SimulationResult<double, 4> dp = run_simulation(setup, false);
     ASSERT_EQ(rk4.status, SimulationStatus::kOk) << rk4.brief_report();
     ASSERT_EQ(dp.status, SimulationStatus::kOk) << dp.brief_report();
+    // dopri5 runs at rel_tol 1e-9 (problem.hpp) and RK4 at 1 ms cut at the path's
+    // breakpoints agrees with a 0.25 ms RK4 to ~5e-9 (the seed test below). Observed max
+    // 8.6e-10; tightened from 1e-5 to 1e-8.
     for (int i = 0; i < 4; ++i) {
       const double a = rk4.metrics.max_abs_joint_error(i), b = dp.metrics.max_abs_joint_error(i);
-      EXPECT_LT(relative_difference(a, b), 1e-5)
+      EXPECT_LT(relative_difference(a, b), 1e-8)
           << controller_type_name(type) << " joint " << i + 1 << ": rk4 " << a << " dopri5 " << b;
     }
   }
@@ -156,13 +165,31 @@ TEST(Lyapunov, SolutionSatisfiesTheSpecConventionAndMatchesTheJointBlocks) {
     const Eigen::MatrixXd H = closed_loop_matrix(kp, kd);
     const Eigen::MatrixXd P = p * Eigen::MatrixXd::Identity(8, 8);
     const Eigen::MatrixXd Q = solve_lyapunov(H, P);
-    // The residual, computed here and by the library.
+    // The residual of the equation. The 64×64 Kronecker system has entries up to 10³
+    // (kp ≤ 10³, kd ≤ 10²) and a condition number up to ~10⁶, so round-off allows ~1e-10
+    // of ‖P‖; observed max 3.0e-14 ‖P‖.
     const double res = (H.transpose() * Q + Q * H + P).norm();
     EXPECT_LT(res, 1e-9 * P.norm()) << "trial " << trial;
-    EXPECT_LT(lyapunov_residual(H, Q, P), 1e-9 * P.norm());
+    // lyapunov_residual against a value known without its formula: at Q + δI the residual
+    // is ‖R + δ(H + Hᵀ)‖ with ‖R‖ = res above, and ‖H + Hᵀ‖_F² = 2 Σ (1 − kp)² + 4 Σ kd².
+    {
+      const double delta = 1e-3;
+      double hh = 0;
+      for (int i = 0; i < 4; ++i) hh += 2 * (1 - kp(i)) * (1 - kp(i)) + 4 * kd(i) * kd(i);
+      const Eigen::MatrixXd Qd = Q + delta * Eigen::MatrixXd::Identity(8, 8);
+      const double expected = delta * std::sqrt(hh);
+      // |‖R + δ(H + Hᵀ)‖ − δ‖H + Hᵀ‖| ≤ ‖R‖ (triangle inequality), plus round-off.
+      EXPECT_NEAR(lyapunov_residual(H, Qd, P), expected, res + 1e-9 * expected)
+          << "trial " << trial;
+    }
+    // solve_lyapunov symmetrises its result, so this holds by construction (observed 0);
+    // it guards that step.
     EXPECT_LT((Q - Q.transpose()).norm(), 1e-12 * Q.norm());
+    // H is Hurwitz and P ≻ 0, so Q ≻ 0 (Lyapunov); observed λmin ≥ 6.6e-4.
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Q);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << "trial " << trial;
+    // Per-joint closed forms vs the Kronecker solve: 1e-9 relative for the same conditioning
+    // reason (observed max 4e-16 relative); the decoupled blocks are observed exactly 0.
     for (int i = 0; i < 4; ++i) {
       const JointLyapunov<double> s = joint_lyapunov(kp(i), kd(i), p);
       EXPECT_NEAR(Q(i, 4 + i), s.q12, 1e-9 * std::abs(s.q12));
@@ -187,6 +214,9 @@ TEST(Lyapunov, TheTransposedConventionIsNotTheSolution) {
   const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(8, 8);
   // Q' solves H Q' + Q' Hᵀ = −P (the common slip).
   const Eigen::MatrixXd Qw = solve_lyapunov(H.transpose(), P);
+  // Solves its own equation to round-off (observed 1.3e-15); it misses the spec's by 743
+  // (observed), far above 1e-3. Its blocks differ from the controller's by 0.505 (q12) and
+  // 2.50 (q22), against 1e-3 and 1e-4.
   EXPECT_LT((H * Qw + Qw * H.transpose() + P).norm(), 1e-9);
   EXPECT_GT((H.transpose() * Qw + Qw * H + P).norm(), 1e-3);
   EXPECT_GT(lyapunov_residual(H, Qw, P), 1e-3);
@@ -207,15 +237,18 @@ TEST(Lyapunov, TwoByTwoClosedFormByHand) {
   // 2 q12 − 40 q22 = −1, entry (1,2) −100 q22 + q11 − 20 q12 = 0.
   const double q12 = 1.0 / 200.0, q22 = (1.0 + 2.0 / 200.0) / 40.0, q11 = 100 * q22 + 20 * q12;
   const JointLyapunov<double> s = joint_lyapunov(100.0, 20.0, 1.0);
+  // q12 = 5e-3, q22 ≈ 2.5e-2, q11 ≈ 2.6: about one ULP of each (all observed exactly equal).
   EXPECT_NEAR(s.q12, q12, 1e-16);
   EXPECT_NEAR(s.q22, q22, 1e-16);
   EXPECT_NEAR(s.q11, q11, 1e-14);
   Eigen::Matrix2d H, Q;
   H << 0, 1, -100, -20;
   Q << s.q11, s.q12, s.q12, s.q22;
+  // Products of entries up to 100 · 2.6: round-off ~1e-13 at worst (observed exactly 0).
   EXPECT_LT((H.transpose() * Q + Q * H + Eigen::Matrix2d::Identity()).norm(), 1e-13);
   ControllerGains<double, 4> gains;
   const RobustController<Model, double> robust(nominal_model(seed_problem()), gains);
+  // The controller's default gains are the same 100 / 20: one ULP (observed exactly equal).
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(robust.q12()(i), q12, 1e-16);
     EXPECT_NEAR(robust.q22()(i), q22, 1e-16);
@@ -248,6 +281,8 @@ TEST(RobustController, RobustTermFollowsItsDefinition) {
     ed *= scale;
     const Vec4 z = robust.q12().cwiseProduct(e) + robust.q22().cwiseProduct(ed);
     const Vec4 w = robust.robust_term(e, ed);
+    // Both branches are the same few flops in another order: round-off of |w| = 70, observed
+    // max 1.5e-14 against 1e-10.
     if (z.norm() >= eps) {
       ++outside;
       EXPECT_NEAR(w.norm(), rho, 1e-10);
@@ -263,8 +298,11 @@ TEST(RobustController, RobustTermFollowsItsDefinition) {
     sp.qdd = Vec4(1.0, -2.0, 0.5, 3.0);
     const Vec4 q = sp.q - e, qd = sp.qd - ed;
     const Vec4 diff = robust.torque(sp, q, qd) - id.torque(sp, q, qd);
+    // Difference of two torques of ~10³ N m: round-off ~1e-12 relative to 1 + |diff|
+    // (observed 3.8e-11 absolute, 2.6e-5 of the bound).
     EXPECT_LT((diff - nominal.inertia_matrix(q) * w).norm(), 1e-9 * (1.0 + diff.norm()));
   }
+  // log-uniform scale over 3.5 decades puts ~40 % on each side (observed 164 and 236).
   EXPECT_GT(outside, 40);
   EXPECT_GT(inside, 40);
 
@@ -279,6 +317,8 @@ TEST(RobustController, RobustTermFollowsItsDefinition) {
     const double below = eps * (1 - 1e-9) / z1, above = eps * (1 + 1e-9) / z1;
     const Vec4 w_below = robust.robust_term(Vec4(below * e), Vec4(below * ed));
     const Vec4 w_above = robust.robust_term(Vec4(above * e), Vec4(above * ed));
+    // Across ‖z‖ = ε(1 ± 1e-9): w is continuous, so |Δw| ≈ ρ·2e-9 = 1.4e-7 (observed 7e-8);
+    // a jump at the switch would be O(ρ).
     EXPECT_LT((w_above - w_below).norm(), 1e-6);
     EXPECT_NEAR(w_above.norm(), rho, 1e-6);
     EXPECT_NEAR(w_below.norm(), rho, 1e-6);
@@ -295,13 +335,18 @@ TEST(Simulation, SaturationKeepsTheTorqueWithinTheLimits) {
   const SimulationResult<double, 4> r = run_simulation(setup, true);
   EXPECT_NE(r.status, SimulationStatus::kDiverged) << r.brief_report();
   const auto& effort = problem.robot.limits.effort;
+  // The clamp returns the limit itself, so |τ| ≤ τmax holds exactly (observed peaks equal
+  // to the limits); 1e-12 is round-off margin only.
   for (int i = 0; i < 4; ++i) {
     EXPECT_LE(r.metrics.peak_torque(i), effort[i] + 1e-12) << "joint " << i + 1;
     // Every joint reaches its lowered limit on this trajectory.
     EXPECT_NEAR(r.metrics.peak_torque(i), effort[i], 1e-9) << "joint " << i + 1;
   }
-  EXPECT_GT(r.metrics.saturation_time, 0.0);
-  // saturation_time recomputed from the log with the trapezoidal rule.
+  EXPECT_GT(r.metrics.saturation_time, 0.0);  // observed 3.89 s
+  // saturation_time against the logged torques. This is bookkeeping: it checks that the
+  // recorder's flag and weights agree with the torques it logs, not a physical quantity.
+  // To avoid echoing the recorder's own predicate (|τ| ≥ τmax (1 − 1e-12)), a sample counts
+  // here only when a torque equals its limit exactly, which is what the clamp returns.
   ASSERT_EQ(r.log.size(), static_cast<std::size_t>(r.steps) + 1);
   double sat = 0.0;
   const double h = setup.setpoints->step;
@@ -309,10 +354,11 @@ TEST(Simulation, SaturationKeepsTheTorqueWithinTheLimits) {
     bool at_limit = false;
     for (int i = 0; i < 4; ++i) {
       EXPECT_LE(std::abs(r.log[k].tau(i)), effort[i] + 1e-12);
-      at_limit = at_limit || std::abs(r.log[k].tau(i)) >= effort[i] * (1 - 1e-12);
+      at_limit = at_limit || std::abs(r.log[k].tau(i)) == effort[i];
     }
     if (at_limit) sat += (k == 0 || k + 1 == r.log.size()) ? 0.5 * h : h;
   }
+  // A sum of ≤ 4001 multiples of 1 ms: round-off ~1e-13 (observed equal).
   EXPECT_NEAR(r.metrics.saturation_time, sat, 1e-12);
   EXPECT_LE(r.metrics.saturation_time, r.end_time + 1e-12);
 }
@@ -338,7 +384,8 @@ TEST(Simulation, MeasurementNoiseIsReproducible) {
   }
   EXPECT_NE(a.metrics.cost, c.metrics.cost);
   EXPECT_NE(a.metrics.cost, clean.metrics.cost);
-  // Noise on q̇ through the robust term's high gain makes the torque chatter.
+  // Noise on q̇ through the robust term's high gain makes the torque chatter (observed 5474
+  // against 795 N m clean).
   EXPECT_GT(a.metrics.chattering.sum(), clean.metrics.chattering.sum());
 }
 
@@ -379,15 +426,19 @@ TEST(Simulation, JetDerivativesOfTheCostMatchFiniteDifferences) {
         .metrics.cost;
   };
   const double c0 = cost(70.0, 100.0);
+  // The Jet's value part is the double computation (observed exactly equal).
   EXPECT_NEAR(rj.metrics.cost.a, c0, 1e-12 * c0);
   const double d_rho = 1e-4 * 70.0, d_kp = 1e-4 * 100.0;
   const double fd_rho = (cost(70.0 + d_rho, 100.0) - cost(70.0 - d_rho, 100.0)) / (2 * d_rho);
   const double fd_kp = (cost(70.0, 100.0 + d_kp) - cost(70.0, 100.0 - d_kp)) / (2 * d_kp);
   EXPECT_NE(fd_rho, 0.0);
   EXPECT_NE(fd_kp, 0.0);
-  EXPECT_NEAR(rj.metrics.cost.v(0), fd_rho, 1e-4 * std::abs(fd_rho))
+  // Central differences with a relative step δ = 1e-4: truncation (δ x)² f'''/6 ~ 1e-8 of f',
+  // round-off ε c0/δ ~ 1e-11 of f'. Observed relative differences 3e-10 (ρ) and 1.0e-8 (K_P3).
+  // Tightened from 1e-4 to 1e-6 relative.
+  EXPECT_NEAR(rj.metrics.cost.v(0), fd_rho, 1e-6 * std::abs(fd_rho))
       << "d cost / d rho: jet " << rj.metrics.cost.v(0) << " fd " << fd_rho;
-  EXPECT_NEAR(rj.metrics.cost.v(1), fd_kp, 1e-4 * std::abs(fd_kp))
+  EXPECT_NEAR(rj.metrics.cost.v(1), fd_kp, 1e-6 * std::abs(fd_kp))
       << "d cost / d kp3: jet " << rj.metrics.cost.v(1) << " fd " << fd_kp;
 }
 
@@ -410,7 +461,7 @@ TEST(Simulation, ADivergingRunEndsWithAStatus) {
   EXPECT_EQ(r.status, SimulationStatus::kDiverged) << r.brief_report();
   EXPECT_FALSE(r.message.empty());
   EXPECT_FALSE(r.ok());
-  EXPECT_LT(r.end_time, 4.0);
+  EXPECT_LT(r.end_time, 4.0);  // observed 0.073 s
   EXPECT_TRUE(std::isfinite(r.metrics.cost));
 }
 
@@ -425,11 +476,12 @@ TEST(Simulation, StopsWhereTheNominalModelSagsPastTheQuillLimit) {
   EXPECT_EQ(r.limit_joint, 2);
   EXPECT_NE(r.message.find("joint 3"), std::string::npos) << r.message;
   EXPECT_LT(r.end_time, 4.0);
-  EXPECT_GT(r.end_time, 3.0);  // near the end, where the path comes down to d3 = 1 m
+  EXPECT_GT(r.end_time, 3.0);  // near the end, where the path comes down to d3 = 1 m (3.334 s)
   // The log's last row is the first to leave [0.25, 1] on d3, and nothing left before.
   ASSERT_FALSE(r.log.empty());
+  // Observed d3 = 1.00046 m at the stop; 1e-9 is the limits' own tolerance below.
   EXPECT_GT(r.log.back().q(2), 1.0 + 1e-9);
-  EXPECT_NEAR(r.log.back().t, r.limit_time, 1e-12);
+  EXPECT_NEAR(r.log.back().t, r.limit_time, 1e-12);  // the same k·h (observed equal)
   for (std::size_t k = 0; k + 1 < r.log.size(); ++k)
     for (int i = 0; i < 4; ++i)
       ASSERT_TRUE(problem.robot.limits.contains(i, r.log[k].q(i), 1e-9)) << "row " << k;
@@ -611,25 +663,28 @@ TEST(SeedScenario, MatchesAnIndependentImplementationOfTheSpec) {
         std::pair<std::string, bool>{"robust_nominal", true}}) {
     const SimulationResult<double, 4>& lib = find_case(cases, name).result;
     ASSERT_NE(lib.status, SimulationStatus::kDiverged) << name << ": " << lib.brief_report();
-    EXPECT_NEAR(lib.end_time, 4.0, 1e-12) << name;
-    // Plain RK4 at 0.25 ms (sampled every 1 ms): 1 %.
+    EXPECT_NEAR(lib.end_time, 4.0, 1e-12) << name;  // round-off of k·h (observed equal)
+    // Plain RK4 at 0.25 ms (sampled every 1 ms): 1 %. RK4 across a jump of q̈_d is only
+    // first order locally; observed max 0.13 % (error) and 6.7e-3 % (torque).
     const spec::Summary ref = spec::simulate(robust, 0.25e-3, 4.0, 4, false);
     // The same with the steps cut at the path's breakpoints: RK4's full order, so the
-    // library's 1 ms RK4 should agree far more closely.
+    // library's 1 ms RK4 should agree far more closely: the difference is the 1 ms run's
+    // O(h⁴) error, observed max 1.9e-9 (error) and 4.8e-9 (torque) relative. Tightened from
+    // 1e-5 to 1e-7, a factor 20 above what is observed.
     const spec::Summary fine = spec::simulate(robust, 0.25e-3, 4.0, 4, true);
     for (int i = 0; i < 4; ++i) {
       const double a = lib.metrics.max_abs_joint_error(i);
       EXPECT_LT(relative_difference(a, ref.max_error(i)), 0.01)
           << name << " joint " << i + 1 << ": library " << a << ", independent "
           << ref.max_error(i);
-      EXPECT_LT(relative_difference(a, fine.max_error(i)), 1e-5)
+      EXPECT_LT(relative_difference(a, fine.max_error(i)), 1e-7)
           << name << " joint " << i + 1 << ": library " << a << ", independent (split) "
           << fine.max_error(i);
       const double ta = lib.metrics.peak_torque(i);
       EXPECT_LT(relative_difference(ta, ref.peak_torque(i)), 0.01)
           << name << " joint " << i + 1 << " peak torque: library " << ta << ", independent "
           << ref.peak_torque(i);
-      EXPECT_LT(relative_difference(ta, fine.peak_torque(i)), 1e-5)
+      EXPECT_LT(relative_difference(ta, fine.peak_torque(i)), 1e-7)
           << name << " joint " << i + 1 << " peak torque: library " << ta
           << ", independent (split) " << fine.peak_torque(i);
     }
@@ -640,7 +695,8 @@ TEST(SeedScenario, MatchesAnIndependentImplementationOfTheSpec) {
       EXPECT_EQ(largest, 2) << ref.max_error.transpose();
     }
   }
-  // Spec §8: the robust term reduces the joint-3 error (independent numbers).
+  // Spec §8: the robust term reduces the joint-3 error (independent numbers; observed 0.0149
+  // against 0.0191 m).
   EXPECT_LT(spec::simulate(true, 0.25e-3, 4.0, 4, false).max_error(2),
             spec::simulate(false, 0.25e-3, 4.0, 4, false).max_error(2));
 }
