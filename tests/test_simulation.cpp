@@ -165,9 +165,9 @@ TEST(Lyapunov, SolutionSatisfiesTheSpecConventionAndMatchesTheJointBlocks) {
     const Eigen::MatrixXd H = closed_loop_matrix(kp, kd);
     const Eigen::MatrixXd P = p * Eigen::MatrixXd::Identity(8, 8);
     const Eigen::MatrixXd Q = solve_lyapunov(H, P);
-    // The residual of the equation. The 64×64 Kronecker system has entries up to 10³
-    // (kp ≤ 10³, kd ≤ 10²) and a condition number up to ~10⁶, so round-off allows ~1e-10
-    // of ‖P‖; observed max 3.0e-14 ‖P‖.
+    // The residual of the equation. The 64×64 Kronecker system has entries from 1 to 10³
+    // (kp ≤ 10³, kd ≤ 10²), so its condition number, and the round-off it amplifies, can be
+    // large; 1e-9 ‖P‖ allows cond ≈ 10⁶ (an estimate); observed max 3.0e-14 ‖P‖.
     const double res = (H.transpose() * Q + Q * H + P).norm();
     EXPECT_LT(res, 1e-9 * P.norm()) << "trial " << trial;
     // lyapunov_residual against a value known without its formula: at Q + δI the residual

@@ -150,8 +150,9 @@ TEST_F(SeedPathTest, ClosestApproachAgainstABruteForceSearch) {
     double best = 1e9;
     for (int k = 0; k <= 400000; ++k)
       best = std::min(best, (path.evaluate(k * 1e-5).position - path.points()[j]).head<3>().norm());
-    // The scan's step is 1e-5 s at ≤ 1.2 m/s; near the minimum the distance is quadratic in
-    // t, so the sampled minimum is within ~v²Δt²/(2 d) ≲ 1e-9 m. Observed max 1.8e-10.
+    // The scan's step is 1e-5 s at ≤ 1.2 m/s; near an interior minimum d(t) is quadratic,
+    // so the sampled minimum is within ~v²Δt²/(8 d) ≈ 1e-9 m for the 18 mm pass (the first
+    // and last waypoints are hit at sampled times). Observed max 1.8e-10.
     EXPECT_NEAR(plan.closest[j].distance, best, 1e-8) << j;
   }
   EXPECT_EQ(plan.closest.front().distance, 0.0);
