@@ -43,4 +43,4 @@ robotune_test(test_tuning test_tuning.cpp)
 
 # ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
 robotune_test(test_serial_chain test_serial_chain.cpp test_serial_chain_identities.cpp
-              test_serial_chain_dh.cpp test_serial_chain_regressor.cpp)
+              test_serial_chain_dh.cpp test_serial_chain_regressor.cpp test_serial_chain_model.cpp)

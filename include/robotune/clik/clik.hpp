@@ -28,6 +28,7 @@
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
 #include "robotune/types.hpp"
+#include "robotune/model/model.hpp"
 
 namespace robotune {
 
@@ -110,6 +111,7 @@ Vector<double, Model::kDof> clik_rate(const Model& model, const Path& path,
                                       Vector<double, Model::kDof>* edot_out = nullptr,
                                       bool* damped = nullptr) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   using V = Vector<double, N>;
   const PathSample<N> xd = path.evaluate(t);
   const V e = xd.position - model.forward_kinematics(q);
@@ -176,6 +178,7 @@ void integrate_clik(const Model& model, const Path& path,
                     const Vector<double, Model::kDof>& q0, double duration, OnNode&& on_node,
                     OnSubstep&& on_substep) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   static_assert(Model::kTaskDim == N, "CLIK needs a square Jacobian");
   using V = Vector<double, N>;
   using M = Matrix<double, N, N>;
@@ -285,6 +288,7 @@ ClikResult<Model::kDof> run_clik(const Model& model, const Path& path,
                                  const Vector<double, Model::kDof>& q0, double duration,
                                  double output_step) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   using V = Vector<double, N>;
   const double ratio = output_step / settings.step;
   const int stride = step_count(output_step, settings.step, "clik output step");

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 
 #include "robotune/types.hpp"
+#include "robotune/model/model.hpp"
 
 namespace robotune {
 
@@ -22,6 +23,7 @@ template <class Model, class Path>
 JointSetpoint<Model::kDof> ik_setpoint(const Model& model, const Path& path, double t,
                                        const Vector<double, Model::kDof>& reference) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   const auto xd = path.evaluate(t);
   JointSetpoint<N> s;
   s.q = inverse_kinematics_near(model, xd.position, reference);

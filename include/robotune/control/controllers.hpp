@@ -20,6 +20,7 @@
 
 #include "robotune/clik/ik_setpoints.hpp"
 #include "robotune/control/lyapunov.hpp"
+#include "robotune/model/model.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
@@ -55,6 +56,7 @@ const char* controller_type_name(ControllerType type);
 
 template <class Model, typename Scalar>
 class PdGravityController {
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
  public:
   static constexpr int N = Model::kDof;
   using V = Vector<Scalar, N>;
@@ -72,6 +74,7 @@ class PdGravityController {
 
 template <class Model, typename Scalar>
 class InverseDynamicsController {
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
  public:
   static constexpr int N = Model::kDof;
   using V = Vector<Scalar, N>;
@@ -89,6 +92,7 @@ class InverseDynamicsController {
 
 template <class Model, typename Scalar>
 class RobustController {
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
  public:
   static constexpr int N = Model::kDof;
   using V = Vector<Scalar, N>;

@@ -25,11 +25,14 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "robotune/error.hpp"
+#include "robotune/model/frame_pose.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/types.hpp"
 
@@ -74,6 +77,7 @@ class ScaraModel {
   static constexpr int kTaskDim = 4;
   static constexpr int kNumBaseParameters = 13;
   static constexpr const char* kTypeName = "scara";
+  using ScalarType = Scalar;
 
   using JointVector = Vector<Scalar, kDof>;
   using TaskVector = Vector<Scalar, kTaskDim>;
@@ -104,8 +108,11 @@ class ScaraModel {
   //! on the joint-4 axis (it adds to ml4).
   static ScaraModel from_physical(const ScaraParameters& p, double payload,
                                   const JointLimits<kDof>& limits) {
-    return ScaraModel(Scalar(p.d0), Scalar(p.a1), Scalar(p.a2), Scalar(p.g0),
-                      base_parameters(p, payload).template cast<Scalar>(), limits);
+    ScaraModel m(Scalar(p.d0), Scalar(p.a1), Scalar(p.a2), Scalar(p.g0),
+                 base_parameters(p, payload).template cast<Scalar>(), limits);
+    m.physical_ = p;
+    m.payload_ = payload;
+    return m;
   }
 
   //! The base parameters π of physical parameters p with a payload [kg].
@@ -134,7 +141,58 @@ class ScaraModel {
 
   template <typename T>
   ScaraModel<T> cast() const {
-    return ScaraModel<T>(T(d0_), T(a1_), T(a2_), T(g0_), pi_.template cast<T>(), limits_);
+    ScaraModel<T> m(T(d0_), T(a1_), T(a2_), T(g0_), pi_.template cast<T>(), limits_);
+    m.physical_ = physical_;
+    m.payload_ = payload_;
+    return m;
+  }
+
+  int dof() const { return kDof; }
+
+  //! A copy carrying a payload rigidly attached to the tool (joint-4) frame: mass [kg],
+  //! centre of mass in the tool frame (on the joint-4 axis: x = y = 0, else the SCARA's
+  //! structure, and these 13 parameters, no longer hold) and inertia about it [kg m²], of
+  //! which only the vertical moment Izz acts on a SCARA. With m34 → m34 + m, Il4 → Il4 + Izz
+  //! in the header's π: π1 += m (a1² + a2²) + Izz, π2 += m a1 a2, π3, π4 += m a2² + Izz,
+  //! π5, π6 += m, π8, π9 += Izz.
+  ScaraModel with_payload(double mass, const Eigen::Vector3d& com_tool,
+                          const Eigen::Matrix3d& inertia_com_tool = Eigen::Matrix3d::Zero()) const {
+    if (!(mass >= 0.0)) throw Error("payload mass " + std::to_string(mass) + " kg must be >= 0");
+    if (com_tool.head<2>().norm() > 1e-12) {
+      throw Error("a SCARA payload must sit on the joint-4 axis (com x = y = 0 in the tool frame)");
+    }
+    const Scalar m(mass), izz(inertia_com_tool(2, 2));
+    BaseParameters pi = pi_;
+    pi(0) += m * (a1_ * a1_ + a2_ * a2_) + izz;
+    pi(1) += m * a1_ * a2_;
+    pi(2) += m * a2_ * a2_ + izz;
+    pi(3) += m * a2_ * a2_ + izz;
+    pi(4) += m;
+    pi(5) += m;
+    pi(7) += izz;
+    pi(8) += izz;
+    ScaraModel out(d0_, a1_, a2_, g0_, pi, limits_);
+    // A payload inertia is not a scaled link: the copy forgets the physical parameters.
+    if (inertia_com_tool(2, 2) == 0.0) out.physical_ = physical_;
+    out.payload_ = payload_ + mass;
+    return out;
+  }
+
+  //! A copy whose link masses and inertias are scaled by s (motors unchanged, the
+  //! payload kept), as the problem file's `mass_scale`. Needs the physical parameters: a
+  //! model made from base parameters alone (an identified one) throws.
+  ScaraModel with_scaled_masses(double s) const {
+    if (!physical_) throw Error("this SCARA model has no physical link parameters to scale (identified model)");
+    if (!(s >= 0.0)) throw Error("mass scale " + std::to_string(s) + " must be >= 0");
+    ScaraParameters p = *physical_;
+    p.ml1 *= s;
+    p.ml2 *= s;
+    p.ml3 *= s;
+    p.ml4 *= s;
+    p.Il1 *= s;
+    p.Il2 *= s;
+    p.Il4 *= s;
+    return from_physical(p, payload_, limits_);
   }
 
   const BaseParameters& parameters() const { return pi_; }
@@ -204,6 +262,55 @@ class ScaraModel {
     using std::abs;
     using std::sin;
     return abs(sin(q(1)));
+  }
+
+  //! Link frames: frame i after joint i, at joint i's origin (frame 1 at the base axis at
+  //! height d0, frame 2 on the joint-2 axis, frames 3 and 4 at the end effector), each
+  //! rotated by the sum of the angles before it about +z.
+  template <typename T>
+  void link_frames(const Vector<T, kDof>& q, FramePose<T>* frames) const {
+    using std::cos;
+    using std::sin;
+    const T q12 = q(0) + q(1);
+    const T x1 = a1_ * cos(q(0)), y1 = a1_ * sin(q(0));
+    const T px = x1 + a2_ * cos(q12), py = y1 + a2_ * sin(q12);
+    const T angle[4] = {q(0), q12, q12, q12 + q(3)};
+    const T xs[4] = {T(0), x1, px, px}, ys[4] = {T(0), y1, py, py};
+    const T zs[4] = {T(d0_), T(d0_), d0_ - q(2), d0_ - q(2)};
+    for (int i = 0; i < 4; ++i) {
+      const T c = cos(angle[i]), s = sin(angle[i]);
+      frames[i].rotation << c, -s, T(0), s, c, T(0), T(0), T(0), T(1);
+      frames[i].position << xs[i], ys[i], zs[i];
+    }
+  }
+
+  //! The tool (joint-4) frame: position k(q)[0..2], rotation Rz(φ).
+  template <typename T>
+  FramePose<T> tool_pose(const Vector<T, kDof>& q) const {
+    FramePose<T> f[4];
+    link_frames(q, f);
+    return f[3];
+  }
+
+  //! Geometric Jacobian, rows vx vy vz ωx ωy ωz in the base frame: J_A's rows 1–3, two
+  //! zero rows, J_A's row 4 (φ̇ = ωz for a SCARA).
+  template <typename T>
+  Matrix<T, 6, kDof> geometric_jacobian(const Vector<T, kDof>& q) const {
+    const Matrix<T, kTaskDim, kDof> JA = analytic_jacobian(q);
+    Matrix<T, 6, kDof> J = Matrix<T, 6, kDof>::Zero();
+    J.template topRows<3>() = JA.template topRows<3>();
+    J.row(5) = JA.row(3);
+    return J;
+  }
+
+  //! J̇ q̇ in the geometric Jacobian's rows (only vx, vy are non-zero).
+  template <typename T>
+  Vector<T, 6> jacobian_derivative_times_qd(const Vector<T, kDof>& q, const Vector<T, kDof>& qd) const {
+    const Vector<T, kTaskDim> a = jacobian_derivative(q, qd) * qd;
+    Vector<T, 6> out = Vector<T, 6>::Zero();
+    out(0) = a(0);
+    out(1) = a(1);
+    return out;
   }
 
   // ---------------------------------------------------------------- dynamics (§4)
@@ -358,6 +465,10 @@ class ScaraModel {
   }
 
  private:
+  template <typename T>
+  friend class ScaraModel;
+  std::optional<ScaraParameters> physical_;  //!< when built from physical parameters
+  double payload_ = 0.0;                     //!< [kg], with physical_
   Scalar d0_{1.0}, a1_{0.5}, a2_{0.5}, g0_{9.81};
   BaseParameters pi_ = BaseParameters::Zero();
   Scalar inv_b33_{0}, inv_b44_{0}, kappa_{0};

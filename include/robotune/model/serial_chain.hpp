@@ -47,6 +47,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/model/chain_description.hpp"
+#include "robotune/model/frame_pose.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/model/rigid_body_inertia.hpp"
 #include "robotune/types.hpp"
@@ -140,13 +141,6 @@ M3<T> axis_rotation(const A& a, const T& theta) {
 
 }  // namespace chain_detail
 
-//! Pose of a frame in the base frame: x_base = rotation · x_frame + position.
-template <typename T>
-struct FramePose {
-  Eigen::Matrix<T, 3, 3> rotation;
-  Eigen::Matrix<T, 3, 1> position;
-};
-
 template <typename Scalar, int N = Eigen::Dynamic>
 class SerialChain {
  public:
@@ -159,6 +153,7 @@ class SerialChain {
   static constexpr int kParametersPerJoint = 14;
   static constexpr int kNumParameters = N == Eigen::Dynamic ? Eigen::Dynamic : kParametersPerJoint * N;
   static constexpr const char* kTypeName = "serial_chain";
+  using ScalarType = Scalar;
 
   using JointVector = Vector<Scalar, N>;
   using JointMatrix = Matrix<Scalar, N, N>;

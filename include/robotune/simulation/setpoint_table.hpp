@@ -13,6 +13,7 @@
 #include "robotune/clik/ik_setpoints.hpp"
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
+#include "robotune/model/model.hpp"
 
 namespace robotune {
 
@@ -40,6 +41,7 @@ SetpointTable<Model::kDof> clik_setpoint_table(const Model& model, const Path& p
                                                const Vector<double, Model::kDof>& q0,
                                                double duration, double step) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   settings.order = 2;
   settings.step = step;
   SetpointTable<N> table;
@@ -95,6 +97,7 @@ SetpointTable<Model::kDof> ik_setpoint_table(const Model& model, const Path& pat
                                              const Vector<double, Model::kDof>& q0,
                                              double duration, double step) {
   constexpr int N = Model::kDof;
+  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
   Vector<double, N> reference = q0;
   SetpointTable<N> table = timed_setpoint_table<N>(path.breakpoints(), duration, step,
                                                    [&](double t) {
