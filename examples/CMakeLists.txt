@@ -7,6 +7,10 @@ foreach(src ${ROBOTUNE_EXAMPLES})
     # Each example runs as a smoke test, in a folder of its own for what it writes.
     set(dir ${CMAKE_CURRENT_BINARY_DIR}/run_${name})
     file(MAKE_DIRECTORY ${dir})
+    # Examples that read a robot file are run from the source tree (their default paths).
+    if(name MATCHES "urdf")
+      set(dir ${PROJECT_SOURCE_DIR})
+    endif()
     add_test(NAME example_${name} COMMAND example_${name} WORKING_DIRECTORY ${dir})
     set_tests_properties(example_${name} PROPERTIES TIMEOUT 300)
   endif()

@@ -390,5 +390,56 @@ TEST(DataLog, WrittenLogReadsBack) {
   EXPECT_EQ(back.qdd[99], d.qdd[99]);
 }
 
+// Issue 17, classes 1 and 6: identification inputs that cannot give a fit are errors that
+// name the file (or the problem key), the value and the limit, before any solver runs.
+TEST(Identification, UnusableDataAreErrorsNamingTheFileKeyAndLimit) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Problem p = quick_problem();
+  IdentificationSection s = p.identification;
+  const IdentificationData good = generate_identification_data(p, s, 0.5, 3);
+
+  // A log too short once the derivative filter has dropped its ends (52 rows at 1 kHz).
+  IdentificationData shorter;
+  for (std::size_t k = 0; k < 52; ++k) {
+    shorter.t.push_back(good.t[k]);
+    shorter.q.push_back(good.q[k]);
+    shorter.tau.push_back(good.tau[k]);
+  }
+  const std::string short_path = ::testing::TempDir() + "robotune_short_log.csv";
+  write_data_csv(short_path, shorter);
+  std::string m = message([&] { identify(p, s, short_path, false); });
+  EXPECT_NE(m.find(short_path), std::string::npos) << m;
+  EXPECT_NE(m.find("52 rows leave"), std::string::npos) << m;
+  EXPECT_NE(m.find("filter_cutoff = 20 Hz"), std::string::npos) << m;
+
+  // Torques beyond what the QR can square: named with their column, time and the limit.
+  IdentificationData huge = good;
+  huge.tau[10](1) = 1e300;
+  const std::string huge_path = ::testing::TempDir() + "robotune_huge_log.csv";
+  write_data_csv(huge_path, huge);
+  m = message([&] { identify(p, s, huge_path, false); });
+  EXPECT_NE(m.find(huge_path), std::string::npos) << m;
+  EXPECT_NE(m.find("tau2"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e+100"), std::string::npos) << m;
+
+  // Generated data: a duration too short names the key; noise that overflows names it too.
+  IdentificationSection brief = s;
+  brief.duration = 0.005;
+  m = message([&] { identify(p, brief, "", false); });
+  EXPECT_NE(m.find("identification.duration = 0.005 s"), std::string::npos) << m;
+  IdentificationSection loud = s;
+  loud.noise_tau = Vec4::Constant(1e308);
+  m = message([&] { identify(p, loud, "", false); });
+  EXPECT_NE(m.find("noise_tau"), std::string::npos) << m;
+  EXPECT_NE(m.find("not finite or beyond"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace robotune

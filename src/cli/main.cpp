@@ -4,6 +4,8 @@
 #include <cstring>
 #include <iostream>
 
+#include <glog/logging.h>
+
 #include "common.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
@@ -59,6 +61,10 @@ int main(int argc, char** argv) {
   // Before anything else: a Ctrl-C or a SIGTERM from now on sets the stop flag that every
   // long loop polls (see robotune/io/interrupt.hpp).
   robotune::install_stop_handlers();
+  // Ceres logs through glog: initialised, and quiet below errors, so that a solver's
+  // warnings do not interleave with robotune's own messages (its summary carries them).
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_minloglevel = google::GLOG_ERROR;
   CLI::App app{
       "robotune: trajectory planning, control, dynamic-parameter identification and gain\n"
       "tuning of robot manipulators. Without --problem every command uses the embedded\n"

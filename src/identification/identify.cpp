@@ -1,5 +1,6 @@
 #include "robotune/identification/identify.hpp"
 
+#include <cmath>
 #include <random>
 #include <sstream>
 
@@ -70,6 +71,30 @@ std::string IdentificationReport::brief_report() const {
 
 namespace {
 
+// The fewest samples a fit of the 13 base parameters accepts (4 torques a sample, twice as
+// many equations as unknowns).
+constexpr std::size_t kMinFitSamples = (2 * ScaraModel<double>::kNumBaseParameters + 3) / 4;
+// Beyond this magnitude the squares in the QR overflow double precision.
+constexpr double kMaxMagnitude = 1e100;
+
+// Every value of the data finite and below kMaxMagnitude, or an error naming `where`, the
+// quantity, the time of the sample and the limit.
+void check_magnitudes(const IdentificationData& d, const std::string& where) {
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const std::pair<const char*, const Vector<double, 4>*> columns[] = {
+        {"q", &d.q[k]}, {"qd", &d.qd[k]}, {"qdd", &d.qdd[k]}, {"tau", &d.tau[k]}};
+    for (const auto& [name, v] : columns)
+      for (int i = 0; i < 4; ++i)
+        if (!std::isfinite((*v)(i)) || std::abs((*v)(i)) > kMaxMagnitude) {
+          std::ostringstream s;
+          s << where << ": " << name << i + 1 << " = " << (*v)(i) << " at t = " << d.t[k]
+            << " s is not finite or beyond " << kMaxMagnitude
+            << " (check the units; the fit would overflow double precision)";
+          throw Error(s.str());
+        }
+  }
+}
+
 IdentificationData slice(const IdentificationData& d, std::size_t begin, std::size_t end) {
   IdentificationData out;
   const auto b = static_cast<std::ptrdiff_t>(begin), e = static_cast<std::ptrdiff_t>(end);
@@ -80,6 +105,12 @@ IdentificationData slice(const IdentificationData& d, std::size_t begin, std::si
   out.tau.assign(d.tau.begin() + b, d.tau.begin() + e);
   out.has_derivatives = d.has_derivatives;
   return out;
+}
+
+std::string vector_text(const Vector<double, 4>& v) {
+  std::ostringstream s;
+  s << v(0) << ", " << v(1) << ", " << v(2) << ", " << v(3);
+  return s.str();
 }
 
 EstimationSettings estimation_settings(const IdentificationSection& section) {
@@ -122,16 +153,33 @@ IdentificationReport identify(const Problem& problem, const IdentificationSectio
   if (data_path.empty()) {
     report.generated = true;
     report.data = generate_identification_data(problem, section, section.duration, section.seed);
+    if (report.data.size() < kMinFitSamples) {
+      std::ostringstream s;
+      s << "identification.duration = " << section.duration << " s gives " << report.data.size()
+        << " usable samples at simulation.step = " << problem.simulation.step << " s; at least "
+        << kMinFitSamples << " are needed for 13 base parameters";
+      throw Error(s.str());
+    }
+    check_magnitudes(report.data, "identification (simulated measurements with noise_q = [" +
+                                      vector_text(section.noise_q) + "], noise_tau = [" +
+                                      vector_text(section.noise_tau) + "])");
   } else {
     IdentificationData log = load_data_csv(data_path, 4 * ScaraModel<double>::kNumBaseParameters);
+    const std::size_t rows = log.size();
     if (!log.has_derivatives) estimate_derivatives(log, section.filter_cutoff);
     // The last fifth of the log, a stretch of time the fit never sees, validates it.
     const std::size_t fit = log.size() * 4 / 5;
-    if (fit * 4 < 2 * static_cast<std::size_t>(ScaraModel<double>::kNumBaseParameters) ||
-        log.size() - fit < 1)
-      throw Error(data_path + ": " + std::to_string(log.size()) +
-                  " usable samples, too few to fit 13 base parameters on 80 % of the log and "
-                  "validate on the other 20 %");
+    if (fit < kMinFitSamples || log.size() - fit < 1) {
+      std::ostringstream s;
+      s << data_path << ": " << rows << " rows leave " << log.size() << " usable samples";
+      if (log.size() < rows)
+        s << " (the derivative filter drops 2 / cutoff = " << 2.0 / section.filter_cutoff
+          << " s at each end, identification.filter_cutoff = " << section.filter_cutoff << " Hz)";
+      s << "; fitting 13 base parameters on 80 % of them and validating on the other 20 % needs "
+        << "at least " << (5 * kMinFitSamples + 3) / 4 << " usable samples";
+      throw Error(s.str());
+    }
+    check_magnitudes(log, data_path);
     report.data = slice(log, 0, fit);
     report.validation = slice(log, fit, log.size());
     report.validation_source = "held-out log (the last 20 % of the samples)";
