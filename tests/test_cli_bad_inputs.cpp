@@ -40,6 +40,7 @@ void check(const BadInput& c) {
   EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
   EXPECT_FALSE(r.err.empty()) << c.name;
   const auto lines = std::count(r.err.begin(), r.err.end(), '\n');
+  // One clear message (at most 3 lines with its hint), not a cascade of errors.
   EXPECT_LE(lines, 3) << c.name << ": " << r.err;
   EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
   EXPECT_TRUE(!std::filesystem::exists(out) || std::filesystem::is_empty(out))
@@ -128,7 +129,7 @@ TEST(BadInputs, FuzzRegressions) {
            csv ? "identify --data " + path + " --out {out}" : "plan --problem " + path + " --out {out}",
            e.path().filename().string()});
   }
-  EXPECT_GT(n, 0);
+  EXPECT_GT(n, 0);  // an empty corpus would make this replay pass vacuously
 }
 
 }  // namespace

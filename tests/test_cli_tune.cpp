@@ -25,11 +25,15 @@ TEST(CliTune, SeedBobyqaHalvesTheCostAndSimulateGainsReproducesIt) {
                           "wall_time_s", "status", "gains"})
     EXPECT_TRUE(j.contains(key)) << key;
   const double tuned = j["tuned_cost"], baseline = j["baseline_cost"];
+  // The seed's BOBYQA run reaches 0.31× its baseline (robotune run); 0.5× leaves margin and
+  // still fails a tuner that barely moves.
   EXPECT_LE(tuned, 0.5 * baseline);
   EXPECT_EQ(j["free"].size(), 10u);
   const auto s = run_command(cli() + " simulate --gains " + out + "/gains.yaml --json");
   ASSERT_EQ(s.status, 0) << s.err;
   const double again = nlohmann::json::parse(s.out)["cost"];
+  // Deterministic objective: the same gains give the same cost (1e-9 relative covers the
+  // 17-digit round trip of the gains file).
   EXPECT_NEAR(again, tuned, 1e-9 * tuned);
   std::ifstream history(out + "/history.csv");
   std::string header;
@@ -95,6 +99,7 @@ TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
     std::ifstream in(out + f, std::ios::binary);
     ASSERT_TRUE(in.good()) << f;
     in.seekg(0, std::ios::end);
+    // A header-only bench.md or an empty figure is under 1 kB; real ones are several kB.
     EXPECT_GT(in.tellg(), 1000) << f;
   }
 }
