@@ -10,9 +10,9 @@ seconds="${1:-30}"
 cmake -S . -B build-fuzz -DROBOTUNE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROBOTUNE_BUILD_TESTS=OFF \
   -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF > build-fuzz.log
-cmake --build build-fuzz -j2 --target fuzz_problem fuzz_model fuzz_gains fuzz_csv >> build-fuzz.log
+cmake --build build-fuzz -j2 --target fuzz_problem fuzz_model fuzz_gains fuzz_csv fuzz_robot >> build-fuzz.log
 rm -rf build-fuzz/artifacts && mkdir -p build-fuzz/artifacts  # only this run's findings
-for target in problem model gains csv; do
+for target in problem model gains csv robot; do
   work="build-fuzz/corpus-$target"
   rm -rf "$work" && mkdir -p "$work" && cp fuzz/corpus/$target/* "$work"/
   echo "fuzz: $target for ${seconds}s" >&2

@@ -124,10 +124,13 @@ TEST(BadInputs, FuzzRegressions) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(ROBOTUNE_SOURCE_DIR "/tests/bad_inputs")) {
     const std::string path = e.path().string();
-    const bool csv = e.path().extension() == ".csv";
+    const std::string name = e.path().filename().string();
+    const bool csv = e.path().extension() == ".csv", gains = name.rfind("gains_", 0) == 0;
     check({"fuzz_" + std::to_string(n++),
-           csv ? "identify --data " + path + " --out {out}" : "plan --problem " + path + " --out {out}",
-           e.path().filename().string()});
+           csv     ? "identify --data " + path + " --out {out}"
+           : gains ? "simulate --gains " + path + " --out {out}"
+                   : "plan --problem " + path + " --out {out}",
+           name});
   }
   EXPECT_GT(n, 0);  // an empty corpus would make this replay pass vacuously
 }

@@ -407,11 +407,44 @@ bool YamlReader::boolean_or(const std::string& key, bool fallback) const {
   fail(key, "expected true or false");
 }
 
+namespace {
+
+// Well-formed UTF-8 (RFC 3629): YAML text is Unicode, and yaml-cpp's emitter does not
+// write other bytes back as they were, so a string that is not UTF-8 would not survive a
+// file the toolbox writes and reads again.
+bool is_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t extra = 0;
+    if (c < 0x80) extra = 0;
+    else if (c >= 0xC2 && c <= 0xDF) extra = 1;
+    else if (c >= 0xE0 && c <= 0xEF) extra = 2;
+    else if (c >= 0xF0 && c <= 0xF4) extra = 3;
+    else return false;  // a continuation byte first, an overlong lead, or beyond U+10FFFF
+    if (s.size() - i <= extra && extra > 0) return false;  // truncated sequence
+    for (std::size_t k = 1; k <= extra; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return false;
+    if (extra >= 2) {
+      const auto d = static_cast<unsigned char>(s[i + 1]);
+      if ((c == 0xE0 && d < 0xA0) || (c == 0xED && d >= 0xA0) ||  // overlong, surrogates
+          (c == 0xF0 && d < 0x90) || (c == 0xF4 && d >= 0x90))    // overlong, > U+10FFFF
+        return false;
+    }
+    i += extra + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::string YamlReader::string_or(const std::string& key, const std::string& fallback) const {
   if (!has(key)) return fallback;
   const YAML::Node& n = node_;
   if (!n[key].IsScalar()) fail(key, "expected a string");
-  return n[key].Scalar();
+  const std::string v = n[key].Scalar();
+  if (!is_utf8(v)) fail(key, "not valid UTF-8 text (YAML strings are Unicode)");
+  return v;
 }
 
 std::string YamlReader::choice_or(const std::string& key, const std::string& fallback,
