@@ -125,10 +125,12 @@ TEST(BadInputs, FuzzRegressions) {
   for (const auto& e : std::filesystem::directory_iterator(ROBOTUNE_SOURCE_DIR "/tests/bad_inputs")) {
     const std::string path = e.path().string();
     const std::string name = e.path().filename().string();
-    const bool csv = e.path().extension() == ".csv", gains = name.rfind("gains_", 0) == 0;
+    const bool csv = e.path().extension() == ".csv", gains = name.rfind("gains_", 0) == 0,
+               robot = e.path().extension() == ".urdf";
     check({"fuzz_" + std::to_string(n++),
            csv     ? "identify --data " + path + " --out {out}"
            : gains ? "simulate --gains " + path + " --out {out}"
+           : robot ? "model --robot " + path + " --q 0,0,0,0"
                    : "plan --problem " + path + " --out {out}",
            name});
   }

@@ -327,6 +327,23 @@ ChainDescription parse_urdf(const std::string& xml, const std::string& source,
     }
     throw Error(source + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
   }
+  // urdfdom accepts a joint whose parent is its own child (or a longer loop); every walk up
+  // the tree would then never end. A tree reaches its root from any link in fewer steps
+  // than it has links.
+  for (const auto& kv : model->links_) {
+    std::size_t steps = 0;
+    for (urdf::LinkConstSharedPtr l = kv.second; l; l = l->getParent())
+      if (++steps > model->links_.size()) {
+        const urdf::JointConstSharedPtr j = kv.second->parent_joint;
+        const std::string through = j ? "; through joint '" + j->name + "'" : std::string();
+        // The loop's shared pointers would keep each other alive: break them first.
+        for (auto& link : model->links_) {
+          link.second->child_links.clear();
+          link.second->child_joints.clear();
+        }
+        ctx.fail("link", kv.first, "the links form a loop (the URDF must be a tree)" + through);
+      }
+  }
   return build_chain(*model, ctx, selection);
 }
 
