@@ -5,7 +5,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # -O1 without debug info and without forced inlining keeps the build within CI's budget
 # (stack traces still name functions; add -g locally for line numbers).
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: under AddressSanitizer Eigen 3.4 switches its aligned
+# allocator to the hand-made one (a pointer stored before the block), while Debian's KDL and
+# Ceres were built with plain malloc; a KDL solver whose destructor is inlined into a test
+# then frees with the wrong scheme (heap-buffer-overflow in ~ChainFdSolver_RNE). glibc's
+# malloc on x86-64 is 16-byte aligned, which is what Eigen needs without AVX, so the define
+# states a fact and makes both sides agree.
 flags="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF > build-asan.log

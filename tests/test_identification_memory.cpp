@@ -68,6 +68,11 @@ std::pair<int, long> run_measured(const std::vector<std::string>& args) {
 }
 
 TEST(IdentificationMemory, GrowsByLessThanOneKilobytePerSample) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's allocator pads every block and keeps freed memory in a quarantine of
+  // up to 256 MB, so the peak resident set no longer measures what the program keeps.
+  GTEST_SKIP() << "peak memory is not meaningful under AddressSanitizer";
+#endif
   const std::string dir = ::testing::TempDir() + "robotune_idmem_" + std::to_string(::getpid());
   const int small = 20000, large = 80000;
   write_log(dir + "_small.csv", small);
