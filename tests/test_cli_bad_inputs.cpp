@@ -49,6 +49,7 @@ void check(const BadInput& c) {
 
 TEST(BadInputs, ProblemFiles) {
   const std::string empty = write_temp("empty.yaml", "");
+  const std::string comments = write_temp("comments.yaml", "# nothing but a comment\n\n  # and another\n");
   const std::string syntax = write_temp("syntax.yaml", "robot: [1, 2\n  type: scara\n");
   const std::string junk = write_temp("junk.yaml", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10) + "\xff\xfe");
   const std::string nan = write_temp("nan.yaml", seed_with("ml1: 25.0", "ml1: .nan"));
@@ -61,6 +62,10 @@ TEST(BadInputs, ProblemFiles) {
   const std::string dup = write_temp("dup.yaml", seed_with("ml1: 25.0", "ml1: 25.0\n    ml1: 30.0"));
   for (const BadInput& c : std::vector<BadInput>{
            {"empty", "simulate --problem " + empty + " --out {out}", "empty"},
+           {"comments", "simulate --problem " + comments + " --out {out}", "comments.yaml: the file is empty"},
+           // Text that yaml-cpp 0.7 reads as no document: not "empty" (found by the fuzzer).
+           {"no_value", "plan --problem " ROBOTUNE_SOURCE_DIR "/tests/bad_inputs/fuzz_loadall_hang.yaml --out {out}",
+            "fuzz_loadall_hang.yaml:1: the YAML parser read no value"},
            {"syntax", "simulate --problem " + syntax + " --out {out}", "syntax.yaml:"},
            {"junk", "plan --problem " + junk + " --out {out}", "junk.yaml"},
            {"missing", "plan --problem /nonexistent/p.yaml --out {out}", "cannot open"},

@@ -203,6 +203,19 @@ bool contains(const YAML::Node& root, const YAML::Node& n, int depth) {
   return false;
 }
 
+// True when every non-blank line is a comment (or a directive / document marker).
+bool only_comments(const std::string& text) {
+  std::istringstream in(text);
+  std::string l;
+  while (std::getline(in, l)) {
+    const auto first = l.find_first_not_of(" \t\r");
+    if (first == std::string::npos || l[first] == '#' || l[first] == '%') continue;
+    if (l.compare(first, 3, "---") == 0 || l.compare(first, 3, "...") == 0) continue;
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 YAML::Node parse_yaml_document(const std::string& text, const std::string& file) {
@@ -253,7 +266,14 @@ YAML::Node parse_yaml_document(const std::string& text, const std::string& file)
     s << ": a second YAML document (after '---'); the file must hold exactly one";
     throw Error(s.str());
   }
-  if (docs.empty() || !docs[0] || docs[0].IsNull()) throw Error(file + ": the file is empty");
+  if (docs.empty() || !docs[0] || docs[0].IsNull()) {
+    // yaml-cpp 0.7 reads some malformed text (a document opening with a flow indicator such
+    // as ',') as no document at all: say so rather than calling a non-empty file empty.
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos || only_comments(text))
+      throw Error(file + ": the file is empty");
+    throw Error(file + ":1: the YAML parser read no value from this text (malformed YAML: "
+                "check the first line)");
+  }
   check_duplicate_keys(docs[0], file, "", 0);
   return docs[0];
 }

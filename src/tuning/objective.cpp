@@ -16,17 +16,6 @@ namespace {
 
 using TuningJet = ceres::Jet<double, kGainSlots>;
 
-ScaraParameters scaled(ScaraParameters p, double s) {
-  p.ml1 *= s;
-  p.ml2 *= s;
-  p.ml3 *= s;
-  p.ml4 *= s;
-  p.Il1 *= s;
-  p.Il2 *= s;
-  p.Il4 *= s;
-  return p;
-}
-
 }  // namespace
 
 // The process-wide stop flag (SIGINT, SIGTERM): the simulator polls it at every node.
@@ -67,8 +56,8 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
   std::vector<Scenario> list = t.scenarios;
   if (list.empty()) list.push_back({problem_.plant_payload, 1.0, problem_.simulation.seed});
   for (const Scenario& s : list) {
-    ScenarioSetup sc{ScaraModel<double>::from_physical(scaled(problem_.robot.scara, s.mass_scale),
-                                                       s.payload, problem_.robot.limits),
+    ScenarioSetup sc{ScaraModel<double>::from_physical(problem_.robot.scara, s.payload, problem_.robot.limits)
+                         .with_scaled_masses(s.mass_scale),
                      base.settings};
     sc.settings.seed = s.noise_seed;
     scenarios_.push_back(sc);

@@ -190,6 +190,8 @@ class ViaPointPath {
   double segment_start(int j) const { return segments_.at(j - 1).start; }
   double segment_end(int j) const { return segments_.at(j - 1).end; }
   double segment_length(int j) const { return segments_.at(j - 1).length; }
+  //! Segment j's timing law normalized to unit length (σ_j of the header's sum).
+  const TrapezoidalProfile& segment_profile(int j) const { return segments_.at(j - 1).profile; }
   const std::vector<Point>& points() const { return points_; }
   const std::vector<double>& times() const { return times_; }
 
