@@ -15,7 +15,7 @@ function(robotune_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-robotune_test(test_model test_scara_model.cpp test_problem_file.cpp)
+robotune_test(test_model test_scara_model.cpp test_problem_file.cpp test_chain_dispatch.cpp)
 # test_problem_file checks the private YAML reader too.
 target_include_directories(test_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_model PRIVATE yaml-cpp)
