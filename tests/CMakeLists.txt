@@ -49,8 +49,9 @@ robotune_test(test_identification_memory test_identification_memory.cpp)
 # Issue 12: the URDF loader and the chain against Orocos KDL reading the same URDF through
 # kdl_parser (target robotune_kdl_parser, cmake/robot_deps.cmake). KDL-facing code is built
 # without -march=native (Debian's KDL crashed with it).
-robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp test_chain_kdl.cpp)
-target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser)
+robotune_test(test_chain_kdl test_chain_kdl_urdf.cpp test_chain_kdl.cpp test_chain_kdl_dh.cpp)
+# yaml-cpp: support/kdl_dh.hpp reads the DH tables itself, independently of the DH loader.
+target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser yaml-cpp)
 
 # ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
 robotune_test(test_serial_chain test_serial_chain.cpp test_serial_chain_identities.cpp

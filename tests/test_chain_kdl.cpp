@@ -16,6 +16,7 @@
 #include "robotune/robot/dh_loader.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
+#include "support/kdl_compare.hpp"
 #include "support/kdl_urdf.hpp"
 #include "support/run_command.hpp"
 #include "support/user_arm_urdf.hpp"
@@ -24,60 +25,16 @@ namespace robotune {
 namespace {
 
 using Chain = SerialChain<double, Eigen::Dynamic>;
+using test::random_state;
+using State = test::RandomState;
 const std::string kRobots = std::string(ROBOTUNE_SOURCE_DIR) + "/robots/";
-// The tolerance of issue 12: both sides are O(1e-16)-exact recursions on the same data;
-// 1e-9 relative leaves room for B's conditioning in forward dynamics (cond(B) ≲ 1e5 here).
-constexpr double kTol = 1e-9;
+constexpr double kTol = test::kKdlTol;  // 1e-9, issue 12 (see support/kdl_compare.hpp)
 
-double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
-}
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return test::rel_error(a, b); }
 
-struct State {
-  Eigen::VectorXd q, qd, qdd, tau;
-};
-
-State random_state(const ChainDescription& d, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int n = static_cast<int>(d.joints.size());
-  State s{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
-  for (int i = 0; i < n; ++i) {
-    const auto& j = d.joints[static_cast<std::size_t>(i)];
-    const double lo = std::isfinite(j.lower) ? j.lower : -3.0, hi = std::isfinite(j.upper) ? j.upper : 3.0;
-    s.q(i) = 0.5 * (lo + hi) + 0.5 * (hi - lo) * u(rng);
-    s.qd(i) = 2.0 * u(rng);
-    s.qdd(i) = 3.0 * u(rng);
-    s.tau(i) = 10.0 * u(rng);
-  }
-  return s;
-}
-
-Eigen::Matrix4d pose_matrix(const Chain& c, const Eigen::VectorXd& q) {
-  const auto p = c.tool_pose(q);
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  T.topLeftCorner<3, 3>() = p.rotation;
-  T.topRightCorner<3, 1>() = p.position;
-  return T;
-}
-
-//! Compares every algorithm at `count` random states; `what` names the robot in messages.
 void compare_with_kdl(const ChainDescription& d, const KDL::Chain& kchain, const std::string& what,
                       int count = 40) {
-  const Chain chain(d);
-  test::KdlSolvers kdl(kchain, d.gravity);
-  ASSERT_EQ(kdl.dof(), chain.dof()) << what;
-  std::mt19937 rng(20261215);
-  for (int k = 0; k < count; ++k) {
-    const State s = random_state(d, rng);
-    SCOPED_TRACE(what + " state " + std::to_string(k));
-    EXPECT_LT(rel(pose_matrix(chain, s.q), kdl.tool_pose(s.q)), kTol);
-    EXPECT_LT(rel(chain.geometric_jacobian(s.q), kdl.jacobian(s.q)), kTol);
-    EXPECT_LT(rel(chain.inertia_matrix(s.q), kdl.inertia_matrix(s.q)), kTol);
-    EXPECT_LT(rel(chain.gravity_torque(s.q), kdl.gravity_torque(s.q)), kTol);
-    EXPECT_LT(rel(chain.coriolis_matrix(s.q, s.qd) * s.qd, kdl.coriolis_times_qd(s.q, s.qd)), kTol);
-    EXPECT_LT(rel(chain.inverse_dynamics(s.q, s.qd, s.qdd), kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
-    EXPECT_LT(rel(chain.forward_dynamics(s.q, s.qd, s.tau), kdl.forward_dynamics(s.q, s.qd, s.tau)), kTol);
-  }
+  test::compare_with_kdl(d, kchain, d.gravity, what, count);
 }
 
 struct RobotCase {
