@@ -1,6 +1,8 @@
 // robotune model / ik through the CLI: JSON output against the library, and exit status 2
 // with a message naming the line and key for bad problem files.
 
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -151,6 +153,127 @@ TEST(CliIk, SolutionsInsideTheLimitsOrTheLimitThatExcludes) {
   r = run_command(cli() + " ik --x 0.5,0,0.9,0");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("d3"), std::string::npos) << r.err;
+}
+
+// ---- robotune model --problem P, where P's robot is `file:` a URDF or DH table ----
+
+const std::string kSource = ROBOTUNE_SOURCE_DIR;
+const std::string kUrdfProblem = kSource + "/problems/scara_seed_urdf.yaml";
+
+Eigen::MatrixXd json_matrix(const nlohmann::json& j) {
+  Eigen::MatrixXd m(static_cast<int>(j.size()), static_cast<int>(j[0].size()));
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) m(r, c) = j[r][c].get<double>();
+  return m;
+}
+Eigen::VectorXd json_vector(const nlohmann::json& j) {
+  Eigen::VectorXd v(static_cast<int>(j.size()));
+  for (int i = 0; i < v.size(); ++i) v(i) = j[i].get<double>();
+  return v;
+}
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+TEST(CliModelProblemRobotFile, SeedUrdfWithDrivesIsScaraModel) {
+  // problems/scara_seed_urdf.yaml: robots/scara_seed.urdf with the seed's motors as drives
+  // and the seed's 5 kg plant payload. Its chain must be ScaraModel (the spec §4 closed
+  // forms) to 1e-12 relative (issue 12: "the SCARA built as a chain equals ScaraModel to
+  // 1e-12"; both sides are exact to a few ulps of O(50) entries).
+  const ScaraParameters seed;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const double payload : {5.0, 0.0}) {
+    const ScaraModel<double> scara = ScaraModel<double>::from_physical(seed, payload, JointLimits<4>());
+    for (int k = 0; k < 6; ++k) {
+      const Vec4 q(1.5 * u(rng), 1.5 * u(rng), 0.6 + 0.3 * u(rng), 3.0 * u(rng));
+      const Vec4 qd(2 * u(rng), 2 * u(rng), 2 * u(rng), 2 * u(rng)), qdd(5 * u(rng), 5 * u(rng), 5 * u(rng), 5 * u(rng));
+      // payload 5: the problem's plant payload; 0: --payload 0 on the command line.
+      const auto r = run_command(cli() + " model --problem " + kUrdfProblem + " --q " + csv(q) + " --qd " + csv(qd) +
+                                 " --qdd " + csv(qdd) + (payload == 0.0 ? " --payload 0" : ""));
+      ASSERT_EQ(r.status, 0) << r.err;
+      const auto j = nlohmann::json::parse(r.out);
+      SCOPED_TRACE("payload " + std::to_string(payload) + " state " + std::to_string(k));
+      for (const char* key : {"pose", "J", "Jdot_qd", "B", "C", "g", "F", "n", "tau", "warnings"})
+        EXPECT_TRUE(j.contains(key)) << key;  // the keys of `model --robot`
+      EXPECT_DOUBLE_EQ(j["payload"].get<double>(), payload);
+      EXPECT_LT(rel(json_matrix(j["B"]), scara.inertia_matrix(q)), 1e-12);
+      EXPECT_LT(rel(json_matrix(j["C"]), scara.coriolis_matrix(q, qd)), 1e-12);
+      EXPECT_LT(rel(json_vector(j["g"]), scara.gravity_torque(q)), 1e-12);
+      EXPECT_LT(rel(json_matrix(j["F"]), scara.friction_matrix()), 1e-12);
+      EXPECT_LT(rel(json_vector(j["tau"]), scara.inverse_dynamics(q, qd, qdd)), 1e-12);
+    }
+  }
+  // Without the drives the same URDF has no motors: B33 is ml3 + payload = 15 kg instead of
+  // ml3 + payload + kr3² Im3 = 40 kg (spec §4), so the drives are what makes it the seed.
+  const std::string bare = testing::write_temp("bare_urdf_problem.yaml",
+                                               "robot:\n  file: " + kSource + "/robots/scara_seed.urdf\n");
+  const auto r = run_command(cli() + " model --problem " + bare + " --q 0,0,0.5,0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["B"][2][2].get<double>(), 15.0);
+}
+
+TEST(CliModelProblemRobotFile, DhTableWithDrivesAndTheModelOptionRefused) {
+  const std::string path = testing::write_temp(
+      "puma_problem.yaml", "robot:\n  file: " + kSource + "/robots/puma560.yaml\n  drives:\n"
+                           "    joint1: {viscous: 0.75}\n");
+  auto r = run_command(cli() + " model --problem " + path + " --q 0.1,0.2,0.3,0.4,0.5,0.6");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["B"].size(), 6u);
+  EXPECT_DOUBLE_EQ(j["F"][0][0].get<double>(), 0.75);  // the drive, not the table's G² B
+  // The table's own value on joint 2: G² B = 107.815² · 0.817e-3 (robots.md, Puma link 2).
+  EXPECT_NEAR(j["F"][1][1].get<double>(), 107.815 * 107.815 * 0.817e-3, 1e-12);
+  r = run_command(cli() + " model --problem " + path + " --model " + path + " --q 0,0,0,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("a model file describes the SCARA"), std::string::npos) << r.err;
+}
+
+TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
+  // 14: the line of `robot.file` in problems/scara_seed_urdf.yaml.
+  const std::string where = kUrdfProblem + ":14: robot.file";
+  for (const std::string cmd : {"run", "plan", "clik", "simulate", "identify", "tune", "report", "bench"}) {
+    SCOPED_TRACE(cmd);
+    const std::string out = ::testing::TempDir() + "robot_file_refused_" + cmd;
+    std::string line = cli() + " " + cmd + " --out " + out;
+    // bench reads a folder of problems: this one holds the example with a tuning section added.
+    if (cmd == "bench") {
+      const std::string dir = ::testing::TempDir() + "robot_file_bench/";
+      std::filesystem::create_directories(dir);
+      std::ofstream(dir + "urdf.yaml") << "robot:\n  file: " << kSource << "/robots/scara_seed.urdf\ntuning:\n  max_evaluations: 2\n";
+      line += " --problems " + dir;
+    } else {
+      line += " --problem " + kUrdfProblem;
+    }
+    const auto r = run_command(line + " --json");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("commands other than `model` do not yet take a robot file"), std::string::npos) << r.err;
+    if (cmd != "bench") EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(out + "/.robotune-" + cmd + ".files")) << "outputs written";
+  }
+  const auto r = run_command(cli() + " ik --x 0.5,0.5,0.5,0 --problem " + kUrdfProblem);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+}
+
+TEST(CliModelProblemRobotFile, BadDrivesExitTwoNamingFileLineAndKey) {
+  struct Case {
+    std::string name, drive, at, expect;
+  };
+  for (const Case& c : {Case{"unknown_joint", "joint7: {gear_ratio: 2}", "joint7", "robot.drives.joint7: no moving joint"},
+                        Case{"negative_inertia", "joint2: {rotor_inertia: -0.5}", "joint2", "robot.drives.joint2.rotor_inertia = '-0.5': must be >= 0"},
+                        Case{"zero_gear", "joint3: {gear_ratio: 0}", "joint3", "robot.drives.joint3.gear_ratio = '0': must be non-zero"},
+                        Case{"misspelt", "joint1: {gear_ration: 3}", "joint1", "unknown key 'robot.drives.joint1.gear_ration' (did you mean 'gear_ratio'?)"}}) {
+    SCOPED_TRACE(c.name);
+    const std::string text = "name: bad\nrobot:\n  file: " + kSource + "/robots/scara_seed.urdf\n  drives:\n    " + c.drive + "\n";
+    const std::string path = testing::write_temp("bad_drive_" + c.name + ".yaml", text);
+    const auto r = run_command(cli() + " model --problem " + path + " --q 0,0,0.5,0");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find(path + ":" + std::to_string(testing::line_of(text, c.at)) + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
 }
 
 }  // namespace

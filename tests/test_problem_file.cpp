@@ -1,6 +1,8 @@
 // Problem files: the seed parses to the spec's numbers, and each class of bad input is an
 // error that names the file, line, key and value.
 
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -17,6 +19,11 @@ namespace {
 
 using testing::line_of;
 using testing::replace_once;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 std::string seed_text() { return std::string(seed_problem_text()); }
 
@@ -154,6 +161,147 @@ TEST(ProblemFile, ExpressionsOfPiAndTheirDepthLimit) {
 
 TEST(ProblemFile, MissingFileIsAnError) {
   EXPECT_THROW(load_problem("/nonexistent/problem.yaml"), Error);
+}
+
+// ---- robot: {file, base, tip, drives} (issue 12 item 3, issue 13 item 1) ----
+
+const std::string kRobotsDir = std::string(ROBOTUNE_SOURCE_DIR) + "/robots/";
+
+// A problem whose robot is the seed SCARA's URDF with drive data; `drives` is the text of
+// the drives map (indented by four spaces).
+std::string urdf_problem(const std::string& drives, const std::string& extra = "") {
+  return "name: urdf_robot\nrobot:\n  file: " + kRobotsDir + "scara_seed.urdf\n" + extra +
+         "  drives:\n" + drives;
+}
+
+TEST(ProblemRobotFile, LoadsTheShippedExampleWithItsDrives) {
+  const Problem p = load_problem(std::string(ROBOTUNE_SOURCE_DIR) + "/problems/scara_seed_urdf.yaml");
+  ASSERT_TRUE(p.robot.file.has_value());
+  EXPECT_EQ(p.robot.type, "chain");
+  const RobotFile& f = *p.robot.file;
+  // The path is resolved against the problem file's folder (../robots/scara_seed.urdf).
+  EXPECT_EQ(f.path, std::string(ROBOTUNE_SOURCE_DIR) + "/robots/scara_seed.urdf");
+  ASSERT_EQ(f.chain.joints.size(), 4u);
+  ASSERT_EQ(f.drives.size(), 4u);
+  // The seed's motors (spec §2) on the joints: kr, Im, the full rotor model, F = kr² Fm.
+  const double kr[4] = {1, 1, 50, 20}, Im[4] = {1e-4, 1e-4, 0.01, 0.005}, Fm[4] = {1e-4, 1e-4, 0.01, 0.005};
+  for (int i = 0; i < 4; ++i) {
+    const JointDescription& j = f.chain.joints[static_cast<std::size_t>(i)];
+    EXPECT_EQ(j.name, "joint" + std::to_string(i + 1));
+    EXPECT_DOUBLE_EQ(j.motor.gear_ratio, kr[i]);
+    EXPECT_DOUBLE_EQ(j.motor.rotor_inertia, Im[i]);
+    EXPECT_FALSE(j.motor.armature_only);
+    EXPECT_DOUBLE_EQ(j.friction.viscous, kr[i] * kr[i] * Fm[i]);
+  }
+  EXPECT_DOUBLE_EQ(p.plant_payload, 5.0);
+  // Everything built for the SCARA refuses it, naming the file and the line of robot.file.
+  try {
+    plant_model(p);
+    ADD_FAILURE() << "plant_model accepted a robot file";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scara_seed_urdf.yaml:14: robot.file"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("commands other than `model` do not yet take a robot file"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(nominal_model(p), Error);
+  EXPECT_THROW(require_scara_robot(p), Error);
+  EXPECT_NO_THROW(require_scara_robot(seed_problem()));
+}
+
+TEST(ProblemRobotFile, DrivesOverrideOnlyWhatTheyName) {
+  // The Puma's DH table has motors: a drive entry changes the values it names and keeps the
+  // others (gear ratio and rotor inertia of joint 2 stay the table's).
+  const std::string text = "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  drives:\n"
+                           "    joint2: {viscous: 0.5, coulomb: 0.25}\n";
+  const Problem p = parse_problem(text, "puma_problem.yaml");
+  const JointDescription& j = p.robot.file->chain.joints[1];
+  EXPECT_DOUBLE_EQ(j.friction.viscous, 0.5);
+  EXPECT_DOUBLE_EQ(j.friction.coulomb, 0.25);
+  EXPECT_TRUE(std::isnan(j.friction.coulomb_negative));  // a symmetric Coulomb replaces the pair
+  EXPECT_DOUBLE_EQ(j.motor.gear_ratio, 107.815);         // robots.md, Puma link 2
+  EXPECT_DOUBLE_EQ(j.motor.rotor_inertia, 200e-6);
+  EXPECT_TRUE(j.motor.armature_only);                    // the table's `motors: armature`
+}
+
+TEST(ProblemRobotFile, ContentHashCoversTheRobotFile) {
+  // A gains file records the problem's hash: a changed robot file is a changed problem.
+  const std::string urdf = read_file(kRobotsDir + "scara_seed.urdf");
+  const std::string a = ::testing::TempDir() + "hash_a.urdf", b = ::testing::TempDir() + "hash_b.urdf";
+  std::ofstream(a) << urdf;
+  std::ofstream(b) << replace_once(urdf, "<mass value=\"25\"/>", "<mass value=\"26\"/>");
+  const Problem pa = parse_problem("robot:\n  file: " + a + "\n", "p.yaml");
+  const Problem pb = parse_problem("robot:\n  file: " + b + "\n", "p.yaml");
+  EXPECT_NE(pa.content_hash, pb.content_hash);
+  EXPECT_DOUBLE_EQ(pb.robot.file->chain.joints[0].link.mass, 26.0);
+}
+
+TEST(ProblemRobotFile, ExtendsTheSeedAndReplacesItsRobotWhole) {
+  // A problem that extends the seed and gives its robot as a file does not inherit the
+  // seed's SCARA parameters (they would conflict with the file); it inherits the rest.
+  const Problem p = parse_problem("extends: <seed>\nrobot:\n  file: " + kRobotsDir + "ur5.yaml\n", "p.yaml");
+  ASSERT_TRUE(p.robot.file.has_value());
+  EXPECT_EQ(p.robot.file->chain.joints.size(), 6u);
+  EXPECT_DOUBLE_EQ(p.plant_payload, 5.0);                 // the seed's
+  EXPECT_EQ(p.trajectory.waypoints.size(), 5u);           // the seed's
+  EXPECT_TRUE(p.has_tuning_section);                      // the seed's
+  // A problem in another folder that extends a file-robot problem: the robot path stays
+  // relative to the file that wrote it.
+  const std::string dir = ::testing::TempDir() + "robot_file_extends/";
+  std::filesystem::create_directories(dir + "sub");
+  std::filesystem::copy_file(kRobotsDir + "ur5.yaml", dir + "ur5.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "base.yaml") << "robot:\n  file: ur5.yaml\n";
+  std::ofstream(dir + "sub/child.yaml") << "extends: ../base.yaml\nplant:\n  payload: 2\n";
+  const Problem c = load_problem(dir + "sub/child.yaml");
+  ASSERT_TRUE(c.robot.file.has_value());
+  EXPECT_EQ(c.robot.file->path, dir + "ur5.yaml");
+  EXPECT_EQ(c.robot.file->origin, dir + "base.yaml");
+  EXPECT_DOUBLE_EQ(c.plant_payload, 2.0);
+}
+
+TEST(ProblemRobotFile, EachBadEntryNamesFileLineKeyAndValue) {
+  const std::string good = "    joint1: {gear_ratio: 1, rotor_inertia: 1.0e-4}\n";
+  struct Case {
+    std::string what, text, at, expect[2];
+  };
+  const std::vector<Case> cases{
+      {"unknown joint", urdf_problem(good + "    joint9: {gear_ratio: 2}\n"), "joint9",
+       {"robot.drives.joint9: no moving joint of", "(its joints: joint1, joint2, joint3, joint4)"}},
+      {"negative inertia", urdf_problem("    joint2: {rotor_inertia: -1.0e-4}\n"), "rotor_inertia: -1",
+       {"robot.drives.joint2.rotor_inertia = '-1.0e-4'", "must be >= 0"}},
+      {"zero gear ratio", urdf_problem("    joint3: {gear_ratio: 0}\n"), "gear_ratio: 0",
+       {"robot.drives.joint3.gear_ratio = '0'", "must be non-zero"}},
+      {"misspelt key", urdf_problem("    joint1: {gear_ratio: 1, rotor_inertai: 0.1}\n"), "rotor_inertai",
+       {"unknown key 'robot.drives.joint1.rotor_inertai'", "did you mean 'rotor_inertia'"}},
+      {"not a number", urdf_problem("    joint4: {viscous: sticky}\n"), "sticky",
+       {"robot.drives.joint4.viscous = 'sticky'", "expected a number"}},
+      {"negative friction", urdf_problem("    joint4: {coulomb: -2}\n"), "coulomb: -2",
+       {"robot.drives.joint4.coulomb = '-2'", "must be >= 0"}},
+      {"not a boolean", urdf_problem("    joint1: {armature_only: perhaps}\n"), "perhaps",
+       {"robot.drives.joint1.armature_only = 'perhaps'", "expected true or false"}},
+      {"negative rotor mass", urdf_problem("    joint1: {rotor_mass: -3}\n"), "rotor_mass: -3",
+       {"robot.drives.joint1.rotor_mass = '-3'", "must be >= 0"}},
+      {"drives not a map", "robot:\n  file: " + kRobotsDir + "scara_seed.urdf\n  drives: [1, 2]\n", "drives:",
+       {"robot.drives must be a mapping", ""}},
+      {"misspelt robot key", "robot:\n  file: " + kRobotsDir + "scara_seed.urdf\n  drive: {}\n", "drive:",
+       {"unknown key 'robot.drive'", "did you mean 'drives'"}},
+      {"SCARA parameters with a file", "robot:\n  file: " + kRobotsDir + "scara_seed.urdf\n  parameters: {d0: 1}\n",
+       "parameters:", {"robot.parameters", "not with robot.file"}},
+      {"base link of a DH table", "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  base: link1\n", "base:",
+       {"robot.base = 'link1'", "selects a link of a URDF"}},
+      {"missing robot file", "robot:\n  file: /nonexistent/arm.urdf\n", "file:",
+       {"robot.file = '/nonexistent/arm.urdf'", "/nonexistent/arm.urdf"}},
+      {"unknown tip link", "robot:\n  file: " + kRobotsDir + "ur5.urdf\n  tip: hand\n", "file:",
+       {"no link named 'hand' (robot.tip)", "robot.file = '"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const std::string msg = parse_error(c.text);
+    ASSERT_FALSE(msg.empty());
+    EXPECT_NE(msg.find("bad.yaml:" + std::to_string(line_of(c.text, c.at)) + ":"), std::string::npos) << msg;
+    for (const std::string& e : c.expect)
+      if (!e.empty()) EXPECT_NE(msg.find(e), std::string::npos) << msg;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "robotune/error.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
+#include "robotune/problem/load_problem.hpp"
 
 namespace robotune::cli {
 namespace {
@@ -20,8 +21,17 @@ struct ModelOptions {
 
 void run_model(const ModelOptions& o) {
   if (!o.robot.robot.empty()) return run_model_robot(o.robot, o.q, o.qd, o.qdd, o.payload);
-  const Problem problem = load_problem_option(o.problem);
+  // Not load_problem_option: `model` is the one command that takes a problem whose robot is
+  // a file (robot.file, with its drives); it prints the chain's keys, as --robot does.
+  const Problem problem = o.problem.empty() ? seed_problem() : load_problem(o.problem);
   if (o.payload < -0.0 && o.payload != -1.0) throw Error("--payload must be >= 0");
+  if (problem.robot.file) {
+    if (!o.model.empty())
+      throw Error("--model " + o.model + ": a model file describes the SCARA; the robot of " + problem.source +
+                  " is the file " + problem.robot.file->path);
+    const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
+    return print_chain_model(problem.robot.file->chain, problem.robot.file->path, o.q, o.qd, o.qdd, payload);
+  }
   const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
   if (!o.model.empty() && o.payload >= 0.0)
     throw Error("--payload and --model exclude each other (a model file has its own payload)");
@@ -89,7 +99,9 @@ void register_model(CLI::App& app) {
       ->check(finite_number(0.0));
   sub->add_option("--model", o->model,
                   "evaluate a model file (identified.yaml) instead of the problem's robot");
-  sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  sub->add_option("--problem", o->problem,
+                  "problem file (default: the embedded seed); when its robot section is\n"
+                  "`file: ROBOT` (a URDF or DH table, with drives), prints that chain's keys as --robot does");
   add_robot_model_options(sub, o->robot);
   sub->callback([o] { run_model(*o); });
 }

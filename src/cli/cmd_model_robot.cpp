@@ -64,7 +64,11 @@ void add_robot_model_options(CLI::App* sub, RobotModelOptions& o) {
 
 void run_model_robot(const RobotModelOptions& o, const std::string& q_text, const std::string& qd_text,
                      const std::string& qdd_text, double payload) {
-  const ChainDescription d = load_robot(o);
+  print_chain_model(load_robot(o), o.robot, q_text, qd_text, qdd_text, payload);
+}
+
+void print_chain_model(const ChainDescription& d, const std::string& robot, const std::string& q_text,
+                       const std::string& qd_text, const std::string& qdd_text, double payload) {
   for (const std::string& w : d.warnings) std::cerr << "robotune model: warning: " << w << std::endl;
   Chain chain(d);
   if (payload > 0.0) chain = chain.with_payload(payload, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
@@ -78,7 +82,7 @@ void run_model_robot(const RobotModelOptions& o, const std::string& q_text, cons
   T.topLeftCorner<3, 3>() = pose.rotation;
   T.topRightCorner<3, 1>() = pose.position;
   nlohmann::json j;
-  j["robot"] = o.robot;
+  j["robot"] = robot;
   j["base"] = d.base_link;
   j["tip"] = d.tip_link;
   j["joints"] = chain.joint_names();

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "robotune/model/chain_description.hpp"
+
 namespace robotune::cli {
 
 struct RobotModelOptions {
@@ -19,5 +21,10 @@ void add_robot_model_options(CLI::App* sub, RobotModelOptions& o);
 //! prints one JSON object: pose (4×4), J (6×N), Jdot_qd, B, C, g, F, n, tau.
 void run_model_robot(const RobotModelOptions& o, const std::string& q, const std::string& qd,
                      const std::string& qdd, double payload);
+
+//! The same for a chain already loaded (a problem file's `robot.file` with its drives);
+//! `robot` is what the JSON's "robot" key names.
+void print_chain_model(const ChainDescription& d, const std::string& robot, const std::string& q,
+                       const std::string& qd, const std::string& qdd, double payload);
 
 }  // namespace robotune::cli

@@ -12,7 +12,9 @@
 namespace robotune::cli {
 
 Problem load_problem_option(const std::string& path) {
-  return path.empty() ? seed_problem() : load_problem(path);
+  Problem p = path.empty() ? seed_problem() : load_problem(path);
+  require_scara_robot(p);  // a robot file: `robotune model` only, so far (issue 13)
+  return p;
 }
 
 std::vector<std::string> split_option_list(const std::string& option, const std::string& text) {

@@ -19,7 +19,9 @@ enum ExitStatus : int {
   kExitInterrupted = 130 //!< Ctrl-C
 };
 
-//! The problem named by --problem, or the embedded seed problem when it is empty.
+//! The problem named by --problem, or the embedded seed problem when it is empty; an
+//! Error (exit 2) when its robot is a file (`robot.file`), which only `robotune model`
+//! takes so far (cmd_model.cpp reads the problem itself).
 Problem load_problem_option(const std::string& path);
 
 //! Splits a comma-separated option value; an empty item ("a,,b", "a,", ",") is an error

@@ -6,6 +6,9 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/input_file.hpp"
+#include "robotune/robot/dh_loader.hpp"
+#include "robotune/robot/motor_overrides.hpp"
+#include "robotune/robot/urdf_loader.hpp"
 #include "robotune/simulation/dopri5.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/step_count.hpp"
@@ -393,13 +396,23 @@ struct ResolvedTree {
   YAML::Node tree;
   std::shared_ptr<YamlOrigins> origins = std::make_shared<YamlOrigins>();
   std::string texts;
+  //! The file whose `robot.file` the tree holds (the path is relative to its folder).
+  std::string robot_file_source;
 };
+
+// Whether a problem file's own tree gives its robot as a file.
+bool sets_robot_file(const YAML::Node& root) {
+  if (!root.IsMap()) return false;
+  const YAML::Node robot = root["robot"];
+  return robot && robot.IsMap() && robot["file"];
+}
 
 ResolvedTree resolve(std::string_view text, const std::string& source, int depth) {
   ResolvedTree r;
   const YamlReader root = YamlReader::parse(std::string(text), source);
   r.origins->files.emplace_back(source, root.node());
   r.texts = std::string(text);
+  if (sets_robot_file(root.node())) r.robot_file_source = source;
   if (!root.has("extends")) {
     r.tree = root.node();
     return r;
@@ -421,10 +434,97 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
   r.origins->merged.emplace_back(over, root.node());
   for (auto& f : base.origins->files) r.origins->files.push_back(f);
   for (auto& m : base.origins->merged) r.origins->merged.push_back(m);
-  r.tree = merge(base.tree, over, *r.origins);
+  // A robot given by a file replaces the base's robot section whole: the SCARA parameters
+  // and limits of a base problem would not describe it.
+  // (Built as a new node: assigning to a YAML::Node that shares base.tree would rewrite it.)
+  auto without_robot = [](const YAML::Node& tree) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (auto it = tree.begin(); it != tree.end(); ++it)
+      if (!(it->first.IsScalar() && it->first.Scalar() == "robot")) out[it->first] = it->second;
+    return out;
+  };
+  const YAML::Node base_tree =
+      sets_robot_file(over) && base.tree.IsMap() ? without_robot(base.tree) : base.tree;
+  if (r.robot_file_source.empty()) r.robot_file_source = base.robot_file_source;
+  r.tree = merge(base_tree, over, *r.origins);
   r.origins->merged.emplace_back(r.tree, root.node());
   r.texts += "\n--- extends " + base_path + "\n" + base.texts;
   return r;
+}
+
+const std::vector<std::string> kDriveKeys{"gear_ratio", "rotor_inertia", "rotor_mass",
+                                          "armature_only", "viscous", "coulomb"};
+
+// robot: {file, base, tip, drives} (see RobotFile in problem.hpp). `file_source` is the
+// problem file that sets robot.file; the text of the robot file is appended to `texts`.
+void read_robot_file(const YamlReader& r, const std::string& file_source, RobotSection& robot,
+                     std::string& texts) {
+  for (const char* k : {"type", "parameters", "joint_limits", "effort_limits"})
+    if (r.has(k))
+      r.fail(k, "not with robot.file: a robot given by a file takes its parameters and limits from that file");
+  r.check_keys({"file", "base", "tip", "drives"});
+  RobotFile f;
+  const std::string name = r.string_or("file", "");
+  if (name.empty()) r.fail("file", "an empty path (a URDF or DH table is required)");
+  f.path = relative_to(file_source, name);
+  f.origin = file_source;
+  f.line = r.node()["file"].Mark().line + 1;
+  std::string text;
+  try {
+    text = read_text(f.path, "robot file");
+  } catch (const Error& e) {
+    r.fail("file", e.what());
+  }
+  const bool urdf = is_urdf_path(f.path);
+  if (!urdf)
+    for (const char* k : {"base", "tip"})
+      if (r.has(k)) r.fail(k, "selects a link of a URDF; " + f.path + " is a DH table, one chain from its base to its last frame");
+  f.base = r.string_or("base", "");
+  f.tip = r.string_or("tip", "");
+  try {
+    f.chain = urdf ? parse_urdf(text, f.path, {f.base, f.tip, "robot.base", "robot.tip"})
+                   : parse_dh(text, f.path);
+  } catch (const Error& e) {
+    r.fail("file", e.what());
+  }
+  if (r.has("drives")) {
+    const YamlReader drives = r.child("drives");
+    std::string joints;
+    for (const auto& j : f.chain.joints) joints += (joints.empty() ? "" : ", ") + j.name;
+    std::vector<std::string> names;  // every key that is a name: check_keys then reports any other
+    for (auto it = drives.node().begin(); it != drives.node().end(); ++it)
+      if (it->first.IsScalar()) names.push_back(it->first.Scalar());
+    drives.check_keys(names);
+    for (const std::string& joint : names) {
+      bool known = false;
+      for (const auto& j : f.chain.joints) known = known || j.name == joint;
+      if (!known)
+        drives.fail(joint, "no moving joint of " + f.path + " has this name (its joints: " + joints + ")");
+      const YamlReader d = drives.child(joint);
+      d.check_keys(kDriveKeys);
+      JointDriveOverride o;
+      o.joint = joint;
+      auto value = [&](const char* key, std::optional<double>& out) {
+        if (!d.has(key)) return;
+        out = d.number(key);
+        d.require_min(key, *out, 0.0, false);
+      };
+      if (d.has("gear_ratio")) {
+        o.gear_ratio = d.number("gear_ratio");
+        if (*o.gear_ratio == 0.0) d.fail("gear_ratio", "must be non-zero (rotor turns per joint turn or per metre)");
+      }
+      value("rotor_inertia", o.rotor_inertia);
+      value("rotor_mass", o.rotor_mass);
+      value("viscous", o.viscous);
+      value("coulomb", o.coulomb);
+      if (d.has("armature_only")) o.armature_only = d.boolean_or("armature_only", true);
+      f.drives.push_back(o);
+    }
+    apply_drive_overrides(f.chain, f.drives, file_source);  // values checked above
+  }
+  texts += "\n--- robot file " + f.path + "\n" + text;
+  robot.type = "chain";
+  robot.file = std::move(f);
 }
 
 Problem parse_problem_at_depth(std::string_view text, const std::string& source, int depth);
@@ -454,10 +554,14 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
                    "controller", "simulation", "cost", "identification", "tuning"});
   Problem p;
   p.source = source;
-  p.content_hash = content_hash_of(resolved.texts);
   p.name = root.string_or("name", p.name);
   if (!root.has("robot")) root.fail("robot", "missing section (the robot must be described)");
-  read_robot(root.child("robot"), p.robot);
+  std::string texts = resolved.texts;  // with the robot file's text, for the hash
+  if (root.child("robot").has("file"))
+    read_robot_file(root.child("robot"), resolved.robot_file_source, p.robot, texts);
+  else
+    read_robot(root.child("robot"), p.robot);
+  p.content_hash = content_hash_of(texts);
   p.plant_payload = read_payload(root, "plant", p.plant_payload);
   p.controller_model_payload = read_payload(root, "controller_model", p.controller_model_payload);
   if (root.has("trajectory")) read_trajectory(root.child("trajectory"), p.trajectory);
@@ -526,12 +630,24 @@ std::string_view seed_problem_text() { return detail::seed_problem_text(); }
 
 Problem seed_problem() { return parse_problem(seed_problem_text(), "<seed>"); }
 
+void require_scara_robot(const Problem& problem) {
+  if (!problem.robot.file) return;
+  std::ostringstream s;
+  s << problem.robot.file->origin << ":" << problem.robot.file->line << ": robot.file = '" << problem.robot.file->path
+    << "': commands other than `model` do not yet take a robot file (issue 13 carries the "
+       "pipeline onto any chain); `robotune model --problem "
+    << problem.source << " --q ...` evaluates it";
+  throw Error(s.str());
+}
+
 ScaraModel<double> plant_model(const Problem& problem) {
+  require_scara_robot(problem);
   return ScaraModel<double>::from_physical(problem.robot.scara, problem.plant_payload,
                                            problem.robot.limits);
 }
 
 ScaraModel<double> nominal_model(const Problem& problem) {
+  require_scara_robot(problem);
   return ScaraModel<double>::from_physical(problem.robot.scara,
                                            problem.controller_model_payload,
                                            problem.robot.limits);

@@ -221,16 +221,16 @@ ChainDescription build_chain(const urdf::ModelInterface& model, const Context& c
   const std::string base = sel.base_link.empty() ? root->name : sel.base_link;
   std::string tip = sel.tip_link;
   if (!model.getLink(base))
-    ctx.fail("", "", "no link named '" + base + "' (--base); the leaves are: " + leaf_list(model));
+    ctx.fail("", "", "no link named '" + base + "' (" + sel.base_option + "); the leaves are: " + leaf_list(model));
   if (tip.empty()) {
     const std::vector<std::string> leaves = leaves_below(model, base);
     if (leaves.size() != 1)
       ctx.fail("", "", "the URDF tree below '" + base + "' has " + std::to_string(leaves.size()) +
-                           " leaves, so the tip link must be given (--tip): " + leaf_list(model, base));
+                           " leaves, so the tip link must be given (" + sel.tip_option + "): " + leaf_list(model, base));
     tip = leaves.front();
   }
   if (!model.getLink(tip))
-    ctx.fail("", "", "no link named '" + tip + "' (--tip); the leaves are: " + leaf_list(model));
+    ctx.fail("", "", "no link named '" + tip + "' (" + sel.tip_option + "); the leaves are: " + leaf_list(model));
   chain.base_link = base;
   chain.tip_link = tip;
 

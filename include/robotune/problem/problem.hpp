@@ -8,8 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "robotune/model/chain_description.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/model/scara.hpp"
+#include "robotune/robot/motor_overrides.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
@@ -17,14 +19,40 @@ namespace robotune {
 using Vec4 = Vector<double, 4>;
 using Vec3 = Vector<double, 3>;
 
+//! A robot given as a file (issue 12 item 3, the start of issue 13 item 1):
+//!
+//!   robot:
+//!     file: ../robots/scara_seed.urdf   # URDF or DH table (YAML), relative to the problem file
+//!     base: base_link                   # URDF only; default the root link
+//!     tip: tool0                        # URDF only; default the only leaf
+//!     drives:                           # optional, by joint name; each value overrides
+//!       joint3: {gear_ratio: 50, rotor_inertia: 0.01, rotor_mass: 0, armature_only: false,
+//!                viscous: 25, coulomb: 0}
+//!
+//! `drives` are the JointDriveOverride fields (robot/motor_overrides.hpp); `viscous` and
+//! `coulomb` are the friction seen at the joint (for a rotor-side viscous coefficient F_m,
+//! write k_r² F_m) and replace the URDF's `<dynamics damping friction>`. The limits, gravity
+//! and tool frame are the robot file's.
+struct RobotFile {
+  std::string path;                        //!< as resolved against the problem file's folder
+  std::string base, tip;                   //!< URDF links (empty: the defaults above)
+  std::vector<JointDriveOverride> drives;  //!< in file order
+  std::string origin;                      //!< the problem file that sets `robot.file`
+  int line = 0;                            //!< line of `robot.file` in that file
+  ChainDescription chain;                  //!< the loaded chain, drives applied
+};
+
 //! The robot: its model type and parameters, and its limits.
 struct RobotSection {
-  //! Model type; "scara" is the only one so far.
+  //! Model type: "scara" (the parameters below), or "chain" when `file` is set.
   std::string type = "scara";
   //! Physical parameters of the SCARA (spec §2).
   ScaraParameters scara;
   //! Joint position and force/torque limits (spec §2).
   JointLimits<4> limits;
+  //! Set when the robot is a URDF or DH file; then `scara` and `limits` are unused. Only
+  //! `robotune model` evaluates such a robot so far (see require_scara_robot).
+  std::optional<RobotFile> file;
 };
 
 //! One waypoint of the operational-space path.
@@ -193,9 +221,16 @@ struct Problem {
   bool has_tuning_section = false;  //!< the file (or its base) has a tuning section
 };
 
-//! The SCARA model of the plant (with the plant's payload).
+//! Throws an Error (naming the problem file, the line of `robot.file` and the file) when
+//! the problem's robot is given as a file: everything built for the SCARA (every command but
+//! `robotune model`, and the functions below) does not yet take one; issue 13 carries the
+//! pipeline onto any chain.
+void require_scara_robot(const Problem& problem);
+
+//! The SCARA model of the plant (with the plant's payload); require_scara_robot first.
 ScaraModel<double> plant_model(const Problem& problem);
-//! The SCARA model that the nominal controller assumes (controller_model payload).
+//! The SCARA model that the nominal controller assumes (controller_model payload);
+//! require_scara_robot first.
 ScaraModel<double> nominal_model(const Problem& problem);
 
 }  // namespace robotune

@@ -28,6 +28,9 @@ namespace robotune {
 struct UrdfChainSelection {
   std::string base_link;  //!< empty: the root link
   std::string tip_link;   //!< empty: the only leaf
+  //! How messages name where the two names came from (a CLI option, a problem-file key).
+  std::string base_option = "--base";
+  std::string tip_option = "--tip";
 };
 
 //! Reads the URDF file at `path`.
