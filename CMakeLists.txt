@@ -110,6 +110,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/robotune/config.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/robotune)
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/problems
   FILES_MATCHING PATTERN "*.yaml")
+# The robot files, beside the problems: a problem's `robot: file: ../robots/…` resolves there.
+install(DIRECTORY robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/robotune/robots
+  FILES_MATCHING PATTERN "*.urdf" PATTERN "*.yaml")
 install(EXPORT robotuneTargets NAMESPACE robotune::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/robotune)
 configure_package_config_file(cmake/robotuneConfig.cmake.in
