@@ -12,8 +12,12 @@
   ASSUMPTION (Universal Robots publish no UR5 inertia tensors): the centres of mass and the
   inertia tensors about them are the UR5e's, from the same DH page and from Universal
   Robots' ROS 2 description (config/ur5e/physical_parameters.yaml, BSD-3), and the tensor
-  components are taken as expressed in the DH link frames (for the long links the small
-  moment lies along the link's x axis, as in the DH frame).
+  components are taken as expressed in the DH link frames. That is where they are: the ROS
+  description puts each tensor in an inertial frame turned from its ROS link frame by
+  roll = pi/2, 0, 0, pi/2, -pi/2, 0 (links 1-6), and composed with its joint origins each of
+  those frames has the axes of DH frame i (and the long links' small moment lies along the
+  link, the DH x axis). robots/ur5.yaml is the same robot as a DH table; a test checks that
+  both files give the same frames, limits and dynamics.
 
   Frames: URDF link i is DH frame i-1 turned by q_i about its z axis; DH frame i is link i
   placed at Tz(d_i) Tx(a_i) Rx(alpha_i), which becomes joint i+1's origin
