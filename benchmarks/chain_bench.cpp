@@ -70,7 +70,9 @@ struct StateRing {
   }
 };
 
-enum class Algo { kInverseDynamics, kInertiaMatrix, kForwardDynamics };
+//! kForwardDynamics is `forward_dynamics` (robotune's default); kForwardDynamicsAba and
+//! kForwardDynamicsCholesky are its two methods, timed beside it (robotune only).
+enum class Algo { kInverseDynamics, kInertiaMatrix, kForwardDynamics, kForwardDynamicsAba, kForwardDynamicsCholesky };
 
 //! ‖a − b‖∞ / max(1, ‖b‖∞).
 double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
@@ -91,6 +93,14 @@ void run_robotune(benchmark::State& state, const RobotFile& r, Algo a) {
   const ChainDescription d = same_chain(r);
   const SerialChain<double, N> chain(d);
   const StateRing<N> s(d);
+  // The two forward-dynamics methods agree (each is checked against KDL in the tests).
+  if (a == Algo::kForwardDynamicsAba || a == Algo::kForwardDynamicsCholesky) {
+    const Eigen::MatrixXd aba = chain.forward_dynamics_aba(s.q[0], s.qd[0], s.tau[0]);
+    if (rel_diff(aba, chain.forward_dynamics_cholesky(s.q[0], s.qd[0], s.tau[0])) > 1e-9) {
+      state.SkipWithError("robotune's ABA and Cholesky forward dynamics disagree");
+      return;
+    }
+  }
   int k = 0;
   switch (a) {
     case Algo::kInverseDynamics:
@@ -108,6 +118,18 @@ void run_robotune(benchmark::State& state, const RobotFile& r, Algo a) {
     case Algo::kForwardDynamics:
       for (auto _ : state) {
         benchmark::DoNotOptimize(chain.forward_dynamics(s.q[k], s.qd[k], s.tau[k]));
+        k = (k + 1) & (kRing - 1);
+      }
+      break;
+    case Algo::kForwardDynamicsAba:
+      for (auto _ : state) {
+        benchmark::DoNotOptimize(chain.forward_dynamics_aba(s.q[k], s.qd[k], s.tau[k]));
+        k = (k + 1) & (kRing - 1);
+      }
+      break;
+    case Algo::kForwardDynamicsCholesky:
+      for (auto _ : state) {
+        benchmark::DoNotOptimize(chain.forward_dynamics_cholesky(s.q[k], s.qd[k], s.tau[k]));
         k = (k + 1) & (kRing - 1);
       }
       break;
@@ -218,6 +240,12 @@ void register_robot(const RobotFile& r) {
     benchmark::RegisterBenchmark((std::string(name) + "/dart" + robot).c_str(),
                                  [r, algo](benchmark::State& s) { run_dart<N>(s, r, algo); });
   }
+  // The two forward-dynamics methods, each timed (the default above is the faster one).
+  const std::string robot = std::string("/") + r.name;
+  benchmark::RegisterBenchmark(("BM_ChainForwardDynamics/robotune_aba" + robot).c_str(),
+                               [r](benchmark::State& s) { run_robotune<N>(s, r, Algo::kForwardDynamicsAba); });
+  benchmark::RegisterBenchmark(("BM_ChainForwardDynamics/robotune_cholesky" + robot).c_str(),
+                               [r](benchmark::State& s) { run_robotune<N>(s, r, Algo::kForwardDynamicsCholesky); });
 }
 
 //! Registered before main() runs (robotune_bench.cpp's main registers the seed benchmarks).

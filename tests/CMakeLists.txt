@@ -54,7 +54,10 @@ target_link_libraries(test_chain_kdl PRIVATE robotune_kdl_parser)
 
 # ---- Issue 12, the model core (SerialChain, DH loader, regressor, base parameters) ----
 robotune_test(test_serial_chain test_serial_chain.cpp test_serial_chain_identities.cpp
-              test_serial_chain_dh.cpp test_serial_chain_regressor.cpp test_serial_chain_model.cpp)
+              test_serial_chain_dh.cpp test_serial_chain_regressor.cpp test_serial_chain_model.cpp
+              test_serial_chain_aba.cpp)
+# test_serial_chain_aba compares the articulated-body algorithm with KDL's ChainFdSolver_RNE.
+target_link_libraries(test_serial_chain PRIVATE robotune_kdl_parser)
 
 # Issue 17: one test per reliability class, through the CLI.
 robotune_test(test_reliability test_reliability_cli.cpp)

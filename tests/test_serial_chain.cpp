@@ -44,6 +44,9 @@ TEST_F(ScaraAsChainTest, EqualsScaraModelAtRandomStates) {
       EXPECT_LT(rel(chain.nonlinear_terms(q, qd), scara.nonlinear_terms(q, qd)), 1e-12);
       EXPECT_LT(rel(chain.inverse_dynamics(q, qd, qdd), scara.inverse_dynamics(q, qd, qdd)), 1e-12);
       EXPECT_LT(rel(chain.forward_dynamics(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
+      // Both methods; the ABA with the full rotors' coupling terms (spec §4).
+      EXPECT_LT(rel(chain.forward_dynamics_aba(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
+      EXPECT_LT(rel(chain.forward_dynamics_cholesky(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
       // Potential energies differ by a constant (ScaraModel's zero is the base, links 1
       // and 2 at height d0 contribute (ml1 + ml2) g0 d0 in the chain).
       const double dU = chain.potential_energy(q) - scara.potential_energy(q);

@@ -58,6 +58,9 @@ TEST(DhScara, EqualsScaraModelToRoundOff) {
     EXPECT_LT(rel(chain.friction_matrix(), scara.friction_matrix()), 1e-12);
     EXPECT_LT(rel(chain.inverse_dynamics(q, qd, qdd), scara.inverse_dynamics(q, qd, qdd)), 1e-12);
     EXPECT_LT(rel(chain.forward_dynamics(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
+    // Both methods; the ABA with the full rotors' coupling terms (spec §4).
+    EXPECT_LT(rel(chain.forward_dynamics_aba(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
+    EXPECT_LT(rel(chain.forward_dynamics_cholesky(q, qd, qdd), scara.forward_dynamics(q, qd, qdd)), 1e-12);
     const Vector<double, 4> x = scara.forward_kinematics(q);
     EXPECT_LT((chain.tool_pose(q).position - x.head<3>()).norm(), 1e-12);
   }

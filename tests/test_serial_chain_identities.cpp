@@ -167,10 +167,37 @@ TEST_F(RandomChainTest, JetDerivativesMatchFiniteDifferences) {
       EXPECT_NEAR(acc(r).v(i), dacc(r), 1e-6 * std::max(1.0, std::abs(dacc(r))));
     }
   }
+  // Both forward-dynamics methods, derivatives with respect to q, q̇ and τ in turn (the
+  // Coulomb width w = 1e-3 makes ∂/∂q̇ steep near q̇ = 0: |q̇_i| ≥ 0.1 here, so h = 1e-6
+  // stays where tanh is smooth; central-difference error O(h²) plus rounding 1e-16/h).
+  V qv = qd;
+  for (int i = 0; i < kN; ++i) qv(i) += qv(i) < 0 ? -0.1 : 0.1;
+  for (int wrt = 0; wrt < 3; ++wrt) {
+    Vector<Jet, kN> xq = q.cast<Jet>(), xqd = qv.cast<Jet>(), xtau = qdd.cast<Jet>();
+    Vector<Jet, kN>& x = wrt == 0 ? xq : wrt == 1 ? xqd : xtau;
+    for (int i = 0; i < kN; ++i) x(i).v(i) = 1.0;
+    const Vector<Jet, kN> aba = ch.forward_dynamics_aba<Jet>(xq, xqd, xtau);
+    const Vector<Jet, kN> chol = ch.forward_dynamics_cholesky<Jet>(xq, xqd, xtau);
+    for (int i = 0; i < kN; ++i) {
+      V e = V::Zero();
+      e(i) = h;
+      V dq = q, dqd = qv, dtau = qdd, mq = q, mqd = qv, mtau = qdd;
+      (wrt == 0 ? dq : wrt == 1 ? dqd : dtau) += e;
+      (wrt == 0 ? mq : wrt == 1 ? mqd : mtau) -= e;
+      const V fd = (ch.forward_dynamics_cholesky(dq, dqd, dtau) - ch.forward_dynamics_cholesky(mq, mqd, mtau)) / (2 * h);
+      for (int r = 0; r < kN; ++r) {
+        EXPECT_NEAR(aba(r).v(i), fd(r), 1e-6 * std::max(1.0, std::abs(fd(r)))) << "wrt " << wrt << " i " << i;
+        EXPECT_NEAR(chol(r).v(i), fd(r), 1e-6 * std::max(1.0, std::abs(fd(r)))) << "wrt " << wrt << " i " << i;
+        EXPECT_NEAR(aba(r).a, chol(r).a, 1e-9 * std::max(1.0, std::abs(chol(r).a)));
+      }
+    }
+  }
   // A Jet chain (derivatives with respect to the parameters) agrees in value.
   const SerialChain<Jet, kN> jc = ch.cast<Jet>();
   const Vector<Jet, kN> tj = jc.inverse_dynamics<Jet>(q.cast<Jet>(), qd.cast<Jet>(), qdd.cast<Jet>());
   for (int r = 0; r < kN; ++r) EXPECT_NEAR(tj(r).a, tau(r).a, 1e-12 * std::max(1.0, std::abs(tau(r).a)));
+  const Vector<Jet, kN> aj = jc.forward_dynamics_aba<Jet>(q.cast<Jet>(), qd.cast<Jet>(), qdd.cast<Jet>());
+  for (int r = 0; r < kN; ++r) EXPECT_NEAR(aj(r).a, acc(r).a, 1e-9 * std::max(1.0, std::abs(acc(r).a)));
 }
 
 }  // namespace

@@ -112,6 +112,8 @@ void expect_no_allocation_in_a_step() {
   g_counting = true;
   acc += chain.inverse_dynamics(q, qd, qdd);
   acc += chain.forward_dynamics(q, qd, qdd);
+  acc += chain.forward_dynamics_aba(q, qd, qdd);
+  acc += chain.forward_dynamics_cholesky(q, qd, qdd);
   acc += chain.gravity_torque(q);
   acc += chain.inertia_matrix(q) * qd;
   acc += chain.coriolis_matrix(q, qd) * qd;
@@ -136,6 +138,12 @@ TEST(SerialChainAllocation, NoHeapInATimeStepUpToSevenJoints) {
   g_counting = true;
   const Eigen::VectorXd tau = dyn.inverse_dynamics(q, q, q);
   g_counting = false;
+  EXPECT_GT(g_allocations.load(), 0);
+  g_allocations = 0;
+  g_counting = true;
+  const Eigen::VectorXd qdd = dyn.forward_dynamics_aba(q, q, q);
+  g_counting = false;
+  EXPECT_TRUE(qdd.allFinite());
   EXPECT_GT(g_allocations.load(), 0);
   EXPECT_TRUE(tau.allFinite());
 }

@@ -77,6 +77,8 @@ template <typename T>
 using M3 = Eigen::Matrix<T, 3, 3>;
 template <typename T>
 using V6 = Eigen::Matrix<T, 6, 1>;
+template <typename T>
+using M6 = Eigen::Matrix<T, 6, 6>;
 
 //! Spatial inertia in world coordinates, (m, h = m c, I_O).
 template <typename T>
@@ -96,6 +98,17 @@ struct SpatialInertia {
     f.template head<3>() = I * w + h.cross(lin);
     f.template tail<3>() = m * lin - h.cross(w);
     return f;
+  }
+  //! The 6×6 matrix [[I_O, [h]×], [[h]×ᵀ, m 1]] of `operator*`.
+  M6<T> matrix() const {
+    M6<T> M;
+    M.template topLeftCorner<3, 3>() = I;
+    M3<T> H;
+    H << T(0), -h(2), h(1), h(2), T(0), -h(0), -h(1), h(0), T(0);
+    M.template topRightCorner<3, 3>() = H;
+    M.template bottomLeftCorner<3, 3>() = H.transpose();
+    M.template bottomRightCorner<3, 3>() = m * M3<T>::Identity();
+    return M;
   }
   SpatialInertia& operator+=(const SpatialInertia& o) {
     m += o.m;
@@ -592,12 +605,95 @@ class SerialChain {
     return C;
   }
 
-  //! Forward dynamics q̈ = B(q)⁻¹ (τ − n(q, q̇)) by a Cholesky factorization of the CRBA's B.
+  //! Forward dynamics q̈ = B(q)⁻¹ (τ − n(q, q̇)), the motors and friction included.
+  //! It is the articulated-body algorithm (`forward_dynamics_aba`), which measured faster
+  //! than the Cholesky path (`forward_dynamics_cholesky`) in robotune_bench (medians of 5,
+  //! CPU time, 2026-12-15, load average 2.3 on 2 cores): UR5 (N = 6) 859 ns against
+  //! 1351 ns, Panda (N = 7) 998 ns against 1528 ns (BENCHMARKS.md, "Any serial chain").
+  //! Only N = 6 and 7 were timed; for N < 6 the choice is not measured.
   template <typename T>
   TV<T> forward_dynamics(const TV<T>& q, const TV<T>& qd, const TV<T>& tau) const {
+    return forward_dynamics_aba<T>(q, qd, tau);
+  }
+
+  //! Forward dynamics by a Cholesky factorization of the CRBA's B: q̈ = B⁻¹ (τ − n(q, q̇)).
+  template <typename T>
+  TV<T> forward_dynamics_cholesky(const TV<T>& q, const TV<T>& qd, const TV<T>& tau) const {
     const TM<T> B = inertia_matrix(q);
     const TV<T> r = tau - nonlinear_terms(q, qd);
     return Eigen::LLT<TM<T>>(B).solve(r);
+  }
+
+  //! Forward dynamics by the articulated-body algorithm in world coordinates (Featherstone
+  //! 2008, Table 7.1 and §7.3), gravity as a base acceleration −g. With I^A_i, p^A_i the
+  //! articulated inertia and bias force of links i…N−1 and c_i = v_i × S_i q̇_i:
+  //!   U_i = I^A_i S_i + k_r I_m [z_i; 0],   D_i = S_iᵀ I^A_i S_i + k_r² I_m,
+  //!   u_i = τ_i − τ_f,i(q̇_i) − S_iᵀ (p^A_i + I^A_i c_i),
+  //!   I^A_{i−1} += I^A_i + I^m_i − U_i U_iᵀ / D_i,
+  //!   p^A_{i−1} += p^A_i + I^A_i c_i + p^m_i + U_i u_i / D_i,
+  //!   q̈_i = (u_i − U_iᵀ a_{i−1}) / D_i,   a_i = a_{i−1} + S_i q̈_i + c_i.
+  //! Motors: the full rotor i is a body on link i−1 with spatial inertia I^m_i = (0, 0,
+  //! I_m z_i z_iᵀ) (its mass is already in link i−1) that turns with ω_m = ω_{i−1} +
+  //! k_r q̇_i z_i, so joint i drives two bodies: link i through S_i and the rotor through
+  //! k_r [z_i; 0]. This is exact (the rotor is a leaf of the tree): its terms in U_i, D_i
+  //! and its bias p^m_i = [I_m (z_iᵀ ω_m) ω_m × z_i; 0] on link i−1 follow from joint i's
+  //! equation τ_i = S_iᵀ f_i + k_r z_iᵀ n_m; its velocity-product acceleration k_r q̇_i
+  //! ω_{i−1} × z_i is normal to z_i and so adds nothing. An armature-only motor adds
+  //! k_r² I_m to D_i only. Friction enters as the known joint torque −τ_f(q̇).
+  template <typename T>
+  TV<T> forward_dynamics_aba(const TV<T>& q, const TV<T>& qd, const TV<T>& tau) const {
+    using namespace chain_detail;
+    auto frames = Slots<FramePose<T>, N>::make(n_);
+    auto S = Slots<V6<T>, N>::make(n_);
+    auto c = Slots<V6<T>, N>::make(n_);
+    auto U = Slots<V6<T>, N>::make(n_);
+    auto pA = Slots<V6<T>, N>::make(n_);
+    auto IA = Slots<M6<T>, N>::make(n_);
+    link_frames(q, frames.data());
+    TV<T> D(n_), u = tau - friction_torque<T>(qd);
+    V6<T> v = V6<T>::Zero();
+    for (int i = 0; i < n_; ++i) {
+      const Joint& j = joint(i);
+      S[i] = motion_axis(i, frames[i]);
+      const V3<T> w_prev = v.template head<3>();
+      const V6<T> vJ = S[i] * qd(i);
+      v += vJ;
+      c[i] = cross_motion<T>(v, vJ);
+      const SpatialInertia<T> I = world_inertia<T>(i, frames[i]);
+      IA[i] = I.matrix();
+      pA[i] = cross_force<T>(v, I * v);
+      const T Im(j.rotor_inertia), kr(j.gear_ratio);
+      D(i) = kr * kr * Im;
+      U[i].setZero();
+      if (!j.armature_only) {
+        const V3<T> z = world_axis(i, frames[i]);
+        U[i].template head<3>() = (kr * Im) * z;
+        if (i > 0) {
+          const V3<T> wm = w_prev + (kr * qd(i)) * z;
+          IA[i - 1].template topLeftCorner<3, 3>() += Im * z * z.transpose();
+          pA[i - 1].template head<3>() += (Im * z.dot(wm)) * wm.cross(z);
+        }
+      }
+    }
+    for (int i = n_ - 1; i >= 0; --i) {
+      const V6<T> IS = IA[i] * S[i];
+      const V6<T> pc = pA[i] + IA[i] * c[i];
+      U[i] += IS;
+      D(i) += S[i].dot(IS);
+      u(i) -= S[i].dot(pc);
+      if (i > 0) {
+        IA[i - 1] += IA[i] - (U[i] / D(i)) * U[i].transpose();
+        pA[i - 1] += pc + U[i] * (u(i) / D(i));
+      }
+    }
+    TV<T> qdd(n_);
+    V6<T> a = V6<T>::Zero();
+    a.template tail<3>() = -gravity_.template cast<T>();
+    for (int i = 0; i < n_; ++i) {
+      qdd(i) = (u(i) - U[i].dot(a)) / D(i);
+      a += S[i] * qdd(i) + c[i];
+    }
+    return qdd;
   }
 
   //! Kinetic energy T = ½ q̇ᵀ B(q) q̇ [J] (links and rotors).
