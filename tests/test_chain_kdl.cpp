@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -147,8 +148,10 @@ TEST(CliModelRobot, JsonAgreesWithKdl) {
     std::mt19937 rng(7);
     for (int k = 0; k < 3; ++k) {
       const State s = random_state(d, rng);
-      const auto r = testing::run_command(testing::cli() + " model --robot " + kRobots + c.file + " --q " +
-                                          csv(s.q) + " --qd " + csv(s.qd) + " --qdd " + csv(s.qdd));
+      // --rigid-body: motors and friction out, the model KDL computes.
+      const std::string args = " model --robot " + kRobots + c.file + " --q " + csv(s.q) + " --qd " + csv(s.qd) +
+                               " --qdd " + csv(s.qdd);
+      const auto r = testing::run_command(testing::cli() + args + " --rigid-body");
       ASSERT_EQ(r.status, 0) << r.err;
       const nlohmann::json j = nlohmann::json::parse(r.out);
       SCOPED_TRACE(c.name);
@@ -159,17 +162,29 @@ TEST(CliModelRobot, JsonAgreesWithKdl) {
       EXPECT_LT(rel(json_matrix(j["B"]), kdl.inertia_matrix(s.q)), kTol);
       EXPECT_LT(rel(json_vector(j["g"]), kdl.gravity_torque(s.q)), kTol);
       EXPECT_LT(rel(json_matrix(j["C"]) * s.qd, kdl.coriolis_times_qd(s.q, s.qd)), kTol);
-      // The robot files carry no motors; the Puma's <dynamics> friction is on, so τ is
-      // compared to KDL's plus that friction (F q̇ + n − C q̇ − g is the friction torque).
+      EXPECT_LT(rel(json_vector(j["tau"]), kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
+      EXPECT_LT(rel(json_vector(j["n"]), kdl.coriolis_times_qd(s.q, s.qd) + kdl.gravity_torque(s.q)), kTol);
+      EXPECT_EQ(json_matrix(j["F"]).cwiseAbs().maxCoeff(), 0.0);
       // J̇ q̇ against a central difference of KDL's Jacobian along q̇ (error O(h²) ≈ 1e-10).
       const double h = 1e-5;
       const Eigen::MatrixXd dJ = (kdl.jacobian(s.q + h * s.qd) - kdl.jacobian(s.q - h * s.qd)) / (2 * h);
       EXPECT_LT(rel(json_vector(j["Jdot_qd"]), dJ * s.qd), 1e-7);
-      const Eigen::VectorXd friction = json_vector(j["n"]) - json_matrix(j["C"]) * s.qd - json_vector(j["g"]);
-      EXPECT_LT(rel(json_vector(j["tau"]) - friction, kdl.inverse_dynamics(s.q, s.qd, s.qdd)), kTol);
-      // No friction in the UR5 and Panda files: n − C q̇ − g is rounding of three algorithms.
-      if (c.name != "puma560") EXPECT_LT(rel(friction, Eigen::VectorXd::Zero(friction.size())) /
-                                      std::max(1.0, json_vector(j["n"]).cwiseAbs().maxCoeff()), 1e-12);
+      // Without --rigid-body the file's <dynamics damping friction> (the Puma's; none in the
+      // UR5 and Panda files) add F_v q̇ + F_c tanh(q̇ / 1e-3), with the values read from the
+      // URDF text here.
+      const auto full = testing::run_command(testing::cli() + args);
+      ASSERT_EQ(full.status, 0) << full.err;
+      const nlohmann::json jf = nlohmann::json::parse(full.out);
+      const std::string text = testing::read_text(kRobots + c.file);
+      static const std::regex dyn(R"re(<dynamics\s+damping="([^"]+)"\s+friction="([^"]+)")re");
+      Eigen::VectorXd friction = Eigen::VectorXd::Zero(s.q.size());
+      int i = 0;
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), dyn); it != std::sregex_iterator(); ++it, ++i) {
+        ASSERT_LT(i, friction.size());
+        friction(i) = std::stod((*it)[1]) * s.qd(i) + std::stod((*it)[2]) * std::tanh(s.qd(i) / 1e-3);
+      }
+      EXPECT_EQ(i, c.name == "puma560" ? 6 : 0);
+      EXPECT_LT(rel(json_vector(jf["tau"]), kdl.inverse_dynamics(s.q, s.qd, s.qdd) + friction), kTol);
     }
   }
 }

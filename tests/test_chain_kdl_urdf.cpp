@@ -215,6 +215,12 @@ struct BadCase {
   UrdfChainSelection sel;
 };
 
+TEST(UrdfLoaderErrors, NumbersInCommentsAreNotChecked) {
+  std::string xml = test::user_arm_urdf();
+  xml.insert(xml.find("<link name=\"carriage\">"), "<!-- <mass value=\"abc\"/> <axis xyz=\"1\"/> -->\n");
+  EXPECT_NO_THROW(parse_urdf(xml, "commented.urdf"));
+}
+
 TEST(UrdfLoaderErrors, EachBadFileFailsClearly) {
   const std::vector<BadCase> cases = {
       {"negative mass", edited("<mass value=\"1.7\"/>", "<mass value=\"-1.7\"/>"),
@@ -242,6 +248,15 @@ TEST(UrdfLoaderErrors, EachBadFileFailsClearly) {
        "", "", "below 'world' has 2 leaves, so the tip link must be given (--tip): camera, gripper", {}},
       {"no moving joint", test::user_arm_urdf(), "", "", "no moving joint between base link 'world'",
        {"world", "pedestal"}},
+      // urdfdom reads these as zero without a word (found by a review): checked in the text.
+      {"mass not a number", edited("<mass value=\"1.7\"/>", "<mass value=\"abc\"/>"), "",
+       "<mass value=\"abc\"/>", "<mass value=\"abc\">: must be one finite number", {}},
+      {"inertia NaN", edited("ixx=\"0.006\"", "ixx=\"nan\""), "", "ixx=\"nan\"",
+       "<inertia ixx=\"nan\">: must be one finite number", {}},
+      {"axis of two numbers", edited("<axis xyz=\"0.6 0 0.8\"/>", "<axis xyz=\"0.6 0\"/>"), "",
+       "<axis xyz=\"0.6 0\"/>", "<axis xyz=\"0.6 0\">: must be 3 finite numbers", {}},
+      {"limit beyond double", edited("lower=\"-0.1\"", "lower=\"-1e400\""), "", "lower=\"-1e400\"",
+       "<limit lower=\"-1e400\">: must be one finite number", {}},
       {"broken XML", edited("</robot>", "</robo>"), "", "", "not a valid URDF", {}},
       {"missing child", edited("<child link=\"carriage\"/>", ""), "", "<joint name=\"slide\"",
        "not a valid URDF", {}},

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <random>
 
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -204,13 +207,25 @@ TEST(CliModelProblemRobotFile, SeedUrdfWithDrivesIsScaraModel) {
       EXPECT_LT(rel(json_vector(j["tau"]), scara.inverse_dynamics(q, qd, qdd)), 1e-12);
     }
   }
-  // Without the drives the same URDF has no motors: B33 is ml3 + payload = 15 kg instead of
-  // ml3 + payload + kr3² Im3 = 40 kg (spec §4), so the drives are what makes it the seed.
-  const std::string bare = testing::write_temp("bare_urdf_problem.yaml",
-                                               "robot:\n  file: " + kSource + "/robots/scara_seed.urdf\n");
-  const auto r = run_command(cli() + " model --problem " + bare + " --q 0,0,0.5,0");
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["B"][2][2].get<double>(), 15.0);
+  // Without the drives the same URDF has no motors: B33 is ml3 + ml4 + payload = 15 kg
+  // instead of ml3 + ml4 + payload + kr3² Im3 = 40 kg (spec §4), so the drives are what makes
+  // it the seed. A robot file carries no payload unless the problem writes plant.payload (the
+  // seed's 5 kg is not a default for other robots): then B33 = ml3 + ml4 = 10 kg.
+  const std::string robot = "robot:\n  file: " + kSource + "/robots/scara_seed.urdf\n";
+  for (const auto& [text, payload] : std::vector<std::pair<std::string, double>>{
+           {robot, 0.0}, {robot + "plant:\n  payload: 5.0\n", 5.0}}) {
+    const std::string bare = testing::write_temp("bare_urdf_problem.yaml", text);
+    const auto r = run_command(cli() + " model --problem " + bare + " --q 0,0,0.5,0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_DOUBLE_EQ(j["payload"].get<double>(), payload);
+    EXPECT_DOUBLE_EQ(j["B"][2][2].get<double>(), 10.0 + payload);
+  }
+  // --rigid-body drops the problem's drives too.
+  const auto rb = run_command(cli() + " model --problem " + kUrdfProblem + " --q 0,0,0.5,0 --rigid-body");
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(rb.out)["B"][2][2].get<double>(), 15.0);
+  EXPECT_EQ(run_command(cli() + " model --q 0,0,0.5,0 --rigid-body").status, 2);  // the seed SCARA
 }
 
 TEST(CliModelProblemRobotFile, DhTableWithDrivesAndTheModelOptionRefused) {

@@ -6,6 +6,7 @@
 #include "cmd_model_robot.hpp"
 #include "common.hpp"
 #include "robotune/error.hpp"
+#include "robotune/robot/motor_overrides.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/model/scara_inverse_kinematics.hpp"
 #include "robotune/problem/load_problem.hpp"
@@ -30,8 +31,13 @@ void run_model(const ModelOptions& o) {
       throw Error("--model " + o.model + ": a model file describes the SCARA; the robot of " + problem.source +
                   " is the file " + problem.robot.file->path);
     const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
-    return print_chain_model(problem.robot.file->chain, problem.robot.file->path, o.q, o.qd, o.qdd, payload);
+    ChainDescription chain = problem.robot.file->chain;
+    if (o.robot.rigid_body) strip_motors_and_friction(chain);
+    return print_chain_model(chain, problem.robot.file->path, o.q, o.qd, o.qdd, payload);
   }
+  if (o.robot.rigid_body)
+    throw Error("--rigid-body applies to a robot file (--robot, or a problem with robot.file); the SCARA of " +
+                problem.source + " is its closed-form model");
   const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
   if (!o.model.empty() && o.payload >= 0.0)
     throw Error("--payload and --model exclude each other (a model file has its own payload)");

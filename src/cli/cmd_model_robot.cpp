@@ -11,6 +11,7 @@
 #include "robotune/error.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
+#include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
 
 namespace robotune::cli {
@@ -60,11 +61,16 @@ void add_robot_model_options(CLI::App* sub, RobotModelOptions& o) {
     if (CLI::Option* opt = sub->get_option_no_throw(other)) robot->excludes(opt);
   sub->add_option("--base", o.base, "with --robot FILE.urdf: the chain's base link (default: the root)");
   sub->add_option("--tip", o.tip, "with --robot FILE.urdf: the chain's tip link (default: the only leaf)");
+  sub->add_flag("--rigid-body", o.rigid_body,
+                "for a robot file: leave out motors and friction (the rigid-body model that\n"
+                "KDL and DART compute); the problem's or file's drives are ignored");
 }
 
 void run_model_robot(const RobotModelOptions& o, const std::string& q_text, const std::string& qd_text,
                      const std::string& qdd_text, double payload) {
-  print_chain_model(load_robot(o), o.robot, q_text, qd_text, qdd_text, payload);
+  ChainDescription d = load_robot(o);
+  if (o.rigid_body) strip_motors_and_friction(d);
+  print_chain_model(d, o.robot, q_text, qd_text, qdd_text, payload);
 }
 
 void print_chain_model(const ChainDescription& d, const std::string& robot, const std::string& q_text,

@@ -11,9 +11,10 @@ namespace robotune::cli {
 
 struct RobotModelOptions {
   std::string robot, base, tip;  //!< --robot FILE, --base LINK, --tip LINK
+  bool rigid_body = false;       //!< --rigid-body: motors and friction left out
 };
 
-//! Adds --robot, --base and --tip to the `model` subcommand.
+//! Adds --robot, --base, --tip and --rigid-body to the `model` subcommand.
 void add_robot_model_options(CLI::App* sub, RobotModelOptions& o);
 
 //! Evaluates the chain of `o.robot` at (q, q̇, q̈) given as comma-separated lists (q̇, q̈

@@ -562,7 +562,9 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   else
     read_robot(root.child("robot"), p.robot);
   p.content_hash = content_hash_of(texts);
-  p.plant_payload = read_payload(root, "plant", p.plant_payload);
+  // The seed's 5 kg belongs to the seed's scenario: a robot file carries no payload unless
+  // the problem (or one it extends) writes plant.payload.
+  p.plant_payload = read_payload(root, "plant", p.robot.file ? 0.0 : p.plant_payload);
   p.controller_model_payload = read_payload(root, "controller_model", p.controller_model_payload);
   if (root.has("trajectory")) read_trajectory(root.child("trajectory"), p.trajectory);
   if (root.has("clik")) read_clik(root.child("clik"), p.clik);

@@ -10,6 +10,7 @@
 
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
+#include "robotune/io/input_file.hpp"
 #include "robotune/model/rigid_body_inertia.hpp"
 
 namespace robotune {
@@ -176,11 +177,7 @@ ChainDescription parse_dh(const std::string& text, const std::string& file) {
 }
 
 ChainDescription load_dh_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open the DH file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_dh(s.str(), path);
+  return parse_dh(read_input_file(path, "DH file"), path);
 }
 
 }  // namespace robotune

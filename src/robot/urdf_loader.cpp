@@ -3,6 +3,8 @@
 #include "robotune/robot/urdf_loader.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -15,6 +17,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "robotune/error.hpp"
+#include "robotune/io/input_file.hpp"
 #include "robotune/model/rigid_body_inertia.hpp"
 
 namespace robotune {
@@ -288,6 +291,79 @@ ChainDescription build_chain(const urdf::ModelInterface& model, const Context& c
   return chain;
 }
 
+//! urdfdom replaces an unreadable number in some attributes (an inertial's mass or
+//! tensor) by zero without a word, which would load another robot. Every number the
+//! chain is built from is therefore checked in the text first: each attribute below must be
+//! whitespace-separated finite numbers, as many as URDF defines. Comments are skipped.
+void check_numeric_attributes(const std::string& xml, const std::string& source) {
+  struct Spec {
+    const char* tag;
+    const char* attribute;
+    int count;
+  };
+  static const Spec specs[] = {
+      {"mass", "value", 1},  {"inertia", "ixx", 1},   {"inertia", "ixy", 1},  {"inertia", "ixz", 1},
+      {"inertia", "iyy", 1}, {"inertia", "iyz", 1},   {"inertia", "izz", 1},  {"origin", "xyz", 3},
+      {"origin", "rpy", 3},  {"axis", "xyz", 3},      {"limit", "lower", 1},  {"limit", "upper", 1},
+      {"limit", "effort", 1}, {"limit", "velocity", 1}, {"dynamics", "damping", 1},
+      {"dynamics", "friction", 1}};
+  std::string text = xml;  // comments blanked, newlines kept for the line numbers
+  for (std::size_t a = text.find("<!--"); a != std::string::npos; a = text.find("<!--", a)) {
+    const std::size_t b = text.find("-->", a + 4);
+    const std::size_t end = b == std::string::npos ? text.size() : b + 3;
+    for (std::size_t k = a; k < end; ++k)
+      if (text[k] != '\n') text[k] = ' ';
+    a = end;
+  }
+  auto is_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-' || c == '.'; };
+  for (std::size_t pos = text.find('<'); pos != std::string::npos; pos = text.find('<', pos + 1)) {
+    std::size_t k = pos + 1;
+    while (k < text.size() && is_name(text[k])) ++k;
+    const std::string tag = text.substr(pos + 1, k - pos - 1);
+    const std::size_t close = text.find('>', k);
+    if (close == std::string::npos) return;  // urdfdom reports the unterminated element
+    bool wanted = false;
+    for (const Spec& sp : specs) wanted |= tag == sp.tag;
+    if (!wanted) continue;
+    while (k < close) {
+      while (k < close && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      const std::size_t name_start = k;
+      while (k < close && is_name(text[k])) ++k;
+      const std::string name = text.substr(name_start, k - name_start);
+      while (k < close && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      if (name.empty() || k >= close || text[k] != '=') break;  // not an attribute: urdfdom's to judge
+      ++k;
+      while (k < close && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      if (k >= close || (text[k] != '"' && text[k] != '\'')) break;
+      const char quote = text[k++];
+      const std::size_t value_end = text.find(quote, k);
+      if (value_end == std::string::npos || value_end > close) break;
+      const std::string value = text.substr(k, value_end - k);
+      k = value_end + 1;
+      const Spec* spec = nullptr;
+      for (const Spec& sp : specs)
+        if (tag == sp.tag && name == sp.attribute) spec = &sp;
+      if (!spec) continue;
+      std::istringstream tokens(value);
+      std::string token;
+      int n = 0;
+      bool ok = true;
+      while (tokens >> token) {
+        char* end = nullptr;
+        const double v = std::strtod(token.c_str(), &end);
+        ok &= end == token.c_str() + token.size() && std::isfinite(v);
+        ++n;
+      }
+      if (!ok || n != spec->count) {
+        const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+        throw Error(source + ":" + std::to_string(line) + ": <" + tag + " " + name + "=\"" + value + "\">: " +
+                    (spec->count == 1 ? std::string("must be one finite number")
+                                      : "must be " + std::to_string(spec->count) + " finite numbers"));
+      }
+    }
+  }
+}
+
 std::mutex& console_mutex() {
   static std::mutex m;
   return m;
@@ -298,6 +374,7 @@ std::mutex& console_mutex() {
 ChainDescription parse_urdf(const std::string& xml, const std::string& source,
                             const UrdfChainSelection& selection) {
   const Context ctx(xml, source);
+  check_numeric_attributes(xml, source);
   urdf::ModelInterfaceSharedPtr model;
   CollectingHandler handler;
   {
@@ -348,11 +425,7 @@ ChainDescription parse_urdf(const std::string& xml, const std::string& source,
 }
 
 ChainDescription load_urdf(const std::string& path, const UrdfChainSelection& selection) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_urdf(text.str(), path, selection);
+  return parse_urdf(read_input_file(path, "URDF file"), path, selection);
 }
 
 bool is_urdf_path(const std::string& path) {
@@ -362,6 +435,7 @@ bool is_urdf_path(const std::string& path) {
   };
   if (ends_with(".urdf")) return true;
   if (ends_with(".yaml") || ends_with(".yml")) return false;
+  check_input_file(path, "robot file", kMaxYamlFileBytes);  // not a FIFO, folder or device
   std::ifstream in(path);
   std::string head(512, '\0');
   in.read(&head[0], static_cast<std::streamsize>(head.size()));
