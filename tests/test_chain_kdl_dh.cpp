@@ -22,6 +22,7 @@
 #include "robotune/robot/urdf_loader.hpp"
 #include "support/kdl_compare.hpp"
 #include "support/kdl_dh.hpp"
+#include "support/json_eigen.hpp"
 #include "support/run_command.hpp"
 
 namespace robotune {
@@ -156,23 +157,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 // ---- robotune model --robot FILE.yaml against KDL built from the table ----
 
-Eigen::MatrixXd json_matrix(const nlohmann::json& j) {
-  Eigen::MatrixXd m(static_cast<int>(j.size()), static_cast<int>(j[0].size()));
-  for (int r = 0; r < m.rows(); ++r)
-    for (int c = 0; c < m.cols(); ++c) m(r, c) = j[r][c].get<double>();
-  return m;
-}
-Eigen::VectorXd json_vector(const nlohmann::json& j) {
-  Eigen::VectorXd v(static_cast<int>(j.size()));
-  for (int i = 0; i < v.size(); ++i) v(i) = j[i].get<double>();
-  return v;
-}
-std::string csv(const Eigen::VectorXd& v) {
-  std::ostringstream s;
-  s.precision(17);
-  for (int i = 0; i < v.size(); ++i) s << (i ? "," : "") << v(i);
-  return s.str();
-}
+using testing_json::csv;
+using testing_json::json_matrix;
+using testing_json::json_vector;
 
 TEST(CliModelDhRobot, JsonAgreesWithKdlBuiltFromTheTable) {
   // The UR5 and Panda tables have no motors or friction, so the whole JSON is KDL's.

@@ -13,6 +13,7 @@
 
 #include "robotune/model/scara.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "support/json_eigen.hpp"
 #include "support/run_command.hpp"
 #include "support/text_edit.hpp"
 
@@ -163,17 +164,8 @@ TEST(CliIk, SolutionsInsideTheLimitsOrTheLimitThatExcludes) {
 const std::string kSource = ROBOTUNE_SOURCE_DIR;
 const std::string kUrdfProblem = kSource + "/problems/scara_seed_urdf.yaml";
 
-Eigen::MatrixXd json_matrix(const nlohmann::json& j) {
-  Eigen::MatrixXd m(static_cast<int>(j.size()), static_cast<int>(j[0].size()));
-  for (int r = 0; r < m.rows(); ++r)
-    for (int c = 0; c < m.cols(); ++c) m(r, c) = j[r][c].get<double>();
-  return m;
-}
-Eigen::VectorXd json_vector(const nlohmann::json& j) {
-  Eigen::VectorXd v(static_cast<int>(j.size()));
-  for (int i = 0; i < v.size(); ++i) v(i) = j[i].get<double>();
-  return v;
-}
+using testing_json::json_matrix;
+using testing_json::json_vector;
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
