@@ -19,6 +19,7 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/identification/data_log.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/dh_loader.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/urdf_loader.cpp
+  ${PROJECT_SOURCE_DIR}/src/robot/urdf_motor_overrides.cpp
   ${SEED_CPP})
 target_include_directories(robotune_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(robotune_fuzz_io PUBLIC Eigen3::Eigen yaml-cpp urdfdom::urdfdom_model)
