@@ -43,6 +43,9 @@ struct Metrics {
   Vector<Scalar, N> chattering = Vector<Scalar, N>::Zero();
   //! max_k |u_i| of the controller's command before saturation (the tuning constraint).
   Vector<Scalar, N> peak_command = Vector<Scalar, N>::Zero();
+  //! A chain's tool against its desired pose (operational paths): max_k |p_d − p| [m] and
+  //! max_k angle(R_dᵀ R) [rad]. Reported, not part of the cost.
+  double max_position_error = 0.0, max_orientation_error = 0.0;
   Scalar saturation_time = Scalar(0);
   Scalar cost = Scalar(0);
   //! The cost's three terms: tracking, effort (before λ) and chattering (before μ).

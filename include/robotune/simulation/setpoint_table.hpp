@@ -13,6 +13,7 @@
 #include "robotune/clik/ik_setpoints.hpp"
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
+#include "robotune/model/frame_pose.hpp"
 #include "robotune/model/model.hpp"
 
 namespace robotune {
@@ -32,6 +33,8 @@ struct SetpointTable {
   std::vector<SetpointSubstep<N>> substeps;
   std::vector<JointSetpoint<N>> nodes;          //!< setpoint at each node
   std::vector<Vector<double, N>> task_nodes;    //!< x_d at each node (operational paths)
+  //! A chain's desired tool pose at each node (operational paths of a chain; empty otherwise).
+  std::vector<FramePose<double>> task_poses;
 };
 
 //! Setpoints from the second-order CLIK integrated at the simulation step.

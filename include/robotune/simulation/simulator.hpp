@@ -14,14 +14,33 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "robotune/io/interrupt.hpp"
+#include "robotune/model/frame_pose.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/simulation/metrics.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
 
 namespace robotune {
+
+namespace simulation_detail {
+//! Whether a plant has the SCARA's operational coordinates `forward_kinematics(q)` (one per
+//! joint: x y z φ); a serial chain has only its tool pose.
+template <class Plant, class = void>
+struct has_forward_kinematics : std::false_type {};
+template <class Plant>
+struct has_forward_kinematics<Plant, std::void_t<decltype(std::declval<const Plant&>().forward_kinematics(
+                                         std::declval<Vector<double, Plant::kDof>>()))>> : std::true_type {};
+
+//! |p_d − p| [m] and the angle of R_dᵀ R [rad] of a tool pose against its desired pose.
+inline std::pair<double, double> pose_error(const FramePose<double>& desired, const FramePose<double>& actual) {
+  const double c = 0.5 * ((desired.rotation.transpose() * actual.rotation).trace() - 1.0);
+  return {(desired.position - actual.position).norm(), std::acos(std::max(-1.0, std::min(1.0, c)))};
+}
+}  // namespace simulation_detail
 
 //! kInterrupted: a stop request (SIGINT, SIGTERM; robotune/io/interrupt.hpp) ended the run.
 enum class SimulationStatus { kOk, kDiverged, kJointLimit, kInterrupted };
@@ -90,9 +109,11 @@ class RunRecorder {
   }
 
   //! Records node k with the applied torque τ and the unsaturated command u; false when
-  //! the run must stop.
+  //! the run must stop. x_d: the SCARA's operational setpoint [x y z φ]; pose_d: a chain's
+  //! desired tool pose (nullptr: none, the joint-space path of a chain).
   bool record(int k, const V& q, const V& qd, const JointSetpoint<N>& sp,
-              const Vector<double, N>& x_d, const V& tau, const V& u) {
+              const Vector<double, N>& x_d, const V& tau, const V& u,
+              const FramePose<double>* pose_d = nullptr) {
     using std::abs;
     const double t = k * h_;
     const auto& lim = plant_.joint_limits();
@@ -127,14 +148,24 @@ class RunRecorder {
     r_.steps = k;
     const V e = sp.q.template cast<Scalar>() - q;
     const V ed = sp.qd.template cast<Scalar>() - qd;
-    const Vector<Scalar, N> x = plant_.forward_kinematics(q);
+    Vector<Scalar, N> x = Vector<Scalar, N>::Zero();
+    Metrics<Scalar, N>& m = r_.metrics;
+    if constexpr (simulation_detail::has_forward_kinematics<Plant>::value) {
+      x = plant_.forward_kinematics(q);
+      for (int i = 0; i < N; ++i) {
+        const Scalar xe = abs(Scalar(x_d(i)) - x(i));
+        if (xe > m.max_abs_op_error(i)) m.max_abs_op_error(i) = xe;
+      }
+    } else if (pose_d != nullptr) {
+      const Vector<double, N> qv = q.unaryExpr([](const Scalar& v) { return value_of(v); });
+      const auto [ep, eo] = simulation_detail::pose_error(*pose_d, plant_.template tool_pose<double>(qv));
+      m.max_position_error = std::max(m.max_position_error, ep);
+      m.max_orientation_error = std::max(m.max_orientation_error, eo);
+    }
     const double w = (k == 0 || k == steps_) ? 0.5 * h_ : h_;
     bool saturated = false;
-    Metrics<Scalar, N>& m = r_.metrics;
     for (int i = 0; i < N; ++i) {
       if (abs(e(i)) > m.max_abs_joint_error(i)) m.max_abs_joint_error(i) = abs(e(i));
-      const Scalar xe = abs(Scalar(x_d(i)) - x(i));
-      if (xe > m.max_abs_op_error(i)) m.max_abs_op_error(i) = xe;
       if (abs(tau(i)) > m.peak_torque(i)) m.peak_torque(i) = abs(tau(i));
       if (abs(u(i)) > m.peak_command(i)) m.peak_command(i) = abs(u(i));
       sum_e2_(i) += w * e(i) * e(i);
@@ -270,8 +301,13 @@ SimulationResult<Scalar, Plant::kDof> simulate_rk4(
   };
   auto applied = [&](const V& u) { return settings.saturate ? saturate<Scalar, N>(u, lim) : u; };
   auto task_node = [&](int k) -> Vector<double, N> {
-    return table.task_nodes.empty() ? plant.forward_kinematics(table.nodes[k].q)
-                                    : table.task_nodes[k];
+    if (!table.task_nodes.empty()) return table.task_nodes[k];
+    if constexpr (simulation_detail::has_forward_kinematics<Plant>::value)
+      return plant.forward_kinematics(table.nodes[k].q);
+    return Vector<double, N>::Zero();
+  };
+  auto task_pose = [&](int k) -> const FramePose<double>* {
+    return table.task_poses.empty() ? nullptr : &table.task_poses[static_cast<std::size_t>(k)];
   };
 
   V q = q0, qd = qd0;
@@ -280,7 +316,8 @@ SimulationResult<Scalar, Plant::kDof> simulate_rk4(
   const bool sampled = settings.sample_stride > 0;
   V u_node = command(table.nodes[0], q, qd, nq, nqd);
   V tau_node = applied(u_node);  // also the held torque of a sampled controller
-  if (!recorder.record(0, q, qd, table.nodes[0], task_node(0), tau_node, u_node)) return result;
+  if (!recorder.record(0, q, qd, table.nodes[0], task_node(0), tau_node, u_node, task_pose(0)))
+    return result;
   static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};
   for (std::size_t j = 0; j < table.substeps.size(); ++j) {
     const SetpointSubstep<N>& sub = table.substeps[j];
@@ -305,7 +342,7 @@ SimulationResult<Scalar, Plant::kDof> simulate_rk4(
       u_node = command(sp, q, qd, nq, nqd);
       tau_node = applied(u_node);
     }
-    if (!recorder.record(k, q, qd, sp, task_node(k), tau_node, u_node)) break;
+    if (!recorder.record(k, q, qd, sp, task_node(k), tau_node, u_node, task_pose(k))) break;
   }
   recorder.finish();
   return result;
