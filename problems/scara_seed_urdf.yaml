@@ -7,7 +7,7 @@
 # prints pose, J, Jdot_qd, B, C, g, F, n and tau of this chain with the 5 kg payload on the
 # tool frame; its B, C, g, F and tau are the seed's ScaraModel's (test
 # CliModelProblemRobotFile.SeedUrdfWithDrivesIsScaraModel). The other commands do not yet
-# take a robot file (issue 13): they exit 2 and say so.
+# take a robot file yet: `run` needs waypoints (see problems/ur5_pick_place.yaml).
 name: scara_seed_urdf
 
 robot:

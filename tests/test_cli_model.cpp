@@ -239,7 +239,7 @@ TEST(CliModelProblemRobotFile, DhTableWithDrivesAndTheModelOptionRefused) {
 TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
   // 14: the line of `robot.file` in problems/scara_seed_urdf.yaml.
   const std::string where = kUrdfProblem + ":14: robot.file";
-  for (const std::string cmd : {"run", "plan", "clik", "simulate", "identify", "tune", "report", "bench"}) {
+  for (const std::string cmd : {"plan", "clik", "simulate", "identify", "tune", "report", "bench"}) {
     SCOPED_TRACE(cmd);
     const std::string out = ::testing::TempDir() + "robot_file_refused_" + cmd;
     std::string line = cli() + " " + cmd + " --out " + out;
@@ -254,7 +254,7 @@ TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
     }
     const auto r = run_command(line + " --json");
     EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_NE(r.err.find("commands other than `model` do not yet take a robot file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("this command does not take a robot file yet"), std::string::npos) << r.err;
     if (cmd != "bench") EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_FALSE(std::filesystem::exists(out + "/.robotune-" + cmd + ".files")) << "outputs written";

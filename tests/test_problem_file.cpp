@@ -201,7 +201,7 @@ TEST(ProblemRobotFile, LoadsTheShippedExampleWithItsDrives) {
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("scara_seed_urdf.yaml:14: robot.file"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("commands other than `model` do not yet take a robot file"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("this command does not take a robot file yet"), std::string::npos) << msg;
   }
   EXPECT_THROW(nominal_model(p), Error);
   EXPECT_THROW(require_scara_robot(p), Error);

@@ -33,7 +33,11 @@ std::string default_problems_dir(const std::string& given) {
 
 int run_bench_command(const BenchOptions& o) {
   BenchSettings settings;
-  settings.problems = bench_suite(default_problems_dir(o.problems));
+  std::vector<std::string> skipped;
+  settings.problems = bench_suite(default_problems_dir(o.problems), &skipped);
+  for (const std::string& s : skipped)
+    std::cerr << "robotune bench: " << s << " skipped: its robot is a file, and the benchmark tunes the SCARA's "
+                 "problems only so far (`robotune run --problem " << s << "` tunes it)\n";
   settings.optimizers =
       o.optimizers.empty() ? optimizer_names() : split_option_list("--optimizers", o.optimizers);
   for (const std::string& name : settings.optimizers) make_optimizer(name);  // validate first

@@ -13,6 +13,7 @@
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/io/output_folder.hpp"
+#include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/problem/settings.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
 #include "robotune/trajectory/plan.hpp"
@@ -31,10 +32,76 @@ struct RunOptions {
   bool json = false;
 };
 
+nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
+  nlohmann::json j;
+  j["problem"] = s.problem;
+  j["robot"] = {{"file", s.robot}, {"dof", s.dof}, {"task", s.task}, {"space", s.space}};
+  j["plan"]["arrival_time"] = s.arrival_time;
+  j["plan"]["closest_approach"] = s.closest_approach;
+  if (s.has_clik)
+    j["clik"] = {{"max_position_error", s.clik_max_position_error},
+                 {"max_orientation_error", s.clik_max_orientation_error},
+                 {"min_joint_limit_margin", s.min_joint_limit_margin},
+                 {"min_joint_limit_margin_without_null_space", s.min_joint_limit_margin_without_null_space},
+                 {"redundancy", s.redundancy},
+                 {"null_space", s.null_space},
+                 {"joint_limits_violated", s.limits_violated},
+                 {"damped_steps", s.damped_steps}};
+  for (const ChainCaseSummary& c : s.cases)
+    j["simulate"][c.name] = {{"status", c.status},
+                             {"message", c.message},
+                             {"max_abs_joint_error", c.max_abs_joint_error},
+                             {"peak_torque", c.peak_torque},
+                             {"cost", c.cost},
+                             {"max_position_error", c.max_position_error},
+                             {"max_orientation_error", c.max_orientation_error}};
+  j["identify"] = {{"samples", s.id_samples},
+                   {"base_parameters", s.id_base_parameters},
+                   {"max_relative_error", s.id_max_relative_error},
+                   {"poorly_excited", s.id_poorly_excited},
+                   {"validation_rms_torque", s.id_validation_rms_torque},
+                   {"condition_number", s.id_condition_number}};
+  for (const ChainClosedLoop& c : s.closed_loop)
+    j["identify"]["closed_loop"][c.controller] = {
+        {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
+  if (s.tuned) {
+    j["tune"] = {{"controller", s.tune_controller}, {"optimizer", s.tune_optimizer},
+                 {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
+                 {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
+                 {"wall_time_s", s.tune_wall_time_s}};
+    for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
+  }
+  return j;
+}
+
+// The main job on a robot file: the library's run_chain_pipeline, its files in --out.
+int run_chain(const RunOptions& o, const Problem& problem) {
+  OutputFolder out(o.out, "run");  // writable and locked before the work; all or nothing
+  const bool progress = stderr_is_terminal() && !o.json;
+  ChainPipelineIo io;
+  io.stage = [&](const std::string& name) { return out.stage(name); };
+  io.progress = [&](const std::string& what) {
+    if (progress) std::cerr << "robotune run: " << what << "..." << std::endl;
+  };
+  const ChainPipelineSummary s = run_chain_pipeline(problem, io);
+  out.commit();
+  if (o.json) {
+    nlohmann::json j = chain_summary_json(s);
+    j["wall_time_s"] = s.wall_time_s;
+    j["out"] = o.out;
+    print_json(j);
+    return kExitOk;
+  }
+  std::cout << "robotune run on " << problem.source << " (outputs in " << o.out << "/)\n"
+            << s.brief_report() << "done in " << std::setprecision(4) << s.wall_time_s << " s\n";
+  return kExitOk;
+}
+
 int run_pipeline(const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const Problem problem = load_problem_option(o.problem);
+  const Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file) return run_chain(o, problem);
   OutputFolder out(o.out, "run");  // writable and locked before the work; all or nothing
   const bool progress = stderr_is_terminal() && !o.json;
   auto step = [&](const std::string& what) {

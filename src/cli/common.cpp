@@ -11,9 +11,9 @@
 
 namespace robotune::cli {
 
-Problem load_problem_option(const std::string& path) {
+Problem load_problem_option(const std::string& path, bool accepts_robot_file) {
   Problem p = path.empty() ? seed_problem() : load_problem(path);
-  require_scara_robot(p);  // a robot file: `robotune model` only, so far (issue 13)
+  if (!accepts_robot_file) require_scara_robot(p);  // commands not yet carried onto chains
   return p;
 }
 

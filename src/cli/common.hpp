@@ -22,7 +22,9 @@ enum ExitStatus : int {
 //! The problem named by --problem, or the embedded seed problem when it is empty; an
 //! Error (exit 2) when its robot is a file (`robot.file`), which only `robotune model`
 //! takes so far (cmd_model.cpp reads the problem itself).
-Problem load_problem_option(const std::string& path);
+// accepts_robot_file: the command runs on a robot file (robot.file); otherwise such a problem is
+// refused with require_scara_robot's message.
+Problem load_problem_option(const std::string& path, bool accepts_robot_file = false);
 
 //! Splits a comma-separated option value; an empty item ("a,,b", "a,", ",") is an error
 //! naming the option.

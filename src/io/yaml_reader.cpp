@@ -504,6 +504,21 @@ Vector<double, 4> YamlReader::vec4_or(const std::string& key,
   return Vector<double, 4>(v[0], v[1], v[2], v[3]);
 }
 
+Eigen::VectorXd YamlReader::vector_or(const std::string& key, int n, double fallback,
+                                      const std::string& what) const {
+  if (!has(key)) return Eigen::VectorXd::Constant(n, fallback);
+  const YAML::Node& node = node_;
+  if (node[key].IsScalar()) return Eigen::VectorXd::Constant(n, number(key));
+  if (node[key].IsSequence() && static_cast<int>(node[key].size()) != n) {
+    std::ostringstream s;
+    s << location(node[key]) << ": " << key_path(key) << ": " << node[key].size() << " values given; "
+      << what << " has " << n << " (one value per joint, or one number for all)";
+    throw Error(s.str());
+  }
+  const std::vector<double> v = numbers(key, static_cast<std::size_t>(n));
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+}
+
 void YamlReader::require_min(const std::string& key, double value, double lo,
                              bool strict) const {
   if (strict ? value > lo : value >= lo) return;

@@ -78,6 +78,10 @@ class YamlReader {
   //! A 4-vector, written as one number (all components) or a list of 4.
   Vector<double, 4> vec4_or(const std::string& key, const Vector<double, 4>& fallback) const;
 
+  //! n values, written as one number (all of them) or a list of n; a list of another length
+  //! is an error naming the count given, n and `what` n counts (e.g. "joints of ur5.yaml").
+  Eigen::VectorXd vector_or(const std::string& key, int n, double fallback, const std::string& what) const;
+
   //! Fails with "file:line:col: path.key = value: what".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   //! Requires lo ≤ value (lower) or value ≤ hi.

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "robotune/error.hpp"
 #include "robotune/io/input_file.hpp"
 #include "robotune/robot/dh_loader.hpp"
@@ -12,6 +14,8 @@
 #include "robotune/simulation/dopri5.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/step_count.hpp"
+#include "robotune/trajectory/rotation.hpp"
+#include "robotune/tuning/chain_gain_space.hpp"
 #include "robotune/tuning/gain_space.hpp"
 
 namespace robotune {
@@ -22,6 +26,48 @@ std::string_view seed_problem_text();  // generated from problems/scara_seed.yam
 namespace {
 
 const std::vector<std::string> kRobotTypes{"scara"};
+
+// The chain a problem's robot file gives, while its sections are read: per-joint keys are
+// sized by it (nullptr: the SCARA, whose sections keep their Vec4 fields).
+struct ChainContext {
+  int n = 0;
+  std::string what;  // "robot.file ur5.yaml (6 joints)" for count errors
+  ChainProblem* out = nullptr;
+  const ChainDescription* chain = nullptr;
+};
+
+// n values (one number or a list of n) that must be >= 0 (or > 0 when strict).
+Eigen::VectorXd joint_values(const YamlReader& r, const std::string& key, const ChainContext& c,
+                             double fallback, bool strict) {
+  const Eigen::VectorXd v = r.vector_or(key, c.n, fallback, c.what);
+  for (int i = 0; i < v.size(); ++i)
+    if (!(strict ? v(i) > 0.0 : v(i) >= 0.0)) {
+      std::ostringstream s;
+      s << "value " << i + 1 << " (joint " << c.chain->joints[static_cast<std::size_t>(i)].name << ") is " << v(i)
+        << "; it must be " << (strict ? "> 0" : ">= 0");
+      r.fail(key, s.str());
+    }
+  return v;
+}
+
+// A waypoint's orientation (rpy, quaternion or, for position_yaw, phi), if it has one.
+std::optional<Eigen::Matrix3d> read_orientation(const YamlReader& w) {
+  int given = 0;
+  for (const char* k : {"rpy", "quaternion", "phi"}) given += w.has(k) ? 1 : 0;
+  if (given > 1) w.fail(w.has("rpy") ? "rpy" : "quaternion", "give one of rpy, quaternion and phi, not several");
+  if (w.has("rpy")) {
+    const auto a = w.numbers("rpy", 3);
+    return rotation_from_rpy(a[0], a[1], a[2]);
+  }
+  if (w.has("quaternion")) {
+    const auto q = w.numbers("quaternion", 4);
+    const std::string problem = quaternion_problem(q[0], q[1], q[2], q[3]);
+    if (!problem.empty()) w.fail("quaternion", problem);
+    return rotation_from_quaternion(q[0], q[1], q[2], q[3]);
+  }
+  if (w.has("phi")) return rotation_from_rpy(0.0, 0.0, w.number("phi"));
+  return std::nullopt;
+}
 
 void read_robot(const YamlReader& r, RobotSection& robot) {
   r.check_keys({"type", "parameters", "joint_limits", "effort_limits"});
@@ -95,18 +141,47 @@ void read_robot(const YamlReader& r, RobotSection& robot) {
   }
 }
 
-double read_payload(const YamlReader& root, const std::string& section, double fallback) {
+// A chain's payload body: payload_com [m] and payload_inertia [kg m²] in the tool frame.
+void read_payload_body(const YamlReader& root, const std::string& section, Vec3& com, Eigen::Matrix3d& inertia) {
+  if (!root.has(section)) return;
+  const YamlReader s = root.child(section);
+  if (s.has("payload_com")) {
+    const auto c = s.numbers("payload_com", 3);
+    com = Vec3(c[0], c[1], c[2]);
+  }
+  if (s.has("payload_inertia")) {
+    const auto v = s.numbers("payload_inertia");
+    if (v.size() == 3) inertia = Vec3(v[0], v[1], v[2]).asDiagonal();
+    else if (v.size() == 6) inertia << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+    else s.fail("payload_inertia", std::to_string(v.size()) + " values given; write [Ixx, Iyy, Izz] or [Ixx, Ixy, Ixz, Iyy, Iyz, Izz] (kg m², about the centre of mass, tool frame)");
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia);
+    const Vec3 l = es.eigenvalues();
+    if (l(0) < -1e-12 || l(0) + l(1) < l(2) - 1e-12 * std::max(1.0, l(2)))
+      s.fail("payload_inertia", "not the inertia of a body (it must be positive semi-definite with principal moments satisfying the triangle inequality)");
+  }
+}
+
+double read_payload(const YamlReader& root, const std::string& section, double fallback, bool chain = false) {
   if (!root.has(section)) return fallback;
   const YamlReader s = root.child(section);
-  s.check_keys({"payload"});
+  if (chain) s.check_keys({"payload", "payload_com", "payload_inertia"});
+  else s.check_keys({"payload"});
   const double m = s.number_or("payload", fallback);
   s.require_min("payload", m, 0.0, false);
   return m;
 }
 
-void read_trajectory(const YamlReader& r, TrajectorySection& t) {
-  r.check_keys({"space", "acceleration_factor", "anticipation", "duration", "sample_step",
-                "waypoints"});
+void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainContext* c) {
+  if (c)
+    r.check_keys({"space", "task", "acceleration_factor", "anticipation", "duration", "sample_step",
+                  "waypoints", "q_start"});
+  else
+    r.check_keys({"space", "acceleration_factor", "anticipation", "duration", "sample_step",
+                  "waypoints"});
+  if (c) {
+    c->out->task = r.choice_or("task", c->out->task, {"position", "position_yaw", "pose"});
+    if (r.has("q_start")) c->out->q_start = r.vector_or("q_start", c->n, 0.0, c->what);
+  }
   t.space = r.choice_or("space", t.space, {"operational", "joint"});
   t.acceleration_factor = r.number_or("acceleration_factor", t.acceleration_factor);
   r.require_min("acceleration_factor", t.acceleration_factor, 1.0, false);
@@ -127,9 +202,28 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t) {
     t.joint_waypoints.clear();
     t.joint_times.clear();
     t.joint_lines.clear();
+    if (c) {
+      c->out->waypoints.clear();
+      c->out->joint_waypoints.clear();
+    }
     for (const YamlReader& w : r.sequence("waypoints")) {
       w.require_map();
-      if (t.space == "operational") {
+      if (c && t.space == "operational") {
+        w.check_keys({"p", "t", "rpy", "quaternion", "phi"});
+        const auto p = w.numbers("p", 3);
+        PoseWaypoint wp;
+        wp.position = Vec3(p[0], p[1], p[2]);
+        wp.time = w.number("t");
+        wp.line = w.node().Mark().line + 1;
+        wp.rotation = read_orientation(w);
+        c->out->waypoints.push_back(wp);
+      } else if (c) {
+        w.check_keys({"q", "t"});
+        c->out->joint_waypoints.push_back(w.vector_or("q", c->n, 0.0, c->what));
+        if (w.node()["q"].IsScalar()) w.fail("q", "expected a list of " + std::to_string(c->n) + " joint positions");
+        t.joint_times.push_back(w.number("t"));
+        t.joint_lines.push_back(w.node().Mark().line + 1);
+      } else if (t.space == "operational") {
         w.check_keys({"p", "t", "phi"});
         const auto p = w.numbers("p", 3);
         Waypoint wp;
@@ -146,9 +240,44 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t) {
         t.joint_lines.push_back(w.node().Mark().line + 1);
       }
     }
-    const std::size_t n = t.space == "operational" ? t.waypoints.size() : t.joint_times.size();
+    const std::size_t n = t.space == "operational"
+                              ? (c ? c->out->waypoints.size() : t.waypoints.size())
+                              : t.joint_times.size();
     if (n < 2) r.fail("waypoints", "at least two waypoints are required");
   }
+}
+
+void read_chain_clik(const YamlReader& r, ClikSection& c, ChainProblem& chain) {
+  r.check_keys({"order", "method", "gain", "kp", "kd", "kp_orientation", "kd_orientation", "step",
+                "singularity_threshold", "damping", "null_space", "null_space_gain",
+                "null_space_damping"});
+  c.order = r.integer_or("order", c.order);
+  if (c.order != 1 && c.order != 2) r.fail("order", "must be 1 or 2");
+  c.method = r.choice_or("method", c.method, {"inverse", "transpose"});
+  auto positive = [&](const char* key, double& v) {
+    if (r.has(key) && !r.node()[key].IsScalar())
+      r.fail(key, "one number for a chain (kp and kd act on position, kp_orientation and kd_orientation on orientation)");
+    v = r.number_or(key, v);
+    r.require_min(key, v, 0.0, true);
+  };
+  positive("gain", chain.clik_gain);
+  positive("kp", chain.clik_kp_position);
+  positive("kd", chain.clik_kd_position);
+  chain.clik_kp_orientation = chain.clik_kp_position;
+  chain.clik_kd_orientation = chain.clik_kd_position;
+  positive("kp_orientation", chain.clik_kp_orientation);
+  positive("kd_orientation", chain.clik_kd_orientation);
+  c.step = r.number_or("step", c.step);
+  r.require_min("step", c.step, 0.0, true);
+  chain.clik_singularity_threshold = r.number_or("singularity_threshold", chain.clik_singularity_threshold);
+  r.require_min("singularity_threshold", chain.clik_singularity_threshold, 0.0, false);
+  c.damping = r.number_or("damping", c.damping);
+  r.require_min("damping", c.damping, 0.0, false);
+  chain.null_space = r.boolean_or("null_space", chain.null_space);
+  chain.null_space_gain = r.number_or("null_space_gain", chain.null_space_gain);
+  r.require_min("null_space_gain", chain.null_space_gain, 0.0, false);
+  chain.null_space_damping = r.number_or("null_space_damping", chain.null_space_damping);
+  r.require_min("null_space_damping", chain.null_space_damping, 0.0, false);
 }
 
 void read_clik(const YamlReader& r, ClikSection& c) {
@@ -172,12 +301,17 @@ void read_clik(const YamlReader& r, ClikSection& c) {
   r.require_min("damping", c.damping, 0.0, false);
 }
 
-void read_controller(const YamlReader& r, ControllerSection& c) {
+void read_controller(const YamlReader& r, ControllerSection& c, const ChainContext* chain) {
   r.check_keys({"type", "kp", "kd", "rho", "eps", "p_scale", "model", "setpoints",
                 "sample_period"});
   c.type = r.choice_or("type", c.type, {"pd-gravity", "inverse-dynamics", "robust"});
-  c.kp = r.vec4_or("kp", c.kp);
-  c.kd = r.vec4_or("kd", c.kd);
+  if (chain) {
+    chain->out->controller_kp = joint_values(r, "kp", *chain, c.kp(0), true);
+    chain->out->controller_kd = joint_values(r, "kd", *chain, c.kd(0), true);
+  } else {
+    c.kp = r.vec4_or("kp", c.kp);
+    c.kd = r.vec4_or("kd", c.kd);
+  }
   if ((c.kp.array() <= 0.0).any()) r.fail("kp", "gains must be > 0");
   if ((c.kd.array() <= 0.0).any()) r.fail("kd", "gains must be > 0");
   c.rho = r.number_or("rho", c.rho);
@@ -188,11 +322,13 @@ void read_controller(const YamlReader& r, ControllerSection& c) {
   r.require_min("p_scale", c.p_scale, 0.0, true);
   c.model = r.string_or("model", c.model);
   c.setpoints = r.choice_or("setpoints", c.setpoints, {"clik", "ik"});
+  if (chain && c.setpoints == "ik")
+    r.fail("setpoints", "a robot file's setpoints come from the CLIK so far (the numerical IK as a setpoint source is not built yet)");
   c.sample_period = r.number_or("sample_period", c.sample_period);
   r.require_min("sample_period", c.sample_period, 0.0, false);
 }
 
-void read_simulation(const YamlReader& r, SimulationSection& s) {
+void read_simulation(const YamlReader& r, SimulationSection& s, const ChainContext* chain) {
   r.check_keys({"integrator", "step", "duration", "rel_tol", "abs_tol", "saturate", "noise_q",
                 "noise_qd", "seed", "on_joint_limit", "divergence_threshold"});
   s.integrator = r.choice_or("integrator", s.integrator, {"rk4", "dopri5"});
@@ -205,8 +341,13 @@ void read_simulation(const YamlReader& r, SimulationSection& s) {
   s.abs_tol = r.number_or("abs_tol", s.abs_tol);
   r.require_min("abs_tol", s.abs_tol, kMinDopri5AbsTol, false);
   s.saturate = r.boolean_or("saturate", s.saturate);
-  s.noise_q = r.vec4_or("noise_q", s.noise_q);
-  s.noise_qd = r.vec4_or("noise_qd", s.noise_qd);
+  if (chain) {
+    chain->out->noise_q = joint_values(r, "noise_q", *chain, 0.0, false);
+    chain->out->noise_qd = joint_values(r, "noise_qd", *chain, 0.0, false);
+  } else {
+    s.noise_q = r.vec4_or("noise_q", s.noise_q);
+    s.noise_qd = r.vec4_or("noise_qd", s.noise_qd);
+  }
   if ((s.noise_q.array() < 0.0).any()) r.fail("noise_q", "standard deviations must be >= 0");
   if ((s.noise_qd.array() < 0.0).any()) r.fail("noise_qd", "standard deviations must be >= 0");
   const int seed = r.integer_or("seed", static_cast<int>(s.seed));
@@ -217,9 +358,10 @@ void read_simulation(const YamlReader& r, SimulationSection& s) {
   r.require_min("divergence_threshold", s.divergence_threshold, 0.0, true);
 }
 
-void read_cost(const YamlReader& r, CostSection& c) {
+void read_cost(const YamlReader& r, CostSection& c, const ChainContext* chain) {
   r.check_keys({"weights", "effort_weight", "chattering_weight"});
-  c.weights = r.vec4_or("weights", c.weights);
+  if (chain) chain->out->weights = joint_values(r, "weights", *chain, 1.0, false);
+  else c.weights = r.vec4_or("weights", c.weights);
   if ((c.weights.array() < 0.0).any()) r.fail("weights", "weights must be >= 0");
   c.effort_weight = r.number_or("effort_weight", c.effort_weight);
   r.require_min("effort_weight", c.effort_weight, 0.0, false);
@@ -227,7 +369,7 @@ void read_cost(const YamlReader& r, CostSection& c) {
   r.require_min("chattering_weight", c.chattering_weight, 0.0, false);
 }
 
-void read_identification(const YamlReader& r, IdentificationSection& s) {
+void read_identification(const YamlReader& r, IdentificationSection& s, const ChainContext* chain) {
   r.check_keys({"excitation", "period", "harmonics", "duration", "validation_duration",
                 "noise_q", "noise_tau", "seed", "loss", "loss_scale", "filter_cutoff",
                 "physically_consistent"});
@@ -240,8 +382,13 @@ void read_identification(const YamlReader& r, IdentificationSection& s) {
   r.require_min("duration", s.duration, 0.0, true);
   s.validation_duration = r.number_or("validation_duration", s.validation_duration);
   r.require_min("validation_duration", s.validation_duration, 0.0, true);
-  s.noise_q = r.vec4_or("noise_q", s.noise_q);
-  s.noise_tau = r.vec4_or("noise_tau", s.noise_tau);
+  if (chain) {
+    chain->out->id_noise_q = joint_values(r, "noise_q", *chain, s.noise_q(0), false);
+    chain->out->id_noise_tau = joint_values(r, "noise_tau", *chain, s.noise_tau(0), false);
+  } else {
+    s.noise_q = r.vec4_or("noise_q", s.noise_q);
+    s.noise_tau = r.vec4_or("noise_tau", s.noise_tau);
+  }
   if ((s.noise_q.array() < 0.0).any()) r.fail("noise_q", "standard deviations must be >= 0");
   if ((s.noise_tau.array() < 0.0).any())
     r.fail("noise_tau", "standard deviations must be >= 0");
@@ -260,7 +407,7 @@ const std::vector<std::string> kFreeGainNames{
     "kp", "kd", "kp_shared", "kd_shared", "kp1", "kp2", "kp3", "kp4",
     "kd1", "kd2", "kd3", "kd4", "rho", "eps", "p_scale"};
 
-void read_tuning(const YamlReader& r, TuningSection& t) {
+void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chain) {
   r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios",
                 "aggregate", "constraint", "penalty_weight", "gradient", "evaluation"});
   t.controller = r.choice_or("controller", t.controller, {"pd-gravity", "inverse-dynamics", "robust"});
@@ -271,7 +418,15 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       f.check_keys({"name", "lower", "upper", "log_scale"});
       FreeGain g;
       if (!f.has("name")) f.fail("name", "missing value (the gain's name)");
-      g.name = f.choice_or("name", "", kFreeGainNames);
+      std::vector<std::string> names = kFreeGainNames;
+      if (chain) {
+        names = {"kp", "kd", "kp_shared", "kd_shared", "rho", "eps", "p_scale"};
+        for (int i = 1; i <= chain->n; ++i) {
+          names.push_back("kp" + std::to_string(i));
+          names.push_back("kd" + std::to_string(i));
+        }
+      }
+      g.name = f.choice_or("name", "", names);
       g.lower = f.number("lower");
       g.upper = f.number("upper");
       g.log_scale = f.boolean_or("log_scale", true);
@@ -285,7 +440,10 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       t.free.push_back(g);
     }
     try {  // overlaps (kd with kd2, kp with kp_shared): the same check as the tuner's
-      GainSpace(t.free, ControllerGains<double, 4>{});
+      if (chain)
+        ChainGainSpace(t.free, chain->n, ChainGains::uniform(chain->n, 100.0, 20.0));
+      else
+        GainSpace(t.free, ControllerGains<double, 4>{});
     } catch (const Error& e) {
       r.fail("free", e.what());
     }
@@ -331,9 +489,18 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       out = e.vec4_or(key, Vec4::Zero());
       if ((out->array() < 0.0).any()) e.fail(key, "must be >= 0");
     };
-    nonneg_vec("noise_q", v.noise_q);
-    nonneg_vec("noise_qd", v.noise_qd);
-    nonneg_vec("weights", v.weights);
+    auto chain_vec = [&](const char* key, std::optional<Eigen::VectorXd>& out) {
+      if (e.has(key)) out = joint_values(e, key, *chain, 0.0, false);
+    };
+    if (chain) {
+      chain_vec("noise_q", chain->out->tuning_noise_q);
+      chain_vec("noise_qd", chain->out->tuning_noise_qd);
+      chain_vec("weights", chain->out->tuning_weights);
+    } else {
+      nonneg_vec("noise_q", v.noise_q);
+      nonneg_vec("noise_qd", v.noise_qd);
+      nonneg_vec("weights", v.weights);
+    }
     if (e.has("effort_weight")) {
       v.effort_weight = e.number("effort_weight");
       e.require_min("effort_weight", *v.effort_weight, 0.0, false);
@@ -342,7 +509,7 @@ void read_tuning(const YamlReader& r, TuningSection& t) {
       v.chattering_weight = e.number("chattering_weight");
       e.require_min("chattering_weight", *v.chattering_weight, 0.0, false);
     }
-    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", {"clik", "ik"});
+    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", chain ? std::vector<std::string>{"clik"} : std::vector<std::string>{"clik", "ik"});
   }
 }
 
@@ -564,16 +731,42 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   p.content_hash = content_hash_of(texts);
   // The seed's 5 kg belongs to the seed's scenario: a robot file carries no payload unless
   // the problem (or one it extends) writes plant.payload.
-  p.plant_payload = read_payload(root, "plant", p.robot.file ? 0.0 : p.plant_payload);
-  p.controller_model_payload = read_payload(root, "controller_model", p.controller_model_payload);
-  if (root.has("trajectory")) read_trajectory(root.child("trajectory"), p.trajectory);
-  if (root.has("clik")) read_clik(root.child("clik"), p.clik);
-  if (root.has("controller")) read_controller(root.child("controller"), p.controller);
-  if (root.has("simulation")) read_simulation(root.child("simulation"), p.simulation);
-  if (root.has("cost")) read_cost(root.child("cost"), p.cost);
+  const bool chain = p.robot.file.has_value();
+  p.plant_payload = read_payload(root, "plant", chain ? 0.0 : p.plant_payload, chain);
+  p.controller_model_payload = read_payload(root, "controller_model", p.controller_model_payload, chain);
+  ChainContext context;
+  if (chain) {
+    const ChainDescription& d = p.robot.file->chain;
+    ChainProblem& c = p.chain;
+    c.dof = static_cast<int>(d.joints.size());
+    context = {c.dof, "robot.file " + p.robot.file->path + " (" + std::to_string(c.dof) + " joints)", &c, &d};
+    read_payload_body(root, "plant", c.plant_payload_com, c.plant_payload_inertia);
+    read_payload_body(root, "controller_model", c.model_payload_com, c.model_payload_inertia);
+    // Defaults sized by the chain: the SCARA sections' scalar defaults on every joint.
+    c.controller_kp = Eigen::VectorXd::Constant(c.dof, p.controller.kp(0));
+    c.controller_kd = Eigen::VectorXd::Constant(c.dof, p.controller.kd(0));
+    c.noise_q = c.noise_qd = Eigen::VectorXd::Zero(c.dof);
+    c.weights = Eigen::VectorXd::Ones(c.dof);
+    c.id_noise_q = Eigen::VectorXd::Constant(c.dof, p.identification.noise_q(0));
+    c.id_noise_tau = Eigen::VectorXd::Constant(c.dof, p.identification.noise_tau(0));
+    c.q_start = Eigen::VectorXd::Zero(c.dof);
+    for (int i = 0; i < c.dof; ++i) {
+      const JointDescription& j = d.joints[static_cast<std::size_t>(i)];
+      if (std::isfinite(j.lower) && std::isfinite(j.upper)) c.q_start(i) = 0.5 * (j.lower + j.upper);
+    }
+  }
+  const ChainContext* cc = chain ? &context : nullptr;
+  if (root.has("trajectory")) read_trajectory(root.child("trajectory"), p.trajectory, cc);
+  if (root.has("clik")) {
+    if (chain) read_chain_clik(root.child("clik"), p.clik, p.chain);
+    else read_clik(root.child("clik"), p.clik);
+  }
+  if (root.has("controller")) read_controller(root.child("controller"), p.controller, cc);
+  if (root.has("simulation")) read_simulation(root.child("simulation"), p.simulation, cc);
+  if (root.has("cost")) read_cost(root.child("cost"), p.cost, cc);
   if (root.has("identification"))
-    read_identification(root.child("identification"), p.identification);
-  if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning);
+    read_identification(root.child("identification"), p.identification, cc);
+  if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning, cc);
   p.has_tuning_section = root.has("tuning");
   // Bounds that keep a run's memory and time finite (samples are stored per step).
   // The message names both keys, with the line of the one the file sets.
@@ -636,9 +829,9 @@ void require_scara_robot(const Problem& problem) {
   if (!problem.robot.file) return;
   std::ostringstream s;
   s << problem.robot.file->origin << ":" << problem.robot.file->line << ": robot.file = '" << problem.robot.file->path
-    << "': commands other than `model` do not yet take a robot file (issue 13 carries the "
-       "pipeline onto any chain); `robotune model --problem "
-    << problem.source << " --q ...` evaluates it";
+    << "': this command does not take a robot file yet; `robotune run --problem "
+    << problem.source << "` runs the whole pipeline on it and `robotune model --problem "
+    << problem.source << " --q ...` evaluates its model";
   throw Error(s.str());
 }
 

@@ -18,17 +18,25 @@
 
 namespace robotune {
 
-std::vector<std::string> bench_suite(const std::string& dir) {
+std::vector<std::string> bench_suite(const std::string& dir, std::vector<std::string>* skipped) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of problem files");
   std::vector<std::string> out;
+  std::vector<Problem> chains;  // robot files: their tuning runs in `robotune run` so far
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
-    const Problem p = load_problem(entry.path().string());
-    if (p.has_tuning_section) out.push_back(entry.path().string());
+    Problem p = load_problem(entry.path().string());
+    if (!p.has_tuning_section) continue;
+    if (p.robot.file) chains.push_back(std::move(p));
+    else out.push_back(entry.path().string());
   }
   std::sort(out.begin(), out.end());
+  if (out.empty() && !chains.empty()) require_scara_robot(chains.front());  // says why, names the file
   if (out.empty()) throw Error(dir + ": no problem file with a tuning section");
+  if (skipped) {
+    for (const Problem& p : chains) skipped->push_back(p.source);
+    std::sort(skipped->begin(), skipped->end());
+  }
   return out;
 }
 

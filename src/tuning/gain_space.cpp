@@ -67,70 +67,86 @@ std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector
   return out;
 }
 
-GainSpace::GainSpace(const std::vector<FreeGain>& free, const ControllerGains<double, 4>& baseline)
-    : baseline_(baseline) {
-  const std::vector<FreeGain> list = free.empty() ? default_free_gains("robust") : free;
-  std::vector<int> used(kGainSlots, 0);
+std::vector<FreeParameter> expand_free_gains(const std::vector<FreeGain>& list, int joints) {
+  const int n = joints;
+  std::vector<FreeParameter> params;
+  std::vector<int> used(static_cast<std::size_t>(gain_slot_count(n)), 0);
   auto add = [&](const std::string& name, std::vector<int> slots, const FreeGain& g) {
     for (int s : slots)
-      if (used[s]++)
+      if (used[static_cast<std::size_t>(s)]++)
         throw Error("tuning.free: gain '" + name + "' is listed twice (or with a shared form)");
-    params_.push_back({name, std::move(slots), g.lower, g.upper, g.log_scale});
+    params.push_back({name, std::move(slots), g.lower, g.upper, g.log_scale});
+  };
+  auto joint_index = [&](const std::string& name) {  // kp3 -> 2; -1 when not kpI / kdI, I in 1..n
+    if (name.size() < 3 || name[0] != 'k' || (name[1] != 'p' && name[1] != 'd')) return -1;
+    const std::string digits = name.substr(2);
+    if (digits.empty() || digits.size() > 3 || digits[0] == '0' ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return -1;
+    const int i = std::stoi(digits);
+    return i >= 1 && i <= n ? i - 1 : -1;
   };
   for (const FreeGain& g : list) {
     if (!(g.lower < g.upper)) throw Error("tuning.free." + g.name + ": lower must be below upper");
     if (g.log_scale && g.lower <= 0.0)
       throw Error("tuning.free." + g.name + ": lower must be > 0 on a log scale");
-    const std::string& n = g.name;
-    if (n == "kp" || n == "kd") {
-      const int base = n == "kp" ? 0 : 4;
-      for (int i = 0; i < 4; ++i) add(n + std::to_string(i + 1), {base + i}, g);
-    } else if (n == "kp_shared") {
-      add(n, {0, 1, 2, 3}, g);
-    } else if (n == "kd_shared") {
-      add(n, {4, 5, 6, 7}, g);
-    } else if (n.size() == 3 && (n[0] == 'k') && (n[1] == 'p' || n[1] == 'd') && n[2] >= '1' &&
-               n[2] <= '4') {
-      add(n, {(n[1] == 'p' ? 0 : 4) + (n[2] - '1')}, g);
-    } else if (n == "rho") {
-      add(n, {8}, g);
-    } else if (n == "eps") {
-      add(n, {9}, g);
-    } else if (n == "p_scale") {
-      add(n, {10}, g);
+    const std::string& name = g.name;
+    std::vector<int> all(static_cast<std::size_t>(n));
+    if (name == "kp" || name == "kd") {
+      const int base = name == "kp" ? 0 : n;
+      for (int i = 0; i < n; ++i) add(name + std::to_string(i + 1), {base + i}, g);
+    } else if (name == "kp_shared" || name == "kd_shared") {
+      for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = (name == "kp_shared" ? 0 : n) + i;
+      add(name, all, g);
+    } else if (joint_index(name) >= 0) {
+      add(name, {(name[1] == 'p' ? 0 : n) + joint_index(name)}, g);
+    } else if (name == "rho") {
+      add(name, {2 * n}, g);
+    } else if (name == "eps") {
+      add(name, {2 * n + 1}, g);
+    } else if (name == "p_scale") {
+      add(name, {2 * n + 2}, g);
     } else {
-      throw Error("tuning.free: unknown gain '" + n + "'");
+      throw Error("tuning.free: unknown gain '" + name + "'");
     }
   }
+  return params;
 }
+
+Eigen::VectorXd gains_to_x(const std::vector<FreeParameter>& params, const double* slot) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(params.size()));
+  for (std::size_t j = 0; j < params.size(); ++j) {
+    const FreeParameter& p = params[j];
+    double v = 0.0;  // shared parameters start at the mean of their slots
+    for (int s : p.slots) v += slot[s];
+    v = std::min(p.upper, std::max(p.lower, v / static_cast<double>(p.slots.size())));
+    x(static_cast<Eigen::Index>(j)) = p.log_scale ? std::log10(v) : v;
+  }
+  return x;
+}
+
+Eigen::VectorXd free_gain_bounds(const std::vector<FreeParameter>& params, bool upper) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(params.size()));
+  for (std::size_t j = 0; j < params.size(); ++j) {
+    const double b = upper ? params[j].upper : params[j].lower;
+    x(static_cast<Eigen::Index>(j)) = params[j].log_scale ? std::log10(b) : b;
+  }
+  return x;
+}
+
+GainSpace::GainSpace(const std::vector<FreeGain>& free, const ControllerGains<double, 4>& baseline)
+    : params_(expand_free_gains(free.empty() ? default_free_gains("robust") : free, 4)),
+      baseline_(baseline) {}
 
 Eigen::VectorXd GainSpace::to_x(const ControllerGains<double, 4>& gains) const {
   const double slot[kGainSlots] = {gains.kp(0), gains.kp(1), gains.kp(2), gains.kp(3),
                                    gains.kd(0), gains.kd(1), gains.kd(2), gains.kd(3),
                                    gains.rho,   gains.eps,   gains.p_scale};
-  Eigen::VectorXd x(size());
-  for (int j = 0; j < size(); ++j) {
-    const FreeParameter& p = params_[j];
-    double v = 0.0;  // shared parameters start at the mean of their slots
-    for (int s : p.slots) v += slot[s];
-    v = std::min(p.upper, std::max(p.lower, v / static_cast<double>(p.slots.size())));
-    x(j) = p.log_scale ? std::log10(v) : v;
-  }
-  return x;
+  return gains_to_x(params_, slot);
 }
 
-Eigen::VectorXd GainSpace::lower() const {
-  Eigen::VectorXd x(size());
-  for (int j = 0; j < size(); ++j)
-    x(j) = params_[j].log_scale ? std::log10(params_[j].lower) : params_[j].lower;
-  return x;
-}
+Eigen::VectorXd GainSpace::lower() const { return free_gain_bounds(params_, false); }
 
-Eigen::VectorXd GainSpace::upper() const {
-  Eigen::VectorXd x(size());
-  for (int j = 0; j < size(); ++j)
-    x(j) = params_[j].log_scale ? std::log10(params_[j].upper) : params_[j].upper;
-  return x;
-}
+Eigen::VectorXd GainSpace::upper() const { return free_gain_bounds(params_, true); }
 
 }  // namespace robotune

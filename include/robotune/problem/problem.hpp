@@ -200,6 +200,50 @@ struct TuningSection {
   TuningEvaluation evaluation;
 };
 
+//! A waypoint of a chain's operational path: a tool position and, where the task has one,
+//! an orientation (written `rpy: [roll, pitch, yaw]`, R = R_z(yaw) R_y(pitch) R_x(roll), or
+//! `quaternion: [w, x, y, z]`; for the position_yaw task also `phi`, R = R_z(φ)); a waypoint
+//! without one holds the previous waypoint's.
+struct PoseWaypoint {
+  Vec3 position = Vec3::Zero();
+  std::optional<Eigen::Matrix3d> rotation;
+  double time = 0.0;
+  int line = 0;
+};
+
+//! The per-joint and task settings of a problem whose robot is a file (issue 13), sized by
+//! the chain's joint count `dof`: every per-joint key is one number (every joint) or a list
+//! of `dof`. For the SCARA (`dof` = 0) the sections' Vec4 fields hold them instead.
+struct ChainProblem {
+  int dof = 0;
+  //! Operational task: "position" (3 rows), "position_yaw" (4: vx vy vz ωz) or "pose" (6).
+  std::string task = "pose";
+  std::vector<PoseWaypoint> waypoints;           //!< trajectory.space = operational
+  std::vector<Eigen::VectorXd> joint_waypoints;  //!< trajectory.space = joint
+  //! The numerical IK's start for the first waypoint (trajectory.q_start; default: the
+  //! middle of each joint's range, 0 where a range is infinite).
+  Eigen::VectorXd q_start;
+  // clik: order, method, step, damping from ClikSection; gains per task part
+  double clik_gain = 500.0;  //!< first order K [1/s]
+  double clik_kp_position = 2500.0, clik_kd_position = 100.0;        //!< [1/s², 1/s]
+  double clik_kp_orientation = 2500.0, clik_kd_orientation = 100.0;  //!< [1/s², 1/s]
+  double clik_singularity_threshold = 1e-2;  //!< smallest singular value of the task Jacobian
+  bool null_space = true;             //!< joint-limit avoidance in the null space (redundant arms)
+  double null_space_gain = 5000.0;    //!< k_0 on the gradient of the joint-range measure (chain_clik.hpp)
+  double null_space_damping = 20.0;   //!< k_v on q̇ in the null space [1/s]
+  Eigen::VectorXd controller_kp, controller_kd;  //!< controller.kp, controller.kd
+  Eigen::VectorXd noise_q, noise_qd;             //!< simulation.noise_q, noise_qd
+  Eigen::VectorXd weights;                       //!< cost.weights
+  Eigen::VectorXd id_noise_q, id_noise_tau;      //!< identification.noise_q, noise_tau
+  std::optional<Eigen::VectorXd> tuning_noise_q, tuning_noise_qd, tuning_weights;  //!< tuning.evaluation
+  //! Payload bodies on the tool frame: centre of mass [m] and inertia about it [kg m²],
+  //! tool-frame coordinates (plant.payload_com, plant.payload_inertia: [Ixx, Iyy, Izz] or
+  //! [Ixx, Ixy, Ixz, Iyy, Iyz, Izz]); the masses are Problem::plant_payload and
+  //! controller_model_payload.
+  Vec3 plant_payload_com = Vec3::Zero(), model_payload_com = Vec3::Zero();
+  Eigen::Matrix3d plant_payload_inertia = Eigen::Matrix3d::Zero(), model_payload_inertia = Eigen::Matrix3d::Zero();
+};
+
 //! A whole problem.
 struct Problem {
   //! Where it was read from ("<seed>" for the embedded seed problem).
@@ -219,6 +263,8 @@ struct Problem {
   IdentificationSection identification;
   TuningSection tuning;
   bool has_tuning_section = false;  //!< the file (or its base) has a tuning section
+  //! Settings sized by a robot file's chain (robot.file; dof = 0 for the SCARA).
+  ChainProblem chain;
 };
 
 //! Throws an Error (naming the problem file, the line of `robot.file` and the file) when

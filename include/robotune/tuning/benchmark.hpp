@@ -42,7 +42,10 @@ struct BenchReport {
 };
 
 //! The problem files of `dir` that have a tuning section, sorted by name.
-std::vector<std::string> bench_suite(const std::string& dir);
+//! Robot-file problems are left out (the benchmark's optimizer interface is the SCARA's so
+//! far; `robotune run` tunes them) and listed in `skipped`; a folder of robot files only is
+//! require_scara_robot's Error.
+std::vector<std::string> bench_suite(const std::string& dir, std::vector<std::string>* skipped = nullptr);
 
 BenchReport run_bench(const BenchSettings& settings);
 

@@ -16,6 +16,9 @@
 namespace robotune {
 
 constexpr int kGainSlots = 11;
+//! Gain slots of a controller of n joints: kp1..kpn (0..n−1), kd1..kdn (n..2n−1), rho (2n),
+//! eps (2n+1), p_scale (2n+2); the SCARA's kGainSlots for n = 4.
+constexpr int gain_slot_count(int joints) { return 2 * joints + 3; }
 
 struct FreeParameter {
   std::string name;        //!< e.g. "kp3", "kd_shared", "rho"
@@ -23,6 +26,15 @@ struct FreeParameter {
   double lower = 0.0, upper = 0.0;  //!< bounds on the gain
   bool log_scale = true;
 };
+
+//! The free parameters of `free` for n joints ("kp" → kp1..kpn, "kp_shared" → one parameter
+//! on every kp slot, …); throws robotune::Error for a gain listed twice, an unknown name (kpI
+//! with I outside 1..n) or bounds in the wrong order.
+std::vector<FreeParameter> expand_free_gains(const std::vector<FreeGain>& free, int joints);
+//! Optimizer coordinates of the gain slots `slot` (clamped into the bounds).
+Eigen::VectorXd gains_to_x(const std::vector<FreeParameter>& params, const double* slot);
+//! The lower or upper bounds in optimizer coordinates.
+Eigen::VectorXd free_gain_bounds(const std::vector<FreeParameter>& params, bool upper);
 
 class GainSpace {
  public:

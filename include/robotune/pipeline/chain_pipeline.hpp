@@ -1,0 +1,86 @@
+#pragma once
+//! The main job on a robot given as a file (issue 13): plan the via-point path (position and
+//! orientation), second-order CLIK on the task (with the null-space motion on redundant arms),
+//! the three control cases of the seed (inverse dynamics on the exact and on the nominal
+//! model, robust control on the nominal model), identification of the base parameters and
+//! the closed loop on the identified model, and the tuning of the problem's controller.
+//! `robotune run --problem FILE` is a thin consumer of run_chain_pipeline.
+//!
+//! The chain is built with fixed-size storage for 1 to kMaxFixedJoints joints; a longer
+//! chain is an Error (the simulator's per-step storage is fixed-size).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "robotune/problem/problem.hpp"
+
+namespace robotune {
+
+//! One closed-loop run.
+struct ChainCaseSummary {
+  std::string name;                         //!< e.g. "inverse_dynamics_exact"
+  std::string status;                       //!< simulation_status_name
+  std::string message;                      //!< what stopped the run (empty when it ran to the end)
+  std::vector<double> max_abs_joint_error;  //!< max |q̃_i| [rad or m]
+  std::vector<double> peak_torque;          //!< max |τ_i| [N m or N]
+  double cost = 0.0;
+  double max_position_error = 0.0;     //!< tool against the desired pose [m]
+  double max_orientation_error = 0.0;  //!< angle of R_dᵀR [rad]
+};
+
+//! The closed loop of one controller on the identified, nominal and exact models (costs).
+struct ChainClosedLoop {
+  std::string controller;
+  double identified = 0.0, nominal = 0.0, exact = 0.0;
+};
+
+struct ChainPipelineSummary {
+  std::string problem, robot, task, space;
+  int dof = 0;
+  // plan
+  double arrival_time = 0.0;
+  std::vector<double> closest_approach;  //!< of the tool position path to each waypoint [m]
+  // clik
+  bool has_clik = false;  //!< false for a joint-space path
+  double clik_max_position_error = 0.0, clik_max_orientation_error = 0.0;
+  double min_joint_limit_margin = 0.0;
+  double min_joint_limit_margin_without_null_space = 0.0;  //!< = the above unless redundant
+  int redundancy = 0;
+  bool null_space = false;
+  bool limits_violated = false;
+  int damped_steps = 0;
+  // simulate
+  std::vector<ChainCaseSummary> cases;
+  // identify
+  int id_samples = 0, id_base_parameters = 0;
+  double id_max_relative_error = 0.0;   //!< over the well-excited base parameters
+  std::vector<std::string> id_poorly_excited;
+  std::vector<double> id_validation_rms_torque;
+  double id_condition_number = 0.0;
+  std::vector<ChainClosedLoop> closed_loop;  //!< robust, then inverse dynamics
+  // tune
+  bool tuned = false;
+  std::string tune_controller, tune_optimizer, tune_status;
+  double tune_baseline_cost = 0.0, tune_tuned_cost = 0.0, tune_wall_time_s = 0.0;
+  int tune_simulations = 0, tune_failed = 0;
+  std::vector<std::string> tune_gain_names;  //!< the free gains
+  std::vector<double> tune_gains;            //!< their tuned values
+  double wall_time_s = 0.0;
+
+  //! The lines `robotune run` prints.
+  std::string brief_report() const;
+};
+
+struct ChainPipelineIo {
+  //! Where to write the output file `name` (plan.csv, clik.csv, log_<case>.csv,
+  //! identified_base_parameters.csv, history.csv); empty: write nothing.
+  std::function<std::string(const std::string& name)> stage;
+  //! Called with a short description before each stage (progress on a terminal).
+  std::function<void(const std::string& what)> progress;
+};
+
+//! Runs the main job on `problem` (robot.file set; Error otherwise).
+ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io = {});
+
+}  // namespace robotune

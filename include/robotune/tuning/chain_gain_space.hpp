@@ -1,0 +1,70 @@
+#pragma once
+//! The free gains of a chain's tuning problem (issue 13 item 6): the GainSpace of the SCARA
+//! sized by the chain's joint count n, with gain slots kp1..kpn, kd1..kdn, rho, eps and
+//! p_scale (gain_space.hpp). The default free gains of a chain are one K_P and one K_D
+//! shared by every joint (and ρ, ε for the robust controller): per-joint gains on a
+//! 7-joint arm give a derivative-free optimizer 16 dimensions for its budget.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robotune/control/controllers.hpp"
+#include "robotune/problem/problem.hpp"
+#include "robotune/tuning/gain_space.hpp"
+
+namespace robotune {
+
+//! Controller gains of n joints, sized at run time.
+struct ChainGains {
+  Eigen::VectorXd kp, kd;
+  double rho = 70.0, eps = 0.06, p_scale = 1.0;
+
+  static ChainGains uniform(int joints, double kp, double kd) {
+    ChainGains g;
+    g.kp = Eigen::VectorXd::Constant(joints, kp);
+    g.kd = Eigen::VectorXd::Constant(joints, kd);
+    return g;
+  }
+  //! The fixed-size gains of the controllers (N = kp.size()).
+  template <int N>
+  ControllerGains<double, N> fixed() const {
+    ControllerGains<double, N> g;
+    g.kp = kp;
+    g.kd = kd;
+    g.rho = rho;
+    g.eps = eps;
+    g.p_scale = p_scale;
+    return g;
+  }
+};
+
+//! kp_shared and kd_shared, and rho, eps for "robust", with the SCARA's default bounds.
+std::vector<FreeGain> default_chain_free_gains(const std::string& controller);
+
+class ChainGainSpace {
+ public:
+  //! `free` empty: default_chain_free_gains(controller). Throws robotune::Error as
+  //! expand_free_gains does.
+  ChainGainSpace(const std::vector<FreeGain>& free, int joints, const ChainGains& baseline,
+                 const std::string& controller = "robust");
+
+  int size() const { return static_cast<int>(params_.size()); }
+  int joints() const { return joints_; }
+  const std::vector<FreeParameter>& parameters() const { return params_; }
+  const ChainGains& baseline() const { return baseline_; }
+  Eigen::VectorXd to_x(const ChainGains& gains) const;
+  Eigen::VectorXd lower() const { return free_gain_bounds(params_, false); }
+  Eigen::VectorXd upper() const { return free_gain_bounds(params_, true); }
+  //! The gains at x: the free ones from x, the others from the baseline.
+  ChainGains to_gains(const Eigen::VectorXd& x) const;
+
+ private:
+  std::vector<double> slots(const ChainGains& g) const;
+  int joints_ = 0;
+  std::vector<FreeParameter> params_;
+  ChainGains baseline_;
+};
+
+}  // namespace robotune

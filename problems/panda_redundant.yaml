@@ -1,0 +1,52 @@
+# The Panda (7 joints) on a 6-D pose path (issue 13 item 9): one degree of redundancy, used
+# by the CLIK's null-space motion to keep the joints away from their limits
+# (`robotune run --json` reports clik.min_joint_limit_margin with and without it). The
+# tool visits four poses around the home position, turning about the vertical and tilting,
+# with a 2 kg payload that the controller's nominal model does not know.
+name: panda_redundant
+
+robot:
+  file: ../robots/panda.yaml        # Gaz et al. 2019 (see the file)
+
+plant:
+  payload: 2.0
+  payload_com: [0, 0, 0.04]
+  payload_inertia: [0.002, 0.002, 0.0015]
+controller_model:
+  payload: 0.0
+
+trajectory:
+  task: pose
+  q_start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]   # the Panda's "ready" pose
+  anticipation: 0.15
+  duration: 4.0
+  waypoints:                        # rpy: R = Rz(yaw) Ry(pitch) Rx(roll); tool z down
+    - {p: [0.40, -0.15, 0.45], rpy: [pi, 0, -pi/4], t: 0.0}
+    - {p: [0.50, 0.10, 0.35], rpy: [pi, pi/12, 0], t: 1.0}
+    - {p: [0.35, 0.25, 0.50], rpy: [pi - pi/12, 0, pi/4], t: 2.0}
+    - {p: [0.40, -0.05, 0.40], rpy: [pi, 0, -pi/4], t: 3.2}
+
+clik:
+  kp: 2500
+  kd: 100
+  null_space: true                  # the default for a redundant arm
+  null_space_gain: 5000            # k_0: the joint-range gradient is ~1/235 per rad here
+  null_space_damping: 20
+
+controller:
+  type: robust
+  kp: 100
+  kd: 20
+
+cost:
+  weights: 1.0             # W on the joint error [1/rad^2]
+  effort_weight: 1.0e-4    # lambda on (tau / tau_max)^2, as the seed problem
+
+identification:
+  noise_tau: 0.05
+  duration: 8.0
+
+tuning:
+  controller: robust
+  optimizer: LN_BOBYQA
+  max_evaluations: 80

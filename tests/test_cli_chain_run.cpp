@@ -1,0 +1,236 @@
+// Issue 13: problem files for robot files (per-joint keys sized by the chain, orientations
+// of waypoints, payload bodies) and `robotune run --problem` on the UR5, the Panda and a
+// user's URDF that is not in robots/, end to end.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "robotune/error.hpp"
+#include "robotune/problem/load_problem.hpp"
+#include "support/run_command.hpp"
+
+namespace robotune {
+namespace {
+
+using testing::cli;
+using testing::run_command;
+
+const std::string kSource = ROBOTUNE_SOURCE_DIR;
+
+// A problem for the UR5 written in the source tree's problems/ folder (the robot path is
+// relative to it), with `extra` appended.
+Problem ur5_problem(const std::string& extra) {
+  const std::string text = "robot: {file: ../robots/ur5.yaml}\n" + extra;
+  return parse_problem(text, kSource + "/problems/test_chain.yaml");
+}
+
+std::string error_of(const std::string& extra) {
+  try {
+    ur5_problem(extra);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ChainProblemFile, PerJointKeysAreSizedByTheChain) {
+  const Problem p = ur5_problem(
+      "controller: {kp: [1, 2, 3, 4, 5, 6], kd: 7}\n"
+      "simulation: {noise_q: 1.0e-4}\n"
+      "cost: {weights: [1, 1, 1, 0.5, 0.5, 0.5]}\n"
+      "identification: {noise_tau: [0.1, 0.1, 0.1, 0.02, 0.02, 0.02]}\n");
+  ASSERT_EQ(p.chain.dof, 6);
+  EXPECT_EQ(p.chain.controller_kp.size(), 6);
+  EXPECT_DOUBLE_EQ(p.chain.controller_kp(5), 6.0);
+  EXPECT_TRUE((p.chain.controller_kd.array() == 7.0).all());
+  EXPECT_TRUE((p.chain.noise_q.array() == 1e-4).all());
+  EXPECT_DOUBLE_EQ(p.chain.weights(3), 0.5);
+  EXPECT_DOUBLE_EQ(p.chain.id_noise_tau(0), 0.1);
+  // Defaults sized by the chain: the seed's scalar defaults on every joint.
+  const Problem d = ur5_problem("");
+  EXPECT_EQ(d.chain.controller_kp.size(), 6);
+  EXPECT_TRUE((d.chain.controller_kp.array() == 100.0).all());
+  EXPECT_TRUE((d.chain.weights.array() == 1.0).all());
+  EXPECT_EQ(d.plant_payload, 0.0);  // a robot file carries no payload unless written
+}
+
+TEST(ChainProblemFile, AWrongCountNamesTheKeyTheCountAndTheChain) {
+  const std::string m = error_of("controller:\n  kp: [1, 2, 3, 4]\n");
+  EXPECT_NE(m.find("test_chain.yaml:3"), std::string::npos) << m;
+  EXPECT_NE(m.find("controller.kp"), std::string::npos) << m;
+  EXPECT_NE(m.find("4 values given"), std::string::npos) << m;
+  EXPECT_NE(m.find("(6 joints)"), std::string::npos) << m;
+  const std::string n = error_of("simulation:\n  noise_q: [0, 0, 0, 0, 0, 0, 0]\n");
+  EXPECT_NE(n.find("simulation.noise_q: 7 values given"), std::string::npos) << n;
+  const std::string w = error_of("tuning:\n  evaluation: {weights: [1, 1]}\n");
+  EXPECT_NE(w.find("tuning.evaluation.weights: 2 values given"), std::string::npos) << w;
+  const std::string neg = error_of("controller: {kd: [1, 1, 1, -1, 1, 1]}\n");
+  EXPECT_NE(neg.find("value 4 (joint joint4) is -1"), std::string::npos) << neg;
+}
+
+TEST(ChainProblemFile, TuningGainsArePerJointOfTheChain) {
+  const Problem p = ur5_problem("tuning:\n  free:\n    - {name: kp6, lower: 10, upper: 100}\n    - {name: kd_shared, lower: 1, upper: 10}\n");
+  ASSERT_EQ(p.tuning.free.size(), 2u);
+  EXPECT_EQ(p.tuning.free[0].name, "kp6");
+  const std::string m = error_of("tuning:\n  free:\n    - {name: kp7, lower: 10, upper: 100}\n");
+  EXPECT_NE(m.find("kp7"), std::string::npos) << m;
+  const std::string twice = error_of(
+      "tuning:\n  free:\n    - {name: kp, lower: 10, upper: 100}\n    - {name: kp3, lower: 10, upper: 100}\n");
+  EXPECT_NE(twice.find("listed twice"), std::string::npos) << twice;
+}
+
+TEST(ChainProblemFile, WaypointOrientationsAndPayloadBodies) {
+  const Problem p = ur5_problem(
+      "plant: {payload: 2, payload_com: [0, 0, 0.1], payload_inertia: [0.01, 0.02, 0.015]}\n"
+      "trajectory:\n  task: pose\n  waypoints:\n"
+      "    - {p: [0.1, 0.2, 0.3], rpy: [pi, 0, pi/2], t: 0}\n"
+      "    - {p: [0.1, 0.2, 0.4], quaternion: [0, 1, 0, 0], t: 1}\n"
+      "    - {p: [0.1, 0.2, 0.5], t: 2}\n");
+  ASSERT_EQ(p.chain.waypoints.size(), 3u);
+  ASSERT_TRUE(p.chain.waypoints[0].rotation.has_value());
+  // rpy [pi, 0, pi/2]: Rz(pi/2) Rx(pi) maps x to y, y to x and z to -z.
+  const Eigen::Matrix3d R0 = *p.chain.waypoints[0].rotation;
+  Eigen::Matrix3d expected;
+  expected << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  EXPECT_LT((R0 - expected).cwiseAbs().maxCoeff(), 1e-12);
+  // quaternion [w, x, y, z] = [0, 1, 0, 0]: a half turn about x.
+  EXPECT_LT((*p.chain.waypoints[1].rotation - Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_FALSE(p.chain.waypoints[2].rotation.has_value());  // held from the previous one
+  EXPECT_EQ(p.chain.waypoints[1].line, 7);  // line 1 is robot:, 2 plant:, 6 the first waypoint
+  EXPECT_DOUBLE_EQ(p.plant_payload, 2.0);
+  EXPECT_DOUBLE_EQ(p.chain.plant_payload_com(2), 0.1);
+  EXPECT_DOUBLE_EQ(p.chain.plant_payload_inertia(1, 1), 0.02);
+
+  const std::string q = error_of(
+      "trajectory:\n  waypoints:\n    - {p: [0, 0, 0], quaternion: [1, 0.1, 0, 0], t: 0}\n    - {p: [0, 0, 1], t: 1}\n");
+  EXPECT_NE(q.find("test_chain.yaml:4"), std::string::npos) << q;
+  EXPECT_NE(q.find("unit quaternion"), std::string::npos) << q;
+  const std::string i = error_of("plant: {payload: 1, payload_inertia: [1, 0.1, 0.1]}\n");
+  EXPECT_NE(i.find("plant.payload_inertia"), std::string::npos) << i;
+  EXPECT_NE(i.find("triangle inequality"), std::string::npos) << i;
+  // The SCARA's sections keep their keys: a payload body is a robot file's.
+  try {
+    parse_problem("extends: <seed>\nplant: {payload_com: [0, 0, 1]}\n", "inline.yaml");
+    ADD_FAILURE() << "payload_com accepted for the SCARA";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("payload_com"), std::string::npos) << e.what();
+  }
+}
+
+// The must-show figures of issue 13 on one problem's `run --json`.
+void check_run(const std::string& problem, int dof) {
+  const std::string out = ::testing::TempDir() + "chain_run_" + std::to_string(dof);
+  const auto r = run_command(cli() + " run --problem " + kSource + "/problems/" + problem + " --out " + out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"]["dof"], dof);
+  // Second-order CLIK, steps split at the breakpoints: below 1e-6 m and 1e-6 rad.
+  EXPECT_LT(j["clik"]["max_position_error"].get<double>(), 1e-6);
+  EXPECT_LT(j["clik"]["max_orientation_error"].get<double>(), 1e-6);
+  EXPECT_TRUE(j["clik"].contains("min_joint_limit_margin"));
+  EXPECT_TRUE(j["clik"].contains("min_joint_limit_margin_without_null_space"));
+  // Inverse dynamics on the exact model tracks the CLIK's setpoints to round-off.
+  const auto& exact = j["simulate"]["inverse_dynamics_exact"]["max_abs_joint_error"];
+  ASSERT_EQ(exact.size(), static_cast<std::size_t>(dof));
+  for (const auto& e : exact) EXPECT_LT(e.get<double>(), 1e-9);
+  for (const char* c : {"inverse_dynamics_nominal", "robust_nominal"}) {
+    EXPECT_EQ(j["simulate"][c]["status"], "ok") << c;
+    EXPECT_GT(j["simulate"][c]["cost"].get<double>(), j["simulate"]["inverse_dynamics_exact"]["cost"].get<double>());
+  }
+  // Robust control on the identified model: at most 1.1 x the exact model, below the nominal.
+  const auto& cl = j["identify"]["closed_loop"]["robust"];
+  EXPECT_LE(cl["cost_identified"].get<double>(), 1.1 * cl["cost_exact"].get<double>());
+  EXPECT_LT(cl["cost_identified"].get<double>(), cl["cost_nominal"].get<double>());
+  // Held-out torque RMS near the torque noise (0.05 N m) on every joint.
+  for (const auto& v : j["identify"]["validation_rms_torque"]) {
+    EXPECT_GT(v.get<double>(), 0.04);
+    EXPECT_LT(v.get<double>(), 0.07);
+  }
+  // Tuning at least halves the baseline cost.
+  EXPECT_LE(j["tune"]["tuned_cost"].get<double>(), 0.5 * j["tune"]["baseline_cost"].get<double>());
+  for (const char* f : {"plan.csv", "clik.csv", "log_inverse_dynamics_exact.csv", "log_robust_nominal.csv",
+                        "identified_base_parameters.csv", "history.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+}
+
+TEST(ChainRun, Ur5PickPlaceEndToEnd) { check_run("ur5_pick_place.yaml", 6); }
+
+TEST(ChainRun, PandaRedundantEndToEnd) { check_run("panda_redundant.yaml", 7); }
+
+TEST(ChainRun, PlanAndClikCsvColumns) {
+  const std::string out = ::testing::TempDir() + "chain_run_csv";
+  const auto r = run_command(cli() + " run --problem " + kSource + "/problems/ur5_pick_place.yaml --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream plan(out + "/plan.csv");
+  std::string header;
+  std::getline(plan, header);
+  EXPECT_EQ(header, "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ax,ay,az,dwx,dwy,dwz");
+  std::ifstream clik(out + "/clik.csv");
+  std::getline(clik, header);
+  EXPECT_EQ(header.rfind("t,q1,", 0), 0u) << header;
+  EXPECT_NE(header.find(",qw,qx,qy,qz,position_error,orientation_error"), std::string::npos) << header;
+}
+
+// A user's own arm, not in robots/: a 3-joint URDF written here, position task.
+TEST(ChainRun, AUsersUrdfRunsWithNoCodeChange) {
+  const std::string dir = ::testing::TempDir() + "users_arm/";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "arm.urdf") << R"(<?xml version="1.0"?>
+<robot name="users_arm">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.1"/><mass value="2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.15 0 0"/><mass value="1.5"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <link name="l3"><inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.005"/></inertial></link>
+  <link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="60" velocity="3"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.2"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="60" velocity="3"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="30" velocity="3"/></joint>
+  <joint name="tool_joint" type="fixed"><parent link="l3"/><child link="tool"/><origin xyz="0.25 0 0"/></joint>
+</robot>
+)";
+  std::ofstream(dir + "arm.yaml") << R"(robot: {file: arm.urdf}
+plant: {payload: 0.5}
+trajectory:
+  task: position
+  q_start: [0.1, 0.3, 0.6]
+  duration: 2.0
+  waypoints:
+    - {p: [0.35, 0.05, 0.15], t: 0}
+    - {p: [0.30, 0.20, 0.25], t: 1.0}
+    - {p: [0.40, 0.00, 0.20], t: 1.6}
+simulation: {duration: 2.0}
+cost: {effort_weight: 1.0e-4}
+identification: {duration: 6.0, validation_duration: 2.0}
+tuning: {max_evaluations: 20}
+)";
+  const auto r = run_command(cli() + " run --problem " + dir + "arm.yaml --out " + dir + "out --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"]["dof"], 3);
+  EXPECT_EQ(j["robot"]["task"], "position");
+  EXPECT_LT(j["clik"]["max_position_error"].get<double>(), 1e-6);
+  for (const auto& e : j["simulate"]["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
+  EXPECT_LT(j["tune"]["tuned_cost"].get<double>(), j["tune"]["baseline_cost"].get<double>());
+}
+
+TEST(ChainRun, AnUnreachableWaypointNamesItsLine) {
+  const std::string dir = ::testing::TempDir() + "chain_unreachable/";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "far.yaml") << "robot: {file: " << kSource << "/robots/ur5.yaml}\n"
+                                  << "trajectory:\n  task: position\n  waypoints:\n"
+                                  << "    - {p: [-0.5, -0.2, 0.3], t: 0}\n"
+                                  << "    - {p: [3.0, 0.0, 0.3], t: 1}\n";
+  const auto r = run_command(cli() + " run --problem " + dir + "far.yaml --out " + dir + "out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("far.yaml:6"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not reachable"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "out/plan.csv"));
+}
+
+}  // namespace
+}  // namespace robotune
