@@ -38,7 +38,7 @@ add_test(NAME install_and_find_package
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 
 robotune_test(test_simulation test_simulation.cpp)
-robotune_test(test_identification test_identification.cpp)
+robotune_test(test_identification test_identification.cpp test_chain_identification.cpp)
 robotune_test(test_tuning test_tuning.cpp)
 
 # Report captions computed from each run's data (writes figures through gnuplot).

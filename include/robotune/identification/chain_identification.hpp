@@ -1,0 +1,593 @@
+#pragma once
+//! Identification of the base parameters of any serial chain (`SerialChain<double, N>`):
+//!
+//! 1. **Excitation** (Swevers et al., "Optimal robot excitation and identification", IEEE
+//!    T-RA 1997): per joint a finite Fourier series
+//!
+//!      q_i(t) = c_i + Σ_{l=1..H} ( a_il sin(l ω t) + b_il cos(l ω t) ),   ω = 2π / period,
+//!
+//!    with seeded random coefficients a_il, b_il ∈ [−1, 1] / l, centred in the joint range
+//!    (±π around 0 where a limit is infinite) and scaled so that the motion stays inside
+//!    `range_fraction` of the half range and of the velocity limit, and the nominal model's
+//!    inverse-dynamics torque below `effort_fraction` of the effort limit.
+//! 2. **Data**: the plant (which carries the payload) tracks the excitation under an
+//!    inverse-dynamics controller on the nominal model (RK4, continuous controller, no
+//!    saturation, joint-limit excursions recorded). The log holds what sensors give: q
+//!    (+ noise_q), the logged q̇ and τ (+ noise_tau); q̈ is estimated from the log, no model
+//!    fills it: with noisy q, q, q̇, q̈ come from the zero-phase low-pass of q and central
+//!    differences (the path of `estimate_derivatives`); with exact q, q̈ is the five-point
+//!    central difference of the logged q̇,
+//!      q̈_k = (q̇_{k−2} − 8 q̇_{k−1} + 8 q̇_{k+1} − q̇_{k+2}) / 12h,   error h⁴ q⁽⁶⁾ / 30
+//!    (the SCARA's three-point difference, error h² q⁽⁴⁾/6, leaves 1e-5 relative errors).
+//! 3. **Fit** of the base parameters β (`compute_base_parameters`: Y π = Y_b β, β = F π):
+//!    Y_b(q_k, q̇_k, q̈_k) β = τ_k, row j weighted 1/σ_j (σ_j = noise_tau_j, or 1 without
+//!    torque noise). Baseline: Eigen's ColPivHouseholderQR on the unit-norm-column weighted
+//!    regressor (accumulated block by block, so no second copy of it is kept). Estimate:
+//!    Ceres, one residual block per sample with the analytic Jacobian (the weighted Y_b
+//!    rows), the chosen robust loss, started from β = 0. Standard deviations from
+//!    (WᵀW)⁻¹ σ̂², σ̂² = ‖W β̂ − y‖² / (rows − P).
+//!    τ is fitted as measured, never filtered. (The SCARA's `estimate_derivatives` filters τ
+//!    like q; then the Coulomb columns sgn(q̇) jump where the filtered τ only ramps, which
+//!    biased the Panda's Coulomb and viscous estimates by 5 standard deviations, and the
+//!    filtered residuals are coloured, so (WᵀW)⁻¹ σ̂² understated the spread 5-fold. The
+//!    excitation's harmonics (≤ H / period) lie far below the cutoff, where the zero-phase
+//!    filter's gain 1/(1 + (f/f_c)⁴) is 1 to 1e-5, so Y(q̂, q̂̇, q̂̈) needs no matching filter.)
+//! 4. **Identified model**: π̂ = π_nom + F⁺ (β̂ − F π_nom), the minimum-norm change of the
+//!    nominal parameters with F π̂ = β̂ (F⁺ by CompleteOrthogonalDecomposition); it may be
+//!    non-physical and is meant for a controller's inverse dynamics, Y π̂ = Y_b β̂.
+//! 5. **Validation** on a second simulated trajectory (excitation and noise seed + 1000):
+//!    the RMS per joint of the *measured* (unfiltered) τ minus Y_b β̂ evaluated on the
+//!    estimated state. With a right model it is the torque noise σ_j.
+//!
+//! Fixed-size chains only (N = 1…7, what `visit_chain` instantiates): the simulator's
+//! settings are fixed-size.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include "robotune/control/controllers.hpp"
+#include "robotune/error.hpp"
+#include "robotune/identification/data_log.hpp"
+#include "robotune/io/interrupt.hpp"
+#include "robotune/model/base_parameters.hpp"
+#include "robotune/simulation/setpoint_table.hpp"
+#include "robotune/simulation/simulator.hpp"
+#include "robotune/trajectory/via_point_path.hpp"
+#include "robotune/types.hpp"
+
+namespace robotune {
+
+//! What `identify_chain` does; the names in brackets are the problem-file keys that the
+//! messages cite.
+struct ChainIdentificationSettings {
+  double period = 4.0;               //!< excitation period [s] (identification.period)
+  int harmonics = 3;                 //!< Fourier harmonics H (identification.harmonics)
+  double duration = 8.0;             //!< fitted log [s] (identification.duration)
+  double validation_duration = 4.0;  //!< validation log [s] (identification.validation_duration)
+  double step = 1e-3;                //!< simulation and log step [s] (simulation.step)
+  //! Per-joint std dev of the encoder noise [rad or m] and of the torque noise [N m or N]
+  //! (identification.noise_q, noise_tau); empty: 1e-6 and 0.05 for every joint.
+  Eigen::VectorXd noise_q, noise_tau;
+  unsigned seed = 7;                 //!< excitation and noise seed (identification.seed)
+  double range_fraction = 0.7;       //!< share of the half range and velocity limit used
+  double effort_fraction = 0.6;      //!< share of the effort limit the nominal torque may use
+  std::string loss = "none";         //!< Ceres loss: "none", "huber" or "cauchy"
+  double loss_scale = 1.0;           //!< robust-loss scale, in weighted residual units
+  double filter_cutoff = 20.0;       //!< zero-phase low-pass cutoff when q is noisy [Hz]
+  double kp = 400.0, kd = 40.0;      //!< K_P [1/s²], K_D [1/s] of the controller that follows the excitation
+};
+
+//! The samples `identify_chain` fits or validates on, q̈ estimated from the log.
+template <int N>
+struct ChainIdentificationLog {
+  std::vector<double> t;                        //!< [s]
+  std::vector<Vector<double, N>> q, qd, qdd;  //!< as estimated (filtered when q is noisy)
+  std::vector<Vector<double, N>> tau;         //!< as measured, never filtered
+  bool filtered = false;                      //!< q went through the zero-phase low-pass
+  std::size_t size() const { return t.size(); }
+};
+
+//! A finite Fourier series in joint space (see the header's comment), analytic q̇, q̈.
+template <int N>
+class ChainFourierExcitation {
+  static_assert(N > 0, "ChainFourierExcitation: a fixed joint count");
+
+ public:
+  using V = Vector<double, N>;
+  ChainFourierExcitation() = default;
+  ChainFourierExcitation(double period, const V& centre, std::vector<V> a, std::vector<V> b)
+      : period_(period), centre_(centre), a_(std::move(a)), b_(std::move(b)) {
+    if (!(period > 0.0) || !std::isfinite(period))
+      throw Error("Fourier excitation: the period " + std::to_string(period) + " s must be finite and > 0");
+    if (a_.size() != b_.size() || a_.empty())
+      throw Error("Fourier excitation: one sine and one cosine coefficient per harmonic");
+  }
+
+  PathSample<N> evaluate(double t) const {
+    PathSample<N> s;
+    s.position = centre_;
+    const double w = 2.0 * kPi / period_;
+    for (std::size_t l = 0; l < a_.size(); ++l) {
+      const double wl = w * static_cast<double>(l + 1);
+      const double sn = std::sin(wl * t), cs = std::cos(wl * t);
+      s.position += a_[l] * sn + b_[l] * cs;
+      s.velocity += wl * (a_[l] * cs - b_[l] * sn);
+      s.acceleration -= wl * wl * (a_[l] * sn + b_[l] * cs);
+    }
+    return s;
+  }
+  std::vector<double> breakpoints() const { return {}; }  // smooth everywhere
+  double period() const { return period_; }
+  int harmonics() const { return static_cast<int>(a_.size()); }
+  const V& centre() const { return centre_; }
+  //! Coefficients of harmonic l = 1..H at index l − 1.
+  const std::vector<V>& sine_coefficients() const { return a_; }
+  const std::vector<V>& cosine_coefficients() const { return b_; }
+
+ private:
+  double period_ = 1.0;
+  V centre_ = V::Zero();
+  std::vector<V> a_, b_;
+};
+
+namespace chain_identification_detail {
+
+//! The grid the excitation is designed on: points per period.
+inline constexpr int kDesignGrid = 1000;
+//! The design keeps the nominal torque below this share of effort_fraction · effort on its
+//! grid, so that between grid points (where the torque can rise by about (ω_τ Δ)²/8 ≈ 4e-4
+//! relative for harmonics of the torque up to 14 rad/s, Δ = period / kDesignGrid = 4 ms)
+//! it stays below effort_fraction · effort.
+inline constexpr double kEffortMargin = 0.99;
+//! The most samples one fit takes: Ceres holds the weighted regressor (samples · N × P
+//! doubles) once and this code once, 2 · 1e5 · 7 · 70 · 8 B ≈ 0.8 GB for the Panda.
+inline constexpr std::size_t kMaxSamples = 100000;
+
+//! The σ of each joint: `given` when it has n entries, `fallback` for all when empty;
+//! otherwise an Error naming `key`, the count given and expected. Negative or non-finite
+//! entries are errors too.
+Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, const char* key);
+
+//! Settings that cannot describe a run (non-positive step, period, durations, gains,
+//! cutoff, fractions outside (0, 1], an unknown loss): an Error naming the key and value.
+void check_settings(const ChainIdentificationSettings& s);
+
+//! The weighted least-squares fit of `identify_chain` on W (rows · P, row-major: one sample
+//! is `rows_per_sample` consecutive rows) and y.
+struct Fit {
+  Eigen::VectorXd estimate, baseline, std_dev;
+  double condition_number = 0.0;  //!< 2-norm, unit-norm columns of W
+  int rank = 0;                   //!< numerical rank of W (ColPivHouseholderQR)
+  double residual_rms = 0.0;      //!< weighted residual RMS at the estimate
+  std::string solver_report;      //!< Ceres' BriefReport
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;  //!< Ceres' ½‖r‖² (robust loss applied) at β = 0 and at β̂
+};
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+//! Throws NumericalFailure when W is rank-deficient or Ceres fails.
+Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
+                        const std::string& loss, double loss_scale);
+
+//! Lower and upper bounds of joint i's excitation range: its limits, ±π around 0 where
+//! one is infinite.
+template <int N>
+std::pair<double, double> excitation_range(const JointLimits<N>& lim, int i) {
+  if (std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i])) return {lim.lower[i], lim.upper[i]};
+  return {-kPi, kPi};
+}
+
+}  // namespace chain_identification_detail
+
+//! The excitation of `nominal`: inside `range_fraction` of each joint's half range (about
+//! its centre) and of its velocity limit, checked on a 1000-point grid per period with the
+//! bound on what a peak can add between grid points (Δ²/8 · max|f̈|, max|f̈| bounded by
+//! Σ_l (lω)² √(a_l² + b_l²)), so that it holds for every t; the inverse-dynamics torque of
+//! the nominal model below effort_fraction · effort on that grid (joints with a high
+//! torque are shrunk, then all joints together by the largest common factor that fits,
+//! found by bisection). Error when the torque at the centre of the ranges (at rest)
+//! already exceeds the limit.
+template <class Chain>
+ChainFourierExcitation<Chain::kDof> design_chain_excitation(const Chain& nominal, double period, int harmonics,
+                                                            unsigned seed, double range_fraction = 0.7,
+                                                            double effort_fraction = 0.6) {
+  constexpr int N = Chain::kDof;
+  static_assert(N > 0, "design_chain_excitation: a fixed-size chain (SerialChain<double, N>)");
+  using V = Vector<double, N>;
+  using chain_identification_detail::kDesignGrid;
+  if (harmonics < 1) throw Error("identification.harmonics = " + std::to_string(harmonics) + ": at least 1");
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw Error("identification.period = " + std::to_string(period) + " s: must be finite and > 0");
+  if (!(range_fraction > 0.0 && range_fraction <= 1.0) || !(effort_fraction > 0.0 && effort_fraction <= 1.0))
+    throw Error("Fourier excitation: range_fraction and effort_fraction must lie in (0, 1]");
+  const auto& lim = nominal.joint_limits();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  V centre, half;
+  for (int i = 0; i < N; ++i) {
+    const auto [lo, hi] = chain_identification_detail::excitation_range(lim, i);
+    centre(i) = 0.5 * (lo + hi);
+    half(i) = 0.5 * (hi - lo) * range_fraction;
+  }
+  std::vector<V> a(static_cast<std::size_t>(harmonics)), b(a.size());
+  for (std::size_t l = 0; l < a.size(); ++l)
+    for (int i = 0; i < N; ++i) {
+      a[l](i) = u(rng) / static_cast<double>(l + 1);
+      b[l](i) = u(rng) / static_cast<double>(l + 1);
+    }
+  auto scale_joint = [&](int i, double f) {
+    for (std::size_t l = 0; l < a.size(); ++l) {
+      a[l](i) *= f;
+      b[l](i) *= f;
+    }
+  };
+  const double w = 2.0 * kPi / period, grid = period / kDesignGrid;
+  {  // position and velocity: both scale linearly with the amplitude
+    const ChainFourierExcitation<N> unit(period, centre, a, b);
+    V peak_q = V::Zero(), peak_qd = V::Zero(), bound_qdd = V::Zero(), bound_qddd = V::Zero();
+    for (int k = 0; k < kDesignGrid; ++k) {
+      const PathSample<N> s = unit.evaluate(k * grid);
+      peak_q = peak_q.cwiseMax((s.position - centre).cwiseAbs());
+      peak_qd = peak_qd.cwiseMax(s.velocity.cwiseAbs());
+    }
+    for (std::size_t l = 0; l < a.size(); ++l) {
+      const double wl = w * static_cast<double>(l + 1);
+      const V amp = (a[l].cwiseAbs2() + b[l].cwiseAbs2()).cwiseSqrt();
+      bound_qdd += wl * wl * amp;
+      bound_qddd += wl * wl * wl * amp;
+    }
+    const double between = grid * grid / 8.0;  // a peak between grid points adds ≤ Δ²/8 · max|f̈|
+    for (int i = 0; i < N; ++i) {
+      double f = half(i) / (peak_q(i) + between * bound_qdd(i));
+      if (std::isfinite(lim.velocity[i]))
+        f = std::min(f, range_fraction * lim.velocity[i] / (peak_qd(i) + between * bound_qddd(i)));
+      scale_joint(i, f);
+    }
+  }
+  const double target = chain_identification_detail::kEffortMargin * effort_fraction;
+  // The largest ratio |τ_i| / effort_i of the nominal model on the grid, with the
+  // coefficients scaled by s.
+  V ratio = V::Zero();
+  auto peak_ratio = [&](double s) {
+    std::vector<V> as = a, bs = b;
+    for (std::size_t l = 0; l < a.size(); ++l) {
+      as[l] *= s;
+      bs[l] *= s;
+    }
+    const ChainFourierExcitation<N> ex(period, centre, std::move(as), std::move(bs));
+    ratio.setZero();
+    for (int k = 0; k < kDesignGrid; ++k) {
+      const PathSample<N> p = ex.evaluate(k * grid);
+      const V tau = nominal.template inverse_dynamics<double>(p.position, p.velocity, p.acceleration);
+      for (int i = 0; i < N; ++i)
+        if (std::isfinite(lim.effort[i])) ratio(i) = std::max(ratio(i), std::abs(tau(i)) / lim.effort[i]);
+    }
+    return ratio.maxCoeff();
+  };
+  // First shrink the joints whose own torque is high (mostly their own inertia).
+  for (int iter = 0; iter < 30 && peak_ratio(1.0) > target; ++iter)
+    for (int i = 0; i < N; ++i)
+      if (ratio(i) > target) scale_joint(i, std::max(0.5, 0.97 * target / ratio(i)));
+  if (peak_ratio(1.0) > target) {
+    // Then every joint together, by bisection on a common factor: a joint's torque can
+    // come from the others' motion (gravity on the shoulder from the elbow's angle).
+    if (peak_ratio(0.0) > target) {
+      Eigen::Index worst = 0;
+      ratio.maxCoeff(&worst);
+      std::ostringstream m;
+      m << "Fourier excitation: the nominal model's torque on joint " << worst + 1 << " at the centre of the joint "
+        << "ranges is " << ratio(worst) * lim.effort[worst] << " N m, above effort_fraction * effort = "
+        << effort_fraction << " * " << lim.effort[worst] << " N m: no motion about it stays below the limit";
+      throw Error(m.str());
+    }
+    double lo = 0.0, hi = 1.0;
+    for (int iter = 0; iter < 30; ++iter) {
+      const double mid = 0.5 * (lo + hi);
+      (peak_ratio(mid) > target ? hi : lo) = mid;
+    }
+    for (int i = 0; i < N; ++i) scale_joint(i, lo);
+  }
+  return ChainFourierExcitation<N>(period, centre, a, b);
+}
+
+//! q̈ by the five-point central difference of the logged q̇ (exact q; see the header's
+//! comment), the first and last two samples dropped. Requires a uniform step `h` and
+//! at least 5 samples.
+template <int N>
+void differentiate_chain_velocity(ChainIdentificationLog<N>& log, double h) {
+  const std::size_t n = log.size();
+  if (n < 5) throw Error("identification: at least 5 samples are needed to differentiate the logged velocity");
+  log.qdd.assign(n, Vector<double, N>::Zero());
+  for (std::size_t k = 2; k + 2 < n; ++k)
+    log.qdd[k] = (log.qd[k - 2] - 8.0 * log.qd[k - 1] + 8.0 * log.qd[k + 1] - log.qd[k + 2]) / (12.0 * h);
+  auto cut = [n](auto& v) {
+    if (v.size() != n) return;  // a column the log does not have
+    v.erase(v.end() - 2, v.end());
+    v.erase(v.begin(), v.begin() + 2);
+  };
+  cut(log.t);
+  cut(log.q);
+  cut(log.qd);
+  cut(log.qdd);
+  cut(log.tau);
+  log.filtered = false;
+}
+
+//! The noisy-encoder path (the generic-N `estimate_derivatives`): q through the zero-phase
+//! Butterworth low-pass at `cutoff` [Hz], q̇ and q̈ by central differences of the filtered
+//! q (errors h² q⁽³⁾/6 and h² q⁽⁴⁾/12), the first and last ⌈2 rate / cutoff⌉ samples (where
+//! the filter's end effects spoil q̈) dropped; τ is kept as measured (see the header's
+//! comment). Requires a uniform step `h`.
+template <int N>
+void filter_chain_log(ChainIdentificationLog<N>& log, double h, double cutoff) {
+  const std::size_t n = log.size();
+  const double rate = 1.0 / h;
+  const std::size_t trim = static_cast<std::size_t>(std::ceil(2.0 * rate / cutoff));
+  if (n < 2 * trim + 3) {
+    log = ChainIdentificationLog<N>{};  // too short: no usable sample (the caller reports the counts)
+    return;
+  }
+  std::vector<double> ch(n);
+  std::vector<Vector<double, N>> q(n), qd(n), qdd(n);
+  for (int i = 0; i < N; ++i) {
+    for (std::size_t k = 0; k < n; ++k) ch[k] = log.q[k](i);
+    const std::vector<double> f = zero_phase_lowpass(ch, cutoff, rate);
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+      q[k](i) = f[k];
+      qd[k](i) = (f[k + 1] - f[k - 1]) / (2.0 * h);
+      qdd[k](i) = (f[k + 1] - 2.0 * f[k] + f[k - 1]) / (h * h);
+    }
+  }
+  const auto b = static_cast<std::ptrdiff_t>(trim), e = static_cast<std::ptrdiff_t>(n - trim);
+  auto keep = [&](auto& out, const auto& in) { out.assign(in.begin() + b, in.begin() + e); };
+  ChainIdentificationLog<N> out;
+  keep(out.t, log.t);
+  keep(out.q, q);
+  keep(out.qd, qd);
+  keep(out.qdd, qdd);
+  keep(out.tau, log.tau);
+  out.filtered = true;
+  log = std::move(out);
+}
+
+//! Simulates `plant` tracking `excitation` for `duration` under the inverse-dynamics
+//! controller on `nominal` (K_P, K_D of the settings), logs q + noise_q, q̇, τ + noise_tau
+//! (noise seed `noise_seed`) and estimates q̈ from the log (see the header's comment).
+//! A diverged run is a NumericalFailure carrying the run's message; a stop request ends it
+//! with Interrupted.
+template <class Chain>
+ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
+    const Chain& plant, const Chain& nominal, const ChainFourierExcitation<Chain::kDof>& excitation,
+    double duration, const ChainIdentificationSettings& settings, unsigned noise_seed) {
+  constexpr int N = Chain::kDof;
+  static_assert(N > 0, "simulate_chain_identification_log: a fixed-size chain (SerialChain<double, N>)");
+  using V = Vector<double, N>;
+  const Eigen::VectorXd sq = chain_identification_detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
+  const Eigen::VectorXd st =
+      chain_identification_detail::per_joint(settings.noise_tau, N, 0.05, "identification.noise_tau");
+  const SetpointTable<N> table =
+      timed_setpoint_table<N>(excitation.breakpoints(), duration, settings.step, [&](double t) {
+        const PathSample<N> s = excitation.evaluate(t);
+        return JointSetpoint<N>{s.position, s.velocity, s.acceleration};
+      });
+  ControllerGains<double, N> gains;
+  gains.kp.setConstant(settings.kp);
+  gains.kd.setConstant(settings.kd);
+  const InverseDynamicsController<Chain, double> controller(nominal, gains);
+  SimulationSettings<N> sim;
+  sim.sample_stride = 0;  // continuous
+  sim.saturate = false;
+  sim.stop_at_joint_limit = false;  // record the excursion, keep every sample
+  sim.record_log = true;
+  const V q0 = table.nodes.front().q, qd0 = table.nodes.front().qd;
+  const SimulationResult<double, N> run = simulate_rk4(plant, controller, table, sim, q0, qd0);
+  if (run.status == SimulationStatus::kInterrupted) throw Interrupted("identification: " + run.message);
+  if (run.status == SimulationStatus::kDiverged)
+    throw NumericalFailure("identification: the excitation run diverged: " + run.message);
+
+  ChainIdentificationLog<N> log;
+  std::mt19937_64 rng(static_cast<std::uint64_t>(noise_seed) * 7919u + 17u);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const bool noisy_q = (sq.array() > 0.0).any();
+  const std::size_t n = run.log.size();
+  log.t.reserve(n);
+  log.q.reserve(n);
+  log.qd.reserve(n);
+  log.tau.reserve(n);
+  for (const LogRow<N>& row : run.log) {
+    V q = row.q, tau = row.tau;
+    for (int i = 0; i < N; ++i) {
+      if (sq(i) > 0) q(i) += sq(i) * normal(rng);
+      if (st(i) > 0) tau(i) += st(i) * normal(rng);
+    }
+    log.t.push_back(row.t);
+    log.q.push_back(q);
+    log.qd.push_back(row.qd);
+    log.tau.push_back(tau);
+  }
+  if (noisy_q) {
+    filter_chain_log(log, settings.step, settings.filter_cutoff);
+  } else if (log.size() >= 5) {
+    differentiate_chain_velocity(log, settings.step);
+  } else {
+    log = ChainIdentificationLog<N>{};
+  }
+  return log;
+}
+
+//! The result of `identify_chain`: β (base parameters of the nominal chain's
+//! `compute_base_parameters`) with truth, estimate and statistics, and the identified model.
+template <class Chain>
+struct ChainIdentification {
+  static constexpr int N = Chain::kDof;
+  BaseParameterSet base;           //!< of the nominal chain
+  Eigen::VectorXd truth;           //!< F π_plant
+  Eigen::VectorXd estimate;        //!< Ceres, started from β = 0
+  Eigen::VectorXd baseline;        //!< ColPivHouseholderQR
+  Eigen::VectorXd std_dev;         //!< from (WᵀW)⁻¹ σ̂², the residuals' variance σ̂²
+  Eigen::VectorXd relative_error;  //!< (β̂ − β) / |β|, or β̂ − β where β = 0
+  Eigen::VectorXd validation_rms_torque;  //!< per joint [N m or N], second trajectory (seed + 1000)
+  int samples = 0;                 //!< fitted samples (N equations each)
+  double condition_number = 0;     //!< 2-norm, unit-norm columns of the weighted base regressor
+  std::vector<int> poorly_excited;  //!< indices in β with std_dev > 10 % of |β̂|
+  Chain model;                     //!< nominal.with_parameters(π̂), F π̂ = β̂
+  ChainFourierExcitation<N> excitation, validation_excitation;
+  ChainIdentificationLog<N> data, validation;  //!< what was fitted, what was validated on
+  double residual_rms = 0;         //!< weighted residual RMS of the fit
+  std::string solver_report;       //!< Ceres' BriefReport
+  int solver_iterations = 0;
+  double solver_initial_cost = 0;  //!< Ceres' cost ½ Σ ρ(‖r_k‖²) at its start β = 0
+  double solver_final_cost = 0;    //!< and at β̂
+  double wall_time_s = 0;          //!< the whole identify_chain call
+
+  //! Whether β_i is well excited (not in poorly_excited).
+  bool well_excited(int i) const {
+    return std::find(poorly_excited.begin(), poorly_excited.end(), i) == poorly_excited.end();
+  }
+  std::string brief_report() const {
+    std::ostringstream s;
+    s.precision(4);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < relative_error.size(); ++i)
+      if (well_excited(static_cast<int>(i))) worst = std::max(worst, std::abs(relative_error(i)));
+    s << "chain identification: " << base.rank << " base parameters from " << samples << " samples of " << N
+      << " joints; condition number " << condition_number << "; " << poorly_excited.size()
+      << " poorly excited; max relative error of the well-excited " << worst << "; validation torque RMS [";
+    for (Eigen::Index i = 0; i < validation_rms_torque.size(); ++i) s << (i ? " " : "") << validation_rms_torque(i);
+    s << "]; " << wall_time_s << " s; Ceres: " << solver_report;
+    return s.str();
+  }
+};
+
+//! Identifies `plant` (the true robot, payload included) starting from `nominal` (the
+//! model a controller has; the same kinematics and drives): see the header's comment.
+//! Errors: settings that describe no run, a plant with other kinematics than the nominal
+//! model, or too few samples for the base parameters (robotune::Error naming the counts and
+//! identification.duration / simulation.step); a diverged excitation run, rank-deficient
+//! data or a Ceres failure are NumericalFailure.
+template <class Chain>
+ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nominal,
+                                          const ChainIdentificationSettings& settings) {
+  constexpr int N = Chain::kDof;
+  static_assert(N > 0, "identify_chain: a fixed-size chain (SerialChain<double, N>)");
+  using V = Vector<double, N>;
+  namespace detail = chain_identification_detail;
+  const auto start = std::chrono::steady_clock::now();
+  detail::check_settings(settings);
+  const Eigen::VectorXd sigma_q = detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
+  const Eigen::VectorXd sigma_tau = detail::per_joint(settings.noise_tau, N, 0.05, "identification.noise_tau");
+  ChainIdentification<Chain> r;
+  r.base = compute_base_parameters(nominal);
+  const int P = r.base.rank;
+  {  // the same kinematics and drives: the same regressor at a state off every symmetry
+    V q, qd, qdd;
+    for (int i = 0; i < N; ++i) {
+      q(i) = 0.3 + 0.1 * i;
+      qd(i) = 0.7 - 0.2 * i;
+      qdd(i) = 1.1 + 0.3 * i;
+    }
+    const auto Yp = plant.template regressor<double>(q, qd, qdd);
+    const auto Yn = nominal.template regressor<double>(q, qd, qdd);
+    if (!((Yp - Yn).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + Yn.cwiseAbs().maxCoeff())))
+      throw Error("identify_chain: the plant and the nominal model differ in kinematics or drives "
+                  "(their regressors differ); only the inertial and friction parameters may differ");
+  }
+  const Eigen::VectorXd pi_plant = plant.parameters(), pi_nominal = nominal.parameters();
+  r.truth = r.base.full_to_base * pi_plant;
+
+  r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
+                                         settings.range_fraction, settings.effort_fraction);
+  r.data = simulate_chain_identification_log(plant, nominal, r.excitation, settings.duration, settings, settings.seed);
+  const std::size_t need = static_cast<std::size_t>((2 * P + N - 1) / N);  // twice as many equations as unknowns
+  const bool noisy_q = (sigma_q.array() > 0.0).any();
+  auto dropped_text = [&]() {
+    std::ostringstream s;
+    if (noisy_q)
+      s << "the derivative filter drops 2 / cutoff = " << 2.0 / settings.filter_cutoff
+        << " s at each end (identification.filter_cutoff = " << settings.filter_cutoff << " Hz)";
+    else
+      s << "the five-point difference of the logged velocity drops 2 samples at each end";
+    return s.str();
+  };
+  if (r.data.size() < need) {
+    std::ostringstream s;
+    s << "identification.duration = " << settings.duration << " s at simulation.step = " << settings.step
+      << " s gives " << r.data.size() << " usable samples (" << dropped_text() << "), " << r.data.size() * N
+      << " equations for " << P << " base parameters; at least " << need << " samples (" << 2 * P
+      << " equations) are needed";
+    throw Error(s.str());
+  }
+  if (r.data.size() > detail::kMaxSamples) {
+    std::ostringstream s;
+    s << "identification.duration = " << settings.duration << " s at simulation.step = " << settings.step
+      << " s gives " << r.data.size() << " samples, more than the " << detail::kMaxSamples
+      << " one fit takes (the weighted regressor is samples x " << N << " x " << P << " doubles)";
+    throw Error(s.str());
+  }
+  r.samples = static_cast<int>(r.data.size());
+
+  // Weighted base regressor W and torques y, row j of a sample scaled by 1/σ_j.
+  V weight;
+  for (int j = 0; j < N; ++j) weight(j) = sigma_tau(j) > 0 ? 1.0 / sigma_tau(j) : 1.0;
+  detail::RowMatrix W(static_cast<Eigen::Index>(r.data.size()) * N, P);
+  Eigen::VectorXd y(W.rows());
+  for (std::size_t k = 0; k < r.data.size(); ++k) {
+    const auto Y = nominal.template regressor<double>(r.data.q[k], r.data.qd[k], r.data.qdd[k]);
+    const Eigen::Index row = static_cast<Eigen::Index>(k) * N;
+    for (int c = 0; c < P; ++c) W.block(row, c, N, 1) = Y.col(r.base.columns[static_cast<std::size_t>(c)]).cwiseProduct(weight);
+    y.segment<N>(row) = r.data.tau[k].cwiseProduct(weight);
+  }
+  const detail::Fit fit = detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
+  W.resize(0, 0);
+  r.estimate = fit.estimate;
+  r.baseline = fit.baseline;
+  r.std_dev = fit.std_dev;
+  r.condition_number = fit.condition_number;
+  r.residual_rms = fit.residual_rms;
+  r.solver_report = fit.solver_report;
+  r.solver_iterations = fit.iterations;
+  r.solver_initial_cost = fit.initial_cost;
+  r.solver_final_cost = fit.final_cost;
+  for (int i = 0; i < P; ++i)
+    if (r.std_dev(i) > 0.1 * std::abs(r.estimate(i))) r.poorly_excited.push_back(i);
+  r.relative_error.resize(P);
+  for (int i = 0; i < P; ++i)
+    r.relative_error(i) = r.truth(i) != 0.0 ? (r.estimate(i) - r.truth(i)) / std::abs(r.truth(i))
+                                            : r.estimate(i) - r.truth(i);
+
+  // π̂ = π_nom + F⁺ (β̂ − F π_nom): the minimum-norm change with F π̂ = β̂.
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(r.base.full_to_base);
+  const Eigen::VectorXd pi_hat = pi_nominal + cod.solve(Eigen::VectorXd(r.estimate - r.base.full_to_base * pi_nominal));
+  r.model = nominal.with_parameters(typename Chain::Parameters(pi_hat));
+
+  // Validation on a second trajectory, never fitted: measured τ against Y_b β̂.
+  r.validation_excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed + 1000u,
+                                                    settings.range_fraction, settings.effort_fraction);
+  r.validation = simulate_chain_identification_log(plant, nominal, r.validation_excitation,
+                                                   settings.validation_duration, settings, settings.seed + 1000u);
+  if (r.validation.size() == 0) {
+    std::ostringstream s;
+    s << "identification.validation_duration = " << settings.validation_duration << " s at simulation.step = "
+      << settings.step << " s leaves no usable sample (" << dropped_text() << ")";
+    throw Error(s.str());
+  }
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N);
+  for (std::size_t k = 0; k < r.validation.size(); ++k) {
+    const auto Y = nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]);
+    V predicted = V::Zero();
+    for (int c = 0; c < P; ++c) predicted += Y.col(r.base.columns[static_cast<std::size_t>(c)]) * r.estimate(c);
+    sum += (r.validation.tau[k] - predicted).cwiseAbs2();
+  }
+  r.validation_rms_torque = (sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace robotune

@@ -1,0 +1,363 @@
+// Identification of any serial chain (identify_chain) on the UR5 and the Panda: the truth
+// recovered from a noise-free log (q̈ estimated from the log, never from the model), the
+// identified model's inverse dynamics against the plant's, Ceres from zero against QR, the
+// validation error against the torque noise it must reduce to, the standard deviations
+// against the actual errors, the excitation against the limits, and the errors of short
+// logs and mismatched inputs.
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "robotune/error.hpp"
+#include "robotune/identification/chain_identification.hpp"
+#include "robotune/model/serial_chain.hpp"
+#include "robotune/robot/dh_loader.hpp"
+
+namespace robotune {
+namespace {
+
+using Ur5 = SerialChain<double, 6>;
+using Panda = SerialChain<double, 7>;
+
+std::string robot_path(const std::string& name) { return std::string(ROBOTUNE_SOURCE_DIR) + "/robots/" + name; }
+
+// The DH files carry no drives; these are of the order of a UR5's harmonic drives (gear
+// 100, rotor 1e-5 kg m² → 0.1 kg m² armature; viscous 3 N m s/rad, Coulomb 4 N m on the
+// big joints), so that rotor and friction parameters are identified too.
+ChainDescription with_drives(ChainDescription d) {
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    JointDescription& j = d.joints[i];
+    const bool big = i < 3;
+    j.motor.gear_ratio = 100.0;
+    j.motor.rotor_inertia = big ? 1e-5 : 2e-6;
+    j.friction.viscous = big ? 3.0 : 0.8;
+    j.friction.coulomb = big ? 4.0 : 1.0;
+  }
+  return d;
+}
+
+template <class Chain>
+Chain nominal_chain(const char* file) {
+  return Chain(with_drives(load_dh_file(robot_path(file))));
+}
+
+// The plant: the nominal chain with a 3 kg payload 5 cm out along the tool's z axis that
+// the nominal model does not know.
+template <class Chain>
+Chain plant_of(const Chain& nominal) {
+  return nominal.with_payload(3.0, Eigen::Vector3d(0.0, 0.0, 0.05), Eigen::Matrix3d::Identity() * 0.01);
+}
+
+template <int N>
+ChainIdentificationSettings noise_free() {
+  ChainIdentificationSettings s;
+  s.noise_q = Eigen::VectorXd::Zero(N);
+  s.noise_tau = Eigen::VectorXd::Zero(N);
+  return s;
+}
+
+// One identification per case for the whole binary (each takes about half a second).
+const ChainIdentification<Ur5>& ur5_clean() {
+  static const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  static const ChainIdentification<Ur5> r = identify_chain(plant_of(nominal), nominal, noise_free<6>());
+  return r;
+}
+const ChainIdentification<Ur5>& ur5_noisy() {
+  static const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  static const ChainIdentification<Ur5> r = identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
+  return r;
+}
+const ChainIdentification<Panda>& panda_noisy() {
+  static const Panda nominal = nominal_chain<Panda>("panda.yaml");
+  static const ChainIdentification<Panda> r =
+      identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
+  return r;
+}
+
+// The five-point difference of the logged q̇ has error h⁴ q⁽⁶⁾/30 and RK4's trajectory is
+// fourth order too, so the log's torques are consistent with its states to O(h⁴) (observed:
+// weighted residual RMS 3e-9 N m at h = 1 ms). A base parameter whose torque share is
+// below that floor (a 6e-8 kg m² product of inertia moves 1e-7 N m) cannot come out to 1e-6
+// of itself: "well excited" is therefore taken from the run with the default noise
+// (identifiable above 0.05 N m of torque noise, 32 of 58). On those the observed largest
+// relative error is 7.4e-8; 1e-6 is the brief's bound. The three-point difference of the
+// SCARA's pipeline (error h² q⁽⁴⁾/6) fails it (see the next test).
+TEST(ChainIdentification, NoiseFreeLogRecoversEveryWellExcitedBaseParameter) {
+  const ChainIdentification<Ur5>& clean = ur5_clean();
+  const ChainIdentification<Ur5>& noisy = ur5_noisy();
+  ASSERT_EQ(clean.base.rank, noisy.base.rank);
+  EXPECT_EQ(clean.base.rank, 58);  // UR5 with armature-only rotors and Coulomb ± columns
+  int checked = 0;
+  for (int i = 0; i < clean.base.rank; ++i) {
+    if (!noisy.well_excited(i)) continue;
+    ++checked;
+    EXPECT_LT(std::abs(clean.relative_error(i)), 1e-6) << clean.base.names[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(checked, 25);  // observed 32 of 58 well excited with the default noise
+  // The truth is F π_plant, the nominal model's own base parameters differ from it (the
+  // payload): an estimate that returned the nominal values would fail above.
+  const Eigen::VectorXd beta_nominal = clean.base.full_to_base * nominal_chain<Ur5>("ur5.yaml").parameters();
+  EXPECT_GT((beta_nominal - clean.truth).cwiseAbs().maxCoeff(), 0.1);
+}
+
+// The errors of the noise-free fit are truncation errors of order four in the step: at
+// h = 2 ms they are 16 times those at 1 ms (observed 16.2; 16.1 from 1 ms to 0.5 ms).
+// [12, 20] leaves room for the next order and excludes the 4 of a second-order q̈ (the
+// SCARA's three-point difference).
+TEST(ChainIdentification, NoiseFreeErrorIsFourthOrderInTheStep) {
+  const ChainIdentification<Ur5>& fine = ur5_clean();
+  const ChainIdentification<Ur5>& noisy = ur5_noisy();
+  ChainIdentificationSettings s = noise_free<6>();
+  s.step = 2e-3;
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  const ChainIdentification<Ur5> coarse = identify_chain(plant_of(nominal), nominal, s);
+  double e_fine = 0.0, e_coarse = 0.0;
+  for (int i = 0; i < fine.base.rank; ++i)
+    if (noisy.well_excited(i)) {
+      e_fine = std::max(e_fine, std::abs(fine.relative_error(i)));
+      e_coarse = std::max(e_coarse, std::abs(coarse.relative_error(i)));
+    }
+  EXPECT_GT(e_coarse / e_fine, 12.0) << e_coarse << " " << e_fine;
+  EXPECT_LT(e_coarse / e_fine, 20.0) << e_coarse << " " << e_fine;
+  EXPECT_GT(coarse.residual_rms / fine.residual_rms, 12.0);
+  EXPECT_LT(coarse.residual_rms / fine.residual_rms, 20.0);
+}
+
+// Y π̂ = Y_b F π̂ = Y_b β̂ for every state, so the identified model's inverse dynamics is
+// the plant's wherever β̂ = β: on random states (not the excitation's) to 1e-8 of the
+// torque scale (observed 5.5e-9, the O(h⁴) floor of the noise-free fit above: 3.4e-10
+// at h = 0.5 ms). The nominal model misses the payload by 0.87 of the torque scale.
+TEST(ChainIdentification, IdentifiedModelHasThePlantsInverseDynamics) {
+  const ChainIdentification<Ur5>& r = ur5_clean();
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  const Ur5 plant = plant_of(nominal);
+  // F π̂ = β̂ to round-off (F has full row rank, F F⁺ = I).
+  const Eigen::VectorXd beta_model = r.base.full_to_base * Eigen::VectorXd(r.model.parameters());
+  EXPECT_LT((beta_model - r.estimate).norm(), 1e-12 * r.estimate.norm());
+  std::mt19937 rng(1306);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0, nominal_gap = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    Vector<double, 6> q, qd, qdd;
+    for (int i = 0; i < 6; ++i) {
+      q(i) = 3.0 * u(rng);
+      qd(i) = 2.0 * u(rng);
+      qdd(i) = 5.0 * u(rng);
+    }
+    const Vector<double, 6> tau = plant.inverse_dynamics(q, qd, qdd);
+    const double scale = std::max(1.0, tau.cwiseAbs().maxCoeff());
+    worst = std::max(worst, (r.model.inverse_dynamics(q, qd, qdd) - tau).cwiseAbs().maxCoeff() / scale);
+    nominal_gap = std::max(nominal_gap, (nominal.inverse_dynamics(q, qd, qdd) - tau).cwiseAbs().maxCoeff() / scale);
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_GT(nominal_gap, 0.1);
+  // The model keeps the nominal chain's kinematics and limits.
+  EXPECT_EQ(r.model.joint_limits().effort[1], nominal.joint_limits().effort[1]);
+}
+
+// Ceres starts from β = 0: its initial cost is ½ Σ ‖y_k‖² = ½ Σ_k Σ_j (τ_kj / σ_j)² over the
+// fitted log (σ = 1 without torque noise), computed here from the log. It must reach the
+// QR solution of the same linear problem: to 1e-9 relative (observed 1e-13) on clean data
+// and with noise.
+TEST(ChainIdentification, CeresFromZeroReachesTheQrSolution) {
+  for (const ChainIdentification<Ur5>* r : {&ur5_clean(), &ur5_noisy()}) {
+    const bool noisy = r == &ur5_noisy();
+    const double sigma = noisy ? 0.05 : 1.0;
+    double half_y2 = 0.0;
+    for (const auto& tau : r->data.tau) half_y2 += 0.5 * (tau / sigma).squaredNorm();
+    EXPECT_NEAR(r->solver_initial_cost, half_y2, 1e-10 * half_y2);
+    // At β̂ the weighted residuals are the noise over σ (unit variance: ½ · rows, within a
+    // few per cent) on noisy data, round-off on clean data (observed 2.5e-13).
+    const double rows = static_cast<double>(r->data.size() * 6);
+    if (noisy) EXPECT_NEAR(r->solver_final_cost, 0.5 * rows, 0.05 * 0.5 * rows);
+    else EXPECT_LT(r->solver_final_cost, 1e-15 * r->solver_initial_cost);
+    EXPECT_GT(r->solver_iterations, 1);
+    EXPECT_LT((r->estimate - r->baseline).norm(), 1e-9 * r->baseline.norm()) << "noisy " << noisy;
+    // Per parameter, against its own uncertainty (on clean data the truncation floor, about
+    // 1e-11): observed below 1e-3 of it.
+    double worst = 0.0;
+    for (int i = 0; i < r->base.rank; ++i) worst = std::max(worst, std::abs(r->estimate(i) - r->baseline(i)) / r->std_dev(i));
+    EXPECT_LT(worst, 1e-2) << "noisy " << noisy;  // observed 3.7e-4 clean, 4e-11 noisy
+  }
+}
+
+// With the default noise (σ_q = 1e-6 rad, σ_τ = 0.05 N m) the validation RMS of measured τ
+// minus Y_b β̂ on a second trajectory is σ_τ plus the prediction error:
+//   E[rms²] = σ² + mean_k ‖Y_b,k (β̂ − β)‖²_j + (q̂̈ noise · B)²,
+// where the parameter term is σ² P / samples ≈ 0.0074 σ² on a trajectory like the fitted
+// one (more where the second trajectory moves what the first excites poorly), and the
+// filtered encoder noise adds about (2π f_c)² σ_q √ν ≈ 3e-3 rad/s² of q̈ noise (ν ≈ 0.03
+// the filter's noise-variance ratio), ≈ 3e-3 N m. An RMS over 3801 samples of N(0, σ²) has
+// a relative spread 1/√(2 · 3801) = 1.1 %: 0.8 σ is 18 spreads below σ (only a fit of the
+// validation noise itself could go there), and 1.5 σ allows a prediction error of
+// √(1.5² − 1) σ = 1.1 σ. Observed 0.994 σ to 1.031 σ on both arms. The nominal model (no
+// payload) misses by far more.
+template <class Chain>
+void expect_validation_at_the_noise(const ChainIdentification<Chain>& r, const Chain& nominal) {
+  const double sigma = 0.05;
+  const Eigen::VectorXd beta_nominal = r.base.full_to_base * Eigen::VectorXd(nominal.parameters());
+  Eigen::VectorXd nominal_sum = Eigen::VectorXd::Zero(Chain::kDof);
+  for (std::size_t k = 0; k < r.validation.size(); ++k) {
+    const Eigen::MatrixXd Yb = r.base.base_regressor(
+        nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]));
+    nominal_sum += (r.validation.tau[k] - Yb * beta_nominal).cwiseAbs2();
+  }
+  const Eigen::VectorXd nominal_rms = (nominal_sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  for (int j = 0; j < Chain::kDof; ++j) {
+    EXPECT_GE(r.validation_rms_torque(j), 0.8 * sigma) << "joint " << j + 1;
+    EXPECT_LE(r.validation_rms_torque(j), 1.5 * sigma) << "joint " << j + 1;
+  }
+  EXPECT_GT(nominal_rms.maxCoeff(), 10.0 * sigma);
+}
+
+TEST(ChainIdentification, DefaultNoiseValidationErrorIsTheTorqueNoiseOnUr5AndPanda) {
+  expect_validation_at_the_noise(ur5_noisy(), nominal_chain<Ur5>("ur5.yaml"));
+  expect_validation_at_the_noise(panda_noisy(), nominal_chain<Panda>("panda.yaml"));
+}
+
+// The standard deviations from (WᵀW)⁻¹ σ̂² against the actual errors β̂ − β: for Gaussian
+// errors z_i = (β̂_i − β_i) / σ_i is N(0, 1), so the RMS of z over P ≈ 60 parameters is 1
+// with a spread √(1/(2P)) ≈ 0.09: [0.5, 1.5] is 5 spreads each way (observed 0.81 UR5,
+// 1.18 Panda). A well-excited parameter (σ_i < 10 % of |β̂_i|) is off by less than 5 σ_i
+// (P(|z| > 5) = 6e-7; observed at most 2.2 UR5, 2.9 Panda), so its relative error is
+// below about 0.5 (observed 0.03 UR5, 0.15 Panda). Filtering τ like q (the SCARA's path) put the Panda's Coulomb estimates 6 σ off
+// and made the RMS of z 2.1.
+template <class Chain>
+void expect_errors_within_their_std_dev(const ChainIdentification<Chain>& r) {
+  double z2 = 0.0;
+  for (int i = 0; i < r.base.rank; ++i) {
+    const double z = (r.estimate(i) - r.truth(i)) / r.std_dev(i);
+    z2 += z * z;
+    if (r.well_excited(i)) {
+      EXPECT_LT(std::abs(z), 5.0) << r.base.names[static_cast<std::size_t>(i)];
+      EXPECT_LT(std::abs(r.relative_error(i)), 0.55) << r.base.names[static_cast<std::size_t>(i)];
+    }
+  }
+  const double rms_z = std::sqrt(z2 / r.base.rank);
+  EXPECT_GT(rms_z, 0.5);
+  EXPECT_LT(rms_z, 1.5);
+  EXPECT_GE(r.base.rank - static_cast<int>(r.poorly_excited.size()), 25);
+}
+
+TEST(ChainIdentification, DefaultNoiseErrorsLieWithinTheirStandardDeviations) {
+  expect_errors_within_their_std_dev(ur5_noisy());
+  expect_errors_within_their_std_dev(panda_noisy());
+  EXPECT_NE(ur5_noisy().brief_report().find("58 base parameters"), std::string::npos) << ur5_noisy().brief_report();
+}
+
+// On a grid 10 times finer than the design's (10 000 points a period): |q − c| within
+// range_fraction of the half range (±π about 0 where a limit is infinite), |q̇| within
+// range_fraction of the velocity limit — the design bounds what a peak adds between its
+// grid points, so these hold with no tolerance — and the nominal torque below
+// effort_fraction · effort (the design keeps 1 % margin on its grid). The motion uses its
+// allowance: some joint's ratio is above 0.98 of its bound (the binding one), and with
+// `every_joint`, each joint has one ratio above 0.9 (observed with the default fractions).
+template <class Chain>
+void expect_excitation_inside_the_limits(const Chain& nominal, double range_fraction, double effort_fraction,
+                                         bool every_joint) {
+  constexpr int N = Chain::kDof;
+  const auto ex = design_chain_excitation(nominal, 4.0, 3, 7, range_fraction, effort_fraction);
+  const auto& lim = nominal.joint_limits();
+  Vector<double, N> peak_q = Vector<double, N>::Zero(), peak_qd = peak_q, peak_tau = peak_q;
+  double binding = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const PathSample<N> s = ex.evaluate(4.0 * k / 10000.0);
+    peak_q = peak_q.cwiseMax((s.position - ex.centre()).cwiseAbs());
+    peak_qd = peak_qd.cwiseMax(s.velocity.cwiseAbs());
+    peak_tau = peak_tau.cwiseMax(nominal.inverse_dynamics(s.position, s.velocity, s.acceleration).cwiseAbs());
+  }
+  for (int i = 0; i < N; ++i) {
+    const bool finite = std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i]);
+    const double lo = finite ? lim.lower[i] : -kPi, hi = finite ? lim.upper[i] : kPi;
+    EXPECT_NEAR(ex.centre()(i), 0.5 * (lo + hi), 1e-15) << i;
+    const double q_ratio = peak_q(i) / (0.5 * (hi - lo) * range_fraction);
+    const double v_ratio = std::isfinite(lim.velocity[i]) ? peak_qd(i) / (range_fraction * lim.velocity[i]) : 0.0;
+    const double t_ratio = std::isfinite(lim.effort[i]) ? peak_tau(i) / (effort_fraction * lim.effort[i]) : 0.0;
+    EXPECT_LE(q_ratio, 1.0) << i;
+    EXPECT_LE(v_ratio, 1.0) << i;
+    EXPECT_LE(t_ratio, 1.0) << i;
+    const double used = std::max({q_ratio, v_ratio, t_ratio});
+    if (every_joint) EXPECT_GT(used, 0.9) << i << ": " << q_ratio << " " << v_ratio << " " << t_ratio;
+    binding = std::max(binding, used);
+  }
+  EXPECT_GT(binding, 0.98);
+}
+
+TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) {
+  expect_excitation_inside_the_limits(nominal_chain<Ur5>("ur5.yaml"), 0.7, 0.6, true);
+  expect_excitation_inside_the_limits(nominal_chain<Panda>("panda.yaml"), 0.7, 0.6, true);
+  // A tight effort share: the shoulder's gravity torque binds, all joints shrink together.
+  expect_excitation_inside_the_limits(nominal_chain<Panda>("panda.yaml"), 0.5, 0.3, false);
+  // No position or velocity limits: ±π about 0 bounds the motion.
+  ChainDescription d = with_drives(load_dh_file(robot_path("ur5.yaml")));
+  for (JointDescription& j : d.joints) {
+    j.lower = -JointLimits<6>::kInf;
+    j.upper = JointLimits<6>::kInf;
+    j.velocity_limit = JointLimits<6>::kInf;
+  }
+  expect_excitation_inside_the_limits(Ur5(d), 0.7, 0.6, true);
+}
+
+// A log too short for the base parameters: the counts and the keys. Exact q: 0.01 s at
+// 1 ms is 11 nodes, the five-point difference drops 2 at each end, 7 samples give 42
+// equations; 58 base parameters need 116 (20 samples). Noisy q: the filter drops
+// 2 / 20 Hz = 0.1 s at each end of a 0.15 s log, leaving nothing.
+TEST(ChainIdentification, TooShortLogIsAnErrorWithTheCountsAndKeys) {
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  const Ur5 plant = plant_of(nominal);
+  auto message = [&](const ChainIdentificationSettings& s) {
+    try {
+      identify_chain(plant, nominal, s);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ChainIdentificationSettings s = noise_free<6>();
+  s.duration = 0.01;
+  const std::string exact = message(s);
+  for (const char* part : {"identification.duration = 0.01 s", "simulation.step = 0.001 s", "gives 7 usable samples",
+                           "42 equations for 58 base parameters", "at least 20 samples (116 equations)"})
+    EXPECT_NE(exact.find(part), std::string::npos) << exact;
+  ChainIdentificationSettings noisy;
+  noisy.duration = 0.15;
+  const std::string filtered = message(noisy);
+  for (const char* part : {"identification.duration = 0.15 s", "gives 0 usable samples", "identification.filter_cutoff = 20 Hz"})
+    EXPECT_NE(filtered.find(part), std::string::npos) << filtered;
+  ChainIdentificationSettings short_validation = noise_free<6>();
+  short_validation.duration = 1.0;
+  short_validation.validation_duration = 0.003;
+  const std::string validation = message(short_validation);
+  EXPECT_NE(validation.find("identification.validation_duration = 0.003 s"), std::string::npos) << validation;
+}
+
+TEST(ChainIdentification, MismatchedInputsAreErrorsNamingTheKey) {
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  ChainIdentificationSettings s;
+  s.noise_tau = Eigen::VectorXd::Constant(4, 0.05);
+  EXPECT_THROW(
+      {
+        try {
+          identify_chain(plant_of(nominal), nominal, s);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("identification.noise_tau: 4 values given, the chain has 6 joints"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
+  ChainIdentificationSettings bad_loss;
+  bad_loss.loss = "l1";
+  EXPECT_THROW(identify_chain(plant_of(nominal), nominal, bad_loss), Error);
+  // A plant with other kinematics (a longer upper arm) is not this chain with a payload.
+  ChainDescription d = with_drives(load_dh_file(robot_path("ur5.yaml")));
+  d.joints[2].origin_xyz *= 1.1;
+  EXPECT_THROW(identify_chain(Ur5(d), nominal, ChainIdentificationSettings{}), Error);
+}
+
+}  // namespace
+}  // namespace robotune
