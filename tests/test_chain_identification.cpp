@@ -223,8 +223,9 @@ TEST(ChainIdentification, DefaultNoiseValidationErrorIsTheTorqueNoiseOnUr5AndPan
 // with a spread √(1/(2P)) ≈ 0.09: [0.5, 1.5] is 5 spreads each way (observed 0.81 UR5,
 // 1.18 Panda). A well-excited parameter (σ_i < 10 % of |β̂_i|) is off by less than 5 σ_i
 // (P(|z| > 5) = 6e-7; observed at most 2.2 UR5, 2.9 Panda), so its relative error is
-// below about 0.5 (observed 0.03 UR5, 0.15 Panda). Filtering τ like q (the SCARA's path) put the Panda's Coulomb estimates 6 σ off
-// and made the RMS of z 2.1.
+// below about 0.5 (observed 0.03 UR5, 0.15 Panda). Filtering τ like q (the SCARA's path:
+// the Coulomb columns then jump where the filtered τ ramps) fails this test (|z| up to 40)
+// and the validation band above (up to 6.5 σ).
 template <class Chain>
 void expect_errors_within_their_std_dev(const ChainIdentification<Chain>& r) {
   double z2 = 0.0;
@@ -332,6 +333,34 @@ TEST(ChainIdentification, TooShortLogIsAnErrorWithTheCountsAndKeys) {
   short_validation.validation_duration = 0.003;
   const std::string validation = message(short_validation);
   EXPECT_NE(validation.find("identification.validation_duration = 0.003 s"), std::string::npos) << validation;
+}
+
+// An excitation run that diverges (RK4 at h √K_P = 10, beyond its stability bound 2.8) is a
+// numerical failure carrying the run's message; a log beyond the fit's size is refused before
+// anything is simulated.
+TEST(ChainIdentification, DivergedRunIsANumericalFailureAndAnOversizedLogAnError) {
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  ChainIdentificationSettings s;
+  s.kp = 1e8;
+  try {
+    identify_chain(plant_of(nominal), nominal, s);
+    ADD_FAILURE() << "no failure";
+  } catch (const NumericalFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("identification: the excitation run diverged: diverged at t = "),
+              std::string::npos)
+        << e.what();
+  }
+  ChainIdentificationSettings huge;
+  huge.duration = 200.0;
+  try {
+    identify_chain(plant_of(nominal), nominal, huge);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("identification.duration = 200 s at simulation.step = 0.001 s gives 200001 "
+                                         "samples, more than the 100000"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ChainIdentification, MismatchedInputsAreErrorsNamingTheKey) {

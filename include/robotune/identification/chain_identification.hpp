@@ -60,6 +60,7 @@
 #include "robotune/model/base_parameters.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
 #include "robotune/simulation/simulator.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
 #include "robotune/types.hpp"
 
@@ -502,6 +503,14 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
   const Eigen::VectorXd pi_plant = plant.parameters(), pi_nominal = nominal.parameters();
   r.truth = r.base.full_to_base * pi_plant;
 
+  const int nodes = step_count(settings.duration, settings.step, "identification.duration") + 1;
+  if (static_cast<std::size_t>(nodes) > detail::kMaxSamples) {
+    std::ostringstream s;
+    s << "identification.duration = " << settings.duration << " s at simulation.step = " << settings.step
+      << " s gives " << nodes << " samples, more than the " << detail::kMaxSamples
+      << " one fit takes (the weighted regressor is samples x " << N << " x " << P << " doubles, held twice)";
+    throw Error(s.str());
+  }
   r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
                                          settings.range_fraction, settings.effort_fraction);
   r.data = simulate_chain_identification_log(plant, nominal, r.excitation, settings.duration, settings, settings.seed);
@@ -522,13 +531,6 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
       << " s gives " << r.data.size() << " usable samples (" << dropped_text() << "), " << r.data.size() * N
       << " equations for " << P << " base parameters; at least " << need << " samples (" << 2 * P
       << " equations) are needed";
-    throw Error(s.str());
-  }
-  if (r.data.size() > detail::kMaxSamples) {
-    std::ostringstream s;
-    s << "identification.duration = " << settings.duration << " s at simulation.step = " << settings.step
-      << " s gives " << r.data.size() << " samples, more than the " << detail::kMaxSamples
-      << " one fit takes (the weighted regressor is samples x " << N << " x " << P << " doubles)";
     throw Error(s.str());
   }
   r.samples = static_cast<int>(r.data.size());
