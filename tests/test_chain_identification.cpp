@@ -271,6 +271,7 @@ void expect_excitation_inside_the_limits(const Chain& nominal, double range_frac
     peak_tau = peak_tau.cwiseMax(nominal.inverse_dynamics(s.position, s.velocity, s.acceleration).cwiseAbs());
   }
   for (int i = 0; i < N; ++i) {
+    // Both limits finite or both infinite in these robots.
     const bool finite = std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i]);
     const double lo = finite ? lim.lower[i] : -kPi, hi = finite ? lim.upper[i] : kPi;
     EXPECT_NEAR(ex.centre()(i), 0.5 * (lo + hi), 1e-15) << i;
@@ -300,6 +301,16 @@ TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) 
     j.velocity_limit = JointLimits<6>::kInf;
   }
   expect_excitation_inside_the_limits(Ur5(d), 0.7, 0.6, true);
+  // Only an upper limit: the motion stays in the 2π below it.
+  d.joints[1].upper = 0.5;
+  const Ur5 one_sided(d);
+  const auto ex = design_chain_excitation(one_sided, 4.0, 3, 7);
+  EXPECT_NEAR(ex.centre()(1), 0.5 - kPi, 1e-15);
+  for (int k = 0; k < 10000; ++k) {
+    const double q1 = ex.evaluate(4.0 * k / 10000.0).position(1);
+    EXPECT_LE(q1, 0.5 - 0.3 * kPi);  // 0.7 of the half range π about the centre
+    EXPECT_GE(q1, 0.5 - 1.7 * kPi);
+  }
 }
 
 // A log too short for the base parameters: the counts and the keys. Exact q: 0.01 s at

@@ -7,7 +7,7 @@
 //!      q_i(t) = c_i + Σ_{l=1..H} ( a_il sin(l ω t) + b_il cos(l ω t) ),   ω = 2π / period,
 //!
 //!    with seeded random coefficients a_il, b_il ∈ [−1, 1] / l, centred in the joint range
-//!    (±π around 0 where a limit is infinite) and scaled so that the motion stays inside
+//!    (±π around 0 where the limits are infinite) and scaled so that the motion stays inside
 //!    `range_fraction` of the half range and of the velocity limit, and the nominal model's
 //!    inverse-dynamics torque below `effort_fraction` of the effort limit.
 //! 2. **Data**: the plant (which carries the payload) tracks the excitation under an
@@ -18,7 +18,8 @@
 //!    differences (the path of `estimate_derivatives`); with exact q, q̈ is the five-point
 //!    central difference of the logged q̇,
 //!      q̈_k = (q̇_{k−2} − 8 q̇_{k−1} + 8 q̇_{k+1} − q̇_{k+2}) / 12h,   error h⁴ q⁽⁶⁾ / 30
-//!    (the SCARA's three-point difference, error h² q⁽⁴⁾/6, leaves 1e-5 relative errors).
+//!    (the SCARA's three-point difference, error h² q⁽⁴⁾/6, leaves relative errors up to
+//!    3e-4 on the UR5's well-excited base parameters; this one 7e-8).
 //! 3. **Fit** of the base parameters β (`compute_base_parameters`: Y π = Y_b β, β = F π):
 //!    Y_b(q_k, q̇_k, q̈_k) β = τ_k, row j weighted 1/σ_j (σ_j = noise_tau_j, or 1 without
 //!    torque noise). Baseline: Eigen's ColPivHouseholderQR on the unit-norm-column weighted
@@ -28,10 +29,12 @@
 //!    (WᵀW)⁻¹ σ̂², σ̂² = ‖W β̂ − y‖² / (rows − P).
 //!    τ is fitted as measured, never filtered. (The SCARA's `estimate_derivatives` filters τ
 //!    like q; then the Coulomb columns sgn(q̇) jump where the filtered τ only ramps, which
-//!    biased the Panda's Coulomb and viscous estimates by 5 standard deviations, and the
-//!    filtered residuals are coloured, so (WᵀW)⁻¹ σ̂² understated the spread 5-fold. The
-//!    excitation's harmonics (≤ H / period) lie far below the cutoff, where the zero-phase
-//!    filter's gain 1/(1 + (f/f_c)⁴) is 1 to 1e-5, so Y(q̂, q̂̇, q̂̈) needs no matching filter.)
+//!    put UR5 and Panda estimates up to 40 standard deviations off and the validation RMS
+//!    up to 6.5 σ; and filtered residuals are coloured, so (WᵀW)⁻¹ σ̂² would understate the
+//!    spread by √(1/ν) ≈ 5.5, ν ≈ 0.033 the filter's noise-variance ratio at 20 Hz and
+//!    1 kHz. The excitation's harmonics, ≤ H / period = 0.75 Hz, lie far below the cutoff,
+//!    where the zero-phase filter's gain 1/(1 + (f/f_c)⁴) is 1 − 2e-6, so Y(q̂, q̂̇, q̂̈) fits
+//!    the raw τ without a matching filter.)
 //! 4. **Identified model**: π̂ = π_nom + F⁺ (β̂ − F π_nom), the minimum-norm change of the
 //!    nominal parameters with F π̂ = β̂ (F⁺ by CompleteOrthogonalDecomposition); it may be
 //!    non-physical and is meant for a controller's inverse dynamics, Y π̂ = Y_b β̂.
@@ -39,8 +42,8 @@
 //!    the RMS per joint of the *measured* (unfiltered) τ minus Y_b β̂ evaluated on the
 //!    estimated state. With a right model it is the torque noise σ_j.
 //!
-//! Fixed-size chains only (N = 1…7, what `visit_chain` instantiates): the simulator's
-//! settings are fixed-size.
+//! Fixed-size chains only (SerialChain<double, N> with N > 0): the simulator's settings are
+//! fixed-size.
 
 #include <algorithm>
 #include <chrono>
@@ -89,7 +92,7 @@ struct ChainIdentificationSettings {
 //! The samples `identify_chain` fits or validates on, q̈ estimated from the log.
 template <int N>
 struct ChainIdentificationLog {
-  std::vector<double> t;                        //!< [s]
+  std::vector<double> t;                      //!< [s]
   std::vector<Vector<double, N>> q, qd, qdd;  //!< as estimated (filtered when q is noisy)
   std::vector<Vector<double, N>> tau;         //!< as measured, never filtered
   bool filtered = false;                      //!< q went through the zero-phase low-pass
@@ -177,11 +180,14 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
                         const std::string& loss, double loss_scale);
 
-//! Lower and upper bounds of joint i's excitation range: its limits, ±π around 0 where
-//! one is infinite.
+//! Lower and upper bounds of joint i's excitation range: its limits; ±π around 0 where
+//! both are infinite, a 2π range against the finite one where only one is.
 template <int N>
 std::pair<double, double> excitation_range(const JointLimits<N>& lim, int i) {
-  if (std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i])) return {lim.lower[i], lim.upper[i]};
+  const bool lo = std::isfinite(lim.lower[i]), hi = std::isfinite(lim.upper[i]);
+  if (lo && hi) return {lim.lower[i], lim.upper[i]};
+  if (lo) return {lim.lower[i], lim.lower[i] + 2.0 * kPi};
+  if (hi) return {lim.upper[i] - 2.0 * kPi, lim.upper[i]};
   return {-kPi, kPi};
 }
 
