@@ -59,81 +59,57 @@ ChainIdentificationSettings noise_free() {
   return s;
 }
 
-// One identification per case for the whole binary (each takes about half a second).
+// One identification per case and test process (each takes about half a second; CTest
+// runs every test in its own process, so each test below needs as few as it can).
 const ChainIdentification<Ur5>& ur5_clean() {
   static const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
   static const ChainIdentification<Ur5> r = identify_chain(plant_of(nominal), nominal, noise_free<6>());
   return r;
 }
-const ChainIdentification<Ur5>& ur5_noisy() {
-  static const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
-  static const ChainIdentification<Ur5> r = identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
-  return r;
-}
-const ChainIdentification<Panda>& panda_noisy() {
-  static const Panda nominal = nominal_chain<Panda>("panda.yaml");
-  static const ChainIdentification<Panda> r =
-      identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
-  return r;
+
+// Whether β_i of a noise-free run would be well excited under torque noise σ (std dev
+// below 10 % of |β_i|): the run's std devs are σ̂ √((WᵀW)⁻¹_ii) with unit weights and σ̂² =
+// ‖r‖² / (rows − P), so under noise σ they would be σ / σ̂ times larger.
+bool well_excited_at(const ChainIdentification<Ur5>& clean, int i, double sigma) {
+  const double rows = static_cast<double>(clean.samples) * 6.0;
+  const double s_hat = clean.residual_rms * std::sqrt(rows / (rows - clean.base.rank));
+  return clean.std_dev(i) * sigma / s_hat < 0.1 * std::abs(clean.truth(i));
 }
 
 // The five-point difference of the logged q̇ has error h⁴ q⁽⁶⁾/30 and RK4's trajectory is
 // fourth order too, so the log's torques are consistent with its states to O(h⁴) (observed:
 // weighted residual RMS 3e-9 N m at h = 1 ms). A base parameter whose torque share is
 // below that floor (a 6e-8 kg m² product of inertia moves 1e-7 N m) cannot come out to 1e-6
-// of itself: "well excited" is therefore taken from the run with the default noise
-// (identifiable above 0.05 N m of torque noise, 32 of 58). On those the observed largest
-// relative error is 7.4e-8; 1e-6 is the brief's bound. The three-point difference of the
-// SCARA's pipeline (error h² q⁽⁴⁾/6) fails it (see the next test).
-TEST(ChainIdentification, NoiseFreeLogRecoversEveryWellExcitedBaseParameter) {
-  const ChainIdentification<Ur5>& clean = ur5_clean();
-  const ChainIdentification<Ur5>& noisy = ur5_noisy();
-  ASSERT_EQ(clean.base.rank, noisy.base.rank);
-  EXPECT_EQ(clean.base.rank, 58);  // UR5 with armature-only rotors and Coulomb ± columns
-  int checked = 0;
-  for (int i = 0; i < clean.base.rank; ++i) {
-    if (!noisy.well_excited(i)) continue;
-    ++checked;
-    EXPECT_LT(std::abs(clean.relative_error(i)), 1e-6) << clean.base.names[static_cast<std::size_t>(i)];
-  }
-  EXPECT_GE(checked, 25);  // observed 32 of 58 well excited with the default noise
-  // The truth is F π_plant, the nominal model's own base parameters differ from it (the
-  // payload): an estimate that returned the nominal values would fail above.
-  const Eigen::VectorXd beta_nominal = clean.base.full_to_base * nominal_chain<Ur5>("ur5.yaml").parameters();
-  EXPECT_GT((beta_nominal - clean.truth).cwiseAbs().maxCoeff(), 0.1);
-}
-
-// The errors of the noise-free fit are truncation errors of order four in the step: at
-// h = 2 ms they are 16 times those at 1 ms (observed 16.2; 16.1 from 1 ms to 0.5 ms).
-// [12, 20] leaves room for the next order and excludes the 4 of a second-order q̈ (the
-// SCARA's three-point difference).
-TEST(ChainIdentification, NoiseFreeErrorIsFourthOrderInTheStep) {
-  const ChainIdentification<Ur5>& fine = ur5_clean();
-  const ChainIdentification<Ur5>& noisy = ur5_noisy();
-  ChainIdentificationSettings s = noise_free<6>();
-  s.step = 2e-3;
-  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
-  const ChainIdentification<Ur5> coarse = identify_chain(plant_of(nominal), nominal, s);
-  double e_fine = 0.0, e_coarse = 0.0;
-  for (int i = 0; i < fine.base.rank; ++i)
-    if (noisy.well_excited(i)) {
-      e_fine = std::max(e_fine, std::abs(fine.relative_error(i)));
-      e_coarse = std::max(e_coarse, std::abs(coarse.relative_error(i)));
-    }
-  EXPECT_GT(e_coarse / e_fine, 12.0) << e_coarse << " " << e_fine;
-  EXPECT_LT(e_coarse / e_fine, 20.0) << e_coarse << " " << e_fine;
-  EXPECT_GT(coarse.residual_rms / fine.residual_rms, 12.0);
-  EXPECT_LT(coarse.residual_rms / fine.residual_rms, 20.0);
-}
-
+// of itself: "well excited" means here well excited under the default torque noise of
+// 0.05 N m (32 of 58, as in the noisy run of the tests below). On those the observed
+// largest relative error is 7.4e-8; 1e-6 is the brief's bound. The three-point difference
+// of the SCARA's pipeline (error h² q⁽⁴⁾/6) fails it (see the next test).
+//
 // Y π̂ = Y_b F π̂ = Y_b β̂ for every state, so the identified model's inverse dynamics is
 // the plant's wherever β̂ = β: on random states (not the excitation's) to 1e-8 of the
-// torque scale (observed 5.5e-9, the O(h⁴) floor of the noise-free fit above: 3.4e-10
-// at h = 0.5 ms). The nominal model misses the payload by 0.87 of the torque scale.
-TEST(ChainIdentification, IdentifiedModelHasThePlantsInverseDynamics) {
+// torque scale (observed 5.5e-9, the O(h⁴) floor: 3.4e-10 at h = 0.5 ms). The nominal
+// model misses the payload by 0.87 of the torque scale.
+//
+// Ceres starts from β = 0: its initial cost is ½ Σ ‖y_k‖² = ½ Σ_k Σ_j τ_kj² (unit weights
+// without torque noise), computed here from the log. It must reach the QR solution of the
+// same linear problem: to 1e-9 relative (observed 1e-13), and each parameter to 1e-2 of
+// its std dev (observed 3.7e-4).
+TEST(ChainIdentification, NoiseFreeLogRecoversTheBaseParametersAndThePlantsInverseDynamics) {
   const ChainIdentification<Ur5>& r = ur5_clean();
+  EXPECT_EQ(r.base.rank, 58);  // UR5 with armature-only rotors and Coulomb ± columns
+  int checked = 0;
+  for (int i = 0; i < r.base.rank; ++i) {
+    if (!well_excited_at(r, i, 0.05)) continue;
+    ++checked;
+    EXPECT_LT(std::abs(r.relative_error(i)), 1e-6) << r.base.names[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(checked, 25);
+  // The truth is F π_plant; the nominal model's base parameters differ from it (the
+  // payload), so an estimate that returned them would fail above.
   const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
   const Ur5 plant = plant_of(nominal);
+  EXPECT_GT((r.base.full_to_base * Eigen::VectorXd(nominal.parameters()) - r.truth).cwiseAbs().maxCoeff(), 0.1);
+
   // F π̂ = β̂ to round-off (F has full row rank, F F⁺ = I).
   const Eigen::VectorXd beta_model = r.base.full_to_base * Eigen::VectorXd(r.model.parameters());
   EXPECT_LT((beta_model - r.estimate).norm(), 1e-12 * r.estimate.norm());
@@ -154,34 +130,39 @@ TEST(ChainIdentification, IdentifiedModelHasThePlantsInverseDynamics) {
   }
   EXPECT_LT(worst, 1e-8);
   EXPECT_GT(nominal_gap, 0.1);
-  // The model keeps the nominal chain's kinematics and limits.
-  EXPECT_EQ(r.model.joint_limits().effort[1], nominal.joint_limits().effort[1]);
+  EXPECT_EQ(r.model.joint_limits().effort[1], nominal.joint_limits().effort[1]);  // the nominal chain's limits
+
+  double half_y2 = 0.0;
+  for (const auto& tau : r.data.tau) half_y2 += 0.5 * tau.squaredNorm();
+  EXPECT_NEAR(r.solver_initial_cost, half_y2, 1e-10 * half_y2);
+  EXPECT_LT(r.solver_final_cost, 1e-15 * r.solver_initial_cost);  // round-off: observed 1e-20 of it
+  EXPECT_GT(r.solver_iterations, 1);
+  EXPECT_LT((r.estimate - r.baseline).norm(), 1e-9 * r.baseline.norm());
+  double off = 0.0;
+  for (int i = 0; i < r.base.rank; ++i) off = std::max(off, std::abs(r.estimate(i) - r.baseline(i)) / r.std_dev(i));
+  EXPECT_LT(off, 1e-2);
 }
 
-// Ceres starts from β = 0: its initial cost is ½ Σ ‖y_k‖² = ½ Σ_k Σ_j (τ_kj / σ_j)² over the
-// fitted log (σ = 1 without torque noise), computed here from the log. It must reach the
-// QR solution of the same linear problem: to 1e-9 relative (observed 1e-13) on clean data
-// and with noise.
-TEST(ChainIdentification, CeresFromZeroReachesTheQrSolution) {
-  for (const ChainIdentification<Ur5>* r : {&ur5_clean(), &ur5_noisy()}) {
-    const bool noisy = r == &ur5_noisy();
-    const double sigma = noisy ? 0.05 : 1.0;
-    double half_y2 = 0.0;
-    for (const auto& tau : r->data.tau) half_y2 += 0.5 * (tau / sigma).squaredNorm();
-    EXPECT_NEAR(r->solver_initial_cost, half_y2, 1e-10 * half_y2);
-    // At β̂ the weighted residuals are the noise over σ (unit variance: ½ · rows, within a
-    // few per cent) on noisy data, round-off on clean data (observed 2.5e-13).
-    const double rows = static_cast<double>(r->data.size() * 6);
-    if (noisy) EXPECT_NEAR(r->solver_final_cost, 0.5 * rows, 0.05 * 0.5 * rows);
-    else EXPECT_LT(r->solver_final_cost, 1e-15 * r->solver_initial_cost);
-    EXPECT_GT(r->solver_iterations, 1);
-    EXPECT_LT((r->estimate - r->baseline).norm(), 1e-9 * r->baseline.norm()) << "noisy " << noisy;
-    // Per parameter, against its own uncertainty (on clean data the truncation floor, about
-    // 1e-11): observed below 1e-3 of it.
-    double worst = 0.0;
-    for (int i = 0; i < r->base.rank; ++i) worst = std::max(worst, std::abs(r->estimate(i) - r->baseline(i)) / r->std_dev(i));
-    EXPECT_LT(worst, 1e-2) << "noisy " << noisy;  // observed 3.7e-4 clean, 4e-11 noisy
-  }
+// The errors of the noise-free fit are truncation errors of order four in the step: at
+// h = 2 ms they are 16 times those at 1 ms (observed 16.2; 16.1 from 1 ms to 0.5 ms).
+// [12, 20] leaves room for the next order and excludes the 4 of a second-order q̈ (the
+// SCARA's three-point difference gives 3.9).
+TEST(ChainIdentification, NoiseFreeErrorIsFourthOrderInTheStep) {
+  const ChainIdentification<Ur5>& fine = ur5_clean();
+  ChainIdentificationSettings s = noise_free<6>();
+  s.step = 2e-3;
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  const ChainIdentification<Ur5> coarse = identify_chain(plant_of(nominal), nominal, s);
+  double e_fine = 0.0, e_coarse = 0.0;
+  for (int i = 0; i < fine.base.rank; ++i)
+    if (well_excited_at(fine, i, 0.05)) {
+      e_fine = std::max(e_fine, std::abs(fine.relative_error(i)));
+      e_coarse = std::max(e_coarse, std::abs(coarse.relative_error(i)));
+    }
+  EXPECT_GT(e_coarse / e_fine, 12.0) << e_coarse << " " << e_fine;
+  EXPECT_LT(e_coarse / e_fine, 20.0) << e_coarse << " " << e_fine;
+  EXPECT_GT(coarse.residual_rms / fine.residual_rms, 12.0);
+  EXPECT_LT(coarse.residual_rms / fine.residual_rms, 20.0);
 }
 
 // With the default noise (σ_q = 1e-6 rad, σ_τ = 0.05 N m) the validation RMS of measured τ
@@ -213,11 +194,6 @@ void expect_validation_at_the_noise(const ChainIdentification<Chain>& r, const C
   EXPECT_GT(nominal_rms.maxCoeff(), 10.0 * sigma);
 }
 
-TEST(ChainIdentification, DefaultNoiseValidationErrorIsTheTorqueNoiseOnUr5AndPanda) {
-  expect_validation_at_the_noise(ur5_noisy(), nominal_chain<Ur5>("ur5.yaml"));
-  expect_validation_at_the_noise(panda_noisy(), nominal_chain<Panda>("panda.yaml"));
-}
-
 // The standard deviations from (WᵀW)⁻¹ σ̂² against the actual errors β̂ − β: for Gaussian
 // errors z_i = (β̂_i − β_i) / σ_i is N(0, 1), so the RMS of z over P ≈ 60 parameters is 1
 // with a spread √(1/(2P)) ≈ 0.09: [0.5, 1.5] is 5 spreads each way (observed 0.81 UR5,
@@ -243,10 +219,29 @@ void expect_errors_within_their_std_dev(const ChainIdentification<Chain>& r) {
   EXPECT_GE(r.base.rank - static_cast<int>(r.poorly_excited.size()), 25);
 }
 
-TEST(ChainIdentification, DefaultNoiseErrorsLieWithinTheirStandardDeviations) {
-  expect_errors_within_their_std_dev(ur5_noisy());
-  expect_errors_within_their_std_dev(panda_noisy());
-  EXPECT_NE(ur5_noisy().brief_report().find("58 base parameters"), std::string::npos) << ur5_noisy().brief_report();
+// Ceres from β = 0 with noise: its initial cost is ½ Σ_k Σ_j (τ_kj / σ)², its final cost
+// ½ · rows within 5 % (unit-variance weighted residuals), and it reaches QR's solution to
+// 1e-9 relative (observed 1e-13).
+TEST(ChainIdentification, DefaultNoiseOnTheUr5ValidatesAtTheNoiseWithErrorsWithinTheirStdDev) {
+  const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
+  const ChainIdentification<Ur5> r = identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
+  expect_validation_at_the_noise(r, nominal);
+  expect_errors_within_their_std_dev(r);
+  double half_y2 = 0.0;
+  for (const auto& tau : r.data.tau) half_y2 += 0.5 * (tau / 0.05).squaredNorm();
+  EXPECT_NEAR(r.solver_initial_cost, half_y2, 1e-10 * half_y2);
+  const double rows = static_cast<double>(r.data.size() * 6);
+  EXPECT_NEAR(r.solver_final_cost, 0.5 * rows, 0.05 * 0.5 * rows);
+  EXPECT_LT((r.estimate - r.baseline).norm(), 1e-9 * r.baseline.norm());
+  EXPECT_NE(r.brief_report().find("58 base parameters"), std::string::npos) << r.brief_report();
+}
+
+TEST(ChainIdentification, DefaultNoiseOnThePandaValidatesAtTheNoiseWithErrorsWithinTheirStdDev) {
+  const Panda nominal = nominal_chain<Panda>("panda.yaml");
+  const ChainIdentification<Panda> r = identify_chain(plant_of(nominal), nominal, ChainIdentificationSettings{});
+  EXPECT_EQ(r.base.rank, 69);
+  expect_validation_at_the_noise(r, nominal);
+  expect_errors_within_their_std_dev(r);
 }
 
 // On a grid 10 times finer than the design's (10 000 points a period): |q − c| within
