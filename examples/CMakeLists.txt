@@ -8,7 +8,7 @@ foreach(src ${ROBOTUNE_EXAMPLES})
     set(dir ${CMAKE_CURRENT_BINARY_DIR}/run_${name})
     file(MAKE_DIRECTORY ${dir})
     # Examples that read a robot file are run from the source tree (their default paths).
-    if(name MATCHES "urdf")
+    if(name MATCHES "urdf|chain_clik")
       set(dir ${PROJECT_SOURCE_DIR})
     endif()
     add_test(NAME example_${name} COMMAND example_${name} WORKING_DIRECTORY ${dir})

@@ -19,7 +19,7 @@ robotune_test(test_model test_scara_model.cpp test_problem_file.cpp test_chain_d
 # test_problem_file checks the private YAML reader too.
 target_include_directories(test_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_model PRIVATE yaml-cpp)
-robotune_test(test_trajectory test_trajectory.cpp test_orientation_path.cpp test_numerical_ik.cpp)
+robotune_test(test_trajectory test_trajectory.cpp test_orientation_path.cpp test_numerical_ik.cpp test_chain_clik.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
               test_cli_report.cpp test_cli_bad_inputs.cpp)
 
