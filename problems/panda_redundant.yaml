@@ -17,7 +17,10 @@ controller_model:
 
 trajectory:
   task: pose
-  q_start: [0, -0.785, 0, -2.356, 0, 1.571, 0.785]   # the Panda's "ready" pose
+  # The IK of the first pose starts here, on a branch with the elbow swung out: along this
+  # path the arm's self-motion, left alone, takes a joint 1.9 rad out of its limits (run with
+  # clik.null_space: false); the null-space motion keeps every joint inside.
+  q_start: [0.8, -0.3, -1.2, -1.9, 0.3, 1.8, 0.3]
   anticipation: 0.15
   duration: 4.0
   waypoints:                        # rpy: R = Rz(yaw) Ry(pitch) Rx(roll); tool z down

@@ -123,10 +123,11 @@ TEST(ChainProblemFile, WaypointOrientationsAndPayloadBodies) {
 }
 
 // The must-show figures of issue 13 on one problem's `run --json`.
-void check_run(const std::string& problem, int dof) {
+nlohmann::json check_run(const std::string& problem, int dof) {
   const std::string out = ::testing::TempDir() + "chain_run_" + std::to_string(dof);
   const auto r = run_command(cli() + " run --problem " + kSource + "/problems/" + problem + " --out " + out + " --json");
-  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.status, 0) << r.err;
+  if (r.status != 0) return {};
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["robot"]["dof"], dof);
   // Second-order CLIK, steps split at the breakpoints: below 1e-6 m and 1e-6 rad.
@@ -136,7 +137,7 @@ void check_run(const std::string& problem, int dof) {
   EXPECT_TRUE(j["clik"].contains("min_joint_limit_margin_without_null_space"));
   // Inverse dynamics on the exact model tracks the CLIK's setpoints to round-off.
   const auto& exact = j["simulate"]["inverse_dynamics_exact"]["max_abs_joint_error"];
-  ASSERT_EQ(exact.size(), static_cast<std::size_t>(dof));
+  EXPECT_EQ(exact.size(), static_cast<std::size_t>(dof));
   for (const auto& e : exact) EXPECT_LT(e.get<double>(), 1e-9);
   for (const char* c : {"inverse_dynamics_nominal", "robust_nominal"}) {
     EXPECT_EQ(j["simulate"][c]["status"], "ok") << c;
@@ -156,11 +157,21 @@ void check_run(const std::string& problem, int dof) {
   for (const char* f : {"plan.csv", "clik.csv", "log_inverse_dynamics_exact.csv", "log_robust_nominal.csv",
                         "identified_base_parameters.csv", "history.csv"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  return j;
 }
 
 TEST(ChainRun, Ur5PickPlaceEndToEnd) { check_run("ur5_pick_place.yaml", 6); }
 
-TEST(ChainRun, PandaRedundantEndToEnd) { check_run("panda_redundant.yaml", 7); }
+TEST(ChainRun, PandaRedundantEndToEnd) {
+  const nlohmann::json j = check_run("panda_redundant.yaml", 7);
+  ASSERT_FALSE(j.is_null());
+  // The null-space motion keeps the joints inside their limits where the free self-motion
+  // of this branch leaves them (the problem file's comment).
+  EXPECT_EQ(j["clik"]["redundancy"], 1);
+  EXPECT_GT(j["clik"]["min_joint_limit_margin"].get<double>(), 0.1);
+  EXPECT_LT(j["clik"]["min_joint_limit_margin_without_null_space"].get<double>(), 0.0);
+  EXPECT_FALSE(j["clik"]["joint_limits_violated"].get<bool>());
+}
 
 TEST(ChainRun, PlanAndClikCsvColumns) {
   const std::string out = ::testing::TempDir() + "chain_run_csv";
@@ -216,6 +227,35 @@ tuning: {max_evaluations: 20}
   EXPECT_LT(j["clik"]["max_position_error"].get<double>(), 1e-6);
   for (const auto& e : j["simulate"]["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
   EXPECT_LT(j["tune"]["tuned_cost"].get<double>(), j["tune"]["baseline_cost"].get<double>());
+}
+
+// The seed with its robot as the SCARA chain file (problems/scara_seed_chain.yaml): the
+// chain pipeline's three control cases print the seed's max |q~| to 1e-9 relative.
+TEST(ChainRun, SeedAsAChainFileTracksAsTheSeed) {
+  const std::string dir = ::testing::TempDir() + "seed_chain/";
+  std::filesystem::create_directories(dir);
+  // A short tuning: the comparison is about the control cases.
+  std::ofstream(dir + "seed_chain.yaml") << "extends: " << kSource << "/problems/scara_seed_chain.yaml\n"
+                                         << "tuning: {max_evaluations: 3}\n";
+  const auto seed = run_command(cli() + " run --out " + dir + "seed --json");
+  ASSERT_EQ(seed.status, 0) << seed.err;
+  const auto chain = run_command(cli() + " run --problem " + dir + "seed_chain.yaml --out " + dir + "chain --json");
+  ASSERT_EQ(chain.status, 0) << chain.err;
+  const nlohmann::json a = nlohmann::json::parse(seed.out), b = nlohmann::json::parse(chain.out);
+  EXPECT_EQ(b["robot"]["dof"], 4);
+  for (const char* c : {"inverse_dynamics_exact", "inverse_dynamics_nominal", "robust_nominal"}) {
+    SCOPED_TRACE(c);
+    const auto& ea = a["simulate"][c]["max_abs_joint_error"];
+    const auto& eb = b["simulate"][c]["max_abs_joint_error"];
+    ASSERT_EQ(ea.size(), 4u);
+    ASSERT_EQ(eb.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double x = ea[i].get<double>(), y = eb[i].get<double>();
+      EXPECT_LE(std::abs(x - y), 1e-9 * std::max(std::abs(x), std::abs(y)) + 1e-13) << "joint " << i + 1 << ": " << x << " vs " << y;
+    }
+    const double ca = a["simulate"][c]["cost"].get<double>(), cb = b["simulate"][c]["cost"].get<double>();
+    EXPECT_LE(std::abs(ca - cb), 1e-9 * std::abs(ca)) << ca << " vs " << cb;
+  }
 }
 
 TEST(ChainRun, AnUnreachableWaypointNamesItsLine) {

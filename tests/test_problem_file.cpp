@@ -242,7 +242,9 @@ TEST(ProblemRobotFile, ExtendsTheSeedAndReplacesItsRobotWhole) {
   ASSERT_TRUE(p.robot.file.has_value());
   EXPECT_EQ(p.robot.file->chain.joints.size(), 6u);
   EXPECT_DOUBLE_EQ(p.plant_payload, 5.0);                 // the seed's
-  EXPECT_EQ(p.trajectory.waypoints.size(), 5u);           // the seed's
+  // the seed's, read as a chain's waypoints (position and the yaw phi as an orientation)
+  EXPECT_EQ(p.chain.waypoints.size(), 5u);
+  ASSERT_TRUE(p.chain.waypoints[0].rotation.has_value());
   EXPECT_TRUE(p.has_tuning_section);                      // the seed's
   // A problem in another folder that extends a file-robot problem: the robot path stays
   // relative to the file that wrote it.

@@ -1,0 +1,680 @@
+#pragma once
+// The stages of the main job on a robot file for one joint count N (chain_pipeline.hpp):
+// private to the library, instantiated once per N in chain_job_*.cpp (a few translation
+// units, so that a clean build compiles them in parallel).
+#include "robotune/pipeline/chain_pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <variant>
+
+#include "robotune/config.hpp"
+#if ROBOTUNE_WITH_NLOPT
+#include <nlopt.hpp>
+#endif
+
+#include "robotune/clik/chain_clik.hpp"
+#include "robotune/clik/numerical_ik.hpp"
+#include "robotune/control/controllers.hpp"
+#include "robotune/error.hpp"
+#include "robotune/identification/chain_identification.hpp"
+#include "robotune/io/csv.hpp"
+#include "robotune/io/interrupt.hpp"
+#include "robotune/model/chain_dispatch.hpp"
+#include "robotune/model/serial_chain.hpp"
+#include "robotune/simulation/setpoint_table.hpp"
+#include "robotune/simulation/simulator.hpp"
+#include "robotune/trajectory/orientation_path.hpp"
+#include "robotune/trajectory/via_point_path.hpp"
+#include "robotune/tuning/chain_gain_space.hpp"
+
+namespace robotune {
+namespace pipeline_detail {
+
+
+using Clock = std::chrono::steady_clock;
+
+inline std::string at_line(const Problem& p, int line) {
+  return p.source + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": ";
+}
+
+template <int N>
+std::vector<double> to_std(const Vector<double, N>& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+inline IkTask ik_task_of(const std::string& task) {
+  return task == "position" ? IkTask::position : task == "position_yaw" ? IkTask::position_yaw : IkTask::pose;
+}
+
+template <int N>
+class ChainJob {
+ public:
+  using Chain = SerialChain<double, N>;
+  using V = Vector<double, N>;
+
+  ChainJob(const Problem& problem, const ChainPipelineIo& io)
+      : p_(problem), c_(problem.chain), io_(io), kinematics_(problem.robot.file->chain) {
+    plant_ = kinematics_.with_payload(p_.plant_payload, c_.plant_payload_com, c_.plant_payload_inertia);
+    nominal_ = kinematics_.with_payload(p_.controller_model_payload, c_.model_payload_com, c_.model_payload_inertia);
+    if (p_.simulation.integrator != "rk4")
+      throw Error(p_.source + ": simulation.integrator = " + p_.simulation.integrator +
+                  ": a robot file's problem is simulated with rk4 so far (dopri5 is the SCARA's)");
+    if (p_.controller.model != "nominal" && p_.controller.model != "exact")
+      throw Error(p_.source + ": controller.model = " + p_.controller.model +
+                  ": a robot file's controller model is 'nominal' or 'exact' (robotune run identifies one itself)");
+  }
+
+  ChainPipelineSummary run() {
+    const auto start = Clock::now();
+    s_.problem = p_.source;
+    s_.robot = p_.robot.file->path;
+    s_.dof = kinematics_.dof();
+    s_.task = c_.task;
+    s_.space = p_.trajectory.space;
+    step("planning the via-point path");
+    plan();
+    step(s_.has_clik ? "CLIK on the task" : "joint-space setpoints");
+    setpoints();
+    step("simulating the three control cases");
+    simulate_cases();
+    step("identifying the plant with Ceres");
+    identify();
+    if (p_.has_tuning_section) {
+      step("tuning the " + p_.tuning.controller + " controller with " + p_.tuning.optimizer);
+      tune();
+    }
+    s_.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return s_;
+  }
+
+ private:
+  void step(const std::string& what) const {
+    if (io_.progress) io_.progress(what);
+  }
+  bool writes() const { return static_cast<bool>(io_.stage); }
+
+  // ----------------------------------------------------------------- plan
+  void plan() {
+    if (p_.trajectory.space == "joint") {
+      std::vector<V> points;
+      for (const Eigen::VectorXd& q : c_.joint_waypoints) points.push_back(q);
+      try {
+        joint_path_ = ViaPointPath<N>(points, p_.trajectory.joint_times, p_.trajectory.anticipation,
+                                      p_.trajectory.acceleration_factor);
+      } catch (const PathError& e) {
+        throw Error(at_line(p_, p_.trajectory.joint_lines.at(static_cast<std::size_t>(e.waypoint()))) +
+                    "trajectory.waypoints: " + e.what());
+      }
+      const auto& lim = kinematics_.joint_limits();
+      for (std::size_t j = 0; j < points.size(); ++j)
+        for (int i = 0; i < kinematics_.dof(); ++i)
+          if (lim.margin(i, points[j](i)) < 0.0) {
+            std::ostringstream m;
+            m << "trajectory.waypoints[" << j << "].q" << i + 1 << " = " << points[j](i) << " is outside joint "
+              << i + 1 << "'s limits [" << lim.lower[i] << ", " << lim.upper[i] << "] of " << s_.robot;
+            throw Error(at_line(p_, p_.trajectory.joint_lines[j]) + m.str());
+          }
+      s_.arrival_time = joint_path_.arrival_time();
+      q0_ = points.front();
+      if (writes()) write_joint_plan();
+      return;
+    }
+    s_.has_clik = true;
+    const auto& wps = c_.waypoints;
+    std::vector<Vector<double, 3>> points;
+    std::vector<double> times;
+    for (const PoseWaypoint& w : wps) {
+      points.push_back(w.position);
+      times.push_back(w.time);
+    }
+    ViaPointPath<3> position;
+    try {
+      position = ViaPointPath<3>(points, times, p_.trajectory.anticipation, p_.trajectory.acceleration_factor);
+    } catch (const PathError& e) {
+      throw Error(at_line(p_, wps.at(static_cast<std::size_t>(e.waypoint())).line) + "trajectory.waypoints: " + e.what());
+    }
+    // Orientations: held from the previous waypoint; the first, when it has none, is the
+    // tool's at the IK solution of its position from q_start.
+    IkSettings ik;
+    ik.task = IkTask::position;
+    std::vector<Eigen::Matrix3d> rotations;
+    V q = c_.q_start;
+    Eigen::Matrix3d held;
+    if (wps.front().rotation) {
+      held = *wps.front().rotation;
+    } else {
+      IkTarget t;
+      t.position = wps.front().position;
+      const IkSolution<N> sol = solve_ik(t, q, ik);
+      if (!sol.converged) unreachable(0, sol);
+      held = kinematics_.template tool_pose<double>(sol.q).rotation;
+    }
+    for (const PoseWaypoint& w : wps) {
+      if (w.rotation) held = *w.rotation;
+      rotations.push_back(held);
+    }
+    OrientationPath orientation;
+    try {
+      orientation = OrientationPath(rotations, position);
+    } catch (const PathError& e) {
+      throw Error(at_line(p_, wps.at(static_cast<std::size_t>(e.waypoint())).line) + "trajectory.waypoints: " + e.what());
+    }
+    path_ = PosePath(position, orientation);
+    // Every waypoint reachable for the task, each IK continuing from the previous solution.
+    ik.task = ik_task_of(c_.task);
+    for (std::size_t j = 0; j < wps.size(); ++j) {
+      IkTarget t;
+      t.position = wps[j].position;
+      t.rotation = rotations[j];
+      t.yaw = std::atan2(rotations[j](1, 0), rotations[j](0, 0));
+      const IkSolution<N> sol = solve_ik(t, q, ik);
+      if (!sol.converged) unreachable(static_cast<int>(j), sol);
+      q = sol.q;
+      if (j == 0) q0_ = sol.q;
+    }
+    s_.arrival_time = position.arrival_time();
+    for (int j = 0; j < static_cast<int>(wps.size()); ++j)
+      s_.closest_approach.push_back(
+          closest_approach_to_waypoint(position, j, 3, 0.0, p_.trajectory.duration, p_.trajectory.sample_step).distance);
+    if (writes()) write_pose_plan();
+  }
+
+  // The IK from `start` (the previous waypoint's solution: the same branch along the path)
+  // and, if it does not converge, from 32 seeded random configurations inside the limits
+  // (a start at a singular or far configuration is not the waypoint's fault).
+  IkSolution<N> solve_ik(const IkTarget& target, const V& start, const IkSettings& settings) const {
+    IkSolution<N> best = solve_inverse_kinematics(kinematics_, target, start, settings);
+    if (best.converged) return best;
+    std::mt19937 rng(12345u);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const auto& lim = kinematics_.joint_limits();
+    for (int attempt = 0; attempt < 32; ++attempt) {
+      V q = start;
+      for (int i = 0; i < kinematics_.dof(); ++i) {
+        const double lo = std::isfinite(lim.lower[i]) ? lim.lower[i] : -kPi;
+        const double hi = std::isfinite(lim.upper[i]) ? lim.upper[i] : kPi;
+        q(i) = lo + (hi - lo) * u(rng);
+      }
+      const IkSolution<N> s = solve_inverse_kinematics(kinematics_, target, q, settings, &start);
+      if (s.converged) return s;
+      if (s.position_error + s.orientation_error < best.position_error + best.orientation_error) best = s;
+    }
+    return best;
+  }
+
+  [[noreturn]] void unreachable(int j, const IkSolution<N>& sol) const {
+    const PoseWaypoint& w = c_.waypoints[static_cast<std::size_t>(j)];
+    std::ostringstream m;
+    m << "trajectory.waypoints[" << j << "] p = [" << w.position.transpose() << "] is not reachable by "
+      << s_.robot << " for the " << c_.task << " task within its joint limits: the numerical IK stopped "
+      << sol.position_error << " m and " << sol.orientation_error << " rad away (" << sol.message << ")";
+    throw Error(at_line(p_, w.line) + m.str());
+  }
+
+  void write_pose_plan() const {
+    std::vector<std::string> h{"t", "px", "py", "pz", "qw", "qx", "qy", "qz", "vx", "vy", "vz",
+                               "wx", "wy", "wz", "ax", "ay", "az", "dwx", "dwy", "dwz"};
+    const int n = step_count(p_.trajectory.duration, p_.trajectory.sample_step, "plan");
+    write_csv(io_.stage("plan.csv"), h, [&](CsvWriter& w) {
+      UnitQuaternion<double> previous{1.0, Eigen::Vector3d::Zero()};
+      for (int k = 0; k <= n; ++k) {
+        const double t = k * p_.trajectory.sample_step;
+        const PoseSample x = path_.evaluate(t);
+        UnitQuaternion<double> u = unit_quaternion<double>(x.R);
+        if (k > 0) continue_hemisphere(u, previous);
+        previous = u;
+        w << t << x.p << u.eta << u.eps << x.v << x.w << x.a << x.wd;
+        w.end_row();
+      }
+    });
+  }
+
+  void write_joint_plan() const {
+    const int n = step_count(p_.trajectory.duration, p_.trajectory.sample_step, "plan");
+    std::vector<std::string> h{"t"};
+    for (const char* prefix : {"q", "qd", "qdd"})
+      for (const std::string& c : numbered_columns(prefix, kinematics_.dof())) h.push_back(c);
+    write_csv(io_.stage("plan.csv"), h, [&](CsvWriter& w) {
+      for (int k = 0; k <= n; ++k) {
+        const double t = k * p_.trajectory.sample_step;
+        const PathSample<N> x = joint_path_.evaluate(t);
+        w << t << x.position << x.velocity << x.acceleration;
+        w.end_row();
+      }
+    });
+  }
+
+  // ----------------------------------------------------------------- clik, setpoints
+  ChainClikSettings clik_settings() const {
+    ChainClikSettings s;
+    s.task = parse_task_kind(c_.task);
+    s.order = p_.clik.order;
+    s.gain = c_.clik_gain;
+    s.kp_position = c_.clik_kp_position;
+    s.kd_position = c_.clik_kd_position;
+    s.kp_orientation = c_.clik_kp_orientation;
+    s.kd_orientation = c_.clik_kd_orientation;
+    s.step = p_.clik.step;
+    s.damping = p_.clik.damping;
+    s.singularity_threshold = c_.clik_singularity_threshold;
+    s.null_space = c_.null_space;
+    s.null_space_gain = c_.null_space_gain;
+    s.null_space_damping = c_.null_space_damping;
+    return s;
+  }
+
+  void setpoints() {
+    const double step = p_.simulation.step, duration = p_.simulation.duration;
+    if (!s_.has_clik) {
+      table_ = std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
+          joint_path_.breakpoints(), duration, step, [&](double t) {
+            const PathSample<N> x = joint_path_.evaluate(t);
+            return JointSetpoint<N>{x.position, x.velocity, x.acceleration};
+          }));
+      return;
+    }
+    const ChainClikSettings settings = clik_settings();
+    const ChainClikResult<N> clik =
+        run_chain_clik(nominal_, path_, settings, q0_, p_.trajectory.duration, p_.trajectory.sample_step);
+    if (!clik.finite)
+      throw NumericalFailure(p_.source + ": the CLIK diverged (non-finite joint state); lower clik.kp, clik.kd or clik.step");
+    s_.clik_max_position_error = clik.max_position_error;
+    s_.clik_max_orientation_error = clik.max_orientation_error;
+    s_.min_joint_limit_margin = clik.min_joint_limit_margin;
+    s_.min_joint_limit_margin_without_null_space = clik.min_joint_limit_margin;
+    s_.redundancy = clik.redundancy;
+    s_.null_space = settings.null_space && clik.redundancy > 0;
+    s_.limits_violated = clik.limits_violated;
+    s_.damped_steps = clik.damped_steps;
+    if (s_.null_space) {
+      ChainClikSettings off = settings;
+      off.null_space = false;
+      s_.min_joint_limit_margin_without_null_space =
+          run_chain_clik(nominal_, path_, off, q0_, p_.trajectory.duration, p_.trajectory.sample_step)
+              .min_joint_limit_margin;
+    }
+    if (writes()) write_clik(clik);
+    ChainClikSettings second = settings;
+    second.order = 2;
+    table_ = std::make_shared<SetpointTable<N>>(
+        chain_clik_setpoint_table(nominal_, path_, second, q0_, duration, step));
+  }
+
+  void write_clik(const ChainClikResult<N>& clik) const {
+    std::vector<std::string> h{"t"};
+    for (const char* prefix : {"q", "qd", "qdd"})
+      for (const std::string& c : numbered_columns(prefix, kinematics_.dof())) h.push_back(c);
+    for (const char* c : {"px", "py", "pz", "qw", "qx", "qy", "qz", "position_error", "orientation_error"}) h.push_back(c);
+    write_csv(io_.stage("clik.csv"), h, [&](CsvWriter& w) {
+      UnitQuaternion<double> previous{1.0, Eigen::Vector3d::Zero()};
+      bool first = true;
+      for (const ChainClikSample<N>& x : clik.samples) {
+        const FramePose<double> pose = nominal_.template tool_pose<double>(x.q);
+        UnitQuaternion<double> u = unit_quaternion<double>(pose.rotation);
+        if (!first) continue_hemisphere(u, previous);
+        previous = u;
+        first = false;
+        w << x.t << x.q << x.qd << x.qdd << pose.position << u.eta << u.eps << x.position_error << x.orientation_error;
+        w.end_row();
+      }
+    });
+  }
+
+  // ----------------------------------------------------------------- simulation
+  ControllerGains<double, N> problem_gains() const {
+    ControllerGains<double, N> g;
+    g.kp = c_.controller_kp;
+    g.kd = c_.controller_kd;
+    g.rho = p_.controller.rho;
+    g.eps = p_.controller.eps;
+    g.p_scale = p_.controller.p_scale;
+    return g;
+  }
+
+  SimulationSettings<N> simulation_settings(double sample_period, const Eigen::VectorXd& noise_q,
+                                            const Eigen::VectorXd& noise_qd, const Eigen::VectorXd& weights,
+                                            double effort_weight, double chattering_weight, unsigned seed) const {
+    SimulationSettings<N> s;
+    s.sample_stride = sample_period > 0.0 ? static_cast<int>(std::lround(sample_period / p_.simulation.step)) : 0;
+    s.saturate = p_.simulation.saturate;
+    s.noise_q = noise_q;
+    s.noise_qd = noise_qd;
+    s.seed = seed;
+    s.stop_at_joint_limit = p_.simulation.on_joint_limit == "stop";
+    s.divergence_threshold = p_.simulation.divergence_threshold;
+    s.cost.weights = weights;
+    s.cost.effort_weight = effort_weight;
+    s.cost.chattering_weight = chattering_weight;
+    return s;
+  }
+
+  SimulationSettings<N> problem_settings() const {
+    return simulation_settings(p_.controller.sample_period, c_.noise_q, c_.noise_qd, c_.weights,
+                               p_.cost.effort_weight, p_.cost.chattering_weight, p_.simulation.seed);
+  }
+
+  SimulationResult<double, N> simulate(const Chain& plant, const Chain& model, ControllerType type,
+                                       const ControllerGains<double, N>& gains, const SimulationSettings<N>& settings) const {
+    const auto controller = make_controller<Chain, double>(type, model, gains);
+    const V qd0 = table_->nodes.front().qd;
+    return std::visit([&](const auto& c) { return simulate_rk4<Chain>(plant, c, *table_, settings, V(table_->nodes.front().q), qd0); },
+                      controller);
+  }
+
+  ChainCaseSummary summarize(const std::string& name, const SimulationResult<double, N>& r) const {
+    ChainCaseSummary out;
+    out.name = name;
+    out.status = simulation_status_name(r.status);
+    out.message = r.message;
+    out.max_abs_joint_error = to_std<N>(r.metrics.max_abs_joint_error);
+    out.peak_torque = to_std<N>(r.metrics.peak_torque);
+    out.cost = r.metrics.cost;
+    out.max_position_error = r.metrics.max_position_error;
+    out.max_orientation_error = r.metrics.max_orientation_error;
+    return out;
+  }
+
+  void simulate_cases() {
+    struct Case {
+      const char* name;
+      ControllerType type;
+      bool exact;
+    };
+    SimulationSettings<N> settings = problem_settings();
+    settings.record_log = writes();
+    for (const Case& k : {Case{"inverse_dynamics_exact", ControllerType::kInverseDynamics, true},
+                          Case{"inverse_dynamics_nominal", ControllerType::kInverseDynamics, false},
+                          Case{"robust_nominal", ControllerType::kRobust, false}}) {
+      const SimulationResult<double, N> r = simulate(plant_, k.exact ? plant_ : nominal_, k.type, problem_gains(), settings);
+      if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
+      s_.cases.push_back(summarize(k.name, r));
+      if (writes()) write_log(std::string("log_") + k.name + ".csv", r);
+    }
+  }
+
+  void write_log(const std::string& name, const SimulationResult<double, N>& r) const {
+    const int n = kinematics_.dof();
+    std::vector<std::string> h{"t"};
+    for (const char* prefix : {"q_d", "q", "e", "edot", "tau"})
+      for (const std::string& c : numbered_columns(prefix, n)) h.push_back(c);
+    write_csv(io_.stage(name), h, [&](CsvWriter& w) {
+      for (const LogRow<N>& row : r.log) {
+        w << row.t << row.q_d << row.q << row.e << row.ed << row.tau;
+        w.end_row();
+      }
+    });
+  }
+
+  // ----------------------------------------------------------------- identification
+  void identify() {
+    const IdentificationSection& sec = p_.identification;
+    ChainIdentificationSettings s;
+    s.period = sec.period;
+    s.harmonics = sec.harmonics;
+    s.duration = sec.duration;
+    s.validation_duration = sec.validation_duration;
+    s.step = p_.simulation.step;
+    s.noise_q = c_.id_noise_q;
+    s.noise_tau = c_.id_noise_tau;
+    s.seed = sec.seed;
+    s.loss = sec.loss;
+    s.loss_scale = sec.loss_scale;
+    s.filter_cutoff = sec.filter_cutoff;
+    const ChainIdentification<Chain> id = identify_chain(plant_, nominal_, s);
+    s_.id_samples = id.samples;
+    s_.id_base_parameters = id.base.rank;
+    s_.id_condition_number = id.condition_number;
+    s_.id_validation_rms_torque.assign(id.validation_rms_torque.data(),
+                                       id.validation_rms_torque.data() + id.validation_rms_torque.size());
+    for (int k = 0; k < id.base.rank; ++k) {
+      const bool poor = std::find(id.poorly_excited.begin(), id.poorly_excited.end(), k) != id.poorly_excited.end();
+      if (poor) s_.id_poorly_excited.push_back(id.base.names[static_cast<std::size_t>(k)]);
+      else s_.id_max_relative_error = std::max(s_.id_max_relative_error, std::abs(id.relative_error(k)));
+    }
+    identified_ = id.model;
+    if (writes()) {
+      write_csv(io_.stage("identified_base_parameters.csv"), {"index", "estimate", "truth", "std_dev", "relative_error"},
+                [&](CsvWriter& w) {
+                  for (int k = 0; k < id.base.rank; ++k) {
+                    w << double(k + 1) << id.estimate(k) << id.truth(k) << id.std_dev(k) << id.relative_error(k);
+                    w.end_row();
+                  }
+                });
+    }
+    const SimulationSettings<N> settings = problem_settings();
+    for (ControllerType type : {ControllerType::kRobust, ControllerType::kInverseDynamics}) {
+      ChainClosedLoop c;
+      c.controller = controller_type_name(type);
+      c.identified = simulate(plant_, identified_, type, problem_gains(), settings).metrics.cost;
+      c.nominal = simulate(plant_, nominal_, type, problem_gains(), settings).metrics.cost;
+      c.exact = simulate(plant_, plant_, type, problem_gains(), settings).metrics.cost;
+      s_.closed_loop.push_back(c);
+    }
+  }
+
+  // ----------------------------------------------------------------- tuning
+  struct Scenario {
+    Chain plant;
+    SimulationSettings<N> settings;
+  };
+
+  struct Evaluation {
+    double cost = 0.0;  // J with the peak-command penalty
+    int failed = 0;
+    std::string note;
+  };
+
+  Evaluation evaluate(const std::vector<Scenario>& scenarios, const Chain& model, ControllerType type,
+                      const ControllerGains<double, N>& gains, double failure_cost) const {
+    Evaluation e;
+    const bool worst = p_.tuning.aggregate == "worst";
+    double agg = worst ? -std::numeric_limits<double>::infinity() : 0.0;
+    const auto& effort = kinematics_.joint_limits().effort;
+    for (const Scenario& sc : scenarios) {
+      const SimulationResult<double, N> r = simulate(sc.plant, model, type, gains, sc.settings);
+      if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
+      double j = r.metrics.cost;
+      for (int i = 0; i < kinematics_.dof(); ++i)
+        if (std::isfinite(effort[i])) {
+          const double over = std::max(0.0, r.metrics.peak_command(i) / effort[i] - 1.0);
+          j += p_.tuning.penalty_weight * over * over;
+        }
+      if (!r.ok() || !std::isfinite(j)) {
+        ++e.failed;
+        if (e.note.empty()) e.note = r.message;
+        j = failure_cost + (std::isfinite(r.metrics.cost) ? r.metrics.cost : 0.0);
+      }
+      agg = worst ? std::max(agg, j) : agg + j / static_cast<double>(scenarios.size());
+    }
+    e.cost = agg;
+    return e;
+  }
+
+#if ROBOTUNE_WITH_NLOPT
+  static nlopt::algorithm nlopt_algorithm(const std::string& name, const std::string& where) {
+    static const std::pair<const char*, nlopt::algorithm> known[] = {
+        {"LN_BOBYQA", nlopt::LN_BOBYQA},   {"LN_COBYLA", nlopt::LN_COBYLA}, {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
+        {"LN_SBPLX", nlopt::LN_SBPLX},     {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"GN_ISRES", nlopt::GN_ISRES}};
+    for (const auto& [n, a] : known)
+      if (name == n) return a;
+    throw Error(where + "tuning.optimizer = " + name +
+                ": a robot file's tuning takes a derivative-free NLopt algorithm so far (LN_BOBYQA, LN_COBYLA, "
+                "LN_NELDERMEAD, LN_SBPLX, GN_CRS2_LM, GN_ISRES); Ipopt and the gradient-based LD_ methods need the "
+                "exact gradient, which is the SCARA's so far");
+  }
+
+  void tune() {
+    const TuningSection& t = p_.tuning;
+    const TuningEvaluation& ev = t.evaluation;
+    const nlopt::algorithm algorithm = nlopt_algorithm(t.optimizer, p_.source + ": ");
+    const ControllerType type = parse_controller_type(t.controller);
+    ChainGains base;
+    base.kp = c_.controller_kp;
+    base.kd = c_.controller_kd;
+    base.rho = p_.controller.rho;
+    base.eps = p_.controller.eps;
+    base.p_scale = p_.controller.p_scale;
+    const ChainGainSpace space(t.free, kinematics_.dof(), base, t.controller);
+    const Chain& model = p_.controller.model == "exact" ? plant_ : nominal_;
+    std::vector<Scenario> scenarios;
+    const SimulationSettings<N> settings = simulation_settings(
+        ev.sample_period.value_or(p_.controller.sample_period), c_.tuning_noise_q.value_or(c_.noise_q),
+        c_.tuning_noise_qd.value_or(c_.noise_qd), c_.tuning_weights.value_or(c_.weights),
+        ev.effort_weight.value_or(p_.cost.effort_weight), ev.chattering_weight.value_or(p_.cost.chattering_weight),
+        p_.simulation.seed);
+    if (t.scenarios.empty()) {
+      scenarios.push_back({plant_, settings});
+    } else {
+      for (const robotune::Scenario& sc : t.scenarios) {
+        // The payload body keeps its centre of mass; its inertia scales with its mass.
+        const double ratio = p_.plant_payload > 0.0 ? sc.payload / p_.plant_payload : 0.0;
+        Scenario s{kinematics_.with_scaled_masses(sc.mass_scale)
+                       .with_payload(sc.payload, c_.plant_payload_com, Eigen::Matrix3d(ratio * c_.plant_payload_inertia)),
+                   settings};
+        s.settings.seed = sc.noise_seed;
+        scenarios.push_back(s);
+      }
+    }
+    const auto start = Clock::now();
+    const Evaluation baseline = evaluate(scenarios, model, type, space.baseline().fixed<N>(), 0.0);
+    if (baseline.failed > 0)
+      throw NumericalFailure(p_.source + ": the tuning baseline (the controller section's gains) fails: " + baseline.note);
+    const double failure_cost = 100.0 * baseline.cost;
+    const double scale = baseline.cost > 0.0 ? 1.0 / baseline.cost : 1.0;
+
+    struct State {
+      const ChainJob* job;
+      const std::vector<Scenario>* scenarios;
+      const Chain* model;
+      ControllerType type;
+      const ChainGainSpace* space;
+      double failure_cost, scale;
+      int evaluations = 0, failed = 0;
+      double best = std::numeric_limits<double>::infinity();
+      Eigen::VectorXd best_x;
+      std::vector<std::vector<double>> history;
+      bool interrupted = false;
+      nlopt::opt* opt = nullptr;
+    } st{this, &scenarios, &model, type, &space, failure_cost, scale};
+    const int dim = space.size();
+    nlopt::opt opt(algorithm, static_cast<unsigned>(dim));
+    st.opt = &opt;
+    const Eigen::VectorXd lo = space.lower(), hi = space.upper();
+    opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + dim));
+    opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + dim));
+    opt.set_maxeval(t.max_evaluations);
+    opt.set_ftol_rel(1e-6);
+    nlopt::srand(t.seed);
+    opt.set_min_objective(
+        [](unsigned n, const double* x, double*, void* data) -> double {
+          auto* s = static_cast<State*>(data);
+          const Eigen::Map<const Eigen::VectorXd> xv(x, n);
+          Evaluation e;
+          try {
+            e = s->job->evaluate(*s->scenarios, *s->model, s->type, s->space->to_gains(xv).template fixed<N>(),
+                                 s->failure_cost);
+          } catch (const Interrupted&) {
+            s->interrupted = true;
+            s->opt->force_stop();
+            return HUGE_VAL;
+          }
+          ++s->evaluations;
+          s->failed += e.failed > 0 ? 1 : 0;
+          if (e.cost < s->best) {
+            s->best = e.cost;
+            s->best_x = xv;
+          }
+          std::vector<double> row{double(s->evaluations), e.cost, s->best};
+          row.insert(row.end(), x, x + n);
+          s->history.push_back(std::move(row));
+          return e.cost * s->scale;
+        },
+        &st);
+    std::vector<double> x0(dim);
+    const Eigen::VectorXd bx = space.to_x(base);
+    for (int j = 0; j < dim; ++j) x0[static_cast<std::size_t>(j)] = bx(j);
+    double f = 0.0;
+    std::string status;
+    try {
+      const nlopt::result r = opt.optimize(x0, f);
+      status = r == nlopt::MAXEVAL_REACHED ? "max_evaluations" : r == nlopt::FORCED_STOP ? "interrupted" : "converged";
+    } catch (const nlopt::roundoff_limited&) {
+      status = "roundoff_limited";
+    } catch (const nlopt::forced_stop&) {
+      status = "interrupted";
+    } catch (const std::exception& e) {
+      if (st.best_x.size() == 0) throw NumericalFailure(p_.source + ": tuning failed: " + e.what());
+      status = std::string("failure (") + e.what() + ")";
+    }
+    if (st.interrupted) throw Interrupted("tuning interrupted");
+    if (st.best_x.size() == 0 || baseline.cost <= st.best) {  // never worse than the baseline
+      st.best_x = bx;
+      st.best = baseline.cost;
+    }
+    s_.tuned = true;
+    s_.tune_controller = t.controller;
+    s_.tune_optimizer = t.optimizer;
+    s_.tune_status = status;
+    s_.tune_baseline_cost = baseline.cost;
+    s_.tune_tuned_cost = st.best;
+    s_.tune_simulations = (st.evaluations + 1) * static_cast<int>(scenarios.size());
+    s_.tune_failed = st.failed;
+    s_.tune_wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    for (const FreeParameter& fp : space.parameters()) s_.tune_gain_names.push_back(fp.name);
+    for (int j = 0; j < dim; ++j)
+      s_.tune_gains.push_back(space.parameters()[static_cast<std::size_t>(j)].log_scale ? std::pow(10.0, st.best_x(j))
+                                                                                       : st.best_x(j));
+    if (writes()) {
+      std::vector<std::string> h{"evaluation", "cost", "best_cost"};
+      for (const FreeParameter& fp : space.parameters()) h.push_back("x_" + fp.name);
+      write_csv(io_.stage("history.csv"), h, [&](CsvWriter& w) {
+        for (const auto& row : st.history) {
+          for (double v : row) w << v;
+          w.end_row();
+        }
+      });
+    }
+  }
+
+#else
+  void tune() {
+    throw Error(p_.source + ": tuning.optimizer = " + p_.tuning.optimizer +
+                ": this robotune was built without NLopt (ROBOTUNE_WITH_NLOPT=OFF), which the tuning of a robot "
+                "file's problem uses");
+  }
+#endif
+
+  const Problem& p_;
+  const ChainProblem& c_;
+  const ChainPipelineIo& io_;
+  Chain kinematics_, plant_, nominal_, identified_;
+  ViaPointPath<N> joint_path_;
+  PosePath path_;
+  V q0_ = V::Zero();
+  std::shared_ptr<SetpointTable<N>> table_;
+  ChainPipelineSummary s_;
+};
+
+template <int N>
+ChainPipelineSummary run_chain_job(const Problem& p, const ChainPipelineIo& io) {
+  return ChainJob<N>(p, io).run();
+}
+
+#define ROBOTUNE_CHAIN_JOB(N) extern template ChainPipelineSummary run_chain_job<N>(const Problem&, const ChainPipelineIo&);
+ROBOTUNE_CHAIN_JOB(1)
+ROBOTUNE_CHAIN_JOB(2)
+ROBOTUNE_CHAIN_JOB(3)
+ROBOTUNE_CHAIN_JOB(4)
+ROBOTUNE_CHAIN_JOB(5)
+ROBOTUNE_CHAIN_JOB(6)
+ROBOTUNE_CHAIN_JOB(7)
+#undef ROBOTUNE_CHAIN_JOB
+
+}  // namespace pipeline_detail
+}  // namespace robotune
