@@ -19,19 +19,8 @@
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
 
-// Counts global operator new calls while g_counting is set (the allocation test). This
-// replaces operator new for the whole test_trajectory executable; it only counts.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Replaces operator new of the whole test executable (it only counts): the allocation test.
+#include "support/allocation_counter.hpp"
 
 namespace robotune {
 namespace {

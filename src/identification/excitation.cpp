@@ -1,6 +1,8 @@
 #include "robotune/types.hpp"
 #include "robotune/identification/excitation.hpp"
 
+#include "robotune/identification/fourier_series.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -18,17 +20,7 @@ FourierExcitation::FourierExcitation(double period, Vector<double, 4> centre,
 }
 
 PathSample<4> FourierExcitation::evaluate(double t) const {
-  PathSample<4> s;
-  s.position = centre_;
-  const double w = 2.0 * kPi / period_;
-  for (std::size_t l = 0; l < a_.size(); ++l) {
-    const double wl = w * static_cast<double>(l + 1);
-    const double sn = std::sin(wl * t), cs = std::cos(wl * t);
-    s.position += a_[l] * sn + b_[l] * cs;
-    s.velocity += wl * (a_[l] * cs - b_[l] * sn);
-    s.acceleration -= wl * wl * (a_[l] * sn + b_[l] * cs);
-  }
-  return s;
+  return fourier_series_sample<4>(period_, centre_, a_, b_, t);
 }
 
 FourierExcitation design_fourier_excitation(const ScaraModel<double>& model, double period,

@@ -548,20 +548,27 @@ class ChainJob {
     const double failure_cost = 100.0 * baseline.cost;
     const double scale = baseline.cost > 0.0 ? 1.0 / baseline.cost : 1.0;
 
-    struct State {
-      const ChainJob* job;
-      const std::vector<Scenario>* scenarios;
-      const Chain* model;
-      ControllerType type;
-      const ChainGainSpace* space;
-      double failure_cost, scale;
+    struct State {  // what the NLopt callback sees
+      const ChainJob* job = nullptr;
+      const std::vector<Scenario>* scenarios = nullptr;
+      const Chain* model = nullptr;
+      ControllerType type = ControllerType::kRobust;
+      const ChainGainSpace* space = nullptr;
+      double failure_cost = 0.0, scale = 1.0;
       int evaluations = 0, failed = 0;
       double best = std::numeric_limits<double>::infinity();
       Eigen::VectorXd best_x;
       std::vector<std::vector<double>> history;
       bool interrupted = false;
       nlopt::opt* opt = nullptr;
-    } st{this, &scenarios, &model, type, &space, failure_cost, scale};
+    } st;
+    st.job = this;
+    st.scenarios = &scenarios;
+    st.model = &model;
+    st.type = type;
+    st.space = &space;
+    st.failure_cost = failure_cost;
+    st.scale = scale;
     const int dim = space.size();
     nlopt::opt opt(algorithm, static_cast<unsigned>(dim));
     st.opt = &opt;

@@ -59,6 +59,7 @@
 #include "robotune/control/controllers.hpp"
 #include "robotune/error.hpp"
 #include "robotune/identification/data_log.hpp"
+#include "robotune/identification/fourier_series.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "robotune/model/base_parameters.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
@@ -115,19 +116,7 @@ class ChainFourierExcitation {
       throw Error("Fourier excitation: one sine and one cosine coefficient per harmonic");
   }
 
-  PathSample<N> evaluate(double t) const {
-    PathSample<N> s;
-    s.position = centre_;
-    const double w = 2.0 * kPi / period_;
-    for (std::size_t l = 0; l < a_.size(); ++l) {
-      const double wl = w * static_cast<double>(l + 1);
-      const double sn = std::sin(wl * t), cs = std::cos(wl * t);
-      s.position += a_[l] * sn + b_[l] * cs;
-      s.velocity += wl * (a_[l] * cs - b_[l] * sn);
-      s.acceleration -= wl * wl * (a_[l] * sn + b_[l] * cs);
-    }
-    return s;
-  }
+  PathSample<N> evaluate(double t) const { return fourier_series_sample<N>(period_, centre_, a_, b_, t); }
   std::vector<double> breakpoints() const { return {}; }  // smooth everywhere
   double period() const { return period_; }
   int harmonics() const { return static_cast<int>(a_.size()); }
