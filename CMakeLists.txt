@@ -51,6 +51,28 @@ endif()
 if(NOT ROBOTUNE_WITH_NLOPT)
   list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/nlopt_optimizer.cpp$")
 endif()
+# The main job on a robot file is instantiated per joint count (src/pipeline/chain_job_*.cpp,
+# the bulk of the library's compile time). A build for fewer counts is faster; a robot of
+# another count is then an error naming this setting. CI's sanitizer build lists the counts
+# its tests run.
+set(ROBOTUNE_CHAIN_JOINT_COUNTS "1;2;3;4;5;6;7" CACHE STRING
+    "Joint counts (1 to 7) the pipeline on robot files is built for")
+set(_all_counts 1 2 3 4 5 6 7)
+foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)
+  if(NOT n IN_LIST _all_counts)
+    message(FATAL_ERROR "ROBOTUNE_CHAIN_JOINT_COUNTS: '${n}' is not a joint count from 1 to 7")
+  endif()
+endforeach()
+if(NOT ROBOTUNE_CHAIN_JOINT_COUNTS STREQUAL "1;2;3;4;5;6;7")
+  string(REPLACE ";" "," _counts_text "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
+  set(_job_defs ROBOTUNE_CHAIN_JOB_SUBSET=1 "ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT=\"${_counts_text}\"")
+  foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)
+    list(APPEND _job_defs ROBOTUNE_CHAIN_JOB_${n}=1)
+  endforeach()
+  file(GLOB _job_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline/chain_job_*.cpp)
+  set_property(SOURCE ${_job_sources} ${CMAKE_CURRENT_SOURCE_DIR}/src/pipeline/chain_pipeline.cpp
+               APPEND PROPERTY COMPILE_DEFINITIONS ${_job_defs})
+endif()
 # robotune/config.hpp tells code using the library which backends it has.
 configure_file(cmake/config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/robotune/config.hpp @ONLY)
 add_library(robotune ${ROBOTUNE_SOURCES} ${SEED_CPP})

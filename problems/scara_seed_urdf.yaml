@@ -6,8 +6,8 @@
 # its coupling terms). `robotune model --problem problems/scara_seed_urdf.yaml --q ...`
 # prints pose, J, Jdot_qd, B, C, g, F, n and tau of this chain with the 5 kg payload on the
 # tool frame; its B, C, g, F and tau are the seed's ScaraModel's (test
-# CliModelProblemRobotFile.SeedUrdfWithDrivesIsScaraModel). The other commands do not yet
-# take a robot file yet: `run` needs waypoints (see problems/ur5_pick_place.yaml).
+# CliModelProblemRobotFile.SeedUrdfWithDrivesIsScaraModel); `ik --x` solves it numerically.
+# `run`, `plan`, `clik`, `simulate`, `identify`, `tune` need waypoints (scara_seed_chain.yaml).
 name: scara_seed_urdf
 
 robot:

@@ -21,7 +21,7 @@ target_include_directories(test_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_model PRIVATE yaml-cpp)
 robotune_test(test_trajectory test_trajectory.cpp test_orientation_path.cpp test_numerical_ik.cpp test_chain_clik.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
-              test_cli_report.cpp test_cli_bad_inputs.cpp test_cli_chain_run.cpp)
+              test_cli_report.cpp test_cli_bad_inputs.cpp test_cli_chain_run.cpp test_cli_chain_commands.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)

@@ -254,14 +254,27 @@ TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
     }
     const auto r = run_command(line + " --json");
     EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_NE(r.err.find("this command does not take a robot file yet"), std::string::npos) << r.err;
-    if (cmd != "bench") EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    if (cmd == "report" || cmd == "bench") {
+      EXPECT_NE(r.err.find("this command does not take a robot file yet"), std::string::npos) << r.err;
+      if (cmd != "bench") EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    } else if (cmd == "tune") {
+      EXPECT_NE(r.err.find(kUrdfProblem + " has no tuning section"), std::string::npos) << r.err;
+    } else {
+      // The main job's stages run on a robot file; this problem has no path of its own.
+      EXPECT_NE(r.err.find(kUrdfProblem + ": trajectory.waypoints: a problem whose robot is a file writes its own"),
+                std::string::npos)
+          << r.err;
+    }
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_FALSE(std::filesystem::exists(out + "/.robotune-" + cmd + ".files")) << "outputs written";
   }
-  const auto r = run_command(cli() + " ik --x 0.5,0.5,0.5,0 --problem " + kUrdfProblem);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+  // ik on a robot file's problem is the chain's numerical IK (the position + yaw task), here at
+  // the tool pose of q = (0.3, 0.5, 0.5, 0.2) rounded to 1 mm.
+  const auto r = run_command(cli() + " ik --x 0.826,0.506,0.5,1.0 --problem " + kUrdfProblem);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["task"], "position_yaw");
+  EXPECT_LT(j["position_error"].get<double>(), 1e-9);
 }
 
 TEST(CliModelProblemRobotFile, BadDrivesExitTwoNamingFileLineAndKey) {

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "chain_commands.hpp"
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/identification/identify.hpp"
@@ -20,8 +21,53 @@ struct IdentifyOptions {
   bool json = false, no_closed_loop = false, plot = false;
 };
 
+// A robot file's problem: the main job's identification (the numerical base parameters from
+// a Fourier excitation simulated on the plant, Ceres and QR) and the closed loop on the
+// identified model.
+int run_chain_identify(const IdentifyOptions& o, Problem problem) {
+  reject_options("identify", problem,
+                 {{"--data", !o.data.empty(), "identification from a log is the SCARA's so far"},
+                  {"--excitation", o.excitation == "seed", "a robot file's excitation is a Fourier series"},
+                  {"--plot", o.plot, "figures of a robot file's identification are not drawn yet"}});
+  const int n = problem.chain.dof;
+  if (!o.noise_q.empty()) problem.chain.id_noise_q = parse_joint_values("--noise-q", o.noise_q, n, true);
+  if (!o.noise_tau.empty()) problem.chain.id_noise_tau = parse_joint_values("--noise-tau", o.noise_tau, n, true);
+  if (!o.loss.empty()) problem.identification.loss = o.loss;
+  const ChainCommandResult r = run_chain_command("identify", problem, o.out, o.json, ChainStage::kIdentify, nullptr,
+                                                 !o.no_closed_loop);
+  const ChainPipelineSummary& s = r.summary;
+  if (o.json) {
+    nlohmann::json j = chain_summary_json(s)["identify"];
+    j["excitation"] = "fourier";
+    j["loss"] = problem.identification.loss;
+    j["noise_q"] = std::vector<double>(problem.chain.id_noise_q.data(), problem.chain.id_noise_q.data() + n);
+    j["noise_tau"] = std::vector<double>(problem.chain.id_noise_tau.data(), problem.chain.id_noise_tau.data() + n);
+    j["parameters"] = nlohmann::json::array();
+    for (const ChainBaseParameter& p : s.id_parameters)
+      j["parameters"].push_back({{"name", p.name},
+                                 {"estimate", p.estimate},
+                                 {"std_dev", p.std_dev},
+                                 {"truth", p.truth},
+                                 {"relative_error", p.relative_error},
+                                 {"poorly_excited", p.poorly_excited}});
+    j["parameters_file"] = r.files.empty() ? std::string() : r.files.back();
+    print_json(j);
+    return kExitOk;
+  }
+  std::cout << s.brief_report() << "\n"
+            << std::left << std::setw(40) << "base parameter" << std::setw(15) << "estimate" << std::setw(13) << "std dev"
+            << std::setw(15) << "truth" << "rel. error\n";
+  for (const ChainBaseParameter& p : s.id_parameters)
+    std::cout << std::setw(40) << p.name << std::setw(15) << std::setprecision(6) << p.estimate << std::setw(13)
+              << std::setprecision(3) << p.std_dev << std::setw(15) << std::setprecision(6) << p.truth
+              << std::setprecision(3) << p.relative_error << (p.poorly_excited ? "  (poorly excited)" : "") << "\n";
+  std::cout << "wrote " << (r.files.empty() ? std::string("nothing") : r.files.back()) << "\n";
+  return kExitOk;
+}
+
 int run_identify(const IdentifyOptions& o) {
-  const Problem problem = load_problem_option(o.problem);
+  const Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file) return run_chain_identify(o, problem);
   IdentificationSection section = problem.identification;
   if (!o.excitation.empty()) section.excitation = o.excitation;
   if (!o.noise_q.empty()) section.noise_q = parse_vec4("--noise-q", o.noise_q, true);

@@ -68,11 +68,21 @@ void run_model(const ModelOptions& o) {
 }
 
 struct IkOptions {
-  std::string x, problem;
+  std::string x, pose, position, q_start, problem;
+  RobotModelOptions robot;  // --robot FILE: any serial chain
 };
 
 int run_ik(const IkOptions& o) {
-  const Problem problem = load_problem_option(o.problem);
+  if (!o.robot.robot.empty())
+    return run_chain_ik(load_robot(o.robot), o.robot.robot, o.pose, o.x, o.position, o.q_start, Eigen::VectorXd());
+  const Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file)
+    return run_chain_ik(problem.robot.file->chain, problem.robot.file->path, o.pose, o.x, o.position, o.q_start,
+                        problem.chain.q_start);
+  if (!o.pose.empty() || !o.position.empty() || !o.q_start.empty())
+    throw Error("ik: --pose, --position and --q-start are for a serial chain (--robot FILE, or a problem "
+                "with robot.file); the SCARA of " + problem.source + " has a closed form: give --x X,Y,Z,PHI");
+  if (o.x.empty()) throw Error("ik: --x X,Y,Z,PHI is required for the SCARA");
   const ScaraModel<double> model = nominal_model(problem);
   const Vec4 x = parse_vec4("--x", o.x, false);
   const IkResult ik = inverse_kinematics(model, x);
@@ -116,10 +126,22 @@ void register_ik(CLI::App& app) {
   auto o = std::make_shared<IkOptions>();
   CLI::App* sub = app.add_subcommand(
       "ik",
-      "Closed-form inverse kinematics: print the joint solutions inside the joint limits,\n"
-      "or an error (exit 2) that says which limit excludes the target.");
-  sub->add_option("--x", o->x, "target pose X,Y,Z,PHI [m, m, m, rad]")->required();
+      "Inverse kinematics: for the SCARA its closed form (every joint solution inside the\n"
+      "joint limits); for a serial chain (--robot FILE, or a problem with robot.file) the\n"
+      "numerical IK from --q-start, with seeded restarts. Prints JSON with the solutions, or\n"
+      "an error (exit 2) that says why the target is not reached.");
+  sub->add_option("--x", o->x, "target X,Y,Z,PHI [m, m, m, rad] (a chain: the position + yaw task)");
+  sub->add_option("--pose", o->pose,
+                  "a chain's target pose X,Y,Z,QW,QX,QY,QZ: position [m] and unit quaternion (w first)");
+  sub->add_option("--position", o->position, "a chain's target position X,Y,Z [m] (the position task)");
+  sub->add_option("--q-start", o->q_start,
+                  "a chain's IK start Q1,..,Qn (default: the problem's trajectory.q_start, else the\n"
+                  "middle of each joint's range)");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
+  CLI::Option* robot = sub->add_option("--robot", o->robot.robot, "a robot file (URDF or DH table) instead of a problem");
+  robot->excludes(sub->get_option("--problem"));
+  sub->add_option("--base", o->robot.base, "with --robot FILE.urdf: the chain's base link (default: the root)");
+  sub->add_option("--tip", o->robot.tip, "with --robot FILE.urdf: the chain's tip link (default: the only leaf)");
   sub->callback([o] {
     const int rc = run_ik(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

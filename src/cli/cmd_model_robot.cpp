@@ -3,13 +3,17 @@
 #include "cmd_model_robot.hpp"
 
 #include <cmath>
+
+#include <Eigen/Geometry>
 #include <iostream>
 #include <sstream>
 
 #include "common.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
+#include "robotune/clik/numerical_ik.hpp"
 #include "robotune/model/serial_chain.hpp"
+#include "robotune/trajectory/rotation.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
@@ -43,14 +47,14 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) {
   return a;
 }
 
+}  // namespace
+
 ChainDescription load_robot(const RobotModelOptions& o) {
   if (is_urdf_path(o.robot)) return load_urdf(o.robot, {o.base, o.tip});
   if (!o.base.empty() || !o.tip.empty())
     throw Error(o.robot + ": --base and --tip select links of a URDF; a DH file is one chain");
   return load_dh_file(o.robot);
 }
-
-}  // namespace
 
 void add_robot_model_options(CLI::App* sub, RobotModelOptions& o) {
   CLI::Option* robot = sub->add_option(
@@ -107,6 +111,78 @@ void print_chain_model(const ChainDescription& d, const std::string& robot, cons
   j["tau"] = vector_json(chain.inverse_dynamics(q, qd, qdd));
   j["warnings"] = d.warnings;
   print_json(j);
+}
+
+int run_chain_ik(const ChainDescription& d, const std::string& robot, const std::string& pose, const std::string& x,
+                 const std::string& position, const std::string& q_start, const Eigen::VectorXd& default_start) {
+  for (const std::string& w : d.warnings) std::cerr << "robotune ik: warning: " << w << std::endl;
+  if (int(!pose.empty()) + int(!x.empty()) + int(!position.empty()) != 1)
+    throw Error("ik: give exactly one target: --pose X,Y,Z,QW,QX,QY,QZ, --x X,Y,Z,PHI or --position X,Y,Z");
+  const Chain chain(d);
+  const int n = chain.dof();
+  IkTarget target;
+  IkSettings settings;
+  std::string option, text, task;
+  if (!pose.empty()) {
+    option = "--pose", text = pose, task = "pose";
+    settings.task = IkTask::pose;
+    const Eigen::VectorXd v = parse_joint_vector("--pose", pose, 7);
+    const Eigen::Quaterniond u(v(3), v(4), v(5), v(6));
+    // The tolerance of a problem file's waypoint quaternion (load_problem.cpp).
+    if (std::abs(u.norm() - 1.0) > 1e-6)
+      throw Error("--pose " + pose + ": the quaternion QW,QX,QY,QZ has norm " + std::to_string(u.norm()) +
+                  "; a rotation's is 1 (within 1e-6)");
+    target.position = v.head<3>();
+    target.rotation = u.normalized().toRotationMatrix();
+  } else if (!x.empty()) {
+    option = "--x", text = x, task = "position_yaw";
+    settings.task = IkTask::position_yaw;
+    const Eigen::VectorXd v = parse_joint_vector("--x", x, 4);
+    target.position = v.head<3>();
+    target.yaw = v(3);
+  } else {
+    option = "--position", text = position, task = "position";
+    settings.task = IkTask::position;
+    target.position = parse_joint_vector("--position", position, 3);
+  }
+  if (n < ik_task_size(settings.task))
+    throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(ik_task_size(settings.task)) +
+                " rows; " + robot + " has " + std::to_string(n) + " joints");
+  const auto& lim = chain.joint_limits();
+  Eigen::VectorXd start(n);
+  if (!q_start.empty()) {
+    start = parse_joint_vector("--q-start", q_start, n);
+  } else if (default_start.size() == n) {
+    start = default_start;
+  } else {
+    for (int i = 0; i < n; ++i)
+      start(i) = std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i]) ? 0.5 * (lim.lower[i] + lim.upper[i]) : 0.0;
+  }
+  const IkSolution<Eigen::Dynamic> s = solve_inverse_kinematics_with_restarts(chain, target, start, settings);
+  if (!s.converged) {
+    std::cerr << "robotune ik: " << option << " " << text << " is unreachable by " << robot
+              << " within its joint limits: " << s.message << std::endl;
+    return 2;
+  }
+  Eigen::VectorXd margins(n);
+  for (int i = 0; i < n; ++i) margins(i) = lim.margin(i, s.q(i));
+  nlohmann::json j;
+  j["robot"] = robot;
+  j["task"] = task;
+  j["target"] = vector_json(parse_joint_vector(option, text, option == "--pose" ? 7 : option == "--x" ? 4 : 3));
+  j["q_start"] = vector_json(start);
+  j["solutions"] = nlohmann::json::array({vector_json(s.q)});
+  j["position_error"] = s.position_error;
+  // For the pose task the angle of R_dᵀR [rad] (the solver's own measure is |e_O| ≈ half of it).
+  const Eigen::Matrix3d R = chain.tool_pose(s.q).rotation;
+  j["orientation_error"] = settings.task == IkTask::pose
+                               ? Eigen::AngleAxisd(target.rotation.transpose() * R).angle()
+                               : s.orientation_error;
+  j["iterations"] = s.iterations;
+  j["joint_limit_margins"] = vector_json(margins);
+  j["joints"] = chain.joint_names();
+  print_json(j);
+  return 0;
 }
 
 }  // namespace robotune::cli

@@ -4,6 +4,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 
 #include "robotune/model/chain_description.hpp"
 
@@ -27,5 +28,16 @@ void run_model_robot(const RobotModelOptions& o, const std::string& q, const std
 //! `robot` is what the JSON's "robot" key names.
 void print_chain_model(const ChainDescription& d, const std::string& robot, const std::string& q,
                        const std::string& qd, const std::string& qdd, double payload);
+
+//! robotune ik on a serial chain: the numerical IK (with seeded random restarts) of one target,
+//! given as `pose` X,Y,Z,QW,QX,QY,QZ (pose task), `x` X,Y,Z,PHI (position and yaw about the base
+//! z axis) or `position` X,Y,Z (exactly one non-empty), from `q_start` (comma-separated; empty:
+//! `default_start`, or the middle of each joint's range when that is empty too). Prints a JSON
+//! object and returns 0, or prints why the target is unreachable and returns 2.
+int run_chain_ik(const ChainDescription& d, const std::string& robot, const std::string& pose, const std::string& x,
+                 const std::string& position, const std::string& q_start, const Eigen::VectorXd& default_start);
+
+//! The chain of --robot FILE [--base] [--tip].
+ChainDescription load_robot(const RobotModelOptions& o);
 
 }  // namespace robotune::cli

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "chain_commands.hpp"
 #include "common.hpp"
 #include "robotune/clik/problem_clik.hpp"
 #include "robotune/error.hpp"
@@ -10,6 +11,7 @@
 #include "robotune/problem/settings.hpp"
 #include "robotune/io/output_folder.hpp"
 #include "robotune/report/figures.hpp"
+#include "robotune/step_count.hpp"
 #include "robotune/trajectory/plan.hpp"
 
 namespace robotune::cli {
@@ -20,8 +22,28 @@ struct PlanOptions {
   bool json = false, plot = false;
 };
 
+// A robot file's problem: the main job's plan stage (plan.csv with the tool pose's
+// columns, or the joint path's).
+void run_chain_plan(const PlanOptions& o, const Problem& problem) {
+  reject_options("plan", problem, {{"--plot", o.plot, "figures of a robot file's path are not drawn yet"}});
+  const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, ChainStage::kPlan);
+  const ChainPipelineSummary& s = r.summary;
+  if (o.json) {
+    nlohmann::json j;
+    j["file"] = r.files.at(0);
+    j["robot"] = chain_summary_json(s)["robot"];
+    j["samples"] = step_count(problem.trajectory.duration, problem.trajectory.sample_step, "plan") + 1;
+    j["arrival_time"] = s.arrival_time;
+    j["closest_approach"] = s.closest_approach;
+    print_json(j);
+  } else {
+    std::cout << s.brief_report() << "wrote " << r.files.at(0) << "\n";
+  }
+}
+
 void run_plan(const PlanOptions& o) {
-  const Problem problem = load_problem_option(o.problem);
+  const Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file) return run_chain_plan(o, problem);
   OutputFolder out(o.out, "plan");  // writable and locked before the work
   const PlanReport plan = plan_problem(problem);
   const std::string file = out.final_path("plan.csv");
@@ -56,8 +78,35 @@ struct ClikOptions {
   bool json = false, plot = false;
 };
 
+// A robot file's problem: the main job's CLIK stage on the task (clik.csv with q, q̇, q̈ per
+// joint, the tool pose and its errors), with the null-space motion's effect on the margins.
+void run_chain_clik(const ClikOptions& o, Problem problem) {
+  reject_options("clik", problem,
+                 {{"--method", o.method == "transpose", "a robot file's CLIK uses the damped pseudo-inverse"},
+                  {"--plot", o.plot, "figures of a robot file's CLIK are not drawn yet"}});
+  if (problem.trajectory.space == "joint")
+    throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
+  if (o.order != 0) problem.clik.order = o.order;
+  const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, ChainStage::kClik);
+  const ChainPipelineSummary& s = r.summary;
+  const std::string file = r.files.size() > 1 ? r.files.at(1) : std::string();
+  if (o.json) {
+    nlohmann::json j = chain_summary_json(s)["clik"];
+    j["file"] = file;
+    j["robot"] = chain_summary_json(s)["robot"];
+    j["order"] = s.clik_order;
+    j["method"] = "inverse";
+    j["samples"] = s.clik_samples;
+    j["finite"] = true;
+    print_json(j);
+  } else {
+    std::cout << s.brief_report() << "wrote " << file << "\n";
+  }
+}
+
 void run_clik_command(const ClikOptions& o) {
-  const Problem problem = load_problem_option(o.problem);
+  const Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file) return run_chain_clik(o, problem);
   ClikSettings<4> settings = clik_settings(problem.clik);
   if (o.order != 0) settings.order = o.order;
   if (!o.method.empty())

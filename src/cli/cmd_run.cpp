@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "chain_commands.hpp"
 #include "common.hpp"
 #include "robotune/clik/problem_clik.hpp"
 #include "robotune/identification/identify.hpp"
@@ -31,48 +32,6 @@ struct RunOptions {
   std::string problem, out = "out";
   bool json = false;
 };
-
-nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
-  nlohmann::json j;
-  j["problem"] = s.problem;
-  j["robot"] = {{"file", s.robot}, {"dof", s.dof}, {"task", s.task}, {"space", s.space}};
-  j["plan"]["arrival_time"] = s.arrival_time;
-  j["plan"]["closest_approach"] = s.closest_approach;
-  if (s.has_clik)
-    j["clik"] = {{"max_position_error", s.clik_max_position_error},
-                 {"max_orientation_error", s.clik_max_orientation_error},
-                 {"min_joint_limit_margin", s.min_joint_limit_margin},
-                 {"min_joint_limit_margin_without_null_space", s.min_joint_limit_margin_without_null_space},
-                 {"redundancy", s.redundancy},
-                 {"null_space", s.null_space},
-                 {"joint_limits_violated", s.limits_violated},
-                 {"damped_steps", s.damped_steps}};
-  for (const ChainCaseSummary& c : s.cases)
-    j["simulate"][c.name] = {{"status", c.status},
-                             {"message", c.message},
-                             {"max_abs_joint_error", c.max_abs_joint_error},
-                             {"peak_torque", c.peak_torque},
-                             {"cost", c.cost},
-                             {"max_position_error", c.max_position_error},
-                             {"max_orientation_error", c.max_orientation_error}};
-  j["identify"] = {{"samples", s.id_samples},
-                   {"base_parameters", s.id_base_parameters},
-                   {"max_relative_error", s.id_max_relative_error},
-                   {"poorly_excited", s.id_poorly_excited},
-                   {"validation_rms_torque", s.id_validation_rms_torque},
-                   {"condition_number", s.id_condition_number}};
-  for (const ChainClosedLoop& c : s.closed_loop)
-    j["identify"]["closed_loop"][c.controller] = {
-        {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
-  if (s.tuned) {
-    j["tune"] = {{"controller", s.tune_controller}, {"optimizer", s.tune_optimizer},
-                 {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
-                 {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
-                 {"wall_time_s", s.tune_wall_time_s}};
-    for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
-  }
-  return j;
-}
 
 // The main job on a robot file: the library's run_chain_pipeline, its files in --out.
 int run_chain(const RunOptions& o, const Problem& problem) {

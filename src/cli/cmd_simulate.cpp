@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "chain_commands.hpp"
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
@@ -141,7 +142,61 @@ int run_gains(const SimulateOptions& o) {
   return r.failed > 0 ? kExitFailure : kExitOk;
 }
 
+bool all_cases_ok(const ChainPipelineSummary& s) {
+  for (const ChainCaseSummary& c : s.cases)
+    if (c.status != "ok" || !std::isfinite(c.cost)) return false;
+  return true;
+}
+
+// A robot file's problem: the main job's three control cases (inverse dynamics on the exact
+// and on the nominal model, robust control on the nominal model), logs log_<case>.csv.
+int run_chain_simulate(const SimulateOptions& o, Problem problem) {
+  const std::string one = "a robot file's problem runs the main job's three cases; one controller on its own is not "
+                          "there yet";
+  reject_options("simulate", problem,
+                 {{"--controller", !o.controller.empty(), one},
+                  {"--model", !o.model.empty(), one},
+                  {"--setpoints", !o.setpoints.empty(), "a robot file's setpoints come from the CLIK"},
+                  {"--gains", !o.gains.empty(), "gains files hold the SCARA's four joints"},
+                  {"--integrator", !o.integrator.empty(), "a robot file's problem is simulated with rk4"},
+                  {"--dt", o.dt >= 0, "set simulation.step in the problem file"},
+                  {"--plot", o.plot, "figures of a robot file's runs are not drawn yet"}});
+  const int n = problem.chain.dof;
+  if (!o.kp.empty()) problem.chain.controller_kp = parse_joint_values("--kp", o.kp, n, false);
+  if (!o.kd.empty()) problem.chain.controller_kd = parse_joint_values("--kd", o.kd, n, false);
+  if (o.rho >= 0) problem.controller.rho = o.rho;
+  if (o.eps >= 0) {
+    if (o.eps == 0) throw Error("--eps must be > 0");
+    problem.controller.eps = o.eps;
+  }
+  const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, ChainStage::kSimulate, all_cases_ok);
+  const ChainPipelineSummary& s = r.summary;
+  const bool ok = all_cases_ok(s);
+  if (o.json) {
+    nlohmann::json j = chain_summary_json(s)["simulate"];
+    if (ok)
+      for (const ChainCaseSummary& c : s.cases)
+        for (const std::string& f : r.files)
+          if (f.size() >= c.name.size() + 8 && f.compare(f.size() - c.name.size() - 8, std::string::npos, "log_" + c.name + ".csv") == 0)
+            j[c.name]["log"] = f;
+    print_json(j);
+  } else {
+    std::cout << s.brief_report() << (ok ? "wrote " + std::to_string(r.files.size()) + " files in " + o.out
+                                         : std::string("nothing was written (a case failed)"))
+              << "\n";
+  }
+  if (!ok) {
+    std::cerr << "robotune simulate: a case failed; nothing was written" << std::endl;
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
 int run_simulate(const SimulateOptions& o) {
+  if (o.gains.empty() || !o.problem.empty()) {
+    const Problem problem = load_problem_option(o.problem, true);
+    if (problem.robot.file) return run_chain_simulate(o, problem);
+  }
   if (!o.gains.empty()) {
     if (!o.controller.empty() || !o.kp.empty() || !o.kd.empty() || o.rho >= 0 || o.eps >= 0)
       throw Error("--gains evaluates a gains file as tuned; it excludes --controller, --kp, "

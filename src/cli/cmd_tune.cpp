@@ -1,10 +1,12 @@
 // robotune tune: gain tuning with NLopt or Ipopt; Ctrl-C stops cleanly with the best so far.
 
 #include <cmath>
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
+#include "chain_commands.hpp"
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
@@ -33,8 +35,43 @@ nlohmann::json gains_json(const ControllerGains<double, 4>& g) {
           {"p_scale", g.p_scale}};
 }
 
+// A robot file's problem: the main job's tuning (plan, CLIK, then NLopt on the tuning
+// section's cost; neither the three cases nor the identification run).
+int run_chain_tune(const TuneOptions& o, Problem problem) {
+  reject_options("tune", problem,
+                 {{"--constraints", o.constraints, "a robot file's tuning takes the effort limits as a penalty"},
+                  {"--sweep", o.sweep > 0, "cost sweeps are the SCARA's so far"},
+                  {"--plot", o.plot, "figures of a robot file's tuning are not drawn yet"},
+                  {"--progress", o.progress, "a robot file's tuning reports its stages only"}});
+  if (!problem.has_tuning_section)
+    throw Error("tune: " + problem.source + " has no tuning section (see problems/ur5_pick_place.yaml)");
+  if (!o.free.empty())
+    problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
+  if (!o.optimizer.empty()) problem.tuning.optimizer = o.optimizer;
+  if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
+  if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
+  const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, ChainStage::kTune);
+  const ChainPipelineSummary& s = r.summary;
+  const std::string history = r.files.empty() ? std::string() : r.files.back();
+  if (o.json) {
+    nlohmann::json j = chain_summary_json(s)["tune"];
+    j["robot"] = chain_summary_json(s)["robot"];
+    j["improvement"] = s.tune_baseline_cost > 0 ? s.tune_tuned_cost / s.tune_baseline_cost : 1.0;
+    j["failed_evaluations"] = s.tune_failed;
+    j["gradient_evaluations"] = 0;
+    j["free"] = s.tune_gain_names;
+    j["scenarios"] = std::max<std::size_t>(1, problem.tuning.scenarios.size());
+    j["history_file"] = history;
+    print_json(j);
+  } else {
+    std::cout << s.brief_report() << "wrote " << history << "\n";
+  }
+  return kExitOk;
+}
+
 int run_tune(const TuneOptions& o) {
-  Problem problem = load_problem_option(o.problem);
+  Problem problem = load_problem_option(o.problem, true);
+  if (problem.robot.file) return run_chain_tune(o, problem);
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
   TuningSettings settings;

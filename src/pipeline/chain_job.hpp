@@ -13,11 +13,6 @@
 #include <sstream>
 #include <variant>
 
-#include "robotune/config.hpp"
-#if ROBOTUNE_WITH_NLOPT
-#include <nlopt.hpp>
-#endif
-
 #include "robotune/clik/chain_clik.hpp"
 #include "robotune/clik/numerical_ik.hpp"
 #include "robotune/control/controllers.hpp"
@@ -31,6 +26,7 @@
 #include "robotune/simulation/simulator.hpp"
 #include "robotune/trajectory/orientation_path.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
 #include "robotune/tuning/chain_gain_space.hpp"
 
 namespace robotune {
@@ -77,15 +73,24 @@ class ChainJob {
     s_.dof = kinematics_.dof();
     s_.task = c_.task;
     s_.space = p_.trajectory.space;
+    const ChainStage last = io_.last_stage;
+    const auto runs = [&](ChainStage stage) { return stage == last || (io_.all_stages && stage < last); };
     step("planning the via-point path");
     plan();
-    step(s_.has_clik ? "CLIK on the task" : "joint-space setpoints");
-    setpoints();
-    step("simulating the three control cases");
-    simulate_cases();
-    step("identifying the plant with Ceres");
-    identify();
-    if (p_.has_tuning_section) {
+    if (last > ChainStage::kPlan) {
+      step(s_.has_clik ? "CLIK on the task" : "joint-space setpoints");
+      clik();
+    }
+    if (last > ChainStage::kClik) setpoints();
+    if (runs(ChainStage::kSimulate)) {
+      step("simulating the three control cases");
+      simulate_cases();
+    }
+    if (runs(ChainStage::kIdentify)) {
+      step("identifying the plant with Ceres");
+      identify();
+    }
+    if (last == ChainStage::kTune && p_.has_tuning_section) {
       step("tuning the " + p_.tuning.controller + " controller with " + p_.tuning.optimizer);
       tune();
     }
@@ -185,27 +190,10 @@ class ChainJob {
     if (writes()) write_pose_plan();
   }
 
-  // The IK from `start` (the previous waypoint's solution: the same branch along the path)
-  // and, if it does not converge, from 32 seeded random configurations inside the limits
-  // (a start at a singular or far configuration is not the waypoint's fault).
+  // The IK from `start` (the previous waypoint's solution: the same branch along the path),
+  // with seeded random restarts when it does not converge.
   IkSolution<N> solve_ik(const IkTarget& target, const V& start, const IkSettings& settings) const {
-    IkSolution<N> best = solve_inverse_kinematics(kinematics_, target, start, settings);
-    if (best.converged) return best;
-    std::mt19937 rng(12345u);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const auto& lim = kinematics_.joint_limits();
-    for (int attempt = 0; attempt < 32; ++attempt) {
-      V q = start;
-      for (int i = 0; i < kinematics_.dof(); ++i) {
-        const double lo = std::isfinite(lim.lower[i]) ? lim.lower[i] : -kPi;
-        const double hi = std::isfinite(lim.upper[i]) ? lim.upper[i] : kPi;
-        q(i) = lo + (hi - lo) * u(rng);
-      }
-      const IkSolution<N> s = solve_inverse_kinematics(kinematics_, target, q, settings, &start);
-      if (s.converged) return s;
-      if (s.position_error + s.orientation_error < best.position_error + best.orientation_error) best = s;
-    }
-    return best;
+    return solve_inverse_kinematics_with_restarts(kinematics_, target, start, settings);
   }
 
   [[noreturn]] void unreachable(int j, const IkSolution<N>& sol) const {
@@ -269,16 +257,9 @@ class ChainJob {
     return s;
   }
 
-  void setpoints() {
-    const double step = p_.simulation.step, duration = p_.simulation.duration;
-    if (!s_.has_clik) {
-      table_ = std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
-          joint_path_.breakpoints(), duration, step, [&](double t) {
-            const PathSample<N> x = joint_path_.evaluate(t);
-            return JointSetpoint<N>{x.position, x.velocity, x.acceleration};
-          }));
-      return;
-    }
+  // The CLIK on the task at the problem's clik settings, its figures and clik.csv.
+  void clik() {
+    if (!s_.has_clik) return;
     const ChainClikSettings settings = clik_settings();
     const ChainClikResult<N> clik =
         run_chain_clik(nominal_, path_, settings, q0_, p_.trajectory.duration, p_.trajectory.sample_step);
@@ -287,6 +268,9 @@ class ChainJob {
     s_.clik_max_position_error = clik.max_position_error;
     s_.clik_max_orientation_error = clik.max_orientation_error;
     s_.min_joint_limit_margin = clik.min_joint_limit_margin;
+    s_.joint_limit_margins = to_std<N>(clik.min_margin);
+    s_.clik_order = settings.order;
+    s_.clik_samples = static_cast<int>(clik.samples.size());
     s_.min_joint_limit_margin_without_null_space = clik.min_joint_limit_margin;
     s_.redundancy = clik.redundancy;
     s_.null_space = settings.null_space && clik.redundancy > 0;
@@ -300,7 +284,20 @@ class ChainJob {
               .min_joint_limit_margin;
     }
     if (writes()) write_clik(clik);
-    ChainClikSettings second = settings;
+  }
+
+  // The simulation's setpoints: the second-order CLIK at the simulation step, or the joint path.
+  void setpoints() {
+    const double step = p_.simulation.step, duration = p_.simulation.duration;
+    if (!s_.has_clik) {
+      table_ = std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
+          joint_path_.breakpoints(), duration, step, [&](double t) {
+            const PathSample<N> x = joint_path_.evaluate(t);
+            return JointSetpoint<N>{x.position, x.velocity, x.acceleration};
+          }));
+      return;
+    }
+    ChainClikSettings second = clik_settings();
     second.order = 2;
     table_ = std::make_shared<SetpointTable<N>>(
         chain_clik_setpoint_table(nominal_, path_, second, q0_, duration, step));
@@ -393,6 +390,7 @@ class ChainJob {
                           Case{"robust_nominal", ControllerType::kRobust, false}}) {
       const SimulationResult<double, N> r = simulate(plant_, k.exact ? plant_ : nominal_, k.type, problem_gains(), settings);
       if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
+      case_costs_.push_back({k.type, k.exact, r.metrics.cost});
       s_.cases.push_back(summarize(k.name, r));
       if (writes()) write_log(std::string("log_") + k.name + ".csv", r);
     }
@@ -409,6 +407,14 @@ class ChainJob {
         w.end_row();
       }
     });
+  }
+
+  // The cost of the problem's gains with `type` on the exact or the nominal model: a case
+  // simulate_cases ran already (the log it recorded does not change the cost), or a new run.
+  double case_cost(ControllerType type, bool exact, const SimulationSettings<N>& settings) const {
+    for (const CaseCost& c : case_costs_)
+      if (c.type == type && c.exact == exact) return c.cost;
+    return simulate(plant_, exact ? plant_ : nominal_, type, problem_gains(), settings).metrics.cost;
   }
 
   // ----------------------------------------------------------------- identification
@@ -436,6 +442,8 @@ class ChainJob {
       const bool poor = std::find(id.poorly_excited.begin(), id.poorly_excited.end(), k) != id.poorly_excited.end();
       if (poor) s_.id_poorly_excited.push_back(id.base.names[static_cast<std::size_t>(k)]);
       else s_.id_max_relative_error = std::max(s_.id_max_relative_error, std::abs(id.relative_error(k)));
+      s_.id_parameters.push_back(
+          {id.base.names[static_cast<std::size_t>(k)], id.estimate(k), id.truth(k), id.std_dev(k), id.relative_error(k), poor});
     }
     identified_ = id.model;
     if (writes()) {
@@ -447,13 +455,14 @@ class ChainJob {
                   }
                 });
     }
+    if (!io_.identification_closed_loop) return;
     const SimulationSettings<N> settings = problem_settings();
     for (ControllerType type : {ControllerType::kRobust, ControllerType::kInverseDynamics}) {
       ChainClosedLoop c;
       c.controller = controller_type_name(type);
       c.identified = simulate(plant_, identified_, type, problem_gains(), settings).metrics.cost;
-      c.nominal = simulate(plant_, nominal_, type, problem_gains(), settings).metrics.cost;
-      c.exact = simulate(plant_, plant_, type, problem_gains(), settings).metrics.cost;
+      c.nominal = case_cost(type, false, settings);
+      c.exact = case_cost(type, true, settings);
       s_.closed_loop.push_back(c);
     }
   }
@@ -496,23 +505,10 @@ class ChainJob {
     return e;
   }
 
-#if ROBOTUNE_WITH_NLOPT
-  static nlopt::algorithm nlopt_algorithm(const std::string& name, const std::string& where) {
-    static const std::pair<const char*, nlopt::algorithm> known[] = {
-        {"LN_BOBYQA", nlopt::LN_BOBYQA},   {"LN_COBYLA", nlopt::LN_COBYLA}, {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
-        {"LN_SBPLX", nlopt::LN_SBPLX},     {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"GN_ISRES", nlopt::GN_ISRES}};
-    for (const auto& [n, a] : known)
-      if (name == n) return a;
-    throw Error(where + "tuning.optimizer = " + name +
-                ": a robot file's tuning takes a derivative-free NLopt algorithm so far (LN_BOBYQA, LN_COBYLA, "
-                "LN_NELDERMEAD, LN_SBPLX, GN_CRS2_LM, GN_ISRES); Ipopt and the gradient-based LD_ methods need the "
-                "exact gradient, which is the SCARA's so far");
-  }
-
   void tune() {
     const TuningSection& t = p_.tuning;
     const TuningEvaluation& ev = t.evaluation;
-    const nlopt::algorithm algorithm = nlopt_algorithm(t.optimizer, p_.source + ": ");
+    check_derivative_free_algorithm(t.optimizer, p_.source + ": ");
     const ControllerType type = parse_controller_type(t.controller);
     ChainGains base;
     base.kp = c_.controller_kp;
@@ -548,100 +544,53 @@ class ChainJob {
     const double failure_cost = 100.0 * baseline.cost;
     const double scale = baseline.cost > 0.0 ? 1.0 / baseline.cost : 1.0;
 
-    struct State {  // what the NLopt callback sees
-      const ChainJob* job = nullptr;
-      const std::vector<Scenario>* scenarios = nullptr;
-      const Chain* model = nullptr;
-      ControllerType type = ControllerType::kRobust;
-      const ChainGainSpace* space = nullptr;
-      double failure_cost = 0.0, scale = 1.0;
-      int evaluations = 0, failed = 0;
-      double best = std::numeric_limits<double>::infinity();
-      Eigen::VectorXd best_x;
-      std::vector<std::vector<double>> history;
-      bool interrupted = false;
-      nlopt::opt* opt = nullptr;
-    } st;
-    st.job = this;
-    st.scenarios = &scenarios;
-    st.model = &model;
-    st.type = type;
-    st.space = &space;
-    st.failure_cost = failure_cost;
-    st.scale = scale;
-    const int dim = space.size();
-    nlopt::opt opt(algorithm, static_cast<unsigned>(dim));
-    st.opt = &opt;
-    const Eigen::VectorXd lo = space.lower(), hi = space.upper();
-    opt.set_lower_bounds(std::vector<double>(lo.data(), lo.data() + dim));
-    opt.set_upper_bounds(std::vector<double>(hi.data(), hi.data() + dim));
-    opt.set_maxeval(t.max_evaluations);
-    opt.set_ftol_rel(1e-6);
-    nlopt::srand(t.seed);
-    opt.set_min_objective(
-        [](unsigned n, const double* x, double*, void* data) -> double {
-          auto* s = static_cast<State*>(data);
-          const Eigen::Map<const Eigen::VectorXd> xv(x, n);
-          Evaluation e;
-          try {
-            e = s->job->evaluate(*s->scenarios, *s->model, s->type, s->space->to_gains(xv).template fixed<N>(),
-                                 s->failure_cost);
-          } catch (const Interrupted&) {
-            s->interrupted = true;
-            s->opt->force_stop();
-            return HUGE_VAL;
-          }
-          ++s->evaluations;
-          s->failed += e.failed > 0 ? 1 : 0;
-          if (e.cost < s->best) {
-            s->best = e.cost;
-            s->best_x = xv;
-          }
-          std::vector<double> row{double(s->evaluations), e.cost, s->best};
-          row.insert(row.end(), x, x + n);
-          s->history.push_back(std::move(row));
-          return e.cost * s->scale;
-        },
-        &st);
-    std::vector<double> x0(dim);
+    int evaluations = 0, failed = 0;
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_x;
+    std::vector<std::vector<double>> history;
+    const auto objective = [&](const Eigen::VectorXd& x) {
+      const Evaluation e = evaluate(scenarios, model, type, space.to_gains(x).template fixed<N>(), failure_cost);
+      ++evaluations;
+      failed += e.failed > 0 ? 1 : 0;
+      if (e.cost < best) {
+        best = e.cost;
+        best_x = x;
+      }
+      std::vector<double> row{double(evaluations), e.cost, best};
+      row.insert(row.end(), x.data(), x.data() + x.size());
+      history.push_back(std::move(row));
+      return e.cost * scale;
+    };
+    BoxMinimizerSettings ms;
+    ms.algorithm = t.optimizer;
+    ms.max_evaluations = t.max_evaluations;
+    ms.seed = t.seed;
     const Eigen::VectorXd bx = space.to_x(base);
-    for (int j = 0; j < dim; ++j) x0[static_cast<std::size_t>(j)] = bx(j);
-    double f = 0.0;
-    std::string status;
-    try {
-      const nlopt::result r = opt.optimize(x0, f);
-      status = r == nlopt::MAXEVAL_REACHED ? "max_evaluations" : r == nlopt::FORCED_STOP ? "interrupted" : "converged";
-    } catch (const nlopt::roundoff_limited&) {
-      status = "roundoff_limited";
-    } catch (const nlopt::forced_stop&) {
-      status = "interrupted";
-    } catch (const std::exception& e) {
-      if (st.best_x.size() == 0) throw NumericalFailure(p_.source + ": tuning failed: " + e.what());
-      status = std::string("failure (") + e.what() + ")";
+    const BoxMinimizerResult r = minimize_in_box(objective, space.lower(), space.upper(), bx, ms, p_.source + ": ");
+    if (r.failed && best_x.size() == 0) throw NumericalFailure(p_.source + ": tuning failed: " + r.status);
+    if (best_x.size() == 0 || baseline.cost <= best) {  // never worse than the baseline
+      best_x = bx;
+      best = baseline.cost;
     }
-    if (st.interrupted) throw Interrupted("tuning interrupted");
-    if (st.best_x.size() == 0 || baseline.cost <= st.best) {  // never worse than the baseline
-      st.best_x = bx;
-      st.best = baseline.cost;
-    }
+    const int dim = space.size();
     s_.tuned = true;
     s_.tune_controller = t.controller;
     s_.tune_optimizer = t.optimizer;
-    s_.tune_status = status;
+    s_.tune_status = r.status;
     s_.tune_baseline_cost = baseline.cost;
-    s_.tune_tuned_cost = st.best;
-    s_.tune_simulations = (st.evaluations + 1) * static_cast<int>(scenarios.size());
-    s_.tune_failed = st.failed;
+    s_.tune_tuned_cost = best;
+    s_.tune_simulations = (evaluations + 1) * static_cast<int>(scenarios.size());
+    s_.tune_failed = failed;
     s_.tune_wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     for (const FreeParameter& fp : space.parameters()) s_.tune_gain_names.push_back(fp.name);
     for (int j = 0; j < dim; ++j)
-      s_.tune_gains.push_back(space.parameters()[static_cast<std::size_t>(j)].log_scale ? std::pow(10.0, st.best_x(j))
-                                                                                       : st.best_x(j));
+      s_.tune_gains.push_back(space.parameters()[static_cast<std::size_t>(j)].log_scale ? std::pow(10.0, best_x(j))
+                                                                                       : best_x(j));
     if (writes()) {
       std::vector<std::string> h{"evaluation", "cost", "best_cost"};
       for (const FreeParameter& fp : space.parameters()) h.push_back("x_" + fp.name);
       write_csv(io_.stage("history.csv"), h, [&](CsvWriter& w) {
-        for (const auto& row : st.history) {
+        for (const auto& row : history) {
           for (double v : row) w << v;
           w.end_row();
         }
@@ -649,13 +598,11 @@ class ChainJob {
     }
   }
 
-#else
-  void tune() {
-    throw Error(p_.source + ": tuning.optimizer = " + p_.tuning.optimizer +
-                ": this robotune was built without NLopt (ROBOTUNE_WITH_NLOPT=OFF), which the tuning of a robot "
-                "file's problem uses");
-  }
-#endif
+  struct CaseCost {
+    ControllerType type;
+    bool exact;
+    double cost;
+  };
 
   const Problem& p_;
   const ChainProblem& c_;
@@ -665,6 +612,7 @@ class ChainJob {
   PosePath path_;
   V q0_ = V::Zero();
   std::shared_ptr<SetpointTable<N>> table_;
+  std::vector<CaseCost> case_costs_;
   ChainPipelineSummary s_;
 };
 

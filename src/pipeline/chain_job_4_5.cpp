@@ -1,10 +1,15 @@
 // Instantiations of the main job on a robot file for 4, 5 joints (chain_job.hpp).
 
 #include "pipeline/chain_job.hpp"
+#include "pipeline/chain_job_counts.hpp"
 
 namespace robotune::pipeline_detail {
 
+#if ROBOTUNE_CHAIN_JOB(4)
 template ChainPipelineSummary run_chain_job<4>(const Problem&, const ChainPipelineIo&);
+#endif
+#if ROBOTUNE_CHAIN_JOB(5)
 template ChainPipelineSummary run_chain_job<5>(const Problem&, const ChainPipelineIo&);
+#endif
 
 }  // namespace robotune::pipeline_detail

@@ -6,6 +6,11 @@
 #include <sstream>
 
 #include "pipeline/chain_job.hpp"
+#include "pipeline/chain_job_counts.hpp"
+
+#ifndef ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT
+#define ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT "1,2,3,4,5,6,7"
+#endif
 
 namespace robotune {
 namespace {
@@ -27,14 +32,33 @@ ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipel
     throw Error(problem.source + ": trajectory.waypoints: a problem whose robot is a file writes its own " +
                 (joint ? "joint-space" : "operational") + " waypoints (at least two; see problems/ur5_pick_place.yaml)");
   switch (n) {
+#if ROBOTUNE_CHAIN_JOB(1)
     case 1: return pipeline_detail::run_chain_job<1>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(2)
     case 2: return pipeline_detail::run_chain_job<2>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(3)
     case 3: return pipeline_detail::run_chain_job<3>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(4)
     case 4: return pipeline_detail::run_chain_job<4>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(5)
     case 5: return pipeline_detail::run_chain_job<5>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(6)
     case 6: return pipeline_detail::run_chain_job<6>(problem, io);
+#endif
+#if ROBOTUNE_CHAIN_JOB(7)
     case 7: return pipeline_detail::run_chain_job<7>(problem, io);
+#endif
     default:
+      if (n >= 1 && n <= kMaxFixedJoints)
+        throw Error(problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) + ": robot.file " +
+                    problem.robot.file->path + " has " + std::to_string(n) +
+                    " moving joints; this robotune was built with the pipeline for fewer joint counts "
+                    "(ROBOTUNE_CHAIN_JOINT_COUNTS = " ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT ")");
       throw Error(problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) + ": robot.file " +
                   problem.robot.file->path + " has " + std::to_string(n) + " moving joints; the pipeline takes 1 to " +
                   std::to_string(kMaxFixedJoints) + " (fixed-size storage per step)");
@@ -49,7 +73,7 @@ std::string ChainPipelineSummary::brief_report() const {
   s << "  plan      arrival at " << arrival_time << " s";
   if (!closest_approach.empty()) s << ", closest approach to the waypoints [" << list(closest_approach) << "] m";
   s << "\n";
-  if (has_clik) {
+  if (has_clik && clik_samples > 0) {
     s << "  clik      max |e_p| = " << clik_max_position_error << " m, max |e_o| = " << clik_max_orientation_error
       << " rad, min joint-limit margin " << min_joint_limit_margin;
     if (null_space)
@@ -64,7 +88,8 @@ std::string ChainPipelineSummary::brief_report() const {
     if (c.status != "ok") s << " (" << c.status << ": " << c.message << ")";
     s << "\n";
   }
-  s << "  identify  " << id_samples << " samples, " << id_base_parameters << " base parameters, relative error <= "
+  if (id_samples > 0)
+    s << "  identify  " << id_samples << " samples, " << id_base_parameters << " base parameters, relative error <= "
     << id_max_relative_error << " on the well-excited ones (poorly excited: "
     << (id_poorly_excited.empty() ? std::string("none") : std::to_string(id_poorly_excited.size())) << "), validation torque RMS ["
     << list(id_validation_rms_torque) << "]\n";

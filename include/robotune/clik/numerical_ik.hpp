@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -188,6 +189,33 @@ IkSolution<N> solve_inverse_kinematics(const M& model, const IkTarget& target, c
   }
   out.message = s.str();
   return out;
+}
+
+//! solve_inverse_kinematics from `start` and, when that does not converge, from `restarts`
+//! seeded random configurations inside the limits (a start at a singular or far
+//! configuration is not the target's fault), each pulled towards `start` in the null space.
+//! Returns the first converged solution, else the one with the smallest error left.
+template <class M, int N = M::kDof>
+IkSolution<N> solve_inverse_kinematics_with_restarts(const M& model, const IkTarget& target,
+                                                     const Vector<double, N>& start, const IkSettings& settings = {},
+                                                     int restarts = 32, unsigned seed = 12345u) {
+  IkSolution<N> best = solve_inverse_kinematics(model, target, start, settings);
+  if (best.converged) return best;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto& lim = model.joint_limits();
+  for (int attempt = 0; attempt < restarts; ++attempt) {
+    Vector<double, N> q = start;
+    for (int i = 0; i < model.dof(); ++i) {
+      const double lo = std::isfinite(lim.lower[i]) ? lim.lower[i] : -kPi;
+      const double hi = std::isfinite(lim.upper[i]) ? lim.upper[i] : kPi;
+      q(i) = lo + (hi - lo) * u(rng);
+    }
+    const IkSolution<N> s = solve_inverse_kinematics(model, target, q, settings, &start);
+    if (s.converged) return s;
+    if (s.position_error + s.orientation_error < best.position_error + best.orientation_error) best = s;
+  }
+  return best;
 }
 
 }  // namespace robotune

@@ -17,6 +17,17 @@
 
 namespace robotune {
 
+//! The stages of the main job, in order. A command that stops at a stage runs the stages
+//! before it that it needs (see ChainPipelineIo::last_stage).
+enum class ChainStage { kPlan, kClik, kSimulate, kIdentify, kTune };
+
+//! One identified base parameter (a combination of the chain's standard parameters).
+struct ChainBaseParameter {
+  std::string name;  //!< the combination, e.g. "Izz1 + 0.5 m2"
+  double estimate = 0.0, truth = 0.0, std_dev = 0.0, relative_error = 0.0;
+  bool poorly_excited = false;
+};
+
 //! One closed-loop run.
 struct ChainCaseSummary {
   std::string name;                         //!< e.g. "inverse_dynamics_exact"
@@ -45,6 +56,8 @@ struct ChainPipelineSummary {
   bool has_clik = false;  //!< false for a joint-space path
   double clik_max_position_error = 0.0, clik_max_orientation_error = 0.0;
   double min_joint_limit_margin = 0.0;
+  std::vector<double> joint_limit_margins;  //!< per joint, the smallest along the CLIK
+  int clik_order = 2, clik_samples = 0;
   double min_joint_limit_margin_without_null_space = 0.0;  //!< = the above unless redundant
   int redundancy = 0;
   bool null_space = false;
@@ -56,6 +69,7 @@ struct ChainPipelineSummary {
   int id_samples = 0, id_base_parameters = 0;
   double id_max_relative_error = 0.0;   //!< over the well-excited base parameters
   std::vector<std::string> id_poorly_excited;
+  std::vector<ChainBaseParameter> id_parameters;
   std::vector<double> id_validation_rms_torque;
   double id_condition_number = 0.0;
   std::vector<ChainClosedLoop> closed_loop;  //!< robust, then inverse dynamics
@@ -78,6 +92,14 @@ struct ChainPipelineIo {
   std::function<std::string(const std::string& name)> stage;
   //! Called with a short description before each stage (progress on a terminal).
   std::function<void(const std::string& what)> progress;
+  //! The last stage to run. Plan and CLIK always run up to it; simulating the three cases and
+  //! identifying run when they are the last stage or when `all_stages` is set (tuning
+  //! needs neither).
+  ChainStage last_stage = ChainStage::kTune;
+  bool all_stages = true;
+  //! Identification also runs the closed loop on the identified model (robust and inverse
+  //! dynamics against the nominal and exact models).
+  bool identification_closed_loop = true;
 };
 
 //! Runs the main job on `problem` (robot.file set; Error otherwise).

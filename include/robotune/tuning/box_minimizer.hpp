@@ -1,0 +1,46 @@
+#pragma once
+//! Derivative-free minimization over a box with NLopt's local and global methods: the engine
+//! of a robot file's tuning (src/pipeline/chain_job.hpp). Compiled once, here, so that the
+//! code instantiated per joint count neither includes NLopt nor depends on whether it is
+//! built in.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace robotune {
+
+struct BoxMinimizerSettings {
+  std::string algorithm = "LN_BOBYQA";  //!< one of derivative_free_algorithms()
+  int max_evaluations = 100;
+  unsigned seed = 1;                    //!< randomness of the global methods
+  double relative_tolerance = 1e-6;     //!< on the objective
+};
+
+struct BoxMinimizerResult {
+  //! "converged", "max_evaluations", "roundoff_limited" or "failure (<NLopt's words>)".
+  std::string status;
+  bool failed = false;  //!< NLopt stopped with an error (status says which)
+};
+
+//! The objective: x (inside the box) → value. It may throw Interrupted, which stops the
+//! search and propagates from minimize_in_box.
+using BoxObjective = std::function<double(const Eigen::VectorXd& x)>;
+
+//! The algorithms minimize_in_box takes (empty when built without NLopt).
+std::vector<std::string> derivative_free_algorithms();
+
+//! Throws robotune::Error "<where>tuning.optimizer = NAME: …" naming the choices when `name` is
+//! not one of derivative_free_algorithms(), or saying so when robotune was built without NLopt.
+void check_derivative_free_algorithm(const std::string& name, const std::string& where);
+
+//! Minimizes f over [lower, upper] from x0 (checked with check_derivative_free_algorithm).
+//! The caller keeps the best point itself (the objective sees every evaluation); NLopt's own
+//! failures come back in the result, Interrupted is rethrown after NLopt has stopped.
+BoxMinimizerResult minimize_in_box(const BoxObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                   const Eigen::VectorXd& x0, const BoxMinimizerSettings& settings,
+                                   const std::string& where);
+
+}  // namespace robotune

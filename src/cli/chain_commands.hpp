@@ -1,0 +1,47 @@
+#pragma once
+// The subcommands on a problem whose robot is a file (robot.file): each runs the library's
+// main job (run_chain_pipeline) up to its own stage and prints that stage's part of the
+// summary. The SCARA's commands keep their own code (cmd_*.cpp).
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "robotune/pipeline/chain_pipeline.hpp"
+#include "robotune/problem/problem.hpp"
+
+namespace robotune::cli {
+
+//! The whole summary as `robotune run --json` prints it (the keys of issue 13).
+nlohmann::json chain_summary_json(const ChainPipelineSummary& s);
+
+//! A usage error (exit 2) for the first option in `given` that is set: `command`'s options
+//! that a robot file's problem does not take (yet), each with the reason.
+struct UnsupportedOption {
+  std::string option;
+  bool given = false;
+  std::string reason;
+};
+void reject_options(const std::string& command, const Problem& problem, const std::vector<UnsupportedOption>& options);
+
+//! "V" or "V1,…,Vn" given to `option` for a chain of n joints: one value fills every joint;
+//! each finite and > 0 (>= 0 with `allow_zero`). An Error naming the option otherwise.
+Eigen::VectorXd parse_joint_values(const std::string& option, const std::string& text, int n, bool allow_zero);
+
+struct ChainCommandResult {
+  ChainPipelineSummary summary;
+  std::vector<std::string> files;  //!< the files written (their final paths)
+};
+
+//! Runs the main job on `problem` up to `last` for `robotune <command>` (the stages before it
+//! that it needs, see ChainPipelineIo), with the outputs in `out_dir` (all or nothing:
+//! committed only when `commit_if` holds for the summary) and progress on a terminal.
+ChainCommandResult run_chain_command(const std::string& command, const Problem& problem, const std::string& out_dir,
+                                     bool json, ChainStage last,
+                                     bool (*commit_if)(const ChainPipelineSummary&) = nullptr,
+                                     bool identification_closed_loop = true);
+
+}  // namespace robotune::cli
