@@ -13,9 +13,11 @@ cd "$(dirname "$0")/.."
 # states a fact and makes both sides agree.
 flags="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+# The pipeline on robot files for the joint counts the tests run (3, 4, 6, 7): the other
+# instantiations are the same code and cost minutes here.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF > build-asan.log
+  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;4;6;7" > build-asan.log
 cmake --build build-asan -j2 >> build-asan.log
 # The install test rebuilds an outside project without the sanitizer runtime: skip it here.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

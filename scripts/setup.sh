@@ -20,6 +20,7 @@ packages=(
   libdart-dev libdart-utils-urdf-dev  # DART: benchmark peer reading the same URDF
   gnuplot-nox              # figures (pngcairo, svg)
   clang                    # libFuzzer targets
+  ccache                   # CI: the build without the optional backends reuses the full build's objects
 )
 
 missing=()
