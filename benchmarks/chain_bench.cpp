@@ -13,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_robots.hpp"
 #include "dart_peer.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/motor_overrides.hpp"
@@ -23,17 +24,6 @@ namespace robotune::bench {
 namespace {
 
 constexpr int kRing = 1024;
-
-struct RobotFile {
-  const char* name;
-  const char* file;
-  const char* base;
-  const char* tip;
-};
-constexpr RobotFile kUr5{"ur5", "robots/ur5.urdf", "base_link", "tool0"};
-constexpr RobotFile kPanda{"panda", "robots/panda.urdf", "panda_link0", "panda_link8"};
-
-std::string path_of(const RobotFile& r) { return std::string(ROBOTUNE_SOURCE_DIR) + "/" + r.file; }
 
 //! The chain as all three libraries see it: no motors, no friction.
 ChainDescription same_chain(const RobotFile& r) {

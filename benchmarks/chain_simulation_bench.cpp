@@ -16,6 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_robots.hpp"
 #include "robotune/control/controllers.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/motor_overrides.hpp"
@@ -28,17 +29,6 @@ namespace robotune::bench {
 namespace {
 
 constexpr double kDuration = 4.0, kStep = 1e-3, kKp = 400.0, kKd = 40.0;
-
-struct RobotFile {
-  const char* name;
-  const char* file;
-  const char* base;
-  const char* tip;
-};
-constexpr RobotFile kUr5{"ur5", "robots/ur5.urdf", "base_link", "tool0"};
-constexpr RobotFile kPanda{"panda", "robots/panda.urdf", "panda_link0", "panda_link8"};
-
-std::string path_of(const RobotFile& r) { return std::string(ROBOTUNE_SOURCE_DIR) + "/" + r.file; }
 
 template <int N>
 struct Loop {

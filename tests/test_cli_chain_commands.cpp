@@ -106,11 +106,15 @@ TEST(ChainCommands, SimulateRunsTheThreeCasesOfTheMainJob) {
     EXPECT_TRUE(std::filesystem::exists(out + "/log_" + std::string(c) + ".csv"));
   }
   for (const auto& e : j["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
-  // A higher robust gain changes the robust case and leaves inverse dynamics as it was.
-  const nlohmann::json k = run_json("simulate --problem " + kUr5 + " --rho 200 --kp 400 --out " + out_dir("simulate2"));
+  // A higher robust gain changes the robust case and leaves inverse dynamics as it was; a
+  // higher K_P changes inverse dynamics too.
+  const nlohmann::json k = run_json("simulate --problem " + kUr5 + " --rho 200 --out " + out_dir("simulate2"));
   ASSERT_FALSE(k.is_null());
   EXPECT_NE(k["robust_nominal"]["cost"].get<double>(), j["robust_nominal"]["cost"].get<double>());
-  EXPECT_NE(k["inverse_dynamics_nominal"]["cost"].get<double>(), j["inverse_dynamics_nominal"]["cost"].get<double>());
+  EXPECT_EQ(k["inverse_dynamics_nominal"]["cost"].get<double>(), j["inverse_dynamics_nominal"]["cost"].get<double>());
+  const nlohmann::json g = run_json("simulate --problem " + kUr5 + " --kp 400 --out " + out_dir("simulate3"));
+  ASSERT_FALSE(g.is_null());
+  EXPECT_NE(g["inverse_dynamics_nominal"]["cost"].get<double>(), j["inverse_dynamics_nominal"]["cost"].get<double>());
 }
 
 TEST(ChainCommands, IdentifyPrintsEveryBaseParameterAndTheClosedLoop) {
@@ -152,6 +156,14 @@ TEST(ChainCommands, TuneLowersTheCostWithinItsBudget) {
   for (std::string line; std::getline(history, line);) ++rows;
   EXPECT_EQ(rows, j["simulations"].get<int>() - 1);
   EXPECT_FALSE(std::filesystem::exists(out + "/log_robust_nominal.csv"));  // no control cases
+  // The UR5's sixth joint can be named (kp1..kp6), a seventh cannot.
+  const nlohmann::json six = run_json("tune --problem " + kUr5 + " --free kp6,kd_shared --max-evals 4 --out " + out_dir("tune6"));
+  ASSERT_FALSE(six.is_null());
+  EXPECT_EQ(six["free"], nlohmann::json({"kp6", "kd_shared"}));
+  const auto seven = run_command(cli() + " tune --problem " + kUr5 + " --free kp7 --out " + out_dir("tune7"));
+  EXPECT_EQ(seven.status, 2);
+  EXPECT_NE(seven.err.find("unknown gain 'kp7'"), std::string::npos) << seven.err;
+  EXPECT_NE(seven.err.find("kp1..kp6"), std::string::npos) << seven.err;
 }
 
 TEST(ChainCommands, ScaraOnlyOptionsAreUsageErrors) {
@@ -162,7 +174,7 @@ TEST(ChainCommands, ScaraOnlyOptionsAreUsageErrors) {
     EXPECT_NE(r.err.find("ur5_pick_place.yaml"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("not taken"), std::string::npos) << r.err;
   }
-  EXPECT_FALSE(std::filesystem::exists(out_dir("refused") + "/clik.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out_dir("refused")));  // refused before the output folder
   const auto k = run_command(cli() + " simulate --problem " + kUr5 + " --kp 1,2,3 --out " + out_dir("refused"));
   EXPECT_EQ(k.status, 2);
   EXPECT_NE(k.err.find("--kp 1,2,3: 3 values given; the robot has 6 joints"), std::string::npos) << k.err;
@@ -215,7 +227,14 @@ TEST(ChainCommands, IkOnAProblemsRobotAndItsErrors) {
   EXPECT_LT(j["position_error"].get<double>(), 1e-9);
   const auto far = run_command(cli() + " ik --robot " + kSource + "/robots/ur5.yaml --position 3,0,0.3");
   EXPECT_EQ(far.status, 2);
-  EXPECT_NE(far.err.find("is unreachable by"), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("is not reached by"), std::string::npos) << far.err;
+  // A start outside the limits is refused, naming the joint and its limits.
+  const auto start = run_command(cli() + " ik --robot " + kSource + "/robots/panda.yaml --x 0.4,0.1,0.5,0.3 --q-start 0,0,0,-1.5,0,9,0");
+  EXPECT_EQ(start.status, 2);
+  EXPECT_NE(start.err.find("q6 = 9 is outside joint 6's limits"), std::string::npos) << start.err;
+  const auto few = run_command(cli() + " ik --robot " + kSource + "/robots/ur5.yaml --pose 0.4,0,0.3");
+  EXPECT_EQ(few.status, 2);
+  EXPECT_NE(few.err.find("3 values given; expected X,Y,Z,QW,QX,QY,QZ"), std::string::npos) << few.err;
   const auto bad = run_command(cli() + " ik --robot " + kSource + "/robots/ur5.yaml --pose 0.4,0,0.3,1,0,0,0.5");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("the quaternion QW,QX,QY,QZ has norm"), std::string::npos) << bad.err;

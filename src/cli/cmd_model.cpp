@@ -76,6 +76,8 @@ int run_ik(const IkOptions& o) {
   if (!o.robot.robot.empty())
     return run_chain_ik(load_robot(o.robot), o.robot.robot, o.pose, o.x, o.position, o.q_start, Eigen::VectorXd());
   const Problem problem = load_problem_option(o.problem, true);
+  if (!o.robot.base.empty() || !o.robot.tip.empty())
+    throw Error("ik: --base and --tip select the links of --robot FILE.urdf; a problem's robot file names them itself");
   if (problem.robot.file)
     return run_chain_ik(problem.robot.file->chain, problem.robot.file->path, o.pose, o.x, o.position, o.q_start,
                         problem.chain.q_start);

@@ -3,10 +3,10 @@
 #include "cmd_model_robot.hpp"
 
 #include <cmath>
-
-#include <Eigen/Geometry>
 #include <iostream>
 #include <sstream>
+
+#include <Eigen/Geometry>
 
 #include "common.hpp"
 #include "io/yaml_reader.hpp"
@@ -113,6 +113,22 @@ void print_chain_model(const ChainDescription& d, const std::string& robot, cons
   print_json(j);
 }
 
+//! `option`'s value as exactly `n` finite numbers written as `form` (e.g. "X,Y,Z").
+Eigen::VectorXd parse_target(const std::string& option, const std::string& text, int n, const char* form) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0.0;
+    if (!parse_number(item, v) || !std::isfinite(v))
+      throw Error(option + " " + text + ": '" + item + "' is not a finite number");
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != n)
+    throw Error(option + " " + text + ": " + std::to_string(values.size()) + " values given; expected " + form);
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+}
+
 int run_chain_ik(const ChainDescription& d, const std::string& robot, const std::string& pose, const std::string& x,
                  const std::string& position, const std::string& q_start, const Eigen::VectorXd& default_start) {
   for (const std::string& w : d.warnings) std::cerr << "robotune ik: warning: " << w << std::endl;
@@ -126,7 +142,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   if (!pose.empty()) {
     option = "--pose", text = pose, task = "pose";
     settings.task = IkTask::pose;
-    const Eigen::VectorXd v = parse_joint_vector("--pose", pose, 7);
+    const Eigen::VectorXd v = parse_target("--pose", pose, 7, "X,Y,Z,QW,QX,QY,QZ");
     const Eigen::Quaterniond u(v(3), v(4), v(5), v(6));
     // The tolerance of a problem file's waypoint quaternion (load_problem.cpp).
     if (std::abs(u.norm() - 1.0) > 1e-6)
@@ -137,13 +153,13 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   } else if (!x.empty()) {
     option = "--x", text = x, task = "position_yaw";
     settings.task = IkTask::position_yaw;
-    const Eigen::VectorXd v = parse_joint_vector("--x", x, 4);
+    const Eigen::VectorXd v = parse_target("--x", x, 4, "X,Y,Z,PHI");
     target.position = v.head<3>();
     target.yaw = v(3);
   } else {
     option = "--position", text = position, task = "position";
     settings.task = IkTask::position;
-    target.position = parse_joint_vector("--position", position, 3);
+    target.position = parse_target("--position", position, 3, "X,Y,Z");
   }
   if (n < ik_task_size(settings.task))
     throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(ik_task_size(settings.task)) +
@@ -152,6 +168,13 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   Eigen::VectorXd start(n);
   if (!q_start.empty()) {
     start = parse_joint_vector("--q-start", q_start, n);
+    for (int i = 0; i < n; ++i)
+      if (lim.margin(i, start(i)) < 0.0) {
+        std::ostringstream m;
+        m << "--q-start " << q_start << ": q" << i + 1 << " = " << start(i) << " is outside joint " << i + 1
+          << "'s limits [" << lim.lower[i] << ", " << lim.upper[i] << "] of " << robot;
+        throw Error(m.str());
+      }
   } else if (default_start.size() == n) {
     start = default_start;
   } else {
@@ -160,16 +183,16 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   }
   const IkSolution<Eigen::Dynamic> s = solve_inverse_kinematics_with_restarts(chain, target, start, settings);
   if (!s.converged) {
-    std::cerr << "robotune ik: " << option << " " << text << " is unreachable by " << robot
-              << " within its joint limits: " << s.message << std::endl;
-    return 2;
+    std::cerr << "robotune ik: " << option << " " << text << " is not reached by " << robot
+              << " within its joint limits from the start and 32 seeded restarts: " << s.message << std::endl;
+    return kExitUsage;
   }
   Eigen::VectorXd margins(n);
   for (int i = 0; i < n; ++i) margins(i) = lim.margin(i, s.q(i));
   nlohmann::json j;
   j["robot"] = robot;
   j["task"] = task;
-  j["target"] = vector_json(parse_joint_vector(option, text, option == "--pose" ? 7 : option == "--x" ? 4 : 3));
+  j["target"] = vector_json(parse_target(option, text, option == "--pose" ? 7 : option == "--x" ? 4 : 3, ""));
   j["q_start"] = vector_json(start);
   j["solutions"] = nlohmann::json::array({vector_json(s.q)});
   j["position_error"] = s.position_error;
@@ -182,7 +205,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   j["joint_limit_margins"] = vector_json(margins);
   j["joints"] = chain.joint_names();
   print_json(j);
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace robotune::cli

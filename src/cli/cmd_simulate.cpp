@@ -287,8 +287,8 @@ void register_simulate(CLI::App& app) {
                   "controller model: nominal, exact, or a model file (default: the problem's)");
   sub->add_option("--setpoints", o->setpoints, "clik (second-order CLIK) or ik (exact IK)")
       ->check(CLI::IsMember({"clik", "ik"}));
-  sub->add_option("--kp", o->kp, "K_P: V or V1,V2,V3,V4 [1/s^2]");
-  sub->add_option("--kd", o->kd, "K_D: V or V1,V2,V3,V4 [1/s]");
+  sub->add_option("--kp", o->kp, "K_P: V or V1,..,Vn, one per joint [1/s^2]");
+  sub->add_option("--kd", o->kd, "K_D: V or V1,..,Vn, one per joint [1/s]");
   sub->add_option("--rho", o->rho, "robust amplitude rho")->check(finite_number(0.0));
   sub->add_option("--eps", o->eps, "robust boundary layer epsilon (> 0)")
       ->check(finite_number(0.0, true));

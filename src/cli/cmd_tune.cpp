@@ -8,6 +8,7 @@
 
 #include "chain_commands.hpp"
 #include "common.hpp"
+#include "robotune/tuning/free_gain_list.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
@@ -43,10 +44,11 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
                   {"--sweep", o.sweep > 0, "cost sweeps are the SCARA's so far"},
                   {"--plot", o.plot, "figures of a robot file's tuning are not drawn yet"},
                   {"--progress", o.progress, "a robot file's tuning reports its stages only"}});
+  // Without NLopt built in: the chain tuner says so before any work (tuning/box_minimizer.hpp).
   if (!problem.has_tuning_section)
     throw Error("tune: " + problem.source + " has no tuning section (see problems/ur5_pick_place.yaml)");
   if (!o.free.empty())
-    problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
+    problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller, problem.chain.dof);
   if (!o.optimizer.empty()) problem.tuning.optimizer = o.optimizer;
   if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
   if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
@@ -182,7 +184,7 @@ void register_tune(CLI::App& app) {
       "still writes the best gains found so far (exit 130).");
   sub->add_option("--optimizer", o->optimizer, "one of: " + names + " (default: the problem's)");
   sub->add_option("--free", o->free,
-                  "free gains, e.g. kp,kd,rho,eps (kp/kd: one per joint; kp_shared, kp1.., "
+                  "free gains, e.g. kp,kd,rho,eps (kp/kd: one per joint; kp_shared, kp1..kpN, "
                   "p_scale also)");
   sub->add_option("--max-evals", o->max_evals, "simulation budget (default: the problem's)")
       ->check(CLI::Range(1, 1000000000));

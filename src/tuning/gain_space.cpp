@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
+#include "robotune/tuning/free_gain_list.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace robotune {
@@ -21,10 +22,6 @@ FreeGain default_bounds(const std::string& name) {
   throw Error("unknown gain '" + name + "'");
 }
 
-const std::vector<std::string> kNames{"kp", "kd", "kp_shared", "kd_shared", "kp1", "kp2",
-                                      "kp3", "kp4", "kd1", "kd2", "kd3", "kd4", "rho", "eps",
-                                      "p_scale"};
-
 }  // namespace
 
 std::vector<FreeGain> default_free_gains(const std::string& controller) {
@@ -36,18 +33,27 @@ std::vector<FreeGain> default_free_gains(const std::string& controller) {
   return out;
 }
 
-std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
-                                      const std::string& controller) {
+namespace {
+
+// The gains of `list` (kp, kd, kp_shared, kd_shared, kp1..kpN, kd1..kdN, rho, eps, p_scale for
+// N joints), with the bounds of `known` where it names the same gain and the defaults otherwise.
+std::vector<FreeGain> free_gains_of(const std::string& list, const std::vector<FreeGain>& known,
+                                    const std::string& controller, int joints) {
+  std::vector<std::string> names{"kp", "kd", "kp_shared", "kd_shared"};
+  for (const char* k : {"kp", "kd"})
+    for (int i = 1; i <= joints; ++i) names.push_back(k + std::to_string(i));
+  for (const char* k : {"rho", "eps", "p_scale"}) names.emplace_back(k);
   std::vector<FreeGain> out;
   std::stringstream ss(list);
   std::string name;
   while (std::getline(ss, name, ',')) {
-    if (std::find(kNames.begin(), kNames.end(), name) == kNames.end()) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
       std::string msg = "--free: unknown gain '" + name + "'";
-      const std::string hint = closest_match(name, kNames);
+      const std::string hint = closest_match(name, names);
       if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
-      msg += "; expected a comma-separated list of kp, kd, kp_shared, kd_shared, kp1..kp4, "
-             "kd1..kd4, rho, eps, p_scale";
+      const std::string n = std::to_string(joints);
+      msg += "; expected a comma-separated list of kp, kd, kp_shared, kd_shared, kp1..kp" + n + ", kd1..kd" + n +
+             ", rho, eps, p_scale";
       throw Error(msg);
     }
     if ((name == "rho" || name == "eps" || name == "p_scale") && controller != "robust")
@@ -57,12 +63,36 @@ std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector
     out.push_back(it != known.end() ? *it : default_bounds(name));
   }
   if (out.empty()) throw Error("--free: no gain named");
+  return out;
+}
+
+// An Error of the gain space ("tuning.free…") named as the option's.
+[[noreturn]] void rethrow_as_option(const std::string& list, const Error& e) {
+  std::string m = e.what();
+  if (m.rfind("tuning.free", 0) == 0) m = "--free " + list + m.substr(11);
+  throw Error(m);
+}
+
+}  // namespace
+
+std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
+                                      const std::string& controller) {
+  std::vector<FreeGain> out = free_gains_of(list, known, controller, 4);
   try {  // overlaps (kp with kp1), named as the option's
     GainSpace(out, ControllerGains<double, 4>{});
   } catch (const Error& e) {
-    std::string m = e.what();
-    if (m.rfind("tuning.free", 0) == 0) m = "--free " + list + m.substr(11);
-    throw Error(m);
+    rethrow_as_option(list, e);
+  }
+  return out;
+}
+
+std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
+                                      const std::string& controller, int joints) {
+  std::vector<FreeGain> out = free_gains_of(list, known, controller, joints);
+  try {  // overlaps (kp with kp1), named as the option's
+    expand_free_gains(out, joints);
+  } catch (const Error& e) {
+    rethrow_as_option(list, e);
   }
   return out;
 }
