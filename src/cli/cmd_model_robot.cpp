@@ -23,8 +23,8 @@ namespace {
 
 using Chain = SerialChain<double, Eigen::Dynamic>;
 
-//! "V1,V2,…" given to `option` → exactly `n` finite numbers.
-Eigen::VectorXd parse_joint_vector(const std::string& option, const std::string& text, int n) {
+//! "V1,V2,…" given to `option` → its finite numbers (an Error naming the item otherwise).
+std::vector<double> parse_numbers(const std::string& option, const std::string& text) {
   std::vector<double> values;
   std::stringstream ss(text);
   std::string item;
@@ -34,6 +34,12 @@ Eigen::VectorXd parse_joint_vector(const std::string& option, const std::string&
       throw Error(option + " " + text + ": '" + item + "' is not a finite number");
     values.push_back(v);
   }
+  return values;
+}
+
+//! "V1,V2,…" given to `option` → exactly `n` finite numbers, one per joint.
+Eigen::VectorXd parse_joint_vector(const std::string& option, const std::string& text, int n) {
+  const std::vector<double> values = parse_numbers(option, text);
   if (static_cast<int>(values.size()) != n)
     throw Error(option + " " + text + ": " + std::to_string(values.size()) +
                 " values given, the robot has " + std::to_string(n) + " joints (expected " +
@@ -115,15 +121,7 @@ void print_chain_model(const ChainDescription& d, const std::string& robot, cons
 
 //! `option`'s value as exactly `n` finite numbers written as `form` (e.g. "X,Y,Z").
 Eigen::VectorXd parse_target(const std::string& option, const std::string& text, int n, const char* form) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double v = 0.0;
-    if (!parse_number(item, v) || !std::isfinite(v))
-      throw Error(option + " " + text + ": '" + item + "' is not a finite number");
-    values.push_back(v);
-  }
+  const std::vector<double> values = parse_numbers(option, text);
   if (static_cast<int>(values.size()) != n)
     throw Error(option + " " + text + ": " + std::to_string(values.size()) + " values given; expected " + form);
   return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
