@@ -20,5 +20,8 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;4;6;7" > build-asan.log
 cmake --build build-asan -j2 >> build-asan.log
 # The install test rebuilds an outside project without the sanitizer runtime: skip it here.
+# ChainCommands (the separate commands on robot files) runs the same library stages as
+# ChainRun, which runs here; under the sanitizers each of its tests repeats a whole Panda
+# pipeline (about 150 s each, 11 min of CPU in all), so it runs in the plain suite only.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j2 -E install_and_find_package
+  ctest --test-dir build-asan --output-on-failure -j2 -E "install_and_find_package|ChainCommands"
