@@ -87,22 +87,22 @@ void reject_options(const std::string& command, const Problem& problem, const st
 }
 
 ChainCommandResult run_chain_command(const std::string& command, const Problem& problem, const std::string& out_dir,
-                                     bool json, ChainStage last, bool (*commit_if)(const ChainPipelineSummary&),
-                                     bool identification_closed_loop) {
+                                     bool json, const ChainCommandStages& stages,
+                                     bool (*commit_if)(const ChainPipelineSummary&)) {
   OutputFolder out(out_dir, command);  // writable and locked before the work; all or nothing
   const bool progress = stderr_is_terminal() && !json;
   ChainCommandResult r;
   ChainPipelineIo io;
   io.stage = [&](const std::string& name) {
-    r.files.push_back(out.final_path(name));
+    r.files[name] = out.final_path(name);
     return out.stage(name);
   };
   io.progress = [&](const std::string& what) {
     if (progress) std::cerr << "robotune " << command << ": " << what << "..." << std::endl;
   };
-  io.last_stage = last;
-  io.all_stages = false;
-  io.identification_closed_loop = identification_closed_loop;
+  io.last_stage = stages.last;
+  io.all_stages = stages.all_stages;
+  io.identification_closed_loop = stages.identification_closed_loop;
   r.summary = run_chain_pipeline(problem, io);
   if (!commit_if || commit_if(r.summary)) out.commit();
   else r.files.clear();

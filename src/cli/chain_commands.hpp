@@ -3,6 +3,7 @@
 // main job (run_chain_pipeline) up to its own stage and prints that stage's part of the
 // summary. The SCARA's commands keep their own code (cmd_*.cpp).
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,15 +34,28 @@ Eigen::VectorXd parse_joint_values(const std::string& option, const std::string&
 
 struct ChainCommandResult {
   ChainPipelineSummary summary;
-  std::vector<std::string> files;  //!< the files written (their final paths)
+  std::map<std::string, std::string> files;  //!< name (plan.csv, …) → final path; empty when not committed
+
+  //! The final path of `name`, or "" when it was not written.
+  std::string file(const std::string& name) const {
+    const auto it = files.find(name);
+    return it == files.end() ? std::string() : it->second;
+  }
 };
 
-//! Runs the main job on `problem` up to `last` for `robotune <command>` (the stages before it
-//! that it needs, see ChainPipelineIo), with the outputs in `out_dir` (all or nothing:
-//! committed only when `commit_if` holds for the summary) and progress on a terminal.
+//! What run_chain_command runs: up to `last`, every stage before it (`run`) or only those
+//! it needs (the separate commands, see ChainPipelineIo).
+struct ChainCommandStages {
+  ChainStage last = ChainStage::kTune;
+  bool all_stages = false;
+  bool identification_closed_loop = true;
+};
+
+//! Runs the main job on `problem` for `robotune <command>`, with the outputs in `out_dir`
+//! (all or nothing: committed only when `commit_if` holds for the summary) and progress on
+//! a terminal.
 ChainCommandResult run_chain_command(const std::string& command, const Problem& problem, const std::string& out_dir,
-                                     bool json, ChainStage last,
-                                     bool (*commit_if)(const ChainPipelineSummary&) = nullptr,
-                                     bool identification_closed_loop = true);
+                                     bool json, const ChainCommandStages& stages,
+                                     bool (*commit_if)(const ChainPipelineSummary&) = nullptr);
 
 }  // namespace robotune::cli

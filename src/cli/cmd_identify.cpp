@@ -33,8 +33,8 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   if (!o.noise_q.empty()) problem.chain.id_noise_q = parse_joint_values("--noise-q", o.noise_q, n, true);
   if (!o.noise_tau.empty()) problem.chain.id_noise_tau = parse_joint_values("--noise-tau", o.noise_tau, n, true);
   if (!o.loss.empty()) problem.identification.loss = o.loss;
-  const ChainCommandResult r = run_chain_command("identify", problem, o.out, o.json, ChainStage::kIdentify, nullptr,
-                                                 !o.no_closed_loop);
+  const ChainCommandResult r =
+      run_chain_command("identify", problem, o.out, o.json, {ChainStage::kIdentify, false, !o.no_closed_loop});
   const ChainPipelineSummary& s = r.summary;
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["identify"];
@@ -50,7 +50,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
                                  {"truth", p.truth},
                                  {"relative_error", p.relative_error},
                                  {"poorly_excited", p.poorly_excited}});
-    j["parameters_file"] = r.files.empty() ? std::string() : r.files.back();
+    j["parameters_file"] = r.file("identified_base_parameters.csv");
     print_json(j);
     return kExitOk;
   }
@@ -61,7 +61,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
     std::cout << std::setw(40) << p.name << std::setw(15) << std::setprecision(6) << p.estimate << std::setw(13)
               << std::setprecision(3) << p.std_dev << std::setw(15) << std::setprecision(6) << p.truth
               << std::setprecision(3) << p.relative_error << (p.poorly_excited ? "  (poorly excited)" : "") << "\n";
-  std::cout << "wrote " << (r.files.empty() ? std::string("nothing") : r.files.back()) << "\n";
+  std::cout << "wrote " << r.file("identified_base_parameters.csv") << "\n";
   return kExitOk;
 }
 

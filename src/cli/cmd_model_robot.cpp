@@ -137,10 +137,11 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   IkTarget target;
   IkSettings settings;
   std::string option, text, task;
+  Eigen::VectorXd given;  // the target's numbers as written
   if (!pose.empty()) {
     option = "--pose", text = pose, task = "pose";
     settings.task = IkTask::pose;
-    const Eigen::VectorXd v = parse_target("--pose", pose, 7, "X,Y,Z,QW,QX,QY,QZ");
+    const Eigen::VectorXd v = given = parse_target("--pose", pose, 7, "X,Y,Z,QW,QX,QY,QZ");
     const Eigen::Quaterniond u(v(3), v(4), v(5), v(6));
     // The tolerance of a problem file's waypoint quaternion (load_problem.cpp).
     if (std::abs(u.norm() - 1.0) > 1e-6)
@@ -151,13 +152,13 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   } else if (!x.empty()) {
     option = "--x", text = x, task = "position_yaw";
     settings.task = IkTask::position_yaw;
-    const Eigen::VectorXd v = parse_target("--x", x, 4, "X,Y,Z,PHI");
+    const Eigen::VectorXd v = given = parse_target("--x", x, 4, "X,Y,Z,PHI");
     target.position = v.head<3>();
     target.yaw = v(3);
   } else {
     option = "--position", text = position, task = "position";
     settings.task = IkTask::position;
-    target.position = parse_target("--position", position, 3, "X,Y,Z");
+    target.position = given = parse_target("--position", position, 3, "X,Y,Z");
   }
   if (n < ik_task_size(settings.task))
     throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(ik_task_size(settings.task)) +
@@ -190,7 +191,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   nlohmann::json j;
   j["robot"] = robot;
   j["task"] = task;
-  j["target"] = vector_json(parse_target(option, text, option == "--pose" ? 7 : option == "--x" ? 4 : 3, ""));
+  j["target"] = vector_json(given);
   j["q_start"] = vector_json(start);
   j["solutions"] = nlohmann::json::array({vector_json(s.q)});
   j["position_error"] = s.position_error;

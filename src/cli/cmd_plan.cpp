@@ -26,18 +26,18 @@ struct PlanOptions {
 // columns, or the joint path's).
 void run_chain_plan(const PlanOptions& o, const Problem& problem) {
   reject_options("plan", problem, {{"--plot", o.plot, "figures of a robot file's path are not drawn yet"}});
-  const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, ChainStage::kPlan);
+  const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, {ChainStage::kPlan});
   const ChainPipelineSummary& s = r.summary;
   if (o.json) {
     nlohmann::json j;
-    j["file"] = r.files.at(0);
+    j["file"] = r.file("plan.csv");
     j["robot"] = chain_summary_json(s)["robot"];
     j["samples"] = step_count(problem.trajectory.duration, problem.trajectory.sample_step, "plan") + 1;
     j["arrival_time"] = s.arrival_time;
     j["closest_approach"] = s.closest_approach;
     print_json(j);
   } else {
-    std::cout << s.brief_report() << "wrote " << r.files.at(0) << "\n";
+    std::cout << s.brief_report() << "wrote " << r.file("plan.csv") << "\n";
   }
 }
 
@@ -87,9 +87,9 @@ void run_chain_clik(const ClikOptions& o, Problem problem) {
   if (problem.trajectory.space == "joint")
     throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
   if (o.order != 0) problem.clik.order = o.order;
-  const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, ChainStage::kClik);
+  const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, {ChainStage::kClik});
   const ChainPipelineSummary& s = r.summary;
-  const std::string file = r.files.size() > 1 ? r.files.at(1) : std::string();
+  const std::string file = r.file("clik.csv");
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["clik"];
     j["file"] = file;

@@ -35,15 +35,9 @@ struct RunOptions {
 
 // The main job on a robot file: the library's run_chain_pipeline, its files in --out.
 int run_chain(const RunOptions& o, const Problem& problem) {
-  OutputFolder out(o.out, "run");  // writable and locked before the work; all or nothing
-  const bool progress = stderr_is_terminal() && !o.json;
-  ChainPipelineIo io;
-  io.stage = [&](const std::string& name) { return out.stage(name); };
-  io.progress = [&](const std::string& what) {
-    if (progress) std::cerr << "robotune run: " << what << "..." << std::endl;
-  };
-  const ChainPipelineSummary s = run_chain_pipeline(problem, io);
-  out.commit();
+  ChainCommandStages stages;
+  stages.all_stages = true;
+  const ChainPipelineSummary s = run_chain_command("run", problem, o.out, o.json, stages).summary;
   if (o.json) {
     nlohmann::json j = chain_summary_json(s);
     j["wall_time_s"] = s.wall_time_s;

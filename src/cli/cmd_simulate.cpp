@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "chain_commands.hpp"
 #include "common.hpp"
@@ -169,16 +170,13 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
     if (o.eps == 0) throw Error("--eps must be > 0");
     problem.controller.eps = o.eps;
   }
-  const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, ChainStage::kSimulate, all_cases_ok);
+  const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, {ChainStage::kSimulate}, all_cases_ok);
   const ChainPipelineSummary& s = r.summary;
   const bool ok = all_cases_ok(s);
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["simulate"];
     if (ok)
-      for (const ChainCaseSummary& c : s.cases)
-        for (const std::string& f : r.files)
-          if (f.size() >= c.name.size() + 8 && f.compare(f.size() - c.name.size() - 8, std::string::npos, "log_" + c.name + ".csv") == 0)
-            j[c.name]["log"] = f;
+      for (const ChainCaseSummary& c : s.cases) j[c.name]["log"] = r.file("log_" + c.name + ".csv");
     print_json(j);
   } else {
     std::cout << s.brief_report() << (ok ? "wrote " + std::to_string(r.files.size()) + " files in " + o.out
@@ -193,9 +191,11 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
 }
 
 int run_simulate(const SimulateOptions& o) {
+  // With --gains and no --problem, the problem is the one the gains file names (run_gains).
+  std::optional<Problem> base;
   if (o.gains.empty() || !o.problem.empty()) {
-    const Problem problem = load_problem_option(o.problem, true);
-    if (problem.robot.file) return run_chain_simulate(o, problem);
+    base = load_problem_option(o.problem, true);
+    if (base->robot.file) return run_chain_simulate(o, *base);
   }
   if (!o.gains.empty()) {
     if (!o.controller.empty() || !o.kp.empty() || !o.kd.empty() || o.rho >= 0 || o.eps >= 0)
@@ -203,8 +203,7 @@ int run_simulate(const SimulateOptions& o) {
                   "--kd, --rho and --eps");
     return run_gains(o);
   }
-  const Problem base = load_problem_option(o.problem);
-  const Problem problem = apply_overrides(base, o);
+  const Problem problem = apply_overrides(*base, o);
   if (o.controller.empty()) {
     // The seed comparison of spec §8, with the command line's overrides.
     OutputFolder out(o.out, "simulate");  // writable and locked before the work

@@ -52,9 +52,9 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.optimizer.empty()) problem.tuning.optimizer = o.optimizer;
   if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
   if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
-  const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, ChainStage::kTune);
+  const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, {ChainStage::kTune});
   const ChainPipelineSummary& s = r.summary;
-  const std::string history = r.files.empty() ? std::string() : r.files.back();
+  const std::string history = r.file("history.csv");
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["tune"];
     j["robot"] = chain_summary_json(s)["robot"];
