@@ -14,6 +14,7 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/tuning/chain_gain_space.cpp
   ${PROJECT_SOURCE_DIR}/src/tuning/gains_file.cpp
   ${PROJECT_SOURCE_DIR}/src/problem/load_problem.cpp
+  ${PROJECT_SOURCE_DIR}/src/problem/scenario_set.cpp
   ${PROJECT_SOURCE_DIR}/src/trajectory/problem_path.cpp
   ${PROJECT_SOURCE_DIR}/src/trajectory/trapezoidal_profile.cpp
   ${PROJECT_SOURCE_DIR}/src/model/scara_inverse_kinematics.cpp

@@ -237,8 +237,6 @@ TEST(CliModelProblemRobotFile, DhTableWithDrivesAndTheModelOptionRefused) {
 }
 
 TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
-  // 14: the line of `robot.file` in problems/scara_seed_urdf.yaml.
-  const std::string where = kUrdfProblem + ":14: robot.file";
   for (const std::string cmd : {"plan", "clik", "simulate", "identify", "tune", "report", "bench"}) {
     SCOPED_TRACE(cmd);
     const std::string out = ::testing::TempDir() + "robot_file_refused_" + cmd;
@@ -254,13 +252,13 @@ TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
     }
     const auto r = run_command(line + " --json");
     EXPECT_EQ(r.status, 2) << r.err;
-    if (cmd == "report" || cmd == "bench") {
+    if (cmd == "bench") {
       EXPECT_NE(r.err.find("this command does not take a robot file yet"), std::string::npos) << r.err;
-      if (cmd != "bench") EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
     } else if (cmd == "tune") {
       EXPECT_NE(r.err.find(kUrdfProblem + " has no tuning section"), std::string::npos) << r.err;
     } else {
-      // The main job's stages run on a robot file; this problem has no path of its own.
+      // The main job's stages (and report, which runs them all) run on a robot file; this
+      // problem has no path of its own.
       EXPECT_NE(r.err.find(kUrdfProblem + ": trajectory.waypoints: a problem whose robot is a file writes its own"),
                 std::string::npos)
           << r.err;

@@ -9,6 +9,7 @@
 #include "common.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/output_folder.hpp"
+#include "robotune/report/chain_report.hpp"
 
 namespace robotune::cli {
 
@@ -51,6 +52,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
     j["tune"] = {{"controller", s.tune_controller}, {"optimizer", s.tune_optimizer},
                  {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
                  {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
+                 {"scenarios", s.tune_scenarios},
                  {"wall_time_s", s.tune_wall_time_s}};
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
   }
@@ -104,8 +106,16 @@ ChainCommandResult run_chain_command(const std::string& command, const Problem& 
   io.all_stages = stages.all_stages;
   io.identification_closed_loop = stages.identification_closed_loop;
   r.summary = run_chain_pipeline(problem, io);
-  if (!commit_if || commit_if(r.summary)) out.commit();
-  else r.files.clear();
+  if (commit_if && !commit_if(r.summary)) {
+    r.files.clear();
+    return r;
+  }
+  if (stages.plot) {
+    io.progress("rendering the figures");
+    for (const std::string& f : figure_files(plot_chain_run(problem, r.summary, out.staging_dir())))
+      r.figures.push_back(out.published(f));
+  }
+  out.commit();
   return r;
 }
 

@@ -35,6 +35,7 @@ Eigen::VectorXd parse_joint_values(const std::string& option, const std::string&
 struct ChainCommandResult {
   ChainPipelineSummary summary;
   std::map<std::string, std::string> files;  //!< name (plan.csv, …) → final path; empty when not committed
+  std::vector<std::string> figures;           //!< with `plot`: every figure file (PNG, SVG), final paths
 
   //! The final path of `name`, or "" when it was not written.
   std::string file(const std::string& name) const {
@@ -49,6 +50,8 @@ struct ChainCommandStages {
   ChainStage last = ChainStage::kTune;
   bool all_stages = false;
   bool identification_closed_loop = true;
+  //! Also draw the figures of the stages that ran (report/chain_report.hpp; `--plot`).
+  bool plot = false;
 };
 
 //! Runs the main job on `problem` for `robotune <command>`, with the outputs in `out_dir`

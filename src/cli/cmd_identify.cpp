@@ -27,14 +27,14 @@ struct IdentifyOptions {
 int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   reject_options("identify", problem,
                  {{"--data", !o.data.empty(), "identification from a log is the SCARA's so far"},
-                  {"--excitation", o.excitation == "seed", "a robot file's excitation is a Fourier series"},
-                  {"--plot", o.plot, "figures of a robot file's identification are not drawn yet"}});
+                  {"--excitation", o.excitation == "seed", "a robot file's excitation is a Fourier series"}});
   const int n = problem.chain.dof;
   if (!o.noise_q.empty()) problem.chain.id_noise_q = parse_joint_values("--noise-q", o.noise_q, n, true);
   if (!o.noise_tau.empty()) problem.chain.id_noise_tau = parse_joint_values("--noise-tau", o.noise_tau, n, true);
   if (!o.loss.empty()) problem.identification.loss = o.loss;
-  const ChainCommandResult r =
-      run_chain_command("identify", problem, o.out, o.json, {ChainStage::kIdentify, false, !o.no_closed_loop});
+  ChainCommandStages stages{ChainStage::kIdentify, false, !o.no_closed_loop};
+  stages.plot = o.plot;
+  const ChainCommandResult r = run_chain_command("identify", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["identify"];
@@ -51,6 +51,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
                                  {"relative_error", p.relative_error},
                                  {"poorly_excited", p.poorly_excited}});
     j["parameters_file"] = r.file("identified_base_parameters.csv");
+    if (o.plot) j["figures"] = r.figures;
     print_json(j);
     return kExitOk;
   }

@@ -25,8 +25,9 @@ struct PlanOptions {
 // A robot file's problem: the main job's plan stage (plan.csv with the tool pose's
 // columns, or the joint path's).
 void run_chain_plan(const PlanOptions& o, const Problem& problem) {
-  reject_options("plan", problem, {{"--plot", o.plot, "figures of a robot file's path are not drawn yet"}});
-  const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, {ChainStage::kPlan});
+  ChainCommandStages stages{ChainStage::kPlan};
+  stages.plot = o.plot;
+  const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
   if (o.json) {
     nlohmann::json j;
@@ -35,6 +36,7 @@ void run_chain_plan(const PlanOptions& o, const Problem& problem) {
     j["samples"] = step_count(problem.trajectory.duration, problem.trajectory.sample_step, "plan") + 1;
     j["arrival_time"] = s.arrival_time;
     j["closest_approach"] = s.closest_approach;
+    if (o.plot) j["figures"] = r.figures;
     print_json(j);
   } else {
     std::cout << s.brief_report() << "wrote " << r.file("plan.csv") << "\n";
@@ -82,12 +84,13 @@ struct ClikOptions {
 // joint, the tool pose and its errors), with the null-space motion's effect on the margins.
 void run_chain_clik(const ClikOptions& o, Problem problem) {
   reject_options("clik", problem,
-                 {{"--method", o.method == "transpose", "a robot file's CLIK uses the damped pseudo-inverse"},
-                  {"--plot", o.plot, "figures of a robot file's CLIK are not drawn yet"}});
+                 {{"--method", o.method == "transpose", "a robot file's CLIK uses the damped pseudo-inverse"}});
   if (problem.trajectory.space == "joint")
     throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
   if (o.order != 0) problem.clik.order = o.order;
-  const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, {ChainStage::kClik});
+  ChainCommandStages stages{ChainStage::kClik};
+  stages.plot = o.plot;
+  const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
   const std::string file = r.file("clik.csv");
   if (o.json) {
@@ -98,6 +101,7 @@ void run_chain_clik(const ClikOptions& o, Problem problem) {
     j["method"] = "inverse";
     j["samples"] = s.clik_samples;
     j["finite"] = true;
+    if (o.plot) j["figures"] = r.figures;
     print_json(j);
   } else {
     std::cout << s.brief_report() << "wrote " << file << "\n";

@@ -160,8 +160,7 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
                   {"--setpoints", !o.setpoints.empty(), "a robot file's setpoints come from the CLIK"},
                   {"--gains", !o.gains.empty(), "gains files hold the SCARA's four joints"},
                   {"--integrator", !o.integrator.empty(), "a robot file's problem is simulated with rk4"},
-                  {"--dt", o.dt >= 0, "set simulation.step in the problem file"},
-                  {"--plot", o.plot, "figures of a robot file's runs are not drawn yet"}});
+                  {"--dt", o.dt >= 0, "set simulation.step in the problem file"}});
   const int n = problem.chain.dof;
   if (!o.kp.empty()) problem.chain.controller_kp = parse_joint_values("--kp", o.kp, n, false);
   if (!o.kd.empty()) problem.chain.controller_kd = parse_joint_values("--kd", o.kd, n, false);
@@ -170,13 +169,16 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
     if (o.eps == 0) throw Error("--eps must be > 0");
     problem.controller.eps = o.eps;
   }
-  const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, {ChainStage::kSimulate}, all_cases_ok);
+  ChainCommandStages stages{ChainStage::kSimulate};
+  stages.plot = o.plot;
+  const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, stages, all_cases_ok);
   const ChainPipelineSummary& s = r.summary;
   const bool ok = all_cases_ok(s);
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["simulate"];
     if (ok)
       for (const ChainCaseSummary& c : s.cases) j[c.name]["log"] = r.file("log_" + c.name + ".csv");
+    if (o.plot && ok) j["figures"] = r.figures;
     print_json(j);
   } else {
     std::cout << s.brief_report() << (ok ? "wrote " + std::to_string(r.files.size()) + " files in " + o.out

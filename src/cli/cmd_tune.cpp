@@ -42,7 +42,6 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   reject_options("tune", problem,
                  {{"--constraints", o.constraints, "a robot file's tuning takes the effort limits as a penalty"},
                   {"--sweep", o.sweep > 0, "cost sweeps are the SCARA's so far"},
-                  {"--plot", o.plot, "figures of a robot file's tuning are not drawn yet"},
                   {"--progress", o.progress, "a robot file's tuning reports its stages only"}});
   // Without NLopt built in: the chain tuner says so before any work (tuning/box_minimizer.hpp).
   if (!problem.has_tuning_section)
@@ -52,7 +51,9 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.optimizer.empty()) problem.tuning.optimizer = o.optimizer;
   if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
   if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
-  const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, {ChainStage::kTune});
+  ChainCommandStages stages{ChainStage::kTune};
+  stages.plot = o.plot;
+  const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
   const std::string history = r.file("history.csv");
   if (o.json) {
@@ -62,8 +63,8 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
     j["failed_evaluations"] = s.tune_failed;
     j["gradient_evaluations"] = 0;
     j["free"] = s.tune_gain_names;
-    j["scenarios"] = std::max<std::size_t>(1, problem.tuning.scenarios.size());
     j["history_file"] = history;
+    if (o.plot) j["figures"] = r.figures;
     print_json(j);
   } else {
     std::cout << s.brief_report() << "wrote " << history << "\n";

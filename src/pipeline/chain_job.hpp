@@ -528,10 +528,12 @@ class ChainJob {
       scenarios.push_back({plant_, settings});
     } else {
       for (const robotune::Scenario& sc : t.scenarios) {
-        // The payload body keeps its centre of mass; its inertia scales with its mass.
+        // The payload body keeps its centre of mass unless the scenario moves it; its
+        // inertia about the centre of mass scales with its mass.
         const double ratio = p_.plant_payload > 0.0 ? sc.payload / p_.plant_payload : 0.0;
         Scenario s{kinematics_.with_scaled_masses(sc.mass_scale)
-                       .with_payload(sc.payload, c_.plant_payload_com, Eigen::Matrix3d(ratio * c_.plant_payload_inertia)),
+                       .with_payload(sc.payload, sc.payload_com.value_or(c_.plant_payload_com),
+                                     Eigen::Matrix3d(ratio * c_.plant_payload_inertia)),
                    settings};
         s.settings.seed = sc.noise_seed;
         scenarios.push_back(s);
@@ -580,6 +582,7 @@ class ChainJob {
     s_.tune_baseline_cost = baseline.cost;
     s_.tune_tuned_cost = best;
     s_.tune_simulations = (evaluations + 1) * static_cast<int>(scenarios.size());
+    s_.tune_scenarios = static_cast<int>(scenarios.size());
     s_.tune_failed = failed;
     s_.tune_wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     for (const FreeParameter& fp : space.parameters()) s_.tune_gain_names.push_back(fp.name);

@@ -99,7 +99,9 @@ std::string ChainPipelineSummary::brief_report() const {
   if (tuned) {
     s << "  tune      " << tune_optimizer << " (" << tune_controller << "): " << tune_status << ", cost "
       << tune_baseline_cost << " -> " << tune_tuned_cost << " (" << tune_tuned_cost / tune_baseline_cost << "x) in "
-      << tune_simulations << " simulations, " << tune_wall_time_s << " s; gains";
+      << tune_simulations << " simulations";
+    if (tune_scenarios > 1) s << " (" << tune_scenarios << " scenarios per evaluation)";
+    s << ", " << tune_wall_time_s << " s; gains";
     for (std::size_t j = 0; j < tune_gain_names.size(); ++j) s << " " << tune_gain_names[j] << " = " << tune_gains[j];
     s << "\n";
   }

@@ -1,13 +1,17 @@
 #include "robotune/problem/load_problem.hpp"
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
 
 #include "robotune/error.hpp"
 #include "robotune/io/input_file.hpp"
+#include "robotune/problem/scenario_set.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/robot/urdf_loader.hpp"
@@ -70,6 +74,10 @@ std::optional<Eigen::Matrix3d> read_orientation(const YamlReader& w) {
 }
 
 void read_robot(const YamlReader& r, RobotSection& robot) {
+  for (const char* k : {"mount", "gravity"})
+    if (r.has(k))
+      r.fail(k, "taken with robot.file only: the SCARA's base frame is the world frame, with gravity along -z "
+                "(robot.parameters.g0 sets its magnitude)");
   r.check_keys({"type", "parameters", "joint_limits", "effort_limits"});
   robot.type = r.choice_or("type", robot.type, kRobotTypes);
   ScaraParameters& p = robot.scara;
@@ -407,8 +415,77 @@ const std::vector<std::string> kFreeGainNames{
     "kp", "kd", "kp_shared", "kd_shared", "kp1", "kp2", "kp3", "kp4",
     "kd1", "kd2", "kd3", "kd4", "rho", "eps", "p_scale"};
 
+const char* const kScaraPointPayload =
+    "the SCARA's payload is a point mass on the quill's axis (a centre of mass is taken with robot.file only)";
+
+// A quantity of tuning.scenario_set: one number (held fixed) or [lower, upper].
+ScenarioRange read_scenario_range(const YamlReader& r, const std::string& key, ScenarioRange fallback,
+                                  double lo, bool strict) {
+  if (!r.has(key)) return fallback;
+  ScenarioRange out;
+  if (r.node()[key].IsSequence()) {
+    const auto v = r.numbers(key, 2);
+    out = {v[0], v[1]};
+  } else {
+    out.lower = out.upper = r.number(key);
+  }
+  if (!(out.lower <= out.upper)) r.fail(key, "the lower end is above the upper end (write [lower, upper])");
+  if (std::isfinite(lo)) {
+    r.require_min(key, out.lower, lo, strict);
+    r.require_min(key, out.upper, lo, strict);
+  }
+  return out;
+}
+
+// tuning.scenario_set: a grid or seeded random samples over ranges (problem/scenario_set.hpp).
+std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext* chain) {
+  r.require_map();
+  r.check_keys({"sampling", "payload", "mass_scale", "payload_com", "points", "noise_seeds", "samples", "seed"});
+  ScenarioSetSpec spec;
+  spec.sampling = r.choice_or("sampling", "grid", {"grid", "random"}) == "random" ? ScenarioSampling::kRandom
+                                                                                : ScenarioSampling::kGrid;
+  const bool grid = spec.sampling == ScenarioSampling::kGrid;
+  if (grid && r.has("samples")) r.fail("samples", "a grid takes points (per range), not samples; or write sampling: random");
+  if (grid && r.has("seed")) r.fail("seed", "a grid draws nothing; or write sampling: random");
+  if (!grid && r.has("points")) r.fail("points", "random sampling takes samples, not points");
+  if (!grid && !r.has("samples")) r.fail("samples", "missing value (how many scenarios to draw)");
+  spec.payload = read_scenario_range(r, "payload", spec.payload, 0.0, false);
+  spec.mass_scale = read_scenario_range(r, "mass_scale", spec.mass_scale, 0.0, true);
+  if (r.has("payload_com")) {
+    if (!chain) r.fail("payload_com", kScaraPointPayload);
+    const YamlReader c = r.child("payload_com");
+    c.require_map();
+    c.check_keys({"x", "y", "z"});
+    std::array<ScenarioRange, 3> com;
+    const char* axes[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {  // an axis not written keeps plant.payload_com's value
+      const double v = chain->out->plant_payload_com(a);
+      com[static_cast<std::size_t>(a)] =
+          read_scenario_range(c, axes[a], {v, v}, -std::numeric_limits<double>::infinity(), false);
+    }
+    spec.payload_com = com;
+  }
+  spec.points = r.integer_or("points", spec.points);
+  if (grid && spec.points < 2) r.fail("points", "must be >= 2 (the ends of each range)");
+  spec.noise_seeds = r.integer_or("noise_seeds", spec.noise_seeds);
+  if (spec.noise_seeds < 0) r.fail("noise_seeds", "must be >= 0");
+  spec.samples = r.integer_or("samples", spec.samples);
+  if (!grid && spec.samples < 1) r.fail("samples", "must be >= 1");
+  const int seed = r.integer_or("seed", 1);
+  if (seed < 0) r.fail("seed", "must be >= 0");
+  spec.seed = static_cast<std::uint64_t>(seed);
+  const std::size_t count = scenario_count(spec);
+  if (count > kMaxScenarios) {
+    std::ostringstream m;
+    m << "generates " << count << " scenarios, above the limit of " << kMaxScenarios
+      << " (each is a whole simulation per cost evaluation)";
+    r.fail(grid ? "points" : "samples", m.str());
+  }
+  return generate_scenarios(spec);
+}
+
 void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chain) {
-  r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios",
+  r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios", "scenario_set",
                 "aggregate", "constraint", "penalty_weight", "gradient", "evaluation"});
   t.controller = r.choice_or("controller", t.controller, {"pd-gravity", "inverse-dynamics", "robust"});
   if (r.has("free")) {
@@ -454,12 +531,20 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
   const int seed = r.integer_or("seed", static_cast<int>(t.seed));
   if (seed < 0) r.fail("seed", "must be >= 0");
   t.seed = static_cast<unsigned>(seed);
+  if (r.has("scenarios") && r.has("scenario_set"))
+    r.fail("scenario_set", "give tuning.scenarios (written by hand) or tuning.scenario_set (generated), not both");
+  if (r.has("scenario_set")) t.scenarios = read_scenario_set(r.child("scenario_set"), chain);
   if (r.has("scenarios")) {
     t.scenarios.clear();
     for (const YamlReader& s : r.sequence("scenarios")) {
       s.require_map();
-      s.check_keys({"payload", "mass_scale", "noise_seed"});
+      s.check_keys({"payload", "mass_scale", "noise_seed", "payload_com"});
       Scenario sc;
+      if (s.has("payload_com")) {
+        if (!chain) s.fail("payload_com", kScaraPointPayload);
+        const auto c = s.numbers("payload_com", 3);
+        sc.payload_com = Vec3(c[0], c[1], c[2]);
+      }
       sc.payload = s.number_or("payload", sc.payload);
       s.require_min("payload", sc.payload, 0.0, false);
       sc.mass_scale = s.number_or("mass_scale", sc.mass_scale);
@@ -622,14 +707,25 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
 const std::vector<std::string> kDriveKeys{"gear_ratio", "rotor_inertia", "rotor_mass",
                                           "armature_only", "viscous", "coulomb"};
 
-// robot: {file, base, tip, drives} (see RobotFile in problem.hpp). `file_source` is the
+// The chain as seen from the world frame when its base sits at `world_from_base`: the
+// first joint's origin (its frame at zero position, in the base frame) is composed with the
+// mount; the joints' axes and the links stay in their own frames.
+void mount_chain(ChainDescription& chain, const Eigen::Isometry3d& world_from_base) {
+  if (chain.joints.empty()) return;
+  JointDescription& j = chain.joints.front();
+  const Eigen::Quaterniond r(world_from_base.linear());
+  j.origin_xyz = world_from_base.linear() * j.origin_xyz + world_from_base.translation();
+  j.origin_rotation = (r * j.origin_rotation).normalized();
+}
+
+// robot: {file, base, tip, drives, mount, gravity} (see RobotFile in problem.hpp). `file_source` is the
 // problem file that sets robot.file; the text of the robot file is appended to `texts`.
 void read_robot_file(const YamlReader& r, const std::string& file_source, RobotSection& robot,
                      std::string& texts) {
   for (const char* k : {"type", "parameters", "joint_limits", "effort_limits"})
     if (r.has(k))
       r.fail(k, "not with robot.file: a robot given by a file takes its parameters and limits from that file");
-  r.check_keys({"file", "base", "tip", "drives"});
+  r.check_keys({"file", "base", "tip", "drives", "mount", "gravity"});
   RobotFile f;
   const std::string name = r.string_or("file", "");
   if (name.empty()) r.fail("file", "an empty path (a URDF or DH table is required)");
@@ -688,6 +784,23 @@ void read_robot_file(const YamlReader& r, const std::string& file_source, RobotS
       f.drives.push_back(o);
     }
     apply_drive_overrides(f.chain, f.drives, file_source);  // values checked above
+  }
+  if (r.has("mount")) {
+    const YamlReader m = r.child("mount");
+    m.require_map();
+    m.check_keys({"xyz", "rpy", "quaternion"});
+    if (m.has("xyz")) {
+      const auto p = m.numbers("xyz", 3);
+      f.mount.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+    if (const auto rotation = read_orientation(m)) f.mount.linear() = *rotation;
+    mount_chain(f.chain, f.mount);
+  }
+  if (r.has("gravity")) {
+    const auto g = r.numbers("gravity", 3);
+    f.chain.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
+    if (f.chain.gravity.norm() > 1000.0)
+      r.fail("gravity", "|g| = " + std::to_string(f.chain.gravity.norm()) + " m/s^2, above the limit of 1000 m/s^2");
   }
   texts += "\n--- robot file " + f.path + "\n" + text;
   robot.type = "chain";

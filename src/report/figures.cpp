@@ -18,18 +18,6 @@ const char* kTorqueNames[4] = {"τ1 [N m]", "τ2 [N m]", "f3 [N]", "τ4 [N m]"};
 // Common preamble: no enhanced text (names have underscores), a light grid.
 const char* kPreamble = "set termoption noenhanced\nset grid\nset key font ',9'\n";
 
-std::string data_file(const std::string& dir, const std::string& name) {
-  const std::string d = join_path(dir, "data");
-  ensure_directory(d);
-  return join_path(d, name + ".dat");
-}
-
-Figure render(const std::string& dir, const std::string& name, const std::string& title,
-              const std::string& caption, const std::string& body, int w = 1000, int h = 650) {
-  Figure f{name, title, caption, {}};
-  f.files = render_figure(dir, name, std::string(kPreamble) + body, w, h);
-  return f;
-}
 
 std::string q(const std::string& s) { return gnuplot_quote(s); }
 
@@ -90,6 +78,19 @@ std::string torque_caption(const std::vector<SeedCase>& cases) {
 
 }  // namespace
 
+std::string report_data_file(const std::string& dir, const std::string& name) {
+  const std::string d = join_path(dir, "data");
+  ensure_directory(d);
+  return join_path(d, name + ".dat");
+}
+
+Figure render_report_figure(const std::string& dir, const std::string& name, const std::string& title,
+                            const std::string& caption, const std::string& body, int w, int h) {
+  Figure f{name, title, caption, {}};
+  f.files = render_figure(dir, name, std::string(kPreamble) + body, w, h);
+  return f;
+}
+
 std::vector<std::string> figure_files(const std::vector<Figure>& figures) {
   std::vector<std::string> out;
   for (const Figure& f : figures) out.insert(out.end(), f.files.begin(), f.files.end());
@@ -97,7 +98,7 @@ std::vector<std::string> figure_files(const std::vector<Figure>& figures) {
 }
 
 std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
-  const std::string path = data_file(dir, "plan");
+  const std::string path = report_data_file(dir, "plan");
   write_file_atomically(path, [&](std::ostream& out) {
     out << "# t px py pz phi vx vy vz vphi ax ay az aphi\n";
     for (std::size_t k = 0; k < plan.samples.size(); ++k) {
@@ -109,7 +110,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
       out << "\n";
     }
   });
-  const std::string wp = data_file(dir, "waypoints");
+  const std::string wp = report_data_file(dir, "waypoints");
   write_file_atomically(wp, [&](std::ostream& out) {
     out << "# px py pz index\n";
     for (std::size_t j = 0; j < plan.waypoints.size(); ++j)
@@ -124,7 +125,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
      << "splot " << q(path) << " using 2:3:4 with lines lw 2 title 'path',"
      << q(wp) << " using 1:2:3 with points pt 7 ps 1.5 title 'waypoints',"
      << q(wp) << " using 1:2:3:(sprintf('p%d', $4)) with labels offset 1.5,1 notitle\n";
-  figs.push_back(render(dir, "path_3d", "3-D path", path_caption(plan), b3.str()));
+  figs.push_back(render_report_figure(dir, "path_3d", "3-D path", path_caption(plan), b3.str()));
   std::ostringstream bp;
   bp << "set title 'Position along each axis'\nset xlabel 't [s]'\nset ylabel 'position [m], φ [rad]'\n"
      << "set arrow from " << plan.arrival_time << ", graph 0 to " << plan.arrival_time
@@ -132,7 +133,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
      << "plot " << q(path) << " using 1:2 with lines lw 2 title 'px [m]', '' using 1:3 with lines lw 2 "
      << "title 'py [m]', '' using 1:4 with lines lw 2 title 'pz [m]', '' using 1:5 with lines lw 2 "
      << "title 'φ [rad]'\n";
-  figs.push_back(render(dir, "path_position", "Position along each axis",
+  figs.push_back(render_report_figure(dir, "path_position", "Position along each axis",
                         "px, py, pz and φ of the planned path against time; the dashed line marks "
                         "the arrival at the last waypoint.",
                         bp.str()));
@@ -141,7 +142,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
      << "plot " << q(path) << " using 1:6 with lines lw 2 title 'vx [m/s]', '' using 1:7 with lines lw 2 "
      << "title 'vy [m/s]', '' using 1:8 with lines lw 2 title 'vz [m/s]', '' using 1:9 with lines lw 2 "
      << "title 'vφ [rad/s]'\n";
-  figs.push_back(render(dir, "path_velocity", "Velocity along each axis",
+  figs.push_back(render_report_figure(dir, "path_velocity", "Velocity along each axis",
                         "Velocities of the planned path: trapezoids per segment, overlapping "
                         "during each anticipation.",
                         bv.str()));
@@ -149,7 +150,7 @@ std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan) {
 }
 
 std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik) {
-  const std::string path = data_file(dir, "clik");
+  const std::string path = report_data_file(dir, "clik");
   write_file_atomically(path, [&](std::ostream& out) {
     out << "# t q1..4 e1..4\n";
     for (const auto& s : clik.samples) {
@@ -166,7 +167,7 @@ std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik)
     bq << "set ylabel " << q(kJointNames[i]) << "\nplot " << q(path) << " using 1:" << 2 + i
        << " with lines lw 2 title " << q(std::string("q") + std::to_string(i + 1)) << "\n";
   bq << "unset multiplot\n";
-  figs.push_back(render(dir, "clik_joints", "CLIK joint variables",
+  figs.push_back(render_report_figure(dir, "clik_joints", "CLIK joint variables",
                         "Joint variables from the second-order CLIK along the path (the "
                         "controllers' setpoints).",
                         bq.str()));
@@ -178,7 +179,7 @@ std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik)
        << "\nplot " << q(path) << " using 1:" << 6 + i << " with lines lw 2 title "
        << q(std::string("error in ") + kTaskNames[i]) << "\n";
   be << "unset multiplot\n";
-  figs.push_back(render(dir, "clik_errors", "CLIK operational-space errors",
+  figs.push_back(render_report_figure(dir, "clik_errors", "CLIK operational-space errors",
                         clik_error_caption(clik), be.str()));
   return figs;
 }
@@ -186,7 +187,7 @@ std::vector<Figure> plot_clik(const std::string& dir, const ClikResult<4>& clik)
 std::vector<Figure> plot_control(const std::string& dir, const std::vector<SeedCase>& cases) {
   std::vector<std::string> files;
   for (const SeedCase& c : cases) {
-    const std::string path = data_file(dir, "control_" + c.name);
+    const std::string path = report_data_file(dir, "control_" + c.name);
     write_file_atomically(path, [&](std::ostream& out) {
       out << "# t e1..4 edot1..4 tau1..4\n";
       for (const auto& r : c.result.log) {
@@ -216,13 +217,13 @@ std::vector<Figure> plot_control(const std::string& dir, const std::vector<SeedC
   const char* vel_units[4] = {"[rad/s]", "[rad/s]", "[m/s]", "[rad/s]"};
   const char* torque_units[4] = {"[N m]", "[N m]", "[N]", "[N m]"};
   std::vector<Figure> figs;
-  figs.push_back(render(dir, "control_position_errors", "Joint position errors",
+  figs.push_back(render_report_figure(dir, "control_position_errors", "Joint position errors",
                         control_error_caption(cases),
                         panels("Joint position errors q_d - q", 2, kErrorUnits, "e"), 1100, 700));
-  figs.push_back(render(dir, "control_velocity_errors", "Joint velocity errors",
+  figs.push_back(render_report_figure(dir, "control_velocity_errors", "Joint velocity errors",
                         "Joint velocity errors of the same cases.",
                         panels("Joint velocity errors", 6, vel_units, "edot"), 1100, 700));
-  figs.push_back(render(dir, "control_torques", "Joint torques",
+  figs.push_back(render_report_figure(dir, "control_torques", "Joint torques",
                         torque_caption(cases),
                         panels("Applied torques", 10, torque_units, "tau"), 1100, 700));
   return figs;
@@ -230,7 +231,7 @@ std::vector<Figure> plot_control(const std::string& dir, const std::vector<SeedC
 
 std::vector<Figure> plot_identification(const std::string& dir, const IdentificationReport& id,
                                         const IdentificationData& validation) {
-  const std::string path = data_file(dir, "identification_torque");
+  const std::string path = report_data_file(dir, "identification_torque");
   write_file_atomically(path, [&](std::ostream& out) {
     out << "# t measured1..4 predicted1..4\n";
     for (std::size_t k = 0; k < validation.size(); ++k) {
@@ -251,11 +252,11 @@ std::vector<Figure> plot_identification(const std::string& dir, const Identifica
        << " with lines lw 1 lc rgb '#999999' title 'measured', '' using 1:" << 6 + i
        << " with lines lw 1.5 lc rgb '#d62728' title 'predicted Y π̂'\n";
   bt << "unset multiplot\n";
-  figs.push_back(render(dir, "identification_torque", "Measured and predicted torque",
+  figs.push_back(render_report_figure(dir, "identification_torque", "Measured and predicted torque",
                         "Torque measured on a validation trajectory not used for fitting, and the "
                         "torque the identified model predicts from the same (filtered) motion.",
                         bt.str(), 1100, 700));
-  const std::string pp = data_file(dir, "identification_parameters");
+  const std::string pp = report_data_file(dir, "identification_parameters");
   const bool truth = id.generated;
   write_file_atomically(pp, [&](std::ostream& out) {
     out << "# index name estimate/ref std/ref truth/ref\n";
@@ -288,7 +289,7 @@ std::vector<Figure> plot_identification(const std::string& dir, const Identifica
   if (!outside.empty()) caption += " Outside the ±10 % window: " + outside + ".";
   caption += poor.empty() ? " Every parameter is well excited (std dev ≤ 10 % of its value)."
                           : " Poorly excited (std dev > 10 % of the value): " + poor + ".";
-  figs.push_back(render(dir, "identification_parameters", "Estimated parameters", caption,
+  figs.push_back(render_report_figure(dir, "identification_parameters", "Estimated parameters", caption,
                         bp.str()));
   return figs;
 }
@@ -307,7 +308,7 @@ std::vector<Figure> plot_tuning(const std::string& dir, const std::vector<Tuning
   if (hi > lo && lo > 0) b << "set yrange [" << 0.95 * lo << ":" << 1.05 * hi << "]\n";
   b << "plot ";
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    const std::string path = data_file(dir, "tuning_" + runs[r].optimizer);
+    const std::string path = report_data_file(dir, "tuning_" + runs[r].optimizer);
     write_file_atomically(path, [&](std::ostream& out) {
       out << "# simulation cost best_cost\n";
       for (const HistoryEntry& h : runs[r].history)
@@ -317,7 +318,7 @@ std::vector<Figure> plot_tuning(const std::string& dir, const std::vector<Tuning
       << " title " << q(runs[r].optimizer);
   }
   b << "\n";
-  return {render(dir, "tuning_convergence", "Tuning convergence",
+  return {render_report_figure(dir, "tuning_convergence", "Tuning convergence",
                  "Best cost found against the simulations used, for each optimizer (gradient "
                  "evaluations count as simulations).",
                  b.str())};
@@ -331,7 +332,7 @@ std::vector<Figure> plot_sweeps(const std::string& dir, const std::vector<CostSw
     << "optimum (cost relative to the optimum)'\nset logscale x\nset yrange [0.99:1.5]\n"
     << "unset key\n";
   for (const CostSweep& s : sweeps) {
-    const std::string path = data_file(dir, "sweep_" + s.gain);
+    const std::string path = report_data_file(dir, "sweep_" + s.gain);
     write_file_atomically(path, [&](std::ostream& out) {
       out << "# value cost\n";
       for (std::size_t k = 0; k < s.values.size(); ++k)
@@ -361,7 +362,7 @@ std::vector<Figure> plot_sweeps(const std::string& dir, const std::vector<CostSw
                  : " Lower costs than the optimum along: " + lower_than_optimum +
                        " (the optimizer stopped short there).";
   if (!flat.empty()) caption += " Within 1 % over the whole range: " + flat + ".";
-  return {render(dir, "tuning_sweeps", "1-D cost sweeps", caption, b.str(), 1400, 330 * rows)};
+  return {render_report_figure(dir, "tuning_sweeps", "1-D cost sweeps", caption, b.str(), 1400, 330 * rows)};
 }
 
 }  // namespace robotune

@@ -6,41 +6,16 @@
 #include "robotune/clik/problem_clik.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/problem/settings.hpp"
+#include "html.hpp"
 
 namespace robotune {
 namespace {
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
-std::string num(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
-std::string row(const std::vector<std::string>& cells, bool header = false) {
-  std::string r = "<tr>";
-  for (const auto& c : cells) r += (header ? "<th>" : "<td>") + c + (header ? "</th>" : "</td>");
-  return r + "</tr>\n";
-}
+using report_html::num;
+using report_html::row;
 
 std::string vec(const Vector<double, 4>& v) {
   return num(v(0)) + ", " + num(v(1)) + ", " + num(v(2)) + ", " + num(v(3));
-}
-
-std::string file_name(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 }  // namespace
@@ -93,14 +68,7 @@ ReportResult write_report(const Problem& problem, const std::string& dir,
   }
 
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>\n"
-    << "<title>robotune report: " << html_escape(problem.name) << "</title>\n<style>\n"
-    << "body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}\n"
-    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;"
-       "text-align:right}th{background:#f3f3f3}figure{margin:2em 0}img{max-width:100%;"
-       "border:1px solid #eee}figcaption{color:#555}\n</style></head><body>\n"
-    << "<h1>robotune report: " << html_escape(problem.name) << "</h1>\n<p>Problem: "
-    << html_escape(problem.source) << ". Every figure also exists as SVG beside its PNG.</p>\n";
+  h << report_html::head(problem.name, problem.source);
 
   h << "<h2>Trajectory and CLIK</h2>\n<table>\n"
     << row({"arrival time [s]", "closest approach to the waypoints [m]", "CLIK max |e|",
@@ -119,7 +87,7 @@ ReportResult write_report(const Problem& problem, const std::string& dir,
   }
   h << "</table>\n";
 
-  h << "<h2>Identification</h2>\n<p>" << id.samples << " samples; " << html_escape(id.estimate.brief_report())
+  h << "<h2>Identification</h2>\n<p>" << id.samples << " samples; " << report_html::escape(id.estimate.brief_report())
     << "; validation torque RMS [" << vec(id.validation_rms_torque) << "].</p>\n<table>\n"
     << row({"parameter", "estimate", "std dev", "truth", "relative error"}, true);
   for (int i = 0; i < ScaraModel<double>::kNumBaseParameters; ++i)
@@ -142,14 +110,7 @@ ReportResult write_report(const Problem& problem, const std::string& dir,
     h << "</table>\n";
   }
 
-  h << "<h2>Figures</h2>\n";
-  for (const Figure& f : result.figures) {
-    h << "<figure id='" << f.name << "'><h3>" << html_escape(f.title) << "</h3><img src='"
-      << file_name(f.files.front()) << "' alt='" << html_escape(f.title) << "'>"
-      << "<figcaption>" << html_escape(f.caption) << " (<a href='" << file_name(f.files.back())
-      << "'>SVG</a>)</figcaption></figure>\n";
-  }
-  h << "</body></html>\n";
+  h << report_html::figures_and_tail(result.figures);
   result.index = join_path(dir, "index.html");
   write_file_atomically(result.index, [&](std::ostream& out) { out << h.str(); });
   return result;

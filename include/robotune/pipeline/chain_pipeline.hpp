@@ -78,6 +78,7 @@ struct ChainPipelineSummary {
   std::string tune_controller, tune_optimizer, tune_status;
   double tune_baseline_cost = 0.0, tune_tuned_cost = 0.0, tune_wall_time_s = 0.0;
   int tune_simulations = 0, tune_failed = 0;
+  int tune_scenarios = 0;  //!< plants each cost evaluation runs (tuning.scenarios or scenario_set; 1 without)
   std::vector<std::string> tune_gain_names;  //!< the free gains
   std::vector<double> tune_gains;            //!< their tuned values
   double wall_time_s = 0.0;

@@ -28,18 +28,25 @@ using Vec3 = Vector<double, 3>;
 //!     drives:                           # optional, by joint name; each value overrides
 //!       joint3: {gear_ratio: 50, rotor_inertia: 0.01, rotor_mass: 0, armature_only: false,
 //!                viscous: 25, coulomb: 0}
+//!     mount: {xyz: [0, 0, 1.2], rpy: [pi, 0, 0]}   # optional: the base's pose in the world
+//!     gravity: [0, 0, -9.81]            # optional: in the world frame [m/s²]
 //!
 //! `drives` are the JointDriveOverride fields (robot/motor_overrides.hpp); `viscous` and
 //! `coulomb` are the friction seen at the joint (for a rotor-side viscous coefficient F_m,
-//! write k_r² F_m) and replace the URDF's `<dynamics damping friction>`. The limits, gravity
-//! and tool frame are the robot file's.
+//! write k_r² F_m) and replace the URDF's `<dynamics damping friction>`. The limits and tool
+//! frame are the robot file's. `mount` (a wall- or ceiling-mounted arm; `rpy` or
+//! `quaternion` [w, x, y, z]) is composed into the first joint's origin, so that the chain's
+//! base frame is the world frame in which waypoints, CLIK and gravity are written; `gravity`
+//! replaces the robot file's (default [0, 0, −9.81] in the world frame, whatever the mount).
 struct RobotFile {
   std::string path;                        //!< as resolved against the problem file's folder
   std::string base, tip;                   //!< URDF links (empty: the defaults above)
   std::vector<JointDriveOverride> drives;  //!< in file order
   std::string origin;                      //!< the problem file that sets `robot.file`
   int line = 0;                            //!< line of `robot.file` in that file
-  ChainDescription chain;                  //!< the loaded chain, drives applied
+  //! The base's pose in the world (robot.mount; identity when absent).
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  ChainDescription chain;                  //!< the loaded chain, drives and mount applied
 };
 
 //! The robot: its model type and parameters, and its limits.
@@ -50,8 +57,9 @@ struct RobotSection {
   ScaraParameters scara;
   //! Joint position and force/torque limits (spec §2).
   JointLimits<4> limits;
-  //! Set when the robot is a URDF or DH file; then `scara` and `limits` are unused. Only
-  //! `robotune model` evaluates such a robot so far (see require_scara_robot).
+  //! Set when the robot is a URDF or DH file; then `scara` and `limits` are unused. The
+  //! pipeline on a chain (pipeline/chain_pipeline.hpp) and `robotune model`/`ik` evaluate it;
+  //! the SCARA-only functions below refuse it (require_scara_robot).
   std::optional<RobotFile> file;
 };
 
@@ -156,11 +164,15 @@ struct IdentificationSection {
   bool physically_consistent = true;
 };
 
-//! One scenario of a tuning scenario set.
+//! One scenario of a tuning scenario set, written by hand (tuning.scenarios) or generated
+//! (tuning.scenario_set, problem/scenario_set.hpp).
 struct Scenario {
   double payload = 5.0;       //!< plant payload [kg]
   double mass_scale = 1.0;    //!< scale of the plant's link masses and inertias
   unsigned noise_seed = 1;    //!< measurement-noise seed
+  //! The payload's centre of mass in the tool frame [m] (robot files only; unset: the
+  //! plant's plant.payload_com). The SCARA's payload is a point mass on the quill's axis.
+  std::optional<Vec3> payload_com;
 };
 
 //! A free gain of the tuning problem, with its bounds.
@@ -268,9 +280,9 @@ struct Problem {
 };
 
 //! Throws an Error (naming the problem file, the line of `robot.file` and the file) when
-//! the problem's robot is given as a file: everything built for the SCARA (every command but
-//! `robotune model`, and the functions below) does not yet take one; issue 13 carries the
-//! pipeline onto any chain.
+//! the problem's robot is given as a file: what is built for the SCARA alone (the functions
+//! below, `report`, `bench`, `--plot`, model files) does not yet take one; the commands that
+//! do go through pipeline/chain_pipeline.hpp.
 void require_scara_robot(const Problem& problem);
 
 //! The SCARA model of the plant (with the plant's payload); require_scara_robot first.

@@ -8,22 +8,13 @@
 
 #include "robotune/clik/clik.hpp"
 #include "robotune/identification/identify.hpp"
+#include "robotune/report/figure.hpp"
 #include "robotune/simulation/seed_scenario.hpp"
 #include "robotune/trajectory/plan.hpp"
 #include "robotune/tuning/optimizer.hpp"
 #include "robotune/tuning/sweeps.hpp"
 
 namespace robotune {
-
-struct Figure {
-  std::string name;     //!< file stem
-  std::string title;
-  std::string caption;  //!< what it shows, for index.html
-  std::vector<std::string> files;  //!< the PNG and SVG written
-};
-
-//! Every file of `figures`, in order (for JSON summaries).
-std::vector<std::string> figure_files(const std::vector<Figure>& figures);
 
 //! The 3-D path with its waypoints; position and velocity along each axis.
 std::vector<Figure> plot_plan(const std::string& dir, const PlanReport& plan);

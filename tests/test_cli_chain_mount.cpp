@@ -1,0 +1,98 @@
+// Issue 13 items 6 and 12 through the CLI: problems/ur5_ceiling.yaml hangs the UR5 of
+// problems/ur5_pick_place.yaml from a ceiling and carries its waypoints into the world frame
+// by the same mount, so CLIK must make the same joint motion (an identity the two files do
+// not share code for: the mount enters the chain, the waypoints are written by hand);
+// inverse dynamics on the exact model still tracks to round-off under the turned gravity;
+// and its generated scenario set is what tune evaluates.
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/run_command.hpp"
+
+namespace robotune {
+namespace {
+
+using testing::cli;
+using testing::run_command;
+
+const std::string kSource = ROBOTUNE_SOURCE_DIR;
+const std::string kCeiling = kSource + "/problems/ur5_ceiling.yaml";
+const std::string kUr5 = kSource + "/problems/ur5_pick_place.yaml";
+
+nlohmann::json run_json(const std::string& args) {
+  const auto r = run_command(cli() + " " + args + " --json");
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+  if (r.status != 0) return {};
+  return nlohmann::json::parse(r.out);
+}
+
+std::string out_dir(const std::string& name) { return ::testing::TempDir() + "chain_mount_" + name; }
+
+// The joint columns q1..q6 of a clik.csv, row by row.
+std::vector<std::vector<double>> joint_columns(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t,q1,q2,q3,q4,q5,q6,", 0), 0u) << line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::vector<double> r;
+    std::string cell;
+    for (int k = 0; k < 7 && std::getline(s, cell, ','); ++k) r.push_back(std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+TEST(ChainMount, TheCeilingMountedArmMakesTheSameJointMotion) {
+  const nlohmann::json hanging = run_json("clik --problem " + kCeiling + " --out " + out_dir("ceiling"));
+  const nlohmann::json upright = run_json("clik --problem " + kUr5 + " --out " + out_dir("upright"));
+  ASSERT_FALSE(hanging.is_null());
+  ASSERT_FALSE(upright.is_null());
+  EXPECT_LT(hanging["max_position_error"].get<double>(), 1e-6);
+  EXPECT_LT(hanging["max_orientation_error"].get<double>(), 1e-6);
+  const auto a = joint_columns(out_dir("ceiling") + "/clik.csv"), b = joint_columns(out_dir("upright") + "/clik.csv");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 1000u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; k < 7; ++k) worst = std::max(worst, std::abs(a[i][k] - b[i][k]));
+  // Measured 8.9e-16 rad: the waypoints are their formulas (pi, Rx(pi) p) evaluated by the
+  // same parser, and the CLIK law is invariant under a rotation of the task frame, so only
+  // round-off separates the two; 1e-9 leaves room for another compiler's rounding.
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(ChainMount, ExactModelTracksUnderTheTurnedGravityAndTheTorquesChange) {
+  const nlohmann::json hanging = run_json("simulate --problem " + kCeiling + " --out " + out_dir("sim_ceiling"));
+  const nlohmann::json upright = run_json("simulate --problem " + kUr5 + " --out " + out_dir("sim_upright"));
+  ASSERT_FALSE(hanging.is_null());
+  ASSERT_FALSE(upright.is_null());
+  for (const auto& e : hanging["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
+  // Same joint motion, other gravity: the nominal model's payload error now acts the other
+  // way, so the tracking cost moves.
+  const double h = hanging["inverse_dynamics_nominal"]["cost"].get<double>();
+  const double u = upright["inverse_dynamics_nominal"]["cost"].get<double>();
+  EXPECT_GT(std::abs(h - u), 1e-3 * u) << h << " vs " << u;
+}
+
+TEST(ChainMount, TuneEvaluatesEveryGeneratedScenario) {
+  const nlohmann::json j = run_json("tune --problem " + kCeiling + " --max-evals 3 --out " + out_dir("tune"));
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["scenarios"], 8);  // tuning.scenario_set: samples: 8
+  const int sims = j["simulations"].get<int>();
+  EXPECT_EQ(sims % 8, 0) << sims;
+  EXPECT_GE(sims, 16);  // the baseline and at least one evaluation, 8 plants each
+  EXPECT_LE(sims, 32);
+}
+
+}  // namespace
+}  // namespace robotune
