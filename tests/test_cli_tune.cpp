@@ -41,6 +41,27 @@ TEST(CliTune, SeedBobyqaHalvesTheCostAndSimulateGainsReproducesIt) {
   EXPECT_EQ(header.substr(0, 36), "evaluation,cost,best_cost,gradient,k");
 }
 
+// Issue 13 item 9: on problems/tune_robust_pays.yaml (a payload range and mass error the
+// nominal model does not know, the worst case over 16 generated plants, gains within the
+// drives' bandwidth) the tuned robust controller beats the tuned inverse-dynamics
+// controller, which tune_id_pays.yaml tunes on the same cost. Measured 1.68e-4 against
+// 1.90e-4 with BOBYQA; the test asks for a 5 % margin.
+TEST(CliTune, WhereRobustnessPaysTheTunedRobustControllerWins) {
+  const std::string dir = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/";
+  double cost[2] = {0.0, 0.0};
+  const char* problems[2] = {"tune_robust_pays.yaml", "tune_id_pays.yaml"};
+  for (int k = 0; k < 2; ++k) {
+    const auto r = run_command(cli() + " tune --json --problem " + dir + problems[k] + " --out " +
+                               ::testing::TempDir() + "robotune_pays_" + std::to_string(k));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["scenarios"], 16);
+    cost[k] = j["tuned_cost"];
+    EXPECT_LT(cost[k], j["baseline_cost"].get<double>());
+  }
+  EXPECT_LT(cost[0], 0.95 * cost[1]) << "robust " << cost[0] << ", inverse dynamics " << cost[1];
+}
+
 TEST(CliTune, BadOptionsExitTwo) {
   const std::string out = ::testing::TempDir() + "robotune_tune_bad";
   EXPECT_EQ(run_command(cli() + " tune --optimizer LN_BOBYQ --out " + out).status, 2);
@@ -86,7 +107,9 @@ TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
                              "/problems --optimizers LN_BOBYQA,LD_LBFGS --starts 2 --max-evals 6 --json --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["runs"].get<int>(), 6 * 2 * 2);
+  // The suite's 8 SCARA problems with a tuning section (robot-file problems are left out
+  // with a note) × 2 optimizers × 2 starts.
+  EXPECT_EQ(j["runs"].get<int>(), 8 * 2 * 2);
   std::ifstream csv(out + "/bench.csv");
   std::string header;
   std::getline(csv, header);
@@ -94,7 +117,7 @@ TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
                          "wall_time_s,success", 0), 0u) << header;
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 24);
+  EXPECT_EQ(rows, 32);
   for (const char* f : {"/bench.md", "/bench_convergence.png", "/bench_convergence.svg"}) {
     std::ifstream in(out + f, std::ios::binary);
     ASSERT_TRUE(in.good()) << f;
