@@ -1,8 +1,9 @@
 // 08 — A 6-D pose path for any arm, solved by numerical inverse kinematics: four tool poses
 // (positions on a trapezoidal via-point path with anticipation, orientations turning about
 // the axes of the relative rotations, spec orientation-path.md), each sample solved from the
-// previous solution so that one branch is followed. The chain's fixed-size type is chosen
-// from the joint count read from the file (visit_chain).
+// previous solution so that one branch is followed. The chain has dynamic-size storage, so
+// one instantiation serves any joint count (model/chain_dispatch.hpp's visit_chain picks a
+// fixed-size one for speed, at the cost of compiling the work once per joint count).
 //   example_08_urdf_pose_path_ik [FILE.urdf]      (run from the source tree; default UR5)
 #include <algorithm>
 #include <iostream>
@@ -10,7 +11,7 @@
 
 #include "robotune/clik/numerical_ik.hpp"
 #include "robotune/error.hpp"
-#include "robotune/model/chain_dispatch.hpp"
+#include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/urdf_loader.hpp"
 #include "robotune/trajectory/orientation_path.hpp"
 
@@ -18,9 +19,10 @@ int main(int argc, char** argv) {
   using namespace robotune;
   const std::string file = argc > 1 ? argv[1] : "robots/ur5.urdf";
   try {
-    return visit_chain(load_urdf(file), [&](const auto& chain) {
-      using Chain = std::decay_t<decltype(chain)>;
-      using Q = Vector<double, Chain::kDof>;
+    using Chain = SerialChain<double, Eigen::Dynamic>;
+    using Q = Eigen::VectorXd;
+    const Chain chain(load_urdf(file));
+    {
       const int n = chain.dof();
       // Waypoints: the tool poses of four configurations around the middle of the limits.
       std::vector<Vector<double, 3>> positions;
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
                 << "largest error left: position " << worst_p << " m, orientation " << worst_o << " rad\n"
                 << "final q = " << q.transpose() << "\n";
       return 0;
-    });
+    }
   } catch (const Error& e) {
     std::cerr << e.what() << "\n";
     return 2;

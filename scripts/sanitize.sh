@@ -15,13 +15,24 @@ flags="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omi
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 # The pipeline on robot files for the joint counts the tests run (3, 4, 6, 7): the other
 # instantiations are the same code and cost minutes here.
+# The test executables built here: every family but the model core's numerical tests
+# (test_serial_chain, test_chain_kdl, test_chain_clik: the chain's dynamics, KDL oracle,
+# CLIK and numerical IK at every joint count, 12 min of compilation at -O3 here). The same
+# header code runs under the sanitizers through the CLI tests on robot files (the whole
+# pipeline on 3-, 4-, 6- and 7-joint chains). The install test rebuilds an outside project
+# without the sanitizer runtime, so it is left out too.
+tests="test_model;test_trajectory;test_cli;test_kdl;test_simulation;test_identification;test_tuning"
+tests="$tests;test_report;test_reliability;test_identification_memory"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;4;6;7" > build-asan.log
+  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;4;6;7" \
+  "-DROBOTUNE_TEST_EXECUTABLES=$tests" > build-asan.log
 cmake --build build-asan -j2 >> build-asan.log
-# The install test rebuilds an outside project without the sanitizer runtime: skip it here.
-# ChainCommands (the separate commands on robot files) runs the same library stages as
-# ChainRun, which runs here; under the sanitizers each of its tests repeats a whole Panda
-# pipeline (about 150 s each, 11 min of CPU in all), so it runs in the plain suite only.
+# Left out of the run here, each for repeating whole pipelines that other tests run here
+# once (under the sanitizers a Panda pipeline takes about 150 s): ChainCommands (the separate
+# commands on robot files: ChainRun covers the same stages), ChainMount (the ceiling UR5:
+# RobotMount covers the mount), CliReport.ChainFigures… (the report on the UR5) and
+# CliTune.WhereRobustnessPays… (two 400-evaluation tunings over 16 plants).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j2 -E "install_and_find_package|ChainCommands"
+  ctest --test-dir build-asan --output-on-failure -j2 \
+  -E "ChainCommands|ChainMount|ChainFiguresForNJoints|WhereRobustnessPays"
