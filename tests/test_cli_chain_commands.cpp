@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_command.hpp"
+#include "support/run_json.hpp"
 
 namespace robotune {
 namespace {
@@ -30,10 +31,7 @@ const std::string kUr5 = kSource + "/problems/ur5_pick_place.yaml";
 
 // `robotune ARGS [--json]`, its stdout parsed (null when the status is not `expected_status`).
 nlohmann::json run_json(const std::string& args, int expected_status = 0, bool json = true) {
-  const auto r = run_command(cli() + " " + args + (json ? " --json" : ""));
-  EXPECT_EQ(r.status, expected_status) << args << "\n" << r.err;
-  if (r.status != 0) return {};
-  return nlohmann::json::parse(r.out);
+  return testing::run_cli_json(args, expected_status, json);
 }
 
 std::string out_dir(const std::string& name) { return ::testing::TempDir() + "chain_cmd_" + name; }

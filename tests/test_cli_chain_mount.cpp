@@ -14,24 +14,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "support/run_command.hpp"
+#include "support/run_json.hpp"
 
 namespace robotune {
 namespace {
-
-using testing::cli;
-using testing::run_command;
 
 const std::string kSource = ROBOTUNE_SOURCE_DIR;
 const std::string kCeiling = kSource + "/problems/ur5_ceiling.yaml";
 const std::string kUr5 = kSource + "/problems/ur5_pick_place.yaml";
 
-nlohmann::json run_json(const std::string& args) {
-  const auto r = run_command(cli() + " " + args + " --json");
-  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
-  if (r.status != 0) return {};
-  return nlohmann::json::parse(r.out);
-}
+nlohmann::json run_json(const std::string& args) { return testing::run_cli_json(args); }
 
 std::string out_dir(const std::string& name) { return ::testing::TempDir() + "chain_mount_" + name; }
 

@@ -12,6 +12,7 @@
 #include "robotune/error.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "support/problem_error.hpp"
 #include "support/text_edit.hpp"
 
 namespace robotune {
@@ -28,14 +29,7 @@ std::string read_file(const std::string& path) {
 std::string seed_text() { return std::string(seed_problem_text()); }
 
 // The message of the robotune::Error that parsing `text` throws ("" if none).
-std::string parse_error(const std::string& text) {
-  try {
-    parse_problem(text, "bad.yaml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string parse_error(const std::string& text) { return testing::problem_parse_error(text, "bad.yaml"); }
 
 TEST(ProblemFile, SeedHasTheSpecNumbers) {
   const Problem p = seed_problem();

@@ -13,6 +13,7 @@
 #include "robotune/error.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "support/problem_error.hpp"
 #include "robotune/trajectory/rotation.hpp"
 
 namespace robotune {
@@ -21,14 +22,7 @@ namespace {
 using Chain = SerialChain<double, Eigen::Dynamic>;
 const std::string kRobotsDir = ROBOTUNE_SOURCE_DIR "/robots/";
 
-std::string parse_error(const std::string& text) {
-  try {
-    parse_problem(text, "mount.yaml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string parse_error(const std::string& text) { return testing::problem_parse_error(text, "mount.yaml"); }
 
 TEST(RobotMount, TheMountedChainIsTheSameRobotSeenFromTheWorld) {
   for (const std::string robot : {"ur5.yaml", "panda.yaml", "puma560.yaml", "scara_seed.urdf"}) {

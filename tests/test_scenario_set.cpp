@@ -11,6 +11,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "support/problem_error.hpp"
 #include "robotune/problem/scenario_set.hpp"
 
 namespace robotune {
@@ -18,14 +19,7 @@ namespace {
 
 const std::string kRobotsDir = ROBOTUNE_SOURCE_DIR "/robots/";
 
-std::string parse_error(const std::string& text) {
-  try {
-    parse_problem(text, "set.yaml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string parse_error(const std::string& text) { return testing::problem_parse_error(text, "set.yaml"); }
 
 TEST(ScenarioSet, GridHasEveryCombinationInTheDocumentedOrder) {
   ScenarioSetSpec s;
