@@ -30,9 +30,9 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
 cmake --build build-asan -j2 >> build-asan.log
 # Left out of the run here, each for repeating whole pipelines that other tests run here
 # once (under the sanitizers a Panda pipeline takes about 150 s): ChainCommands (the separate
-# commands on robot files: ChainRun covers the same stages), ChainMount (the ceiling UR5:
-# RobotMount covers the mount), CliReport.ChainFigures… (the report on the UR5) and
+# commands on robot files: ChainRun covers the same stages), CliReport.ChainFigures… (the
+# whole report on the UR5: ChainMount's clik --plot runs the report's code here) and
 # CliTune.WhereRobustnessPays… (two 400-evaluation tunings over 16 plants).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "ChainCommands|ChainMount|ChainFiguresForNJoints|WhereRobustnessPays"
+  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays"

@@ -93,3 +93,11 @@ endif()
 
 # Issue 17: one test per reliability class, through the CLI.
 robotune_test(test_reliability test_reliability_cli.cpp)
+
+# A name in ROBOTUNE_TEST_EXECUTABLES that is no test executable here is a mistake, not a
+# request for fewer tests.
+foreach(name IN LISTS ROBOTUNE_TEST_EXECUTABLES)
+  if(NOT TARGET ${name} AND NOT name STREQUAL "install_and_find_package")
+    message(FATAL_ERROR "ROBOTUNE_TEST_EXECUTABLES: '${name}' is not a test executable of tests/CMakeLists.txt")
+  endif()
+endforeach()

@@ -45,7 +45,11 @@ std::vector<std::vector<double>> joint_columns(const std::string& file) {
 }
 
 TEST(ChainMount, TheCeilingMountedArmMakesTheSameJointMotion) {
-  const nlohmann::json hanging = run_json("clik --problem " + kCeiling + " --out " + out_dir("ceiling"));
+  // --plot: the path and CLIK figures of the stages that ran (this test also runs under the
+  // sanitizers, the report's code with it).
+  const nlohmann::json hanging = run_json("clik --plot --problem " + kCeiling + " --out " + out_dir("ceiling"));
+  ASSERT_FALSE(hanging.is_null());
+  EXPECT_EQ(hanging["figures"].size(), 8u);  // path_3d, path_pose, clik_joints, clik_errors: PNG and SVG
   const nlohmann::json upright = run_json("clik --problem " + kUr5 + " --out " + out_dir("upright"));
   ASSERT_FALSE(hanging.is_null());
   ASSERT_FALSE(upright.is_null());
@@ -74,6 +78,27 @@ TEST(ChainMount, ExactModelTracksUnderTheTurnedGravityAndTheTorquesChange) {
   const double h = hanging["inverse_dynamics_nominal"]["cost"].get<double>();
   const double u = upright["inverse_dynamics_nominal"]["cost"].get<double>();
   EXPECT_GT(std::abs(h - u), 1e-3 * u) << h << " vs " << u;
+}
+
+// A generated set is the plants it names: one scenario equal to the plant gives the
+// tuning baseline of the problem without a set; moving the payload's centre of mass or its
+// mass changes it (the chain tuner uses both).
+TEST(ChainMount, AGeneratedScenarioIsThePlantItNames) {
+  auto baseline = [&](const std::string& name, const std::string& tuning) {
+    const std::string file = ::testing::TempDir() + "chain_mount_" + name + ".yaml";
+    std::ofstream(file) << "extends: " << kUr5 << "\ntuning:\n" << tuning;
+    const nlohmann::json j = run_json("tune --max-evals 1 --problem " + file + " --out " + out_dir("set_" + name));
+    return j.is_null() ? -1.0 : j["baseline_cost"].get<double>();
+  };
+  const double plant = baseline("none", "  max_evaluations: 1\n");
+  // payload unwritten: plant.payload (3 kg); the centre of mass written as the plant's.
+  const double same = baseline("same", "  scenario_set: {payload_com: {z: 0.05}}\n");
+  const double moved = baseline("moved", "  scenario_set: {payload_com: {z: 0.3}}\n");
+  const double light = baseline("light", "  scenario_set: {payload: 0}\n");
+  ASSERT_GT(plant, 0.0);
+  EXPECT_DOUBLE_EQ(same, plant);
+  EXPECT_GT(std::abs(moved - plant), 1e-3 * plant) << moved << " vs " << plant;
+  EXPECT_GT(std::abs(light - plant), 1e-3 * plant) << light << " vs " << plant;
 }
 
 TEST(ChainMount, TuneEvaluatesEveryGeneratedScenario) {

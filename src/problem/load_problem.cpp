@@ -438,7 +438,8 @@ ScenarioRange read_scenario_range(const YamlReader& r, const std::string& key, S
 }
 
 // tuning.scenario_set: a grid or seeded random samples over ranges (problem/scenario_set.hpp).
-std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext* chain) {
+// `plant_payload`: what an unwritten payload holds (plant.payload, as a problem without a set).
+std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext* chain, double plant_payload) {
   r.require_map();
   r.check_keys({"sampling", "payload", "mass_scale", "payload_com", "points", "noise_seeds", "samples", "seed"});
   ScenarioSetSpec spec;
@@ -449,7 +450,7 @@ std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext*
   if (grid && r.has("seed")) r.fail("seed", "a grid draws nothing; or write sampling: random");
   if (!grid && r.has("points")) r.fail("points", "random sampling takes samples, not points");
   if (!grid && !r.has("samples")) r.fail("samples", "missing value (how many scenarios to draw)");
-  spec.payload = read_scenario_range(r, "payload", spec.payload, 0.0, false);
+  spec.payload = read_scenario_range(r, "payload", {plant_payload, plant_payload}, 0.0, false);
   spec.mass_scale = read_scenario_range(r, "mass_scale", spec.mass_scale, 0.0, true);
   if (r.has("payload_com")) {
     if (!chain) r.fail("payload_com", kScaraPointPayload);
@@ -479,12 +480,19 @@ std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext*
     std::ostringstream m;
     m << "generates " << count << " scenarios, above the limit of " << kMaxScenarios
       << " (each is a whole simulation per cost evaluation)";
-    r.fail(grid ? "points" : "samples", m.str());
+    if (grid) {  // the factors, and the key that makes the excess when only one does
+      const std::size_t combinations = count / static_cast<std::size_t>(std::max(spec.noise_seeds, 1));
+      m << ": " << combinations << " combinations of the ranges at " << spec.points << " points × "
+        << std::max(spec.noise_seeds, 1) << " noise seeds";
+      const bool seeds_alone = static_cast<std::size_t>(spec.noise_seeds) > kMaxScenarios || combinations == 1;
+      r.fail(seeds_alone ? "noise_seeds" : "points", m.str());
+    }
+    r.fail("samples", m.str());
   }
   return generate_scenarios(spec);
 }
 
-void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chain) {
+void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chain, double plant_payload) {
   r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios", "scenario_set",
                 "aggregate", "constraint", "penalty_weight", "gradient", "evaluation"});
   t.controller = r.choice_or("controller", t.controller, {"pd-gravity", "inverse-dynamics", "robust"});
@@ -533,13 +541,14 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
   t.seed = static_cast<unsigned>(seed);
   if (r.has("scenarios") && r.has("scenario_set"))
     r.fail("scenario_set", "give tuning.scenarios (written by hand) or tuning.scenario_set (generated), not both");
-  if (r.has("scenario_set")) t.scenarios = read_scenario_set(r.child("scenario_set"), chain);
+  if (r.has("scenario_set")) t.scenarios = read_scenario_set(r.child("scenario_set"), chain, plant_payload);
   if (r.has("scenarios")) {
     t.scenarios.clear();
     for (const YamlReader& s : r.sequence("scenarios")) {
       s.require_map();
       s.check_keys({"payload", "mass_scale", "noise_seed", "payload_com"});
       Scenario sc;
+      sc.payload = plant_payload;  // unwritten: plant.payload, as without scenarios
       if (s.has("payload_com")) {
         if (!chain) s.fail("payload_com", kScaraPointPayload);
         const auto c = s.numbers("payload_com", 3);
@@ -879,7 +888,7 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   if (root.has("cost")) read_cost(root.child("cost"), p.cost, cc);
   if (root.has("identification"))
     read_identification(root.child("identification"), p.identification, cc);
-  if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning, cc);
+  if (root.has("tuning")) read_tuning(root.child("tuning"), p.tuning, cc, p.plant_payload);
   p.has_tuning_section = root.has("tuning");
   // Bounds that keep a run's memory and time finite (samples are stored per step).
   // The message names both keys, with the line of the one the file sets.

@@ -184,17 +184,22 @@ std::vector<Figure> plot_clik(const Problem& p, const ChainPipelineSummary& s, c
   if (s.limits_violated) caption += "; a joint leaves its range";
   figs.push_back(render_report_figure(dir, "clik_joints", "CLIK joint positions", caption + ".", bq.str(), 1100, 650));
 
+  // A position-only task has no orientation error to show (the CLIK does not compute one).
+  const bool oriented = s.task != "position";
   std::ostringstream be;
   be << "set datafile separator ','\nset title 'CLIK tool errors along the path'\nset xlabel 't [s]'\n"
      << "set ylabel 'error'\nset logscale y\nset format y '%.0e'\nset key top right\n"
      << "plot " << q(clik) << " every ::1 using 1:($" << c.at("position_error")
-     << " > 0 ? $" << c.at("position_error") << " : 1/0) with lines lw 2 title 'position [m]', " << q(clik)
-     << " every ::1 using 1:($" << c.at("orientation_error") << " > 0 ? $" << c.at("orientation_error")
-     << " : 1/0) with lines lw 2 title 'orientation (angle of R_d^T R) [rad]'\n";
+     << " > 0 ? $" << c.at("position_error") << " : 1/0) with lines lw 2 title 'position [m]'";
+  if (oriented)
+    be << ", " << q(clik) << " every ::1 using 1:($" << c.at("orientation_error") << " > 0 ? $"
+       << c.at("orientation_error") << " : 1/0) with lines lw 2 title 'orientation (angle of R_d^T R) [rad]'";
+  be << "\n";
   figs.push_back(render_report_figure(
       dir, "clik_errors", "CLIK tool errors",
-      "Position and orientation error of the CLIK's tool pose against the desired pose: at most " +
-          num(s.clik_max_position_error, 3) + " m and " + num(s.clik_max_orientation_error, 3) + " rad" +
+      std::string(oriented ? "Position and orientation error" : "Position error") +
+          " of the CLIK's tool against the desired path: at most " + num(s.clik_max_position_error, 3) + " m" +
+          (oriented ? " and " + num(s.clik_max_orientation_error, 3) + " rad" : std::string()) +
           (s.damped_steps > 0 ? "; damped least squares acted on " + std::to_string(s.damped_steps) + " steps" : "") +
           ".",
       be.str()));
@@ -338,9 +343,15 @@ std::vector<Figure> plot_tuning(const Problem& p, const ChainPipelineSummary& s,
         if (std::abs(g - f.upper) <= 1e-3 * std::abs(f.upper))
           at_bound += (at_bound.empty() ? "" : ", ") + f.name + " at its upper bound " + num(f.upper);
       }
-  if (!box.empty())
-    caption += at_bound.empty() ? " Every tuned gain lies inside its bounds (an interior minimum of the box)."
-                                : " On the box's boundary: " + at_bound + " (a wider box may find less).";
+  // A minimum only when the optimizer says it converged; a run stopped by its budget or
+  // interrupted found its best point so far.
+  const bool converged = s.tune_status == "converged" || s.tune_status == "success";
+  if (!box.empty() && !at_bound.empty())
+    caption += " On the box's boundary: " + at_bound + " (a wider box may find less).";
+  else if (!box.empty())
+    caption += converged ? " Every tuned gain lies inside its bounds: the optimizer converged to a minimum inside the box."
+                         : " No tuned gain is on a bound of its box; the optimizer stopped (" + s.tune_status +
+                               ") before converging.";
   return {render_report_figure(dir, "tuning_convergence", "Tuning convergence", caption, b.str())};
 }
 

@@ -281,7 +281,7 @@ struct Problem {
 
 //! Throws an Error (naming the problem file, the line of `robot.file` and the file) when
 //! the problem's robot is given as a file: what is built for the SCARA alone (the functions
-//! below, `report`, `bench`, `--plot`, model files) does not yet take one; the commands that
+//! below, `bench`, model files and `--model`) does not yet take one; the commands that
 //! do go through pipeline/chain_pipeline.hpp.
 void require_scara_robot(const Problem& problem);
 

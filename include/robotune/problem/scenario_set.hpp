@@ -30,7 +30,7 @@ enum class ScenarioSampling {
 //! What a generated scenario set varies.
 struct ScenarioSetSpec {
   ScenarioSampling sampling = ScenarioSampling::kGrid;
-  ScenarioRange payload{5.0, 5.0};     //!< plant payload [kg]
+  ScenarioRange payload{5.0, 5.0};     //!< plant payload [kg] (the loader's default: plant.payload)
   ScenarioRange mass_scale{1.0, 1.0};  //!< scale of the links' masses and inertias
   //! The payload's centre of mass per tool-frame axis [m]; unset: the plant's.
   std::optional<std::array<ScenarioRange, 3>> payload_com;
@@ -39,7 +39,7 @@ struct ScenarioSetSpec {
   //! random: sample i gets seed 1 + i mod noise_seeds (0: every sample its own, 1 + i).
   int noise_seeds = 0;
   int samples = 0;             //!< random: how many scenarios
-  std::uint64_t seed = 1;      //!< random: the sampler's seed (std::mt19937_64)
+  std::uint64_t seed = 1;      //!< random: the sampler's seed (std::mt19937_64; a problem file: 0 to 1e9)
 };
 
 //! The largest scenario set a problem may generate (each scenario is a whole simulation
