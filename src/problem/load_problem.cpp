@@ -480,14 +480,13 @@ std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext*
     std::ostringstream m;
     m << "generates " << count << " scenarios, above the limit of " << kMaxScenarios
       << " (each is a whole simulation per cost evaluation)";
-    if (grid) {  // the factors, and the key that makes the excess when only one does
-      const std::size_t combinations = count / static_cast<std::size_t>(std::max(spec.noise_seeds, 1));
-      m << ": " << combinations << " combinations of the ranges at " << spec.points << " points × "
-        << std::max(spec.noise_seeds, 1) << " noise seeds";
-      const bool seeds_alone = static_cast<std::size_t>(spec.noise_seeds) > kMaxScenarios || combinations == 1;
-      r.fail(seeds_alone ? "noise_seeds" : "points", m.str());
-    }
-    r.fail("samples", m.str());
+    if (!grid) r.fail("samples", m.str());
+    // The factors, and the key that makes the excess when it does alone.
+    const std::size_t combinations = count / static_cast<std::size_t>(std::max(spec.noise_seeds, 1));
+    m << ": " << combinations << " combinations of the ranges at " << spec.points << " points × "
+      << std::max(spec.noise_seeds, 1) << " noise seeds";
+    const bool seeds_alone = static_cast<std::size_t>(spec.noise_seeds) > kMaxScenarios || combinations == 1;
+    r.fail(seeds_alone ? "noise_seeds" : "points", m.str());
   }
   return generate_scenarios(spec);
 }

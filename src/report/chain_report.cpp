@@ -164,11 +164,8 @@ std::vector<Figure> plot_clik(const Problem& p, const ChainPipelineSummary& s, c
        << joint_curves(p, clik, 1, c.at("q1"), [](int, int col) { return column(col); });
   }
   bq << "\n";
-  const int tight = argmax([&] {
-    std::vector<double> neg;
-    for (double m : s.joint_limit_margins) neg.push_back(-m);
-    return neg;
-  }());
+  const auto& margins = s.joint_limit_margins;
+  const int tight = static_cast<int>(std::min_element(margins.begin(), margins.end()) - margins.begin());
   std::string caption = "Joint positions from the " + std::string(s.clik_order == 2 ? "second" : "first") +
                         "-order CLIK (the controllers' setpoints)";
   if (all_finite) caption += ", as a fraction of each joint's range (the limits are 0 and 1)";
@@ -311,7 +308,8 @@ std::vector<Figure> plot_tuning(const Problem& p, const ChainPipelineSummary& s,
       std::string cell;
       std::vector<double> v;
       while (std::getline(r, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
-      if (v.size() >= 2 && v[1] < best) best = v[1], best_at = static_cast<int>(v[0]);
+      const std::size_t e = static_cast<std::size_t>(c.at("evaluation") - 1), k = static_cast<std::size_t>(c.at("cost") - 1);
+      if (v.size() > std::max(e, k) && v[k] < best) best = v[k], best_at = static_cast<int>(v[e]);
     }
   }
   std::ostringstream b;

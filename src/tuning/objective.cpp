@@ -54,12 +54,7 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
   penalty_weight_ = t.penalty_weight;
   exact_gradient_ = t.gradient == "exact";
   std::vector<Scenario> list = t.scenarios;
-  if (list.empty()) {
-    Scenario only;
-    only.payload = problem_.plant_payload;
-    only.noise_seed = problem_.simulation.seed;
-    list.push_back(only);
-  }
+  if (list.empty()) list.push_back({problem_.plant_payload, 1.0, problem_.simulation.seed, std::nullopt});
   for (const Scenario& s : list) {
     ScenarioSetup sc{ScaraModel<double>::from_physical(problem_.robot.scara, s.payload, problem_.robot.limits)
                          .with_scaled_masses(s.mass_scale),
