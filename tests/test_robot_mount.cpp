@@ -79,6 +79,22 @@ TEST(RobotMount, QuaternionAndRpyGiveTheSameMount) {
   EXPECT_LT((g_down + g_up).norm(), 1e-10 * g_up.norm());
 }
 
+// robot.gravity on its own replaces the file's vector: gravity torque is linear in g, so
+// g = +9.81 along z gives the negated torque of the file's −9.81 along z, and a sideways g
+// another torque (a problem writing the file's own value could not tell the key is read).
+TEST(RobotMount, GravityReplacesTheRobotFilesVector) {
+  const std::string file = "robot:\n  file: " + kRobotsDir + "ur5.yaml\n";
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(6, 0.4);
+  const Eigen::VectorXd down = Chain(parse_problem(file, "mount.yaml").robot.file->chain).gravity_torque(q);
+  const Eigen::VectorXd up =
+      Chain(parse_problem(file + "  gravity: [0, 0, 9.81]\n", "mount.yaml").robot.file->chain).gravity_torque(q);
+  const Eigen::VectorXd side =
+      Chain(parse_problem(file + "  gravity: [9.81, 0, 0]\n", "mount.yaml").robot.file->chain).gravity_torque(q);
+  ASSERT_GT(down.norm(), 1.0);
+  EXPECT_LT((up + down).norm(), 1e-10 * down.norm());
+  EXPECT_GT((side - down).norm(), 1e-3 * down.norm());
+}
+
 TEST(RobotMount, BadMountsAndGravityNameTheKey) {
   const std::string file = "robot:\n  file: " + kRobotsDir + "ur5.yaml\n";
   struct Case {
