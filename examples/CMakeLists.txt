@@ -9,12 +9,15 @@ foreach(src ${ROBOTUNE_EXAMPLES})
     file(MAKE_DIRECTORY ${dir})
     # Examples that read a robot file are run from the source tree (their default paths).
     set(args "")
-    if(name MATCHES "urdf|chain_clik|mounted")
+    if(name MATCHES "urdf|chain_clik|mounted|chain_ik")
       set(dir ${PROJECT_SOURCE_DIR})
     endif()
-    # The report example reads the UR5 problem and writes into its own folder here.
+    # The report and model-file examples read the UR5 problem and write into their own folder here.
     if(name MATCHES "chain_report")
       set(args ${PROJECT_SOURCE_DIR}/problems/ur5_pick_place.yaml ${dir}/report)
+    endif()
+    if(name MATCHES "chain_model")
+      set(args ${PROJECT_SOURCE_DIR}/problems/ur5_pick_place.yaml ${dir}/model)
     endif()
     add_test(NAME example_${name} COMMAND example_${name} ${args} WORKING_DIRECTORY ${dir})
     set_tests_properties(example_${name} PROPERTIES TIMEOUT 300)

@@ -43,7 +43,7 @@ robotune_test(test_trajectory test_trajectory.cpp test_orientation_path.cpp)
 robotune_test(test_chain_clik test_numerical_ik.cpp test_chain_clik.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
               test_cli_report.cpp test_cli_bad_inputs.cpp test_cli_chain_run.cpp test_cli_chain_commands.cpp
-              test_cli_chain_mount.cpp)
+              test_cli_chain_mount.cpp test_cli_chain_model.cpp)
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)

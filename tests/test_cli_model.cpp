@@ -253,7 +253,10 @@ TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {
     const auto r = run_command(line + " --json");
     EXPECT_EQ(r.status, 2) << r.err;
     if (cmd == "bench") {
-      EXPECT_NE(r.err.find("this command does not take a robot file yet"), std::string::npos) << r.err;
+      // bench tunes robot files' problems too: this one has no path of its own.
+      EXPECT_NE(r.err.find("urdf.yaml: trajectory.waypoints: a problem whose robot is a file writes its own"),
+                std::string::npos)
+          << r.err;
     } else if (cmd == "tune") {
       EXPECT_NE(r.err.find(kUrdfProblem + " has no tuning section"), std::string::npos) << r.err;
     } else {

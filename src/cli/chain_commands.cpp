@@ -17,6 +17,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
   nlohmann::json j;
   j["problem"] = s.problem;
   j["robot"] = {{"file", s.robot}, {"dof", s.dof}, {"task", s.task}, {"space", s.space}};
+  j["controller"] = {{"model", s.controller_model}, {"setpoints", s.setpoints}};
   j["plan"]["arrival_time"] = s.arrival_time;
   j["plan"]["closest_approach"] = s.closest_approach;
   if (s.has_clik)
@@ -115,7 +116,8 @@ ChainCommandResult run_chain_command(const std::string& command, const Problem& 
     for (const std::string& f : figure_files(plot_chain_run(problem, r.summary, out.staging_dir())))
       r.figures.push_back(out.published(f));
   }
-  out.commit();
+  // A tuning stopped by Ctrl-C keeps what it found (its summary says "interrupted").
+  out.commit(r.summary.tuned && r.summary.tune_status == "interrupted");
   return r;
 }
 

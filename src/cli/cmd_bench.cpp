@@ -33,11 +33,7 @@ std::string default_problems_dir(const std::string& given) {
 
 int run_bench_command(const BenchOptions& o) {
   BenchSettings settings;
-  std::vector<std::string> skipped;
-  settings.problems = bench_suite(default_problems_dir(o.problems), &skipped);
-  for (const std::string& s : skipped)
-    std::cerr << "robotune bench: " << s << " skipped: its robot is a file, and the benchmark tunes the SCARA's "
-                 "problems only so far (`robotune run --problem " << s << "` tunes it)\n";
+  settings.problems = bench_suite(default_problems_dir(o.problems));
   settings.optimizers =
       o.optimizers.empty() ? optimizer_names() : split_option_list("--optimizers", o.optimizers);
   for (const std::string& name : settings.optimizers) make_optimizer(name);  // validate first
@@ -70,6 +66,9 @@ int run_bench_command(const BenchOptions& o) {
   j["wall_time_s"] = report.wall_time_s;
   j["files"] = files;
   j["interrupted"] = report.interrupted;
+  j["not_run"] = nlohmann::json::array();
+  for (const BenchNotRun& n : report.not_run)
+    j["not_run"].push_back({{"problem", n.problem}, {"optimizer", n.optimizer}, {"reason", n.reason}});
   if (o.json) {
     print_json(j);
   } else {
@@ -94,8 +93,8 @@ void register_bench(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "bench",
       "The gain-tuning benchmark: every problem file with a tuning section in --problems,\n"
-      "every optimizer, several starts (start 0 from the baseline gains, others random in\n"
-      "the bounds). Writes bench.csv (problem, optimizer, start, final_cost, simulations,\n"
+      "every optimizer (the derivative-free ones on a robot file's problem), several starts\n"
+      "(start 0 from the baseline gains, others random in the bounds). Writes bench.csv (problem, optimizer, start, final_cost, simulations,\n"
       "gradient_evaluations, wall_time_s, success, ...), bench.md and the convergence figure\n"
       "bench_convergence.png/.svg; success = within 1 % of the best cost known.");
   sub->add_option("--problems", o->problems,

@@ -51,6 +51,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
                                  {"relative_error", p.relative_error},
                                  {"poorly_excited", p.poorly_excited}});
     j["parameters_file"] = r.file("identified_base_parameters.csv");
+    j["model_file"] = r.file("identified.yaml");
     if (o.plot) j["figures"] = r.figures;
     print_json(j);
     return kExitOk;
@@ -62,7 +63,8 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
     std::cout << std::setw(40) << p.name << std::setw(15) << std::setprecision(6) << p.estimate << std::setw(13)
               << std::setprecision(3) << p.std_dev << std::setw(15) << std::setprecision(6) << p.truth
               << std::setprecision(3) << p.relative_error << (p.poorly_excited ? "  (poorly excited)" : "") << "\n";
-  std::cout << "wrote " << r.file("identified_base_parameters.csv") << "\n";
+  std::cout << "wrote " << r.file("identified_base_parameters.csv") << " and " << r.file("identified.yaml")
+            << " (a model file for --model)\n";
   return kExitOk;
 }
 

@@ -12,6 +12,7 @@
 #include "robotune/clik/problem_clik.hpp"
 #include "robotune/identification/identify.hpp"
 #include "robotune/io/atomic_file.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/io/output_folder.hpp"
 #include "robotune/pipeline/chain_pipeline.hpp"
@@ -43,10 +44,15 @@ int run_chain(const RunOptions& o, const Problem& problem) {
     j["wall_time_s"] = s.wall_time_s;
     j["out"] = o.out;
     print_json(j);
-    return kExitOk;
+  } else {
+    std::cout << "robotune run on " << problem.source << " (outputs in " << o.out << "/)\n"
+              << s.brief_report() << "done in " << std::setprecision(4) << s.wall_time_s << " s\n";
   }
-  std::cout << "robotune run on " << problem.source << " (outputs in " << o.out << "/)\n"
-            << s.brief_report() << "done in " << std::setprecision(4) << s.wall_time_s << " s\n";
+  if (s.tuned && s.tune_status == "interrupted") {
+    std::cerr << "robotune run: the tuning was interrupted by " << stop_signal_name()
+              << "; the summary holds the best gains found so far" << std::endl;
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

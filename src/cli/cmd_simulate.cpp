@@ -156,11 +156,13 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
                           "there yet";
   reject_options("simulate", problem,
                  {{"--controller", !o.controller.empty(), one},
-                  {"--model", !o.model.empty(), one},
-                  {"--setpoints", !o.setpoints.empty(), "a robot file's setpoints come from the CLIK"},
+                  {"--model exact", o.model == "exact", "the three cases include inverse dynamics on the exact model "
+                                                        "already; --model replaces the nominal model"},
                   {"--gains", !o.gains.empty(), "gains files hold the SCARA's four joints"},
                   {"--integrator", !o.integrator.empty(), "a robot file's problem is simulated with rk4"},
                   {"--dt", o.dt >= 0, "set simulation.step in the problem file"}});
+  if (!o.model.empty()) problem.controller.model = o.model;  // nominal, or a model file: the *_nominal cases' model
+  if (!o.setpoints.empty()) problem.controller.setpoints = o.setpoints;
   const int n = problem.chain.dof;
   if (!o.kp.empty()) problem.chain.controller_kp = parse_joint_values("--kp", o.kp, n, false);
   if (!o.kd.empty()) problem.chain.controller_kd = parse_joint_values("--kd", o.kd, n, false);
@@ -176,6 +178,8 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
   const bool ok = all_cases_ok(s);
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["simulate"];
+    j["controller_model"] = s.controller_model;
+    j["setpoints"] = s.setpoints;
     if (ok)
       for (const ChainCaseSummary& c : s.cases) j[c.name]["log"] = r.file("log_" + c.name + ".csv");
     if (o.plot && ok) j["figures"] = r.figures;

@@ -69,6 +69,11 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   } else {
     std::cout << s.brief_report() << "wrote " << history << "\n";
   }
+  if (s.tune_status == "interrupted") {
+    std::cerr << "robotune tune: interrupted by " << stop_signal_name() << " after " << s.tune_history.size()
+              << " evaluations; kept the best gains found so far (cost " << s.tune_tuned_cost << ")" << std::endl;
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

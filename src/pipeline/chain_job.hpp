@@ -18,6 +18,7 @@
 #include "robotune/control/controllers.hpp"
 #include "robotune/error.hpp"
 #include "robotune/identification/chain_identification.hpp"
+#include "robotune/io/chain_model_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "robotune/model/chain_dispatch.hpp"
@@ -61,9 +62,7 @@ class ChainJob {
     if (p_.simulation.integrator != "rk4")
       throw Error(p_.source + ": simulation.integrator = " + p_.simulation.integrator +
                   ": a robot file's problem is simulated with rk4 so far (dopri5 is the SCARA's)");
-    if (p_.controller.model != "nominal" && p_.controller.model != "exact")
-      throw Error(p_.source + ": controller.model = " + p_.controller.model +
-                  ": a robot file's controller model is 'nominal' or 'exact' (robotune run identifies one itself)");
+    if (model_from_file()) load_controller_model();
   }
 
   ChainPipelineSummary run() {
@@ -73,6 +72,8 @@ class ChainJob {
     s_.dof = kinematics_.dof();
     s_.task = c_.task;
     s_.space = p_.trajectory.space;
+    s_.controller_model = p_.controller.model;
+    s_.setpoints = s_.space == "joint" ? "path" : p_.controller.setpoints;
     const ChainStage last = io_.last_stage;
     const auto runs = [&](ChainStage stage) { return stage == last || (io_.all_stages && stage < last); };
     step("planning the via-point path");
@@ -103,6 +104,41 @@ class ChainJob {
     if (io_.progress) io_.progress(what);
   }
   bool writes() const { return static_cast<bool>(io_.stage); }
+
+  // ----------------------------------------------------------------- controller model
+  bool model_from_file() const { return p_.controller.model != "nominal" && p_.controller.model != "exact"; }
+
+  std::vector<std::string> joint_names() const {
+    std::vector<std::string> out;
+    for (const JointDescription& j : p_.robot.file->chain.joints) out.push_back(j.name);
+    return out;
+  }
+
+  // controller.model = a model file (io/chain_model_file.hpp): the nominal model becomes the
+  // file's, on the problem's kinematics, drives and mount; its inertia matrix must be
+  // positive definite for the controller, checked at seeded configurations in the limits.
+  void load_controller_model() {
+    const ChainModelFile m = load_chain_model_file(p_.controller.model, joint_names(), kinematics_.parameter_names());
+    nominal_ = kinematics_.with_parameters(typename Chain::Parameters(m.parameters));
+    const auto& lim = kinematics_.joint_limits();
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int trial = 0; trial < 64; ++trial) {
+      V q(kinematics_.dof());
+      for (int i = 0; i < kinematics_.dof(); ++i) {
+        const bool finite = std::isfinite(lim.lower[i]) && std::isfinite(lim.upper[i]);
+        const double lo = finite ? lim.lower[i] : -kPi, hi = finite ? lim.upper[i] : kPi;
+        q(i) = lo + u(rng) * (hi - lo);
+      }
+      const Matrix<double, N, N> B = nominal_.inertia_matrix(q);
+      if (!B.allFinite() || B.llt().info() != Eigen::Success) {
+        std::ostringstream msg;
+        msg << p_.controller.model << ": the model's inertia matrix is not positive definite at q = [" << q.transpose()
+            << "]: no controller can invert it (controller.model of " << p_.source << ")";
+        throw Error(msg.str());
+      }
+    }
+  }
 
   // ----------------------------------------------------------------- plan
   void plan() {
@@ -287,19 +323,26 @@ class ChainJob {
   }
 
   // The simulation's setpoints: the second-order CLIK at the simulation step, or the joint path.
-  void setpoints() {
+  void setpoints() { table_ = make_table(p_.controller.setpoints, "controller.setpoints"); }
+
+  // The setpoints of `source` ("clik" or "ik"; the joint path itself for a joint-space path).
+  std::shared_ptr<SetpointTable<N>> make_table(const std::string& source, const std::string& key) const {
     const double step = p_.simulation.step, duration = p_.simulation.duration;
     if (!s_.has_clik) {
-      table_ = std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
+      if (source == "ik")
+        throw Error(p_.source + ": " + key + " = ik: the path is in joint space (trajectory.space: joint), so its "
+                    "setpoints are the path itself; ik takes an operational path");
+      return std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
           joint_path_.breakpoints(), duration, step, [&](double t) {
             const PathSample<N> x = joint_path_.evaluate(t);
             return JointSetpoint<N>{x.position, x.velocity, x.acceleration};
           }));
-      return;
     }
     ChainClikSettings second = clik_settings();
     second.order = 2;
-    table_ = std::make_shared<SetpointTable<N>>(
+    if (source == "ik")
+      return std::make_shared<SetpointTable<N>>(chain_ik_setpoint_table(nominal_, path_, second, q0_, duration, step));
+    return std::make_shared<SetpointTable<N>>(
         chain_clik_setpoint_table(nominal_, path_, second, q0_, duration, step));
   }
 
@@ -356,11 +399,14 @@ class ChainJob {
                                p_.cost.effort_weight, p_.cost.chattering_weight, p_.simulation.seed);
   }
 
+  // One closed loop on `table` (the problem's setpoints when null).
   SimulationResult<double, N> simulate(const Chain& plant, const Chain& model, ControllerType type,
-                                       const ControllerGains<double, N>& gains, const SimulationSettings<N>& settings) const {
+                                       const ControllerGains<double, N>& gains, const SimulationSettings<N>& settings,
+                                       const SetpointTable<N>* table = nullptr) const {
+    const SetpointTable<N>& t = table ? *table : *table_;
     const auto controller = make_controller<Chain, double>(type, model, gains);
-    const V qd0 = table_->nodes.front().qd;
-    return std::visit([&](const auto& c) { return simulate_rk4<Chain>(plant, c, *table_, settings, V(table_->nodes.front().q), qd0); },
+    const V qd0 = t.nodes.front().qd;
+    return std::visit([&](const auto& c) { return simulate_rk4<Chain>(plant, c, t, settings, V(t.nodes.front().q), qd0); },
                       controller);
   }
 
@@ -454,6 +500,15 @@ class ChainJob {
                     w.end_row();
                   }
                 });
+      ChainModelFile m;
+      m.robot_file = s_.robot;
+      m.joints = joint_names();
+      m.parameter_names = identified_.parameter_names();
+      m.parameters = identified_.parameters();
+      for (int k = 0; k < id.base.rank; ++k)
+        m.base_parameters.push_back({id.base.names[static_cast<std::size_t>(k)], id.estimate(k), id.std_dev(k)});
+      write_chain_model_file(io_.stage("identified.yaml"), m,
+                             "identified by robotune from " + p_.source + "; use it with --model or controller.model");
     }
     if (!io_.identification_closed_loop) return;
     const SimulationSettings<N> settings = problem_settings();
@@ -480,13 +535,13 @@ class ChainJob {
   };
 
   Evaluation evaluate(const std::vector<Scenario>& scenarios, const Chain& model, ControllerType type,
-                      const ControllerGains<double, N>& gains, double failure_cost) const {
+                      const ControllerGains<double, N>& gains, double failure_cost, const SetpointTable<N>& table) const {
     Evaluation e;
     const bool worst = p_.tuning.aggregate == "worst";
     double agg = worst ? -std::numeric_limits<double>::infinity() : 0.0;
     const auto& effort = kinematics_.joint_limits().effort;
     for (const Scenario& sc : scenarios) {
-      const SimulationResult<double, N> r = simulate(sc.plant, model, type, gains, sc.settings);
+      const SimulationResult<double, N> r = simulate(sc.plant, model, type, gains, sc.settings, &table);
       if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
       double j = r.metrics.cost;
       for (int i = 0; i < kinematics_.dof(); ++i)
@@ -539,8 +594,12 @@ class ChainJob {
         scenarios.push_back(s);
       }
     }
+    // tuning.evaluation.setpoints, when it differs from the controller section's
+    std::shared_ptr<SetpointTable<N>> table = table_;
+    if (ev.setpoints && *ev.setpoints != p_.controller.setpoints)
+      table = make_table(*ev.setpoints, "tuning.evaluation.setpoints");
     const auto start = Clock::now();
-    const Evaluation baseline = evaluate(scenarios, model, type, space.baseline().fixed<N>(), 0.0);
+    const Evaluation baseline = evaluate(scenarios, model, type, space.baseline().fixed<N>(), 0.0, *table);
     if (baseline.failed > 0)
       throw NumericalFailure(p_.source + ": the tuning baseline (the controller section's gains) fails: " + baseline.note);
     const double failure_cost = 100.0 * baseline.cost;
@@ -551,7 +610,7 @@ class ChainJob {
     Eigen::VectorXd best_x;
     std::vector<std::vector<double>> history;
     const auto objective = [&](const Eigen::VectorXd& x) {
-      const Evaluation e = evaluate(scenarios, model, type, space.to_gains(x).template fixed<N>(), failure_cost);
+      const Evaluation e = evaluate(scenarios, model, type, space.to_gains(x).template fixed<N>(), failure_cost, *table);
       ++evaluations;
       failed += e.failed > 0 ? 1 : 0;
       if (e.cost < best) {
@@ -561,6 +620,7 @@ class ChainJob {
       std::vector<double> row{double(evaluations), e.cost, best};
       row.insert(row.end(), x.data(), x.data() + x.size());
       history.push_back(std::move(row));
+      s_.tune_history.push_back(e.cost);
       return e.cost * scale;
     };
     BoxMinimizerSettings ms;
@@ -568,8 +628,16 @@ class ChainJob {
     ms.max_evaluations = t.max_evaluations;
     ms.seed = t.seed;
     const Eigen::VectorXd bx = space.to_x(base);
-    const BoxMinimizerResult r = minimize_in_box(objective, space.lower(), space.upper(), bx, ms, p_.source + ": ");
-    if (r.failed && best_x.size() == 0) throw NumericalFailure(p_.source + ": tuning failed: " + r.status);
+    const Eigen::VectorXd x0 =
+        io_.tune_start_seed == 0 ? bx : random_point_in_box(space.lower(), space.upper(), io_.tune_start_seed);
+    BoxMinimizerResult r;
+    try {
+      r = minimize_in_box(objective, space.lower(), space.upper(), x0, ms, p_.source + ": ");
+    } catch (const Interrupted&) {
+      r.status = "interrupted";  // Ctrl-C: the best gains so far are the result
+    }
+    if (r.failed && best_x.size() == 0)
+      throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + r.status);
     if (best_x.size() == 0 || baseline.cost <= best) {  // never worse than the baseline
       best_x = bx;
       best = baseline.cost;

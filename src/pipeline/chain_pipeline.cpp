@@ -70,6 +70,8 @@ std::string ChainPipelineSummary::brief_report() const {
   s.precision(4);
   s << "  robot     " << robot << " (" << dof << " joints), " << (space == "joint" ? "joint-space path" : task + " task")
     << "\n";
+  if (controller_model != "nominal" || (setpoints != "clik" && setpoints != "path"))
+    s << "  control   controller model " << controller_model << ", setpoints from " << setpoints << "\n";
   s << "  plan      arrival at " << arrival_time << " s";
   if (!closest_approach.empty()) s << ", closest approach to the waypoints [" << list(closest_approach) << "] m";
   s << "\n";

@@ -330,8 +330,6 @@ void read_controller(const YamlReader& r, ControllerSection& c, const ChainConte
   r.require_min("p_scale", c.p_scale, 0.0, true);
   c.model = r.string_or("model", c.model);
   c.setpoints = r.choice_or("setpoints", c.setpoints, {"clik", "ik"});
-  if (chain && c.setpoints == "ik")
-    r.fail("setpoints", "a robot file's setpoints come from the CLIK so far (the numerical IK as a setpoint source is not built yet)");
   c.sample_period = r.number_or("sample_period", c.sample_period);
   r.require_min("sample_period", c.sample_period, 0.0, false);
 }
@@ -602,7 +600,7 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
       v.chattering_weight = e.number("chattering_weight");
       e.require_min("chattering_weight", *v.chattering_weight, 0.0, false);
     }
-    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", chain ? std::vector<std::string>{"clik"} : std::vector<std::string>{"clik", "ik"});
+    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", {"clik", "ik"});
   }
 }
 

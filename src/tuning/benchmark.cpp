@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -14,29 +15,22 @@
 #include "robotune/io/csv.hpp"
 #include "robotune/io/gnuplot.hpp"
 #include "robotune/io/interrupt.hpp"
+#include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
 
 namespace robotune {
 
-std::vector<std::string> bench_suite(const std::string& dir, std::vector<std::string>* skipped) {
+std::vector<std::string> bench_suite(const std::string& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of problem files");
   std::vector<std::string> out;
-  std::vector<Problem> chains;  // robot files: their tuning runs in `robotune run` so far
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (!entry.is_regular_file() || entry.path().extension() != ".yaml") continue;
-    Problem p = load_problem(entry.path().string());
-    if (!p.has_tuning_section) continue;
-    if (p.robot.file) chains.push_back(std::move(p));
-    else out.push_back(entry.path().string());
+    if (load_problem(entry.path().string()).has_tuning_section) out.push_back(entry.path().string());
   }
   std::sort(out.begin(), out.end());
-  if (out.empty() && !chains.empty()) require_scara_robot(chains.front());  // says why, names the file
   if (out.empty()) throw Error(dir + ": no problem file with a tuning section");
-  if (skipped) {
-    for (const Problem& p : chains) skipped->push_back(p.source);
-    std::sort(skipped->begin(), skipped->end());
-  }
   return out;
 }
 
@@ -53,6 +47,70 @@ std::string problem_name(const std::string& path) {
   return std::filesystem::path(path).stem().string();
 }
 
+// The seed of start s >= 1 of a problem (random_point_in_box).
+unsigned start_seed(const Problem& problem, int s) { return 1000u * problem.tuning.seed + static_cast<unsigned>(s); }
+
+// The runs of one robot-file problem: the main job's tuning stage (run_chain_pipeline up to
+// kTune, without the three cases and identification) for every derivative-free optimizer and
+// start. Returns false when a stop request cut it short.
+bool run_chain_problem(const Problem& problem, const std::string& path, const BenchSettings& settings,
+                       BenchReport& report) {
+  const std::vector<std::string> derivative_free = derivative_free_algorithms();
+  for (const std::string& name : settings.optimizers) {
+    if (std::find(derivative_free.begin(), derivative_free.end(), name) == derivative_free.end()) {
+      report.not_run.push_back({problem_name(path), name,
+                                "a robot file's tuning is derivative-free so far (no exact gradient of its cost)"});
+      report.planned_runs -= static_cast<std::size_t>(settings.starts);
+      continue;
+    }
+    for (int s = 0; s < settings.starts; ++s) {
+      Problem p = problem;
+      p.tuning.optimizer = name;
+      if (settings.max_evaluations > 0) p.tuning.max_evaluations = settings.max_evaluations;
+      p.tuning.seed = problem.tuning.seed + static_cast<unsigned>(s);
+      ChainPipelineIo io;
+      io.last_stage = ChainStage::kTune;
+      io.all_stages = false;
+      io.tune_start_seed = s > 0 ? start_seed(problem, s) : 0u;
+      BenchRun run;
+      run.problem = problem_name(path);
+      run.optimizer = name;
+      run.start = s;
+      try {
+        const ChainPipelineSummary sum = run_chain_pipeline(p, io);
+        run.baseline_cost = sum.tune_baseline_cost;
+        run.status = sum.tune_status;
+        run.wall_time_s = sum.tune_wall_time_s;
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < sum.tune_history.size(); ++k) {
+          best = std::min(best, sum.tune_history[k]);
+          HistoryEntry h;
+          h.evaluation = static_cast<int>(k + 1);
+          h.cost = sum.tune_history[k];
+          h.best_cost = best;
+          run.history.push_back(h);
+        }
+        run.final_cost = run.history.empty() ? run.baseline_cost : best;
+        run.simulations = static_cast<int>(sum.tune_history.size());
+      } catch (const Interrupted&) {
+        return false;  // a stopped chain run has no summary: it is not a row
+      } catch (const NumericalFailure& e) {
+        run.status = std::string("failure: ") + e.what();
+        run.final_cost = run.baseline_cost = std::numeric_limits<double>::infinity();
+      }
+      report.runs.push_back(run);
+      if (settings.progress) {
+        std::ostringstream line;
+        line << run.problem << " " << run.optimizer << " start " << s << ": " << run.status << ", cost "
+             << run.final_cost << " in " << run.simulations << " evaluations";
+        settings.progress(line.str());
+      }
+      if (tuning_stop_requested()) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 BenchReport run_bench(const BenchSettings& settings) {
@@ -66,6 +124,10 @@ BenchReport run_bench(const BenchSettings& settings) {
   for (const std::string& path : settings.problems) {
     const Problem problem = load_problem(path);
     if (tuning_stop_requested()) break;
+    if (problem.robot.file) {
+      if (!run_chain_problem(problem, path, settings, report)) break;
+      continue;
+    }
     std::unique_ptr<TuningObjective> objective_ptr;
     try {
       objective_ptr = std::make_unique<TuningObjective>(problem);
@@ -81,13 +143,7 @@ BenchReport run_bench(const BenchSettings& settings) {
             settings.max_evaluations > 0 ? settings.max_evaluations : problem.tuning.max_evaluations;
         ts.seed = problem.tuning.seed + static_cast<unsigned>(s);
         ts.constraints = problem.tuning.constraint == "inequality";
-        if (s > 0) {
-          std::mt19937 rng(1000u * problem.tuning.seed + static_cast<unsigned>(s));
-          std::uniform_real_distribution<double> u(0.0, 1.0);
-          const Eigen::VectorXd lo = space.lower(), hi = space.upper();
-          ts.x0.resize(space.size());
-          for (int j = 0; j < space.size(); ++j) ts.x0(j) = lo(j) + u(rng) * (hi(j) - lo(j));
-        }
+        if (s > 0) ts.x0 = random_point_in_box(space.lower(), space.upper(), start_seed(problem, s));
         const TuningResult r = optimizer->minimize(objective, ts);
         BenchRun run;
         run.problem = problem_name(path);
@@ -185,6 +241,12 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
             << median(cost) << " | " << ok << "/" << by[o].size() << " | " << median(sims)
             << " | " << median(grads) << " | " << median(time) << " |\n";
       }
+      out << "\n";
+    }
+    if (!report.not_run.empty()) {
+      out << "## Not run\n\n";
+      for (const BenchNotRun& n : report.not_run)
+        out << "- " << n.optimizer << " on " << n.problem << ": " << n.reason << "\n";
       out << "\n";
     }
     out << "Total wall time " << report.wall_time_s << " s.\n";

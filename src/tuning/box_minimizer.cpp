@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <exception>
+#include <random>
 #include <utility>
 
 #include "robotune/config.hpp"
@@ -29,6 +30,14 @@ struct Callback {
 #endif
 
 }  // namespace
+
+Eigen::VectorXd random_point_in_box(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd x(lower.size());
+  for (Eigen::Index j = 0; j < x.size(); ++j) x(j) = lower(j) + u(rng) * (upper(j) - lower(j));
+  return x;
+}
 
 std::vector<std::string> derivative_free_algorithms() {
   std::vector<std::string> out;

@@ -620,4 +620,115 @@ SetpointTable<Model::kDof> chain_clik_setpoint_table(const Model& m, const PoseP
   return table;
 }
 
+namespace chain_clik_detail {
+
+// The ik setpoint at time t with the task rows fixed at M, the IK started from `start`.
+template <int M, class Model>
+JointSetpoint<Model::kDof> ik_setpoint_at(const Model& m, const PosePath& path, const ChainClikSettings& s, double t,
+                                          const Vector<double, Model::kDof>& start) {
+  constexpr int N = Model::kDof;
+  const PoseSample xd = path.evaluate(t);
+  IkTarget target;
+  target.position = xd.p;
+  target.rotation = xd.R;
+  target.yaw = yaw_of(xd.R);
+  IkSettings ik;
+  ik.task = ik_task(s.task);
+  ik.null_space_gain = 0.0;  // the nearest solution to the start: the minimum-norm correction
+  const IkSolution<N> sol = solve_inverse_kinematics(m, target, start, ik);
+  if (!sol.converged) {
+    std::ostringstream msg;
+    msg << "the numerical IK that makes the ik setpoints found no solution at t = " << t << " s (p_d = ["
+        << xd.p.transpose() << "] m) from the previous sample's configuration: " << sol.message
+        << "; the CLIK setpoints (controller.setpoints: clik) cross such places with damped least squares";
+    throw NumericalFailure(msg.str());
+  }
+  const Vector<double, N> zero = Vector<double, N>::Zero(m.dof());
+  const TaskTerms<M, N> rates = task_terms<M>(m, xd, sol.q, zero, false);
+  const DampedInverse<M, N> inv(rates.J, s.singularity_threshold, s.damping);
+  JointSetpoint<N> out;
+  out.q = sol.q;
+  out.qd = inv.solve(rates.v_d);
+  const TaskTerms<M, N> accel = task_terms<M>(m, xd, sol.q, out.qd, true);
+  out.qdd = inv.solve(Vector<double, M>(accel.a_d - accel.Jdqd));
+  if (m.dof() > M) {
+    // d/dt (J†v) = J†(a − J̇q̇) + (I − J†J) J̇ᵀ (J Jᵀ)⁻¹ v: the null-space part of the rate
+    // of the minimum-norm velocity, with J̇ = dJ/dq · q̇ by a central difference along q̇.
+    const double eps = 1e-6 / std::max(1.0, out.qd.norm());
+    const Matrix<double, M, N> J_dot =
+        (task_terms<M>(m, xd, Vector<double, N>(sol.q + eps * out.qd), zero, false).J -
+         task_terms<M>(m, xd, Vector<double, N>(sol.q - eps * out.qd), zero, false).J) /
+        (2.0 * eps);
+    const Matrix<double, M, M> A = rates.J * rates.J.transpose();
+    const Vector<double, M> y = A.ldlt().solve(rates.v_d);
+    out.qdd += inv.project_null(Vector<double, N>(J_dot.transpose() * y));
+  }
+  return out;
+}
+
+// The IK's start at t ∈ [t_k, t_k + h]: node k's setpoint carried by its rates (a second-order
+// Taylor step). On a redundant arm the IK adds the minimum-norm correction to it, so the
+// positions follow the minimum-norm flow q̇ = J†v with a local error of the third order.
+template <int N>
+Vector<double, N> predicted(const JointSetpoint<N>& node, double tau) {
+  return node.q + tau * node.qd + 0.5 * tau * tau * node.qdd;
+}
+
+template <int M, class Model>
+SetpointTable<Model::kDof> ik_table(const Model& m, const PosePath& path, const ChainClikSettings& s,
+                                    const Vector<double, Model::kDof>& q0, double duration, double step) {
+  constexpr int N = Model::kDof;
+  SetpointTable<N> table;
+  table.step = step;
+  table.steps = step_count(duration, step, "chain ik setpoints");
+  table.nodes.reserve(static_cast<std::size_t>(table.steps) + 1);
+  table.task_poses.reserve(static_cast<std::size_t>(table.steps) + 1);
+  for (int k = 0; k <= table.steps; ++k) {
+    const Vector<double, N> start = k == 0 ? q0 : predicted<N>(table.nodes.back(), step);
+    table.nodes.push_back(ik_setpoint_at<M>(m, path, s, k * step, start));
+    const PoseSample d = path.evaluate(k * step);
+    table.task_poses.push_back(FramePose<double>{d.R, d.p});
+  }
+  for_each_substep(path.breakpoints(), table.steps, step, [&](int k, double t, double h) {
+    SetpointSubstep<N> sub{t, h, k, {}};
+    const JointSetpoint<N>& node = table.nodes[static_cast<std::size_t>(k)];
+    for (int st = 0; st < 4; ++st) {
+      const double ts = rk4_stage_time(t, h, st);
+      sub.stage[static_cast<std::size_t>(st)] = ik_setpoint_at<M>(m, path, s, ts, predicted<N>(node, ts - k * step));
+    }
+    table.substeps.push_back(sub);
+  });
+  return table;
+}
+
+}  // namespace chain_clik_detail
+
+//! Setpoints from the numerical IK of the pose path (the `ik` setpoint source of a robot
+//! file), on the nodes and RK4 stages of chain_clik_setpoint_table. At each time t, q_d(t) is
+//! the IK of the path's pose (the rows of s.task) started from the previous node's setpoint
+//! carried forward by its rates (one branch along the path), q̇_d = J†v_d and
+//! q̈_d = J†(a_d − J̇q̇_d), J† the CLIK's (the pseudo-inverse, damped below
+//! s.singularity_threshold). With as many joints as task rows these are the exact derivatives
+//! of q_d(t). On a redundant arm q̇_d is the minimum-norm rate, q̈_d adds its null-space part
+//! (I − J†J) J̇ᵀ(JJᵀ)⁻¹v_d, and the IK's minimum-norm correction of the carried-forward start
+//! keeps the positions on that flow to third order per step. A NumericalFailure naming the
+//! time when the IK finds no solution.
+template <class Model>
+SetpointTable<Model::kDof> chain_ik_setpoint_table(const Model& m, const PosePath& path, const ChainClikSettings& s,
+                                                   const Vector<double, Model::kDof>& q0, double duration,
+                                                   double step) {
+  constexpr int N = Model::kDof;
+  static_assert(N != Eigen::Dynamic, "the ik setpoints are fixed-size");
+  const int rows = task_rows(s.task);
+  if (rows > N)
+    throw Error(std::string("the ik setpoints: the ") + task_kind_name(s.task) + " task has " + std::to_string(rows) +
+                " rows and the chain " + std::to_string(N) + " joints");
+  if constexpr (N >= 6)
+    if (rows == 6) return chain_clik_detail::ik_table<6>(m, path, s, q0, duration, step);
+  if constexpr (N >= 4)
+    if (rows == 4) return chain_clik_detail::ik_table<4>(m, path, s, q0, duration, step);
+  if constexpr (N >= 3) return chain_clik_detail::ik_table<3>(m, path, s, q0, duration, step);
+  throw Error("the ik setpoints: no task fits a chain of " + std::to_string(N) + " joints");
+}
+
 }  // namespace robotune

@@ -49,6 +49,10 @@ struct ChainClosedLoop {
 struct ChainPipelineSummary {
   std::string problem, robot, task, space;
   int dof = 0;
+  //! controller.model: "nominal", "exact" or the model file (io/chain_model_file.hpp) that
+  //! replaces the nominal model in the cases named *_nominal, identification's prior and tuning.
+  std::string controller_model = "nominal";
+  std::string setpoints = "clik";  //!< the simulation's setpoint source: "clik", "ik" or "path" (joint space)
   // plan
   double arrival_time = 0.0;
   std::vector<double> closest_approach;  //!< of the tool position path to each waypoint [m]
@@ -81,6 +85,7 @@ struct ChainPipelineSummary {
   int tune_scenarios = 0;  //!< plants each cost evaluation runs (tuning.scenarios or scenario_set; 1 without)
   std::vector<std::string> tune_gain_names;  //!< the free gains
   std::vector<double> tune_gains;            //!< their tuned values
+  std::vector<double> tune_history;          //!< the cost of every evaluation, in order (the baseline's not included)
   double wall_time_s = 0.0;
 
   //! The lines `robotune run` prints.
@@ -89,7 +94,7 @@ struct ChainPipelineSummary {
 
 struct ChainPipelineIo {
   //! Where to write the output file `name` (plan.csv, clik.csv, log_<case>.csv,
-  //! identified_base_parameters.csv, history.csv); empty: write nothing.
+  //! identified_base_parameters.csv, identified.yaml, history.csv); empty: write nothing.
   std::function<std::string(const std::string& name)> stage;
   //! Called with a short description before each stage (progress on a terminal).
   std::function<void(const std::string& what)> progress;
@@ -101,6 +106,9 @@ struct ChainPipelineIo {
   //! Identification also runs the closed loop on the identified model (robust and inverse
   //! dynamics against the nominal and exact models).
   bool identification_closed_loop = true;
+  //! The tuning's start: 0, the controller section's gains; else the point
+  //! random_point_in_box(lower, upper, tune_start_seed) of the optimizer's box (`robotune bench`).
+  unsigned tune_start_seed = 0;
 };
 
 //! Runs the main job on `problem` (robot.file set; Error otherwise).

@@ -32,8 +32,14 @@ struct BenchRun {
   std::vector<HistoryEntry> history;
 };
 
+//! An optimizer the benchmark could not run on a problem, and why.
+struct BenchNotRun {
+  std::string problem, optimizer, reason;
+};
+
 struct BenchReport {
   std::vector<BenchRun> runs;
+  std::vector<BenchNotRun> not_run;  //!< e.g. gradient-based optimizers on a robot file's problem
   std::vector<std::pair<std::string, double>> best_known;  //!< per problem
   double wall_time_s = 0.0;
   bool interrupted = false;        //!< a stop request (SIGINT, SIGTERM) cut the run short
@@ -41,11 +47,12 @@ struct BenchReport {
   std::size_t planned_runs = 0;    //!< problems × optimizers × starts
 };
 
-//! The problem files of `dir` that have a tuning section, sorted by name.
-//! Robot-file problems are left out (the benchmark's optimizer interface is the SCARA's so
-//! far; `robotune run` tunes them) and listed in `skipped`; a folder of robot files only is
-//! require_scara_robot's Error.
-std::vector<std::string> bench_suite(const std::string& dir, std::vector<std::string>* skipped = nullptr);
+//! The problem files of `dir` that have a tuning section, sorted by name: the SCARA's and
+//! those whose robot is a file. A robot file's problem is tuned by the main job's tuning
+//! stage (run_chain_pipeline) with its derivative-free optimizers; the gradient-based ones
+//! (ipopt, LD_*) are listed in BenchReport::not_run for it. Its `simulations` column counts
+//! cost evaluations (each runs every scenario), as the SCARA's does.
+std::vector<std::string> bench_suite(const std::string& dir);
 
 BenchReport run_bench(const BenchSettings& settings);
 

@@ -29,6 +29,10 @@ struct BoxMinimizerResult {
 //! search and propagates from minimize_in_box.
 using BoxObjective = std::function<double(const Eigen::VectorXd& x)>;
 
+//! A point drawn uniformly in [lower, upper] from `seed` (std::mt19937, one draw per
+//! coordinate in order): the random starts of `robotune bench`, the same on both robot kinds.
+Eigen::VectorXd random_point_in_box(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, unsigned seed);
+
 //! The algorithms minimize_in_box takes (empty when built without NLopt).
 std::vector<std::string> derivative_free_algorithms();
 

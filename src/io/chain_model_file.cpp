@@ -1,0 +1,100 @@
+// Model files of a robot given as a file (io/chain_model_file.hpp).
+
+#include "robotune/io/chain_model_file.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/input_file.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace robotune {
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+// A YAML double-quoted scalar (base-parameter names hold '+' and spaces).
+std::string quoted(const std::string& text) {
+  std::string s = "\"";
+  for (char c : text) s += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return s + "\"";
+}
+
+}  // namespace
+
+ChainModelFile load_chain_model_file(const std::string& path, const std::vector<std::string>& joints,
+                                     const std::vector<std::string>& parameter_names) {
+  std::string text;
+  try {
+    text = read_input_file(path, "model file");
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
+                "model file written by 'robotune identify' on this robot)");
+  }
+  return with_yaml_errors(path, [&] {
+    const YamlReader root = YamlReader::parse(text, path);
+    const std::string robot = root.string_or("robot", "");
+    if (robot == "scara")
+      root.fail("robot", "this is a SCARA model file; the problem's robot is a chain file (give a model file that "
+                         "'robotune identify' wrote for it)");
+    if (robot != "serial_chain") root.fail("robot", "expected 'serial_chain' (a model file of a robot given as a file)");
+    root.check_keys({"robot", "robot_file", "joints", "parameters", "base_parameters", "source"});
+    ChainModelFile m;
+    m.path = path;
+    m.robot_file = root.string_or("robot_file", "");
+    if (!root.has("joints") || !root.node()["joints"].IsSequence()) root.fail("joints", "expected the list of joint names");
+    for (const YAML::Node& j : root.node()["joints"]) {
+      if (!j.IsScalar()) root.fail("joints", "expected joint names");
+      m.joints.push_back(j.as<std::string>());
+    }
+    if (m.joints != joints)
+      root.fail("joints", "the model file's joints [" + joined(m.joints) + "] are not the problem's robot's [" +
+                              joined(joints) + "]: it was written for another robot");
+    const YamlReader p = root.child("parameters");
+    p.check_keys(parameter_names);
+    m.parameter_names = parameter_names;
+    m.parameters.resize(static_cast<Eigen::Index>(parameter_names.size()));
+    for (std::size_t i = 0; i < parameter_names.size(); ++i) {
+      const double v = p.number(parameter_names[i]);  // a missing key is an error naming it
+      if (!std::isfinite(v)) p.fail(parameter_names[i], "must be a finite number");
+      m.parameters(static_cast<Eigen::Index>(i)) = v;
+    }
+    return m;
+  });
+}
+
+void write_chain_model_file(const std::string& path, const ChainModelFile& m, const std::string& comment) {
+  if (static_cast<std::size_t>(m.parameters.size()) != m.parameter_names.size())
+    throw Error("write_chain_model_file: " + std::to_string(m.parameters.size()) + " parameters and " +
+                std::to_string(m.parameter_names.size()) + " names");
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << std::setprecision(std::numeric_limits<double>::max_digits10);
+    out << "# robotune model file: the controller model of a robot given as a file, in standard\n"
+        << "# parameters pi (the order of SerialChain::parameters; include/robotune/io/chain_model_file.hpp).\n";
+    if (!comment.empty()) out << "# " << comment << "\n";
+    out << "robot: serial_chain\n"
+        << "robot_file: " << quoted(m.robot_file) << "\n"
+        << "joints: [";
+    for (std::size_t j = 0; j < m.joints.size(); ++j) out << (j ? ", " : "") << quoted(m.joints[j]);
+    out << "]\n"
+        << "parameters:\n";
+    for (std::size_t i = 0; i < m.parameter_names.size(); ++i)
+      out << "  " << quoted(m.parameter_names[i]) << ": " << m.parameters(static_cast<Eigen::Index>(i)) << "\n";
+    if (!m.base_parameters.empty()) {
+      out << "# The base parameters as identified (beta = F pi; a record, not read back).\n"
+          << "base_parameters:\n";
+      for (const ChainModelFile::Base& b : m.base_parameters)
+        out << "  - {name: " << quoted(b.name) << ", estimate: " << b.estimate << ", std_dev: " << b.std_dev << "}\n";
+    }
+  });
+}
+
+}  // namespace robotune

@@ -1,0 +1,257 @@
+// Issue 13 items 3, 5 and 9 on a robot file's problem, through the CLI:
+// - model files: `identify` writes identified.yaml, and `--model` / controller.model read it
+//   back; the closed loop on the reloaded model costs what identification's closed loop on
+//   the identified model in memory cost (the file is faithful), and bad model files are
+//   input errors naming the file, the line and the key;
+// - the `ik` setpoint source: on a square task (UR5, 6 joints, pose) its joint rates are the
+//   exact derivatives of its positions, so inverse dynamics on the exact model tracks them
+//   to the integrator's accuracy, and its positions are the CLIK's to the CLIK's error;
+// - `robotune bench` on a folder holding robot-file problems;
+// - Ctrl-C during a robot file's tuning keeps the best gains found so far.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "support/child_process.hpp"
+#include "support/run_command.hpp"
+#include "support/run_json.hpp"
+#include "support/text_edit.hpp"
+
+namespace robotune {
+namespace {
+
+using testing::cli;
+using testing::run_command;
+
+const std::string kSource = ROBOTUNE_SOURCE_DIR;
+const std::string kUr5 = kSource + "/problems/ur5_pick_place.yaml";
+const std::string kPanda = kSource + "/problems/panda_redundant.yaml";
+
+nlohmann::json run_json(const std::string& args, int expected_status = 0) {
+  return testing::run_cli_json(args, expected_status);
+}
+
+std::string fresh(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "chain_model_" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Column `name` of a CSV file, every row.
+std::vector<double> csv_column(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string header, cell;
+  std::getline(in, header);
+  std::stringstream h(header);
+  int index = -1;
+  for (int i = 0; std::getline(h, cell, ','); ++i)
+    if (cell == name) index = i;
+  EXPECT_GE(index, 0) << name << " in " << path;
+  std::vector<double> out;
+  for (std::string line; std::getline(in, line);) {
+    std::stringstream row(line);
+    for (int i = 0; std::getline(row, cell, ','); ++i)
+      if (i == index) out.push_back(std::stod(cell));
+  }
+  return out;
+}
+
+TEST(ChainModelFile, IdentifyWritesAModelThatSimulateReadsBack) {
+  const std::string d = fresh("roundtrip");
+  const nlohmann::json id = run_json("identify --problem " + kUr5 + " --out " + d + "/id");
+  ASSERT_FALSE(id.is_null());
+  const std::string model = id["model_file"].get<std::string>();
+  ASSERT_EQ(model, d + "/id/identified.yaml");
+  const std::string text = read_text(model);
+  EXPECT_NE(text.find("robot: serial_chain"), std::string::npos);
+  EXPECT_NE(text.find("\"Fc-6\": "), std::string::npos);  // 14 parameters per joint, 84 in all
+  const nlohmann::json sim = run_json("simulate --problem " + kUr5 + " --model " + model + " --out " + d + "/sim");
+  ASSERT_FALSE(sim.is_null());
+  EXPECT_EQ(sim["controller_model"], model);
+  // The *_nominal cases run on the file's model: their costs are identification's closed
+  // loop on the identified model, which never went through the file (17 significant digits:
+  // the same doubles, so the same costs).
+  const nlohmann::json& loop = id["closed_loop"];
+  EXPECT_DOUBLE_EQ(sim["robust_nominal"]["cost"].get<double>(), loop["robust"]["cost_identified"].get<double>());
+  EXPECT_DOUBLE_EQ(sim["inverse_dynamics_nominal"]["cost"].get<double>(),
+                   loop["inverse-dynamics"]["cost_identified"].get<double>());
+  // ... and not the nominal model's (which does not know the 3 kg part).
+  EXPECT_LT(sim["inverse_dynamics_nominal"]["cost"].get<double>(),
+            0.5 * loop["inverse-dynamics"]["cost_nominal"].get<double>());
+  // controller.model in a problem file, relative to that file, is the same model.
+  write_text(d + "/p.yaml", "extends: " + kUr5 + "\ncontroller:\n  model: id/identified.yaml\n");
+  const nlohmann::json viaProblem = run_json("simulate --problem " + d + "/p.yaml --out " + d + "/sim2");
+  ASSERT_FALSE(viaProblem.is_null());
+  EXPECT_EQ(viaProblem["robust_nominal"]["cost"], sim["robust_nominal"]["cost"]);
+  // The tuning runs its controller on it too: its baseline is the robust case's cost.
+  const nlohmann::json tune = run_json("tune --problem " + d + "/p.yaml --max-evals 4 --out " + d + "/tune");
+  ASSERT_FALSE(tune.is_null());
+  EXPECT_DOUBLE_EQ(tune["baseline_cost"].get<double>(), sim["robust_nominal"]["cost"].get<double>());
+}
+
+TEST(ChainModelFile, BadModelFilesAreInputErrors) {
+  const std::string d = fresh("bad");
+  const nlohmann::json id = run_json("identify --no-closed-loop --problem " + kUr5 + " --out " + d + "/id");
+  ASSERT_FALSE(id.is_null());
+  const std::string good = read_text(id["model_file"].get<std::string>());
+  struct Case {
+    std::string name, text, expect;
+  };
+  const std::string m6 = good.substr(good.find("\"m6\": "), good.find('\n', good.find("\"m6\": ")) - good.find("\"m6\": "));
+  const std::vector<Case> cases = {
+      {"scara", read_text(kSource + "/problems/models/scara_identified.yaml"), "this is a SCARA model file"},
+      {"joints", testing::replace_once(good, "\"joint2\"", "\"joint_a\""), "written for another robot"},
+      {"misspelt", testing::replace_once(good, "\"Izz3\":", "\"Izz33\":"), "did you mean"},
+      {"missing", testing::replace_once(good, "  " + m6 + "\n", ""), "m6"},
+      {"nan", testing::replace_once(good, m6, "\"m6\": .nan"), "m6"},
+      {"not_pd", testing::replace_once(good, m6, "\"m6\": -50"), "not positive definite"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string file = d + "/" + c.name + ".yaml";
+    write_text(file, c.text);
+    const auto r = run_command(cli() + " simulate --problem " + kUr5 + " --model " + file + " --out " + d + "/o_" + c.name);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d + "/o_" + c.name + "/log_robust_nominal.csv"));
+  }
+  // The line of the key is named.
+  const std::string misspelt = d + "/misspelt.yaml";
+  const auto r = run_command(cli() + " simulate --problem " + kUr5 + " --model " + misspelt + " --out " + d + "/o");
+  EXPECT_NE(r.err.find(misspelt + ":" + std::to_string(testing::line_of(read_text(misspelt), "\"Izz33\""))),
+            std::string::npos)
+      << r.err;
+  const auto exact = run_command(cli() + " simulate --problem " + kUr5 + " --model exact --out " + d + "/o");
+  EXPECT_EQ(exact.status, 2);
+  EXPECT_NE(exact.err.find("--model exact: not taken"), std::string::npos) << exact.err;
+}
+
+TEST(ChainIkSetpoints, OnASquareTaskTheyAreExactAndMatchTheClik) {
+  const std::string d = fresh("ik");
+  const nlohmann::json ik = run_json("simulate --problem " + kUr5 + " --setpoints ik --out " + d + "/ik");
+  const nlohmann::json clik = run_json("simulate --problem " + kUr5 + " --out " + d + "/clik");
+  ASSERT_FALSE(ik.is_null());
+  ASSERT_FALSE(clik.is_null());
+  EXPECT_EQ(ik["setpoints"], "ik");
+  EXPECT_EQ(clik["setpoints"], "clik");
+  // q̇_d and q̈_d are the derivatives of q_d: the exact model's inverse dynamics tracks to
+  // the integrator's accuracy (an error in either rate leaves an error of its size).
+  for (const auto& e : ik["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
+  // The IK's positions are the CLIK's, whose task error stays below 1e-6.
+  double worst = 0.0;
+  for (int i = 1; i <= 6; ++i) {
+    const std::string col = "q_d" + std::to_string(i);
+    const std::vector<double> a = csv_column(d + "/ik/log_inverse_dynamics_exact.csv", col),
+                              b = csv_column(d + "/clik/log_inverse_dynamics_exact.csv", col);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 100u);
+    for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_GT(worst, 0.0);  // two different sources
+}
+
+TEST(ChainIkSetpoints, RedundantArmAndTheTuningsOwnSource) {
+  const std::string d = fresh("ik_panda");
+  const nlohmann::json ik = run_json("simulate --problem " + kPanda + " --setpoints ik --out " + d + "/ik");
+  ASSERT_FALSE(ik.is_null());
+  // The minimum-norm rates with their null-space rate, and positions kept on that flow by
+  // the IK's minimum-norm correction of a carried-forward start (chain_ik_setpoint_table):
+  // the exact model tracks them to 3e-7 rad here (1.3e-2 without the null-space rate).
+  for (const auto& e : ik["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-5);
+  // tuning.evaluation.setpoints: ik tunes on its own setpoints.
+  write_text(d + "/p.yaml", "extends: " + kUr5 + "\ntuning:\n  evaluation: {setpoints: ik}\n");
+  const nlohmann::json t = run_json("tune --problem " + d + "/p.yaml --max-evals 3 --out " + d + "/tune");
+  const nlohmann::json c = run_json("tune --problem " + kUr5 + " --max-evals 3 --out " + d + "/tune_clik");
+  ASSERT_FALSE(t.is_null());
+  ASSERT_FALSE(c.is_null());
+  EXPECT_NE(t["baseline_cost"].get<double>(), c["baseline_cost"].get<double>());
+  EXPECT_NEAR(t["baseline_cost"].get<double>(), c["baseline_cost"].get<double>(), 0.01 * c["baseline_cost"].get<double>());
+}
+
+TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithTheirDerivativeFreeOptimizers) {
+  const std::string d = fresh("bench");
+  std::filesystem::create_directories(d + "/p");
+  // A suite of one SCARA problem (and the seed it extends, which has a tuning section too) and
+  // one robot file's problem.
+  for (const char* name : {"scara_seed.yaml", "tune_robust_noisy.yaml", "ur5_pick_place.yaml"})
+    std::filesystem::copy_file(kSource + "/problems/" + name, d + "/p/" + name);
+  std::filesystem::copy(kSource + "/robots", d + "/robots", std::filesystem::copy_options::recursive);
+  const nlohmann::json j = run_json("bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 "
+                                    "--max-evals 5 --no-figure --out " + d + "/o");
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["runs"].get<int>(), 2 * 2 * 2 + 1 * 2);  // LD_LBFGS needs a gradient: not run on the UR5
+  ASSERT_EQ(j["not_run"].size(), 1u);
+  EXPECT_EQ(j["not_run"][0]["problem"], "ur5_pick_place");
+  EXPECT_EQ(j["not_run"][0]["optimizer"], "LD_LBFGS");
+  EXPECT_NE(read_text(d + "/o/bench.md").find("## Not run"), std::string::npos);
+  // Start 0 is `robotune tune` with the same budget: the same best cost.
+  const nlohmann::json t = run_json("tune --problem " + d + "/p/ur5_pick_place.yaml --max-evals 5 --out " + d + "/t");
+  ASSERT_FALSE(t.is_null());
+  const std::vector<double> cost = csv_column(d + "/o/bench.csv", "final_cost"),
+                            start = csv_column(d + "/o/bench.csv", "start"),
+                            sims = csv_column(d + "/o/bench.csv", "simulations");
+  std::ifstream csv(d + "/o/bench.csv");
+  std::vector<std::string> problems;
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) problems.push_back(line.substr(0, line.find(',')));
+  ASSERT_EQ(problems.size(), 10u);
+  int ur5 = 0;
+  for (std::size_t k = 0; k < problems.size(); ++k) {
+    if (problems[k] != "ur5_pick_place") continue;
+    ++ur5;
+    EXPECT_LE(sims[k], 5 + 1) << k;  // NLopt may overshoot its budget by one evaluation
+    if (start[k] == 0) EXPECT_DOUBLE_EQ(cost[k], t["tuned_cost"].get<double>());
+    else EXPECT_NE(cost[k], t["tuned_cost"].get<double>());  // a random start in the box
+  }
+  EXPECT_EQ(ur5, 2);
+}
+
+TEST(ChainTuneInterrupted, CtrlCKeepsTheBestGainsFoundSoFar) {
+  const std::string d = fresh("interrupt");
+  // A budget no test waits for; plan, CLIK and the baseline take well under a second here.
+  testing::ChildProcess child({cli(), "tune", "--problem", kUr5, "--optimizer", "GN_ISRES", "--max-evals", "100000",
+                               "--json", "--out", d + "/o"},
+                              d + "/stdout.json");
+  ::sleep(3);
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int status = child.wait_exit(30);
+  ASSERT_TRUE(WIFEXITED(status)) << "died by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << child.stderr_text();
+  EXPECT_NE(child.stderr_text().find("kept the best gains found so far"), std::string::npos) << child.stderr_text();
+  const nlohmann::json j = nlohmann::json::parse(read_text(d + "/stdout.json"));
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_LE(j["tuned_cost"].get<double>(), j["baseline_cost"].get<double>());
+  EXPECT_GT(j["simulations"].get<int>(), 10);
+  EXPECT_EQ(j["gains"].size(), 4u);  // kp_shared, kd_shared, rho, eps
+  // history.csv holds every evaluation made; its best is the tuned cost (or the baseline).
+  const std::vector<double> best = csv_column(d + "/o/history.csv", "best_cost");
+  ASSERT_FALSE(best.empty());
+  EXPECT_DOUBLE_EQ(std::min(best.back(), j["baseline_cost"].get<double>()), j["tuned_cost"].get<double>());
+}
+
+}  // namespace
+}  // namespace robotune
