@@ -1,9 +1,12 @@
-// libFuzzer target: the model-file loader (base parameters, kinematics, the B ≻ 0 and
-// friction checks). Any input must end in a model or a robotune::Error, never in a crash.
+// libFuzzer target: the model-file loaders, the SCARA's (base parameters, kinematics, the
+// B ≻ 0 and friction checks) and a robot file's (joints and standard parameters, here of a
+// two-joint chain). Any input must end in a model or a robotune::Error, never in a crash.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "robotune/error.hpp"
+#include "robotune/io/chain_model_file.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/model/joint_limits.hpp"
 
@@ -14,6 +17,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         robotune::parse_model(text, "fuzz_model.yaml", robotune::JointLimits<4>{});
     const robotune::Vector<double, 4> q = robotune::Vector<double, 4>::Zero();
     (void)m.inertia_matrix(q);
+  } catch (const robotune::Error&) {
+  }
+  static const std::vector<std::string> joints{"joint1", "joint2"};
+  static const std::vector<std::string> names{
+      "m1",  "mx1", "my1", "mz1", "Ixx1", "Ixy1", "Ixz1", "Iyy1", "Iyz1", "Izz1", "m2",   "mx2",  "my2",  "mz2",
+      "Ixx2", "Ixy2", "Ixz2", "Iyy2", "Iyz2", "Izz2", "Im1", "Im2", "Fv1", "Fv2", "Fc+1", "Fc+2", "Fc-1", "Fc-2"};
+  try {
+    (void)robotune::parse_chain_model(text, "fuzz_chain_model.yaml", joints, names);
   } catch (const robotune::Error&) {
   }
   return 0;

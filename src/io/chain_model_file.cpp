@@ -39,6 +39,12 @@ ChainModelFile load_chain_model_file(const std::string& path, const std::vector<
     throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
                 "model file written by 'robotune identify' on this robot)");
   }
+  return parse_chain_model(text, path, joints, parameter_names);
+}
+
+ChainModelFile parse_chain_model(const std::string& text, const std::string& path,
+                                 const std::vector<std::string>& joints,
+                                 const std::vector<std::string>& parameter_names) {
   return with_yaml_errors(path, [&] {
     const YamlReader root = YamlReader::parse(text, path);
     const std::string robot = root.string_or("robot", "");

@@ -244,9 +244,17 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
       out << "\n";
     }
     if (!report.not_run.empty()) {
+      // One line per problem and reason: "- ur5: ipopt, LD_LBFGS (why)".
       out << "## Not run\n\n";
-      for (const BenchNotRun& n : report.not_run)
-        out << "- " << n.optimizer << " on " << n.problem << ": " << n.reason << "\n";
+      std::vector<std::pair<std::string, std::string>> keys;  // (problem, reason), in order
+      std::map<std::pair<std::string, std::string>, std::string> optimizers;
+      for (const BenchNotRun& n : report.not_run) {
+        const auto key = std::make_pair(n.problem, n.reason);
+        std::string& list = optimizers[key];
+        if (list.empty()) keys.push_back(key);
+        list += (list.empty() ? "" : ", ") + n.optimizer;
+      }
+      for (const auto& key : keys) out << "- " << key.first << ": " << optimizers[key] << " (" << key.second << ")\n";
       out << "\n";
     }
     out << "Total wall time " << report.wall_time_s << " s.\n";

@@ -42,6 +42,11 @@ struct ChainModelFile {
 ChainModelFile load_chain_model_file(const std::string& path, const std::vector<std::string>& joints,
                                      const std::vector<std::string>& parameter_names);
 
+//! The same from the file's text; `path` names it in errors (the fuzz target's entry).
+ChainModelFile parse_chain_model(const std::string& text, const std::string& path,
+                                 const std::vector<std::string>& joints,
+                                 const std::vector<std::string>& parameter_names);
+
 //! Writes `model` atomically (path, with `comment` as a header line when not empty).
 void write_chain_model_file(const std::string& path, const ChainModelFile& model, const std::string& comment);
 
