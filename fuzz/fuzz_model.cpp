@@ -23,8 +23,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::vector<std::string> names{
       "m1",  "mx1", "my1", "mz1", "Ixx1", "Ixy1", "Ixz1", "Iyy1", "Iyz1", "Izz1", "m2",   "mx2",  "my2",  "mz2",
       "Ixx2", "Ixy2", "Ixz2", "Iyy2", "Iyz2", "Izz2", "Im1", "Im2", "Fv1", "Fv2", "Fc+1", "Fc+2", "Fc-1", "Fc-2"};
+  static const robotune::ChainModelFile expected = [] {
+    robotune::ChainModelFile m;
+    m.joints = joints;
+    m.parameter_names = names;
+    m.kinematics.resize(2);
+    for (auto& k : m.kinematics) k.type = "revolute";
+    m.kinematics[1].xyz = Eigen::Vector3d(0.5, 0, 0);
+    return m;
+  }();
   try {
-    (void)robotune::parse_chain_model(text, "fuzz_chain_model.yaml", joints, names);
+    (void)robotune::parse_chain_model(text, "fuzz_chain_model.yaml", expected);
   } catch (const robotune::Error&) {
   }
   return 0;

@@ -9,6 +9,7 @@
 // - `robotune bench` on a folder holding robot-file problems;
 // - Ctrl-C during a robot file's tuning keeps the best gains found so far.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -88,7 +89,7 @@ TEST(ChainModelFile, IdentifyWritesAModelThatSimulateReadsBack) {
   EXPECT_NE(text.find("\"Fc-6\": "), std::string::npos);  // 14 parameters per joint, 84 in all
   const nlohmann::json sim = run_json("simulate --problem " + kUr5 + " --model " + model + " --out " + d + "/sim");
   ASSERT_FALSE(sim.is_null());
-  EXPECT_EQ(sim["controller_model"], model);
+  EXPECT_EQ(sim["controller"]["model"], model);
   // The *_nominal cases run on the file's model: their costs are identification's closed
   // loop on the identified model, which never went through the file (17 significant digits:
   // the same doubles, so the same costs).
@@ -123,8 +124,9 @@ TEST(ChainModelFile, BadModelFilesAreInputErrors) {
       {"scara", read_text(kSource + "/problems/models/scara_identified.yaml"), "this is a SCARA model file"},
       {"joints", testing::replace_once(good, "\"joint2\"", "\"joint_a\""), "written for another robot"},
       {"misspelt", testing::replace_once(good, "\"Izz3\":", "\"Izz33\":"), "did you mean"},
-      {"missing", testing::replace_once(good, "  " + m6 + "\n", ""), "m6"},
-      {"nan", testing::replace_once(good, m6, "\"m6\": .nan"), "m6"},
+      {"missing", testing::replace_once(good, "  " + m6 + "\n", ""), "parameters.m6: missing value"},
+      {"nan", testing::replace_once(good, m6, "\"m6\": .nan"), "parameters.m6 = '.nan'"},
+      {"kinematics", testing::replace_once(good, "{type: revolute", "{type: prismatic"), "written for another robot"},
       {"not_pd", testing::replace_once(good, m6, "\"m6\": -50"), "not positive definite"},
   };
   for (const Case& c : cases) {
@@ -137,6 +139,11 @@ TEST(ChainModelFile, BadModelFilesAreInputErrors) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(d + "/o_" + c.name + "/log_robust_nominal.csv"));
   }
+  // The Puma's DH joints are named as the UR5's (joint1..joint6): its kinematics tell them apart.
+  const auto puma = run_command(cli() + " simulate --problem " + kSource + "/problems/puma560_weld.yaml --model " +
+                                id["model_file"].get<std::string>() + " --out " + d + "/o_puma");
+  EXPECT_EQ(puma.status, 2) << puma.err;
+  EXPECT_NE(puma.err.find("the model file was written for another robot"), std::string::npos) << puma.err;
   // The line of the key is named.
   const std::string misspelt = d + "/misspelt.yaml";
   const auto r = run_command(cli() + " simulate --problem " + kUr5 + " --model " + misspelt + " --out " + d + "/o");
@@ -154,8 +161,8 @@ TEST(ChainIkSetpoints, OnASquareTaskTheyAreExactAndMatchTheClik) {
   const nlohmann::json clik = run_json("simulate --problem " + kUr5 + " --out " + d + "/clik");
   ASSERT_FALSE(ik.is_null());
   ASSERT_FALSE(clik.is_null());
-  EXPECT_EQ(ik["setpoints"], "ik");
-  EXPECT_EQ(clik["setpoints"], "clik");
+  EXPECT_EQ(ik["controller"]["setpoints"], "ik");
+  EXPECT_EQ(clik["controller"]["setpoints"], "clik");
   // q̇_d and q̈_d are the derivatives of q_d: the exact model's inverse dynamics tracks to
   // the integrator's accuracy (an error in either rate leaves an error of its size).
   for (const auto& e : ik["inverse_dynamics_exact"]["max_abs_joint_error"]) EXPECT_LT(e.get<double>(), 1e-9);
@@ -244,13 +251,19 @@ TEST(ChainTuneInterrupted, CtrlCKeepsTheBestGainsFoundSoFar) {
   EXPECT_NE(child.stderr_text().find("kept the best gains found so far"), std::string::npos) << child.stderr_text();
   const nlohmann::json j = nlohmann::json::parse(read_text(d + "/stdout.json"));
   EXPECT_EQ(j["status"], "interrupted");
-  EXPECT_LE(j["tuned_cost"].get<double>(), j["baseline_cost"].get<double>());
-  EXPECT_GT(j["simulations"].get<int>(), 10);
   EXPECT_EQ(j["gains"].size(), 4u);  // kp_shared, kd_shared, rho, eps
-  // history.csv holds every evaluation made; its best is the tuned cost (or the baseline).
-  const std::vector<double> best = csv_column(d + "/o/history.csv", "best_cost");
-  ASSERT_FALSE(best.empty());
-  EXPECT_DOUBLE_EQ(std::min(best.back(), j["baseline_cost"].get<double>()), j["tuned_cost"].get<double>());
+  // history.csv holds every evaluation made; its best is the tuned cost, and the kept gains
+  // are those of that evaluation (x, or 10^x for a gain searched on a log scale).
+  const std::vector<double> cost = csv_column(d + "/o/history.csv", "cost");
+  ASSERT_FALSE(cost.empty());
+  const std::size_t best = static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  ASSERT_LT(cost[best], j["baseline_cost"].get<double>());  // GN_ISRES finds better gains within seconds here
+  EXPECT_DOUBLE_EQ(cost[best], j["tuned_cost"].get<double>());
+  for (const auto& [name, value] : j["gains"].items()) {
+    const double x = csv_column(d + "/o/history.csv", "x_" + name)[best], g = value.get<double>();
+    EXPECT_TRUE(std::abs(g - x) <= 1e-12 * std::abs(g) || std::abs(g - std::pow(10.0, x)) <= 1e-9 * std::abs(g))
+        << name << " = " << g << ", x = " << x;
+  }
 }
 
 }  // namespace

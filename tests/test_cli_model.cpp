@@ -233,7 +233,7 @@ TEST(CliModelProblemRobotFile, DhTableWithDrivesAndTheModelOptionRefused) {
   EXPECT_NEAR(j["F"][1][1].get<double>(), 107.815 * 107.815 * 0.817e-3, 1e-12);
   r = run_command(cli() + " model --problem " + path + " --model " + path + " --q 0,0,0,0,0,0");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("a model file describes the SCARA"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("an identified model of it runs in `simulate --model`"), std::string::npos) << r.err;
 }
 
 TEST(CliModelProblemRobotFile, OtherCommandsExitTwoAndSaySo) {

@@ -28,8 +28,9 @@ void run_model(const ModelOptions& o) {
   if (o.payload < -0.0 && o.payload != -1.0) throw Error("--payload must be >= 0");
   if (problem.robot.file) {
     if (!o.model.empty())
-      throw Error("--model " + o.model + ": a model file describes the SCARA; the robot of " + problem.source +
-                  " is the file " + problem.robot.file->path);
+      throw Error("--model " + o.model + ": `model` evaluates a robot file's own parameters (" +
+                  problem.robot.file->path + ", the robot of " + problem.source +
+                  "); an identified model of it runs in `simulate --model` and controller.model");
     const double payload = o.payload >= 0.0 ? o.payload : problem.plant_payload;
     ChainDescription chain = problem.robot.file->chain;
     if (o.robot.rigid_body) strip_motors_and_friction(chain);

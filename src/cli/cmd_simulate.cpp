@@ -178,8 +178,7 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
   const bool ok = all_cases_ok(s);
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["simulate"];
-    j["controller_model"] = s.controller_model;
-    j["setpoints"] = s.setpoints;
+    j["controller"] = chain_summary_json(s)["controller"];  // model, setpoints: beside the cases, as in `run`
     if (ok)
       for (const ChainCaseSummary& c : s.cases) j[c.name]["log"] = r.file("log_" + c.name + ".csv");
     if (o.plot && ok) j["figures"] = r.figures;

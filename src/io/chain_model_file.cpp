@@ -28,10 +28,36 @@ std::string quoted(const std::string& text) {
   return s + "\"";
 }
 
+const char* type_name(JointType t) {
+  return t == JointType::kPrismatic ? "prismatic" : t == JointType::kContinuous ? "continuous" : "revolute";
+}
+
+std::string list(const Eigen::VectorXd& v) {
+  std::ostringstream s;
+  s << std::setprecision(std::numeric_limits<double>::max_digits10) << "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v(i);
+  return s.str() + "]";
+}
+
 }  // namespace
 
-ChainModelFile load_chain_model_file(const std::string& path, const std::vector<std::string>& joints,
-                                     const std::vector<std::string>& parameter_names) {
+ChainModelFile chain_model_of(const ChainDescription& chain, const std::vector<std::string>& parameter_names) {
+  ChainModelFile m;
+  m.parameter_names = parameter_names;
+  for (const JointDescription& j : chain.joints) {
+    m.joints.push_back(j.name);
+    ChainModelFile::Joint k;
+    k.type = type_name(j.type);
+    k.axis = j.axis.normalized();
+    k.xyz = j.origin_xyz;
+    const Eigen::Quaterniond u = j.origin_rotation.normalized();
+    k.quaternion << u.w(), u.x(), u.y(), u.z();
+    m.kinematics.push_back(k);
+  }
+  return m;
+}
+
+ChainModelFile load_chain_model_file(const std::string& path, const ChainModelFile& expected) {
   std::string text;
   try {
     text = read_input_file(path, "model file");
@@ -39,12 +65,12 @@ ChainModelFile load_chain_model_file(const std::string& path, const std::vector<
     throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
                 "model file written by 'robotune identify' on this robot)");
   }
-  return parse_chain_model(text, path, joints, parameter_names);
+  return parse_chain_model(text, path, expected);
 }
 
-ChainModelFile parse_chain_model(const std::string& text, const std::string& path,
-                                 const std::vector<std::string>& joints,
-                                 const std::vector<std::string>& parameter_names) {
+ChainModelFile parse_chain_model(const std::string& text, const std::string& path, const ChainModelFile& expected) {
+  const std::vector<std::string>& joints = expected.joints;
+  const std::vector<std::string>& parameter_names = expected.parameter_names;
   return with_yaml_errors(path, [&] {
     const YamlReader root = YamlReader::parse(text, path);
     const std::string robot = root.string_or("robot", "");
@@ -52,7 +78,7 @@ ChainModelFile parse_chain_model(const std::string& text, const std::string& pat
       root.fail("robot", "this is a SCARA model file; the problem's robot is a chain file (give a model file that "
                          "'robotune identify' wrote for it)");
     if (robot != "serial_chain") root.fail("robot", "expected 'serial_chain' (a model file of a robot given as a file)");
-    root.check_keys({"robot", "robot_file", "joints", "parameters", "base_parameters", "source"});
+    root.check_keys({"robot", "robot_file", "joints", "kinematics", "parameters", "base_parameters", "source"});
     ChainModelFile m;
     m.path = path;
     m.robot_file = root.string_or("robot_file", "");
@@ -64,6 +90,33 @@ ChainModelFile parse_chain_model(const std::string& text, const std::string& pat
     if (m.joints != joints)
       root.fail("joints", "the model file's joints [" + joined(m.joints) + "] are not the problem's robot's [" +
                               joined(joints) + "]: it was written for another robot");
+    // The kinematics, joint by joint: the parameters are a model of these only.
+    const std::vector<YamlReader> kin = root.sequence("kinematics");
+    if (kin.size() != joints.size())
+      root.fail("kinematics", std::to_string(kin.size()) + " joints given; the problem's robot has " +
+                                  std::to_string(joints.size()));
+    for (std::size_t j = 0; j < kin.size(); ++j) {
+      const YamlReader& k = kin[j];
+      k.check_keys({"type", "axis", "xyz", "quaternion"});
+      const ChainModelFile::Joint& want = expected.kinematics.at(j);
+      ChainModelFile::Joint got;
+      got.type = k.choice_or("type", "", {"revolute", "continuous", "prismatic"});
+      const std::vector<double> axis = k.numbers("axis", 3), xyz = k.numbers("xyz", 3), quat = k.numbers("quaternion", 4);
+      got.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+      got.xyz = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+      got.quaternion = Eigen::Vector4d(quat[0], quat[1], quat[2], quat[3]);
+      const std::string other = ": the problem's robot has " ;
+      const std::string tail = ": the model file was written for another robot (robot_file " + m.robot_file + ")";
+      if (got.type != want.type) k.fail("type", got.type + other + want.type + tail);
+      if (!((got.axis - want.axis).norm() <= 1e-9)) k.fail("axis", list(got.axis) + other + list(want.axis) + tail);
+      if (j > 0) {  // joint 1's origin carries the mount
+        if (!((got.xyz - want.xyz).norm() <= 1e-9)) k.fail("xyz", list(got.xyz) + other + list(want.xyz) + tail);
+        const double n = got.quaternion.norm();
+        if (!(std::abs(std::abs(got.quaternion.dot(want.quaternion)) / n - 1.0) <= 1e-12))
+          k.fail("quaternion", list(got.quaternion) + other + list(want.quaternion) + tail);
+      }
+      m.kinematics.push_back(got);
+    }
     const YamlReader p = root.child("parameters");
     p.check_keys(parameter_names);
     m.parameter_names = parameter_names;
@@ -91,7 +144,11 @@ void write_chain_model_file(const std::string& path, const ChainModelFile& m, co
         << "joints: [";
     for (std::size_t j = 0; j < m.joints.size(); ++j) out << (j ? ", " : "") << quoted(m.joints[j]);
     out << "]\n"
-        << "parameters:\n";
+        << "kinematics:  # per joint: type, axis, origin xyz and rotation (w, x, y, z) in the previous frame\n";
+    for (const ChainModelFile::Joint& k : m.kinematics)
+      out << "  - {type: " << k.type << ", axis: " << list(k.axis) << ", xyz: " << list(k.xyz)
+          << ", quaternion: " << list(k.quaternion) << "}\n";
+    out << "parameters:\n";
     for (std::size_t i = 0; i < m.parameter_names.size(); ++i)
       out << "  " << quoted(m.parameter_names[i]) << ": " << m.parameters(static_cast<Eigen::Index>(i)) << "\n";
     if (!m.base_parameters.empty()) {

@@ -28,6 +28,9 @@ ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>
 ScaraModel<double> parse_model(const std::string& text, const std::string& path,
                                const JointLimits<4>& limits) {
   const YamlReader root = YamlReader::parse(text, path);
+  if (root.string_or("robot", "scara") == "serial_chain")
+    root.fail("robot", "this is the model file of a robot given as a file; the problem's robot is the SCARA of "
+                       "its parameters (give a model file that 'robotune identify' wrote for it)");
   root.check_keys({"robot", "kinematics", "g0", "base_parameters", "standard_deviations",
                    "source"});
   root.choice_or("robot", "scara", {"scara"});

@@ -108,17 +108,16 @@ class ChainJob {
   // ----------------------------------------------------------------- controller model
   bool model_from_file() const { return p_.controller.model != "nominal" && p_.controller.model != "exact"; }
 
-  std::vector<std::string> joint_names() const {
-    std::vector<std::string> out;
-    for (const JointDescription& j : p_.robot.file->chain.joints) out.push_back(j.name);
-    return out;
+  // What a model file of this chain holds (joints, kinematics, parameter names).
+  ChainModelFile expected_model_file() const {
+    return chain_model_of(p_.robot.file->chain, kinematics_.parameter_names());
   }
 
   // controller.model = a model file (io/chain_model_file.hpp): the nominal model becomes the
   // file's, on the problem's kinematics, drives and mount; its inertia matrix must be
   // positive definite for the controller, checked at seeded configurations in the limits.
   void load_controller_model() {
-    const ChainModelFile m = load_chain_model_file(p_.controller.model, joint_names(), kinematics_.parameter_names());
+    const ChainModelFile m = load_chain_model_file(p_.controller.model, expected_model_file());
     nominal_ = kinematics_.with_parameters(typename Chain::Parameters(m.parameters));
     const auto& lim = kinematics_.joint_limits();
     std::mt19937_64 rng(1);
@@ -500,10 +499,8 @@ class ChainJob {
                     w.end_row();
                   }
                 });
-      ChainModelFile m;
+      ChainModelFile m = expected_model_file();
       m.robot_file = s_.robot;
-      m.joints = joint_names();
-      m.parameter_names = identified_.parameter_names();
       m.parameters = identified_.parameters();
       for (int k = 0; k < id.base.rank; ++k)
         m.base_parameters.push_back({id.base.names[static_cast<std::size_t>(k)], id.estimate(k), id.std_dev(k)});

@@ -94,9 +94,13 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
         run.simulations = static_cast<int>(sum.tune_history.size());
       } catch (const Interrupted&) {
         return false;  // a stopped chain run has no summary: it is not a row
-      } catch (const NumericalFailure& e) {
-        run.status = std::string("failure: ") + e.what();
-        run.final_cost = run.baseline_cost = std::numeric_limits<double>::infinity();
+      } catch (const std::exception& e) {
+        // The problem itself fails (a baseline that does not run, a joint count this build
+        // lacks, a model file that does not load): the same for every optimizer and start,
+        // so it is reported once and the benchmark goes on with the other problems.
+        report.not_run.push_back({problem_name(path), "every optimizer", std::string("the problem fails: ") + e.what()});
+        if (settings.progress) settings.progress(problem_name(path) + ": not run: " + e.what());
+        return true;
       }
       report.runs.push_back(run);
       if (settings.progress) {
@@ -173,16 +177,27 @@ BenchReport run_bench(const BenchSettings& settings) {
     }
     if (tuning_stop_requested()) break;
   }
-  std::map<std::string, double> best;
+  std::map<std::string, double> best;  // over the runs with a finite cost
   for (const BenchRun& r : report.runs) {
+    if (!std::isfinite(r.final_cost)) continue;
     auto it = best.find(r.problem);
     if (it == best.end() || r.final_cost < it->second) best[r.problem] = r.final_cost;
   }
-  // A run cut short by the stop request is not a success, whatever its cost so far.
-  for (BenchRun& r : report.runs)
-    r.success = r.status != "interrupted" && r.final_cost <= 1.01 * best[r.problem];
+  // A run cut short by the stop request is not a success, whatever its cost so far; nor is a
+  // run without a finite cost.
+  for (BenchRun& r : report.runs) {
+    const auto it = best.find(r.problem);
+    r.success = r.status != "interrupted" && std::isfinite(r.final_cost) && it != best.end() &&
+                r.final_cost <= 1.01 * it->second;
+  }
   report.interrupted = tuning_stop_requested();
   if (report.interrupted) report.interrupted_by = stop_signal_name();
+  if (report.runs.empty() && !report.interrupted) {
+    std::string why;
+    for (const BenchNotRun& n : report.not_run) why += "\n  " + n.problem + ": " + n.optimizer + ": " + n.reason;
+    throw Error("bench: no optimizer ran on any of the " + std::to_string(settings.problems.size()) +
+                " problems:" + why);
+  }
   for (const auto& kv : best) report.best_known.push_back(kv);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -2,6 +2,9 @@
 robot: serial_chain
 robot_file: "robots/two_link.urdf"
 joints: ["joint1", "joint2"]
+kinematics:
+  - {type: revolute, axis: [0, 0, 1], xyz: [0, 0, 0], quaternion: [1, 0, 0, 0]}
+  - {type: revolute, axis: [0, 0, 1], xyz: [0.5, 0, 0], quaternion: [1, 0, 0, 0]}
 parameters:
   "m1": 2.5
   "mx1": 0.25

@@ -294,6 +294,8 @@ class DampedInverse {
     ldlt_.compute(A);
   }
   Vector<double, N> solve(const Vector<double, M>& b) const { return J_.transpose() * ldlt_.solve(b); }
+  //! (J Jᵀ + λ² I)⁻¹ b, the factor solve applies Jᵀ to.
+  Vector<double, M> solve_square(const Vector<double, M>& b) const { return ldlt_.solve(b); }
   Vector<double, N> project_null(const Vector<double, N>& z) const {
     return z - J_.transpose() * ldlt_.solve(Vector<double, M>(J_ * z));
   }
@@ -648,19 +650,19 @@ JointSetpoint<Model::kDof> ik_setpoint_at(const Model& m, const PosePath& path, 
   const DampedInverse<M, N> inv(rates.J, s.singularity_threshold, s.damping);
   JointSetpoint<N> out;
   out.q = sol.q;
-  out.qd = inv.solve(rates.v_d);
+  const Vector<double, M> y = inv.solve_square(rates.v_d);  // q̇ = Jᵀ y
+  out.qd = rates.J.transpose() * y;
   const TaskTerms<M, N> accel = task_terms<M>(m, xd, sol.q, out.qd, true);
   out.qdd = inv.solve(Vector<double, M>(accel.a_d - accel.Jdqd));
   if (m.dof() > M) {
     // d/dt (J†v) = J†(a − J̇q̇) + (I − J†J) J̇ᵀ (J Jᵀ)⁻¹ v: the null-space part of the rate
-    // of the minimum-norm velocity, with J̇ = dJ/dq · q̇ by a central difference along q̇.
+    // of the minimum-norm velocity, with J̇ = dJ/dq · q̇ by a central difference along q̇ and
+    // (J Jᵀ)⁻¹ v the y of q̇ = Jᵀ y (damped as J† is, below the singularity threshold).
     const double eps = 1e-6 / std::max(1.0, out.qd.norm());
     const Matrix<double, M, N> J_dot =
         (task_terms<M>(m, xd, Vector<double, N>(sol.q + eps * out.qd), zero, false).J -
          task_terms<M>(m, xd, Vector<double, N>(sol.q - eps * out.qd), zero, false).J) /
         (2.0 * eps);
-    const Matrix<double, M, M> A = rates.J * rates.J.transpose();
-    const Vector<double, M> y = A.ldlt().solve(rates.v_d);
     out.qdd += inv.project_null(Vector<double, N>(J_dot.transpose() * y));
   }
   return out;
