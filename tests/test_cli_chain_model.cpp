@@ -206,13 +206,19 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithTheirDerivativeFreeOptim
   for (const char* name : {"scara_seed.yaml", "tune_robust_noisy.yaml", "ur5_pick_place.yaml"})
     std::filesystem::copy_file(kSource + "/problems/" + name, d + "/p/" + name);
   std::filesystem::copy(kSource + "/robots", d + "/robots", std::filesystem::copy_options::recursive);
+  // A robot file's problem whose tuning baseline fails (every state counts as diverged):
+  // listed once as not run, and the others go on.
+  write_text(d + "/p/z_fails.yaml", "extends: ur5_pick_place.yaml\nsimulation: {divergence_threshold: 1.0e-6}\n");
   const nlohmann::json j = run_json("bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 "
                                     "--max-evals 5 --no-figure --out " + d + "/o");
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["runs"].get<int>(), 2 * 2 * 2 + 1 * 2);  // LD_LBFGS needs a gradient: not run on the UR5
-  ASSERT_EQ(j["not_run"].size(), 1u);
+  ASSERT_EQ(j["not_run"].size(), 2u);
   EXPECT_EQ(j["not_run"][0]["problem"], "ur5_pick_place");
   EXPECT_EQ(j["not_run"][0]["optimizer"], "LD_LBFGS");
+  EXPECT_EQ(j["not_run"][1]["problem"], "z_fails");
+  EXPECT_EQ(j["not_run"][1]["optimizer"], "every optimizer");
+  EXPECT_FALSE(j["best_known"].contains("z_fails"));
   EXPECT_NE(read_text(d + "/o/bench.md").find("## Not run"), std::string::npos);
   // Start 0 is `robotune tune` with the same budget: the same best cost.
   const nlohmann::json t = run_json("tune --problem " + d + "/p/ur5_pick_place.yaml --max-evals 5 --out " + d + "/t");

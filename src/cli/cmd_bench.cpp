@@ -1,6 +1,5 @@
 // robotune bench: the gain-tuning benchmark over a suite of problems.
 
-#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -12,9 +11,7 @@
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "robotune/io/output_folder.hpp"
-#include "robotune/problem/load_problem.hpp"
 #include "robotune/tuning/benchmark.hpp"
-#include "robotune/tuning/box_minimizer.hpp"
 
 namespace robotune::cli {
 namespace {
@@ -44,15 +41,7 @@ int run_bench_command(const BenchOptions& o) {
   settings.max_evaluations = o.max_evals == -1 ? 0 : o.max_evals;
   if (o.starts < 1) throw Error("--starts must be >= 1");
   if (o.max_evals != -1 && o.max_evals < 1) throw Error("--max-evals must be >= 1");
-  // Runs planned: a robot file's problem runs the derivative-free optimizers only.
-  const std::vector<std::string> derivative_free = derivative_free_algorithms();
-  std::size_t total = 0;
-  for (const std::string& path : settings.problems) {
-    const bool chain = load_problem(path).robot.file.has_value();
-    for (const std::string& name : settings.optimizers)
-      if (!chain || std::find(derivative_free.begin(), derivative_free.end(), name) != derivative_free.end())
-        total += static_cast<std::size_t>(settings.starts);
-  }
+  const std::size_t total = bench_planned_runs(settings);
   std::size_t done = 0;
   const bool progress = stderr_is_terminal();
   settings.progress = [&](const std::string& line) {

@@ -55,12 +55,10 @@ unsigned start_seed(const Problem& problem, int s) { return 1000u * problem.tuni
 // start. Returns false when a stop request cut it short.
 bool run_chain_problem(const Problem& problem, const std::string& path, const BenchSettings& settings,
                        BenchReport& report) {
-  const std::vector<std::string> derivative_free = derivative_free_algorithms();
   for (const std::string& name : settings.optimizers) {
-    if (std::find(derivative_free.begin(), derivative_free.end(), name) == derivative_free.end()) {
+    if (!bench_runs_optimizer(problem, name)) {
       report.not_run.push_back({problem_name(path), name,
                                 "a robot file's tuning is derivative-free so far (no exact gradient of its cost)"});
-      report.planned_runs -= static_cast<std::size_t>(settings.starts);
       continue;
     }
     for (int s = 0; s < settings.starts; ++s) {
@@ -117,14 +115,29 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
 
 }  // namespace
 
+bool bench_runs_optimizer(const Problem& problem, const std::string& optimizer) {
+  if (!problem.robot.file) return true;
+  const std::vector<std::string> derivative_free = derivative_free_algorithms();
+  return std::find(derivative_free.begin(), derivative_free.end(), optimizer) != derivative_free.end();
+}
+
+std::size_t bench_planned_runs(const BenchSettings& settings) {
+  std::size_t total = 0;
+  for (const std::string& path : settings.problems) {
+    const Problem problem = load_problem(path);
+    for (const std::string& name : settings.optimizers)
+      if (bench_runs_optimizer(problem, name)) total += static_cast<std::size_t>(settings.starts);
+  }
+  return total;
+}
+
 BenchReport run_bench(const BenchSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   if (settings.starts < 1) throw Error("bench: --starts must be >= 1");
   std::vector<std::unique_ptr<Optimizer>> optimizers;
   for (const std::string& name : settings.optimizers) optimizers.push_back(make_optimizer(name));
   BenchReport report;
-  report.planned_runs = settings.problems.size() * settings.optimizers.size() *
-                        static_cast<std::size_t>(settings.starts);
+  report.planned_runs = bench_planned_runs(settings);
   for (const std::string& path : settings.problems) {
     const Problem problem = load_problem(path);
     if (tuning_stop_requested()) break;

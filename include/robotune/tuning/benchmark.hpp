@@ -54,6 +54,13 @@ struct BenchReport {
 //! cost evaluations (each runs every scenario), as the SCARA's does.
 std::vector<std::string> bench_suite(const std::string& dir);
 
+//! Whether `optimizer` runs on `problem` in the benchmark: every optimizer on the SCARA's
+//! problems, the derivative-free ones on a robot file's.
+bool bench_runs_optimizer(const Problem& problem, const std::string& optimizer);
+
+//! The runs the benchmark plans: per problem, the optimizers that run on it × starts.
+std::size_t bench_planned_runs(const BenchSettings& settings);
+
 BenchReport run_bench(const BenchSettings& settings);
 
 //! Writes bench.csv (problem, optimizer, start, final_cost, simulations,
