@@ -10,6 +10,7 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cpp
   ${PROJECT_SOURCE_DIR}/src/io/input_file.cpp
   ${PROJECT_SOURCE_DIR}/src/io/model_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/chain_model_file.cpp
   ${PROJECT_SOURCE_DIR}/src/tuning/gain_space.cpp
   ${PROJECT_SOURCE_DIR}/src/tuning/chain_gain_space.cpp
   ${PROJECT_SOURCE_DIR}/src/tuning/gains_file.cpp
