@@ -46,7 +46,7 @@ file(GLOB_RECURSE ROBOTUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/cli/")
 # Optional backends live in leaf files, compiled only when their option is on.
 if(NOT ROBOTUNE_WITH_IPOPT)
-  list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/ipopt_optimizer.cpp$")
+  list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/ipopt_(optimizer|box_minimizer).cpp$")
 endif()
 if(NOT ROBOTUNE_WITH_NLOPT)
   list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/nlopt_optimizer.cpp$")

@@ -198,7 +198,7 @@ TEST(ChainIkSetpoints, RedundantArmAndTheTuningsOwnSource) {
   EXPECT_NEAR(t["baseline_cost"].get<double>(), c["baseline_cost"].get<double>(), 0.01 * c["baseline_cost"].get<double>());
 }
 
-TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithTheirDerivativeFreeOptimizers) {
+TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
   const std::string d = fresh("bench");
   std::filesystem::create_directories(d + "/p");
   // A suite of one SCARA problem (and the seed it extends, which has a tuning section too) and
@@ -212,12 +212,10 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithTheirDerivativeFreeOptim
   const nlohmann::json j = run_json("bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 "
                                     "--max-evals 5 --no-figure --out " + d + "/o");
   ASSERT_FALSE(j.is_null());
-  EXPECT_EQ(j["runs"].get<int>(), 2 * 2 * 2 + 1 * 2);  // LD_LBFGS needs a gradient: not run on the UR5
-  ASSERT_EQ(j["not_run"].size(), 2u);
-  EXPECT_EQ(j["not_run"][0]["problem"], "ur5_pick_place");
-  EXPECT_EQ(j["not_run"][0]["optimizer"], "LD_LBFGS");
-  EXPECT_EQ(j["not_run"][1]["problem"], "z_fails");
-  EXPECT_EQ(j["not_run"][1]["optimizer"], "every optimizer");
+  EXPECT_EQ(j["runs"].get<int>(), 3 * 2 * 2);  // LD_LBFGS on the UR5 too, on its exact gradient
+  ASSERT_EQ(j["not_run"].size(), 1u);
+  EXPECT_EQ(j["not_run"][0]["problem"], "z_fails");
+  EXPECT_EQ(j["not_run"][0]["optimizer"], "every optimizer");
   EXPECT_FALSE(j["best_known"].contains("z_fails"));
   EXPECT_NE(read_text(d + "/o/bench.md").find("## Not run"), std::string::npos);
   // Start 0 is `robotune tune` with the same budget: the same best cost.
@@ -225,22 +223,51 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithTheirDerivativeFreeOptim
   ASSERT_FALSE(t.is_null());
   const std::vector<double> cost = csv_column(d + "/o/bench.csv", "final_cost"),
                             start = csv_column(d + "/o/bench.csv", "start"),
-                            sims = csv_column(d + "/o/bench.csv", "simulations");
+                            sims = csv_column(d + "/o/bench.csv", "simulations"),
+                            gradients = csv_column(d + "/o/bench.csv", "gradient_evaluations");
   std::ifstream csv(d + "/o/bench.csv");
-  std::vector<std::string> problems;
+  std::vector<std::string> problems, optimizers;
   std::string line;
   std::getline(csv, line);
-  while (std::getline(csv, line)) problems.push_back(line.substr(0, line.find(',')));
-  ASSERT_EQ(problems.size(), 10u);
+  while (std::getline(csv, line)) {
+    const std::size_t a = line.find(','), b = line.find(',', a + 1);
+    problems.push_back(line.substr(0, a));
+    optimizers.push_back(line.substr(a + 1, b - a - 1));
+  }
+  ASSERT_EQ(problems.size(), 12u);
   int ur5 = 0;
   for (std::size_t k = 0; k < problems.size(); ++k) {
     if (problems[k] != "ur5_pick_place") continue;
     ++ur5;
     EXPECT_LE(sims[k], 5 + 1) << k;  // NLopt may overshoot its budget by one evaluation
+    if (optimizers[k] == "LD_LBFGS") {
+      EXPECT_GT(gradients[k], 0) << k;  // the exact gradient of the chain's cost
+      continue;
+    }
+    EXPECT_EQ(gradients[k], 0) << k;
     if (start[k] == 0) EXPECT_DOUBLE_EQ(cost[k], t["tuned_cost"].get<double>());
     else EXPECT_NE(cost[k], t["tuned_cost"].get<double>());  // a random start in the box
   }
-  EXPECT_EQ(ur5, 2);
+  EXPECT_EQ(ur5, 4);
+}
+
+TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {
+  const std::string d = fresh("gradient");
+  for (const char* optimizer : {"ipopt", "LD_SLSQP"}) {
+    const nlohmann::json j = run_json(std::string("tune --problem ") + kUr5 + " --optimizer " + optimizer +
+                                      " --max-evals 12 --out " + d + "/" + optimizer);
+    ASSERT_FALSE(j.is_null()) << optimizer;
+    EXPECT_EQ(j["optimizer"], optimizer);
+    EXPECT_GT(j["gradient_evaluations"].get<int>(), 0) << optimizer;
+    EXPECT_LE(j["simulations"].get<int>(), 12 + 1 + 1) << optimizer;  // the budget and the baseline
+    // Gradient steps from the problem's gains: the cost falls well below the baseline's.
+    EXPECT_LT(j["tuned_cost"].get<double>(), 0.8 * j["baseline_cost"].get<double>()) << optimizer;
+    EXPECT_NE(j["status"], "failure") << optimizer;
+  }
+  // A derivative-free method evaluates no gradient.
+  const nlohmann::json f = run_json(std::string("tune --problem ") + kUr5 + " --max-evals 4 --out " + d + "/free");
+  ASSERT_FALSE(f.is_null());
+  EXPECT_EQ(f["gradient_evaluations"].get<int>(), 0);
 }
 
 TEST(ChainTuneInterrupted, CtrlCKeepsTheBestGainsFoundSoFar) {

@@ -107,11 +107,11 @@ TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
                              "/problems --optimizers LN_BOBYQA,LD_LBFGS --starts 2 --max-evals 6 --json --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  // The suite's 8 SCARA problems with a tuning section × 2 optimizers × 2 starts, and its 5
-  // robot-file problems (scara_seed_chain inherits the seed's tuning section) × LN_BOBYQA × 2
-  // starts (LD_LBFGS needs a gradient: listed as not run).
-  EXPECT_EQ(j["runs"].get<int>(), 8 * 2 * 2 + 5 * 2);
-  EXPECT_EQ(j["not_run"].size(), 5u);
+  // The suite's 8 SCARA problems with a tuning section and its 5 robot-file problems
+  // (scara_seed_chain inherits the seed's tuning section), × 2 optimizers × 2 starts: LD_LBFGS
+  // runs on the robot files too, on their exact gradient.
+  EXPECT_EQ(j["runs"].get<int>(), (8 + 5) * 2 * 2);
+  EXPECT_EQ(j["not_run"].size(), 0u);
   std::ifstream csv(out + "/bench.csv");
   std::string header;
   std::getline(csv, header);
@@ -119,7 +119,7 @@ TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
                          "wall_time_s,success", 0), 0u) << header;
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
-  EXPECT_EQ(rows, 42);
+  EXPECT_EQ(rows, 52);
   for (const char* f : {"/bench.md", "/bench_convergence.png", "/bench_convergence.svg"}) {
     std::ifstream in(out + f, std::ios::binary);
     ASSERT_TRUE(in.good()) << f;

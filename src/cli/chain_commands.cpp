@@ -53,7 +53,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
     j["tune"] = {{"controller", s.tune_controller}, {"optimizer", s.tune_optimizer},
                  {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
                  {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
-                 {"scenarios", s.tune_scenarios},
+                 {"scenarios", s.tune_scenarios},   {"gradient_evaluations", s.tune_gradient_evaluations},
                  {"wall_time_s", s.tune_wall_time_s}};
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
   }

@@ -93,7 +93,7 @@ void register_bench(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "bench",
       "The gain-tuning benchmark: every problem file with a tuning section in --problems,\n"
-      "every optimizer (the derivative-free ones on a robot file's problem), several starts\n"
+      "every optimizer, several starts\n"
       "(start 0 from the baseline gains, others random in the bounds). Writes bench.csv (problem, optimizer, start, final_cost, simulations,\n"
       "gradient_evaluations, wall_time_s, success, ...), bench.md and the convergence figure\n"
       "bench_convergence.png/.svg; success = within 1 % of the best cost known.");

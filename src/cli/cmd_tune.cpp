@@ -61,7 +61,6 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
     j["robot"] = chain_summary_json(s)["robot"];
     j["improvement"] = s.tune_baseline_cost > 0 ? s.tune_tuned_cost / s.tune_baseline_cost : 1.0;
     j["failed_evaluations"] = s.tune_failed;
-    j["gradient_evaluations"] = 0;
     j["free"] = s.tune_gain_names;
     j["history_file"] = history;
     if (o.plot) j["figures"] = r.figures;

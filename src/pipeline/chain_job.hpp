@@ -13,6 +13,8 @@
 #include <sstream>
 #include <variant>
 
+#include <ceres/jet.h>
+
 #include "robotune/clik/chain_clik.hpp"
 #include "robotune/clik/numerical_ik.hpp"
 #include "robotune/control/controllers.hpp"
@@ -402,11 +404,18 @@ class ChainJob {
   SimulationResult<double, N> simulate(const Chain& plant, const Chain& model, ControllerType type,
                                        const ControllerGains<double, N>& gains, const SimulationSettings<N>& settings,
                                        const SetpointTable<N>* table = nullptr) const {
-    const SetpointTable<N>& t = table ? *table : *table_;
-    const auto controller = make_controller<Chain, double>(type, model, gains);
-    const V qd0 = t.nodes.front().qd;
-    return std::visit([&](const auto& c) { return simulate_rk4<Chain>(plant, c, t, settings, V(t.nodes.front().q), qd0); },
-                      controller);
+    return simulate_with<double>(plant, model, type, gains, settings, table ? *table : *table_);
+  }
+
+  // The same in Scalar (a ceres::Jet: the run's derivatives in the gains).
+  template <typename Scalar>
+  SimulationResult<Scalar, N> simulate_with(const Chain& plant, const Chain& model, ControllerType type,
+                                            const ControllerGains<Scalar, N>& gains,
+                                            const SimulationSettings<N>& settings, const SetpointTable<N>& t) const {
+    using VS = Vector<Scalar, N>;
+    const auto controller = make_controller<Chain, Scalar>(type, model, gains);
+    const VS q0 = t.nodes.front().q.template cast<Scalar>(), qd0 = t.nodes.front().qd.template cast<Scalar>();
+    return std::visit([&](const auto& c) { return simulate_rk4<Chain>(plant, c, t, settings, q0, qd0); }, controller);
   }
 
   ChainCaseSummary summarize(const std::string& name, const SimulationResult<double, N>& r) const {
@@ -520,6 +529,7 @@ class ChainJob {
   }
 
   // ----------------------------------------------------------------- tuning
+ public:
   struct Scenario {
     Chain plant;
     SimulationSettings<N> settings;
@@ -531,53 +541,47 @@ class ChainJob {
     std::string note;
   };
 
-  Evaluation evaluate(const std::vector<Scenario>& scenarios, const Chain& model, ControllerType type,
-                      const ControllerGains<double, N>& gains, double failure_cost, const SetpointTable<N>& table) const {
-    Evaluation e;
-    const bool worst = p_.tuning.aggregate == "worst";
-    double agg = worst ? -std::numeric_limits<double>::infinity() : 0.0;
-    const auto& effort = kinematics_.joint_limits().effort;
-    for (const Scenario& sc : scenarios) {
-      const SimulationResult<double, N> r = simulate(sc.plant, model, type, gains, sc.settings, &table);
-      if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
-      double j = r.metrics.cost;
-      for (int i = 0; i < kinematics_.dof(); ++i)
-        if (std::isfinite(effort[i])) {
-          const double over = std::max(0.0, r.metrics.peak_command(i) / effort[i] - 1.0);
-          j += p_.tuning.penalty_weight * over * over;
-        }
-      if (!r.ok() || !std::isfinite(j)) {
-        ++e.failed;
-        if (e.note.empty()) e.note = r.message;
-        j = failure_cost + (std::isfinite(r.metrics.cost) ? r.metrics.cost : 0.0);
-      }
-      agg = worst ? std::max(agg, j) : agg + j / static_cast<double>(scenarios.size());
-    }
-    e.cost = agg;
-    return e;
+  // What every evaluation of the tuning cost shares: the gain space, the controller on its
+  // model, the scenarios' plants and settings, the setpoints and the baseline's cost.
+  struct TuningSetup {
+    ChainGainSpace space;
+    ControllerType type;
+    const Chain* model;
+    std::vector<Scenario> scenarios;
+    std::shared_ptr<SetpointTable<N>> table;
+    double baseline_cost = 0.0, failure_cost = 0.0, scale = 1.0;
+  };
+  // The derivative directions of a gradient: four (the default free gains: K_P and K_D shared,
+  // ρ, ε), or one per gain slot, so that any free-gain list fits. The cost of a Jet run grows
+  // with its directions: on the Panda, 2.2 s with 17 and 0.15 s with 4 (measured).
+  using SmallGradientJet = ceres::Jet<double, 4>;
+  using GradientJet = ceres::Jet<double, gain_slot_count(N)>;
+
+  // Plan, CLIK and setpoints: what the tuning stage needs before it runs (run() does the same).
+  void prepare_tuning() {
+    plan();
+    clik();
+    setpoints();
   }
 
-  void tune() {
+  TuningSetup tuning_setup() const {
     const TuningSection& t = p_.tuning;
     const TuningEvaluation& ev = t.evaluation;
-    check_derivative_free_algorithm(t.optimizer, p_.source + ": ");
-    const ControllerType type = parse_controller_type(t.controller);
     ChainGains base;
     base.kp = c_.controller_kp;
     base.kd = c_.controller_kd;
     base.rho = p_.controller.rho;
     base.eps = p_.controller.eps;
     base.p_scale = p_.controller.p_scale;
-    const ChainGainSpace space(t.free, kinematics_.dof(), base, t.controller);
-    const Chain& model = p_.controller.model == "exact" ? plant_ : nominal_;
-    std::vector<Scenario> scenarios;
+    TuningSetup out{ChainGainSpace(t.free, kinematics_.dof(), base, t.controller), parse_controller_type(t.controller),
+                    p_.controller.model == "exact" ? &plant_ : &nominal_, {}, table_};
     const SimulationSettings<N> settings = simulation_settings(
         ev.sample_period.value_or(p_.controller.sample_period), c_.tuning_noise_q.value_or(c_.noise_q),
         c_.tuning_noise_qd.value_or(c_.noise_qd), c_.tuning_weights.value_or(c_.weights),
         ev.effort_weight.value_or(p_.cost.effort_weight), ev.chattering_weight.value_or(p_.cost.chattering_weight),
         p_.simulation.seed);
     if (t.scenarios.empty()) {
-      scenarios.push_back({plant_, settings});
+      out.scenarios.push_back({plant_, settings});
     } else {
       for (const robotune::Scenario& sc : t.scenarios) {
         // The payload body keeps its centre of mass unless the scenario moves it; its
@@ -588,27 +592,92 @@ class ChainJob {
                                      Eigen::Matrix3d(ratio * c_.plant_payload_inertia)),
                    settings};
         s.settings.seed = sc.noise_seed;
-        scenarios.push_back(s);
+        out.scenarios.push_back(s);
       }
     }
     // tuning.evaluation.setpoints, when it differs from the controller section's
-    std::shared_ptr<SetpointTable<N>> table = table_;
     if (ev.setpoints && *ev.setpoints != p_.controller.setpoints)
-      table = make_table(*ev.setpoints, "tuning.evaluation.setpoints");
-    const auto start = Clock::now();
-    const Evaluation baseline = evaluate(scenarios, model, type, space.baseline().fixed<N>(), 0.0, *table);
+      out.table = make_table(*ev.setpoints, "tuning.evaluation.setpoints");
+    Evaluation baseline;
+    evaluate_cost<double>(out, out.space.baseline().template fixed<N>(), 0.0, baseline);
     if (baseline.failed > 0)
       throw NumericalFailure(p_.source + ": the tuning baseline (the controller section's gains) fails: " + baseline.note);
-    const double failure_cost = 100.0 * baseline.cost;
-    const double scale = baseline.cost > 0.0 ? 1.0 / baseline.cost : 1.0;
+    out.baseline_cost = baseline.cost;
+    out.failure_cost = 100.0 * baseline.cost;
+    out.scale = baseline.cost > 0.0 ? 1.0 / baseline.cost : 1.0;
+    return out;
+  }
 
-    int evaluations = 0, failed = 0;
+  // The tuning cost at optimizer coordinates x, and its exact gradient into *gradient when it
+  // is not null: the same closed loops in ceres::Jet, x_j carrying derivative direction j.
+  double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
+    if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
+    if (t.space.size() <= 4) return jet_cost<SmallGradientJet>(t, x, *gradient, e);
+    return jet_cost<GradientJet>(t, x, *gradient, e);
+  }
+
+ private:
+  template <typename Jet>
+  double jet_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd& gradient, Evaluation& e) const {
+    const int dim = t.space.size();
+    std::vector<Jet> xj;
+    for (int j = 0; j < dim; ++j) xj.emplace_back(x(j), j);
+    const Jet c = evaluate_cost<Jet>(t, t.space.template to_gains<Jet, N>(xj.data()), t.failure_cost, e);
+    gradient = c.v.head(dim);
+    return c.a;
+  }
+
+  // J over the scenarios (the mean or the worst), each with the peak-command penalty; a run
+  // that fails costs failure_cost plus what it ran (no gradient).
+  template <typename Scalar>
+  Scalar evaluate_cost(const TuningSetup& t, const ControllerGains<Scalar, N>& gains, double failure_cost,
+                       Evaluation& e) const {
+    const bool worst = p_.tuning.aggregate == "worst";
+    Scalar agg(worst ? -std::numeric_limits<double>::infinity() : 0.0);
+    const auto& effort = kinematics_.joint_limits().effort;
+    for (const Scenario& sc : t.scenarios) {
+      const SimulationResult<Scalar, N> r = simulate_with<Scalar>(sc.plant, *t.model, t.type, gains, sc.settings, *t.table);
+      if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
+      Scalar j = r.metrics.cost;
+      for (int i = 0; i < kinematics_.dof(); ++i)
+        if (std::isfinite(effort[i])) {
+          const Scalar over = r.metrics.peak_command(i) / effort[i] - 1.0;
+          if (over > 0.0) j += p_.tuning.penalty_weight * over * over;
+        }
+      if (!r.ok() || !std::isfinite(value_of(j))) {
+        ++e.failed;
+        if (e.note.empty()) e.note = r.message;
+        const double ran = value_of(r.metrics.cost);
+        j = Scalar(failure_cost + (std::isfinite(ran) ? ran : 0.0));
+      }
+      if (!worst) agg += j / static_cast<double>(t.scenarios.size());
+      else if (j > agg) agg = j;
+    }
+    e.cost = value_of(agg);
+    return agg;
+  }
+
+  void tune() {
+    const TuningSection& t = p_.tuning;
+    check_box_algorithm(t.optimizer, p_.source + ": ");
+    const bool gradient = is_gradient_algorithm(t.optimizer);
+    const auto start = Clock::now();
+    const TuningSetup setup = tuning_setup();
+    const ChainGainSpace& space = setup.space;
+    const ChainGains& base = space.baseline();
+
+    int evaluations = 0, gradient_evaluations = 0, failed = 0;
     double best = std::numeric_limits<double>::infinity();
     Eigen::VectorXd best_x;
     std::vector<std::vector<double>> history;
-    const auto objective = [&](const Eigen::VectorXd& x) {
-      const Evaluation e = evaluate(scenarios, model, type, space.to_gains(x).template fixed<N>(), failure_cost, *table);
+    const BoxGradientObjective objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+      Evaluation e;
+      tuning_cost(setup, x, g, e);
       ++evaluations;
+      if (g) {
+        ++gradient_evaluations;
+        *g *= setup.scale;
+      }
       failed += e.failed > 0 ? 1 : 0;
       if (e.cost < best) {
         best = e.cost;
@@ -618,7 +687,7 @@ class ChainJob {
       row.insert(row.end(), x.data(), x.data() + x.size());
       history.push_back(std::move(row));
       s_.tune_history.push_back(e.cost);
-      return e.cost * scale;
+      return e.cost * setup.scale;
     };
     BoxMinimizerSettings ms;
     ms.algorithm = t.optimizer;
@@ -635,19 +704,20 @@ class ChainJob {
     }
     if (r.failed && best_x.size() == 0)
       throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + r.status);
-    if (best_x.size() == 0 || baseline.cost <= best) {  // never worse than the baseline
+    if (best_x.size() == 0 || setup.baseline_cost <= best) {  // never worse than the baseline
       best_x = bx;
-      best = baseline.cost;
+      best = setup.baseline_cost;
     }
     const int dim = space.size();
     s_.tuned = true;
     s_.tune_controller = t.controller;
     s_.tune_optimizer = t.optimizer;
     s_.tune_status = r.status;
-    s_.tune_baseline_cost = baseline.cost;
+    s_.tune_baseline_cost = setup.baseline_cost;
     s_.tune_tuned_cost = best;
-    s_.tune_simulations = (evaluations + 1) * static_cast<int>(scenarios.size());
-    s_.tune_scenarios = static_cast<int>(scenarios.size());
+    s_.tune_simulations = (evaluations + 1) * static_cast<int>(setup.scenarios.size());
+    s_.tune_gradient_evaluations = gradient ? gradient_evaluations : 0;
+    s_.tune_scenarios = static_cast<int>(setup.scenarios.size());
     s_.tune_failed = failed;
     s_.tune_wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     for (const FreeParameter& fp : space.parameters()) s_.tune_gain_names.push_back(fp.name);
@@ -689,7 +759,48 @@ ChainPipelineSummary run_chain_job(const Problem& p, const ChainPipelineIo& io) 
   return ChainJob<N>(p, io).run();
 }
 
-#define ROBOTUNE_CHAIN_JOB(N) extern template ChainPipelineSummary run_chain_job<N>(const Problem&, const ChainPipelineIo&);
+// The tuning cost on its own (make_chain_tuning_cost): a job that owns its problem, prepared
+// up to the setpoints.
+template <int N>
+class ChainJobCost final : public ChainTuningCost {
+ public:
+  explicit ChainJobCost(const Problem& problem) : problem_(problem), job_(problem_, io_) {
+    job_.prepare_tuning();
+    setup_ = std::make_unique<typename ChainJob<N>::TuningSetup>(job_.tuning_setup());
+  }
+  std::vector<std::string> names() const override {
+    std::vector<std::string> out;
+    for (const FreeParameter& p : setup_->space.parameters()) out.push_back(p.name);
+    return out;
+  }
+  Eigen::VectorXd start() const override { return setup_->space.to_x(setup_->space.baseline()); }
+  Eigen::VectorXd lower() const override { return setup_->space.lower(); }
+  Eigen::VectorXd upper() const override { return setup_->space.upper(); }
+  double baseline_cost() const override { return setup_->baseline_cost; }
+  int scenarios() const override { return static_cast<int>(setup_->scenarios.size()); }
+  double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const override {
+    if (x.size() != setup_->space.size())
+      throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
+                  " coordinates, got " + std::to_string(x.size()));
+    typename ChainJob<N>::Evaluation e;
+    return job_.tuning_cost(*setup_, x, gradient, e);
+  }
+
+ private:
+  Problem problem_;
+  ChainPipelineIo io_;
+  ChainJob<N> job_;
+  std::unique_ptr<typename ChainJob<N>::TuningSetup> setup_;
+};
+
+template <int N>
+std::unique_ptr<ChainTuningCost> make_chain_job_cost(const Problem& p) {
+  return std::make_unique<ChainJobCost<N>>(p);
+}
+
+#define ROBOTUNE_CHAIN_JOB(N)                                                                 \
+  extern template ChainPipelineSummary run_chain_job<N>(const Problem&, const ChainPipelineIo&); \
+  extern template std::unique_ptr<ChainTuningCost> make_chain_job_cost<N>(const Problem&);
 ROBOTUNE_CHAIN_JOB(1)
 ROBOTUNE_CHAIN_JOB(2)
 ROBOTUNE_CHAIN_JOB(3)

@@ -4,6 +4,7 @@
 #include "robotune/pipeline/chain_pipeline.hpp"
 
 #include <sstream>
+#include <type_traits>
 
 #include "pipeline/chain_job.hpp"
 #include "pipeline/chain_job_counts.hpp"
@@ -22,36 +23,32 @@ std::string list(const std::vector<double>& v) {
   return s.str();
 }
 
-}  // namespace
-
-ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io) {
-  if (!problem.robot.file) throw Error(problem.source + ": run_chain_pipeline needs a problem whose robot is a file");
+// f(std::integral_constant<int, n>{}) for the problem's joint count n, among those this build
+// instantiates (chain_job_counts.hpp); Error for the others.
+template <class R, class F>
+R with_joint_count(const Problem& problem, F&& f) {
   const int n = static_cast<int>(problem.robot.file->chain.joints.size());
-  const bool joint = problem.trajectory.space == "joint";
-  if ((joint ? problem.chain.joint_waypoints.size() : problem.chain.waypoints.size()) < 2)
-    throw Error(problem.source + ": trajectory.waypoints: a problem whose robot is a file writes its own " +
-                (joint ? "joint-space" : "operational") + " waypoints (at least two; see problems/ur5_pick_place.yaml)");
   switch (n) {
 #if ROBOTUNE_CHAIN_JOB(1)
-    case 1: return pipeline_detail::run_chain_job<1>(problem, io);
+    case 1: return f(std::integral_constant<int, 1>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(2)
-    case 2: return pipeline_detail::run_chain_job<2>(problem, io);
+    case 2: return f(std::integral_constant<int, 2>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(3)
-    case 3: return pipeline_detail::run_chain_job<3>(problem, io);
+    case 3: return f(std::integral_constant<int, 3>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(4)
-    case 4: return pipeline_detail::run_chain_job<4>(problem, io);
+    case 4: return f(std::integral_constant<int, 4>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(5)
-    case 5: return pipeline_detail::run_chain_job<5>(problem, io);
+    case 5: return f(std::integral_constant<int, 5>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(6)
-    case 6: return pipeline_detail::run_chain_job<6>(problem, io);
+    case 6: return f(std::integral_constant<int, 6>{});
 #endif
 #if ROBOTUNE_CHAIN_JOB(7)
-    case 7: return pipeline_detail::run_chain_job<7>(problem, io);
+    case 7: return f(std::integral_constant<int, 7>{});
 #endif
     default:
       if (n >= 1 && n <= kMaxFixedJoints)
@@ -63,6 +60,30 @@ ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipel
                   problem.robot.file->path + " has " + std::to_string(n) + " moving joints; the pipeline takes 1 to " +
                   std::to_string(kMaxFixedJoints) + " (fixed-size storage per step)");
   }
+}
+
+void check_chain_problem(const Problem& problem, const char* what) {
+  if (!problem.robot.file) throw Error(problem.source + ": " + what + " needs a problem whose robot is a file");
+  const bool joint = problem.trajectory.space == "joint";
+  if ((joint ? problem.chain.joint_waypoints.size() : problem.chain.waypoints.size()) < 2)
+    throw Error(problem.source + ": trajectory.waypoints: a problem whose robot is a file writes its own " +
+                (joint ? "joint-space" : "operational") + " waypoints (at least two; see problems/ur5_pick_place.yaml)");
+}
+
+}  // namespace
+
+ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io) {
+  check_chain_problem(problem, "run_chain_pipeline");
+  return with_joint_count<ChainPipelineSummary>(problem, [&](auto n) -> ChainPipelineSummary {
+    return pipeline_detail::run_chain_job<decltype(n)::value>(problem, io);
+  });
+}
+
+std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem) {
+  check_chain_problem(problem, "make_chain_tuning_cost");
+  return with_joint_count<std::unique_ptr<ChainTuningCost>>(problem, [&](auto n) -> std::unique_ptr<ChainTuningCost> {
+    return pipeline_detail::make_chain_job_cost<decltype(n)::value>(problem);
+  });
 }
 
 std::string ChainPipelineSummary::brief_report() const {

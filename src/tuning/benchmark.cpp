@@ -51,14 +51,12 @@ std::string problem_name(const std::string& path) {
 unsigned start_seed(const Problem& problem, int s) { return 1000u * problem.tuning.seed + static_cast<unsigned>(s); }
 
 // The runs of one robot-file problem: the main job's tuning stage (run_chain_pipeline up to
-// kTune, without the three cases and identification) for every derivative-free optimizer and
-// start. Returns false when a stop request cut it short.
+// kTune, without the three cases and identification) for every optimizer and start. Returns false when a stop request cut it short.
 bool run_chain_problem(const Problem& problem, const std::string& path, const BenchSettings& settings,
                        BenchReport& report) {
   for (const std::string& name : settings.optimizers) {
     if (!bench_runs_optimizer(problem, name)) {
-      report.not_run.push_back({problem_name(path), name,
-                                "a robot file's tuning is derivative-free so far (no exact gradient of its cost)"});
+      report.not_run.push_back({problem_name(path), name, "not an optimizer of a robot file's tuning"});
       continue;
     }
     for (int s = 0; s < settings.starts; ++s) {
@@ -90,6 +88,7 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
         }
         run.final_cost = run.history.empty() ? run.baseline_cost : best;
         run.simulations = static_cast<int>(sum.tune_history.size());
+        run.gradient_evaluations = sum.tune_gradient_evaluations;
       } catch (const Interrupted&) {
         return false;  // a stopped chain run has no summary: it is not a row
       } catch (const std::exception& e) {
@@ -118,7 +117,8 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
 bool bench_runs_optimizer(const Problem& problem, const std::string& optimizer) {
   if (!problem.robot.file) return true;
   const std::vector<std::string> derivative_free = derivative_free_algorithms();
-  return std::find(derivative_free.begin(), derivative_free.end(), optimizer) != derivative_free.end();
+  return std::find(derivative_free.begin(), derivative_free.end(), optimizer) != derivative_free.end() ||
+         is_gradient_algorithm(optimizer);
 }
 
 std::size_t bench_planned_runs(const BenchSettings& settings) {

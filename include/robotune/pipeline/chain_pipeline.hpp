@@ -10,8 +10,11 @@
 //! chain is an Error (the simulator's per-step storage is fixed-size).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "robotune/problem/problem.hpp"
 
@@ -82,6 +85,7 @@ struct ChainPipelineSummary {
   std::string tune_controller, tune_optimizer, tune_status;
   double tune_baseline_cost = 0.0, tune_tuned_cost = 0.0, tune_wall_time_s = 0.0;
   int tune_simulations = 0, tune_failed = 0;
+  int tune_gradient_evaluations = 0;  //!< evaluations with the exact gradient (Ipopt, LD_*)
   int tune_scenarios = 0;  //!< plants each cost evaluation runs (tuning.scenarios or scenario_set; 1 without)
   std::vector<std::string> tune_gain_names;  //!< the free gains
   std::vector<double> tune_gains;            //!< their tuned values
@@ -113,5 +117,27 @@ struct ChainPipelineIo {
 
 //! Runs the main job on `problem` (robot.file set; Error otherwise).
 ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io = {});
+
+//! The tuning cost of a robot file's problem, as the tuning stage minimizes it: J with the
+//! peak-command penalty, the mean or the worst over the scenarios, as a function of the
+//! optimizer's coordinates x (the free gains; log10 of those on a log scale), with its exact
+//! gradient (ceres::Jet through every closed loop: one gain slot per derivative direction).
+//! This is what Ipopt and NLopt's LD_* methods use on a chain.
+class ChainTuningCost {
+ public:
+  virtual ~ChainTuningCost() = default;
+  virtual std::vector<std::string> names() const = 0;  //!< the free gains, in x's order
+  virtual Eigen::VectorXd start() const = 0;           //!< x of the controller section's gains
+  virtual Eigen::VectorXd lower() const = 0;
+  virtual Eigen::VectorXd upper() const = 0;
+  virtual double baseline_cost() const = 0;            //!< J at start()
+  virtual int scenarios() const = 0;                   //!< closed loops per evaluation
+  //! J(x), and ∂J/∂x into *gradient when it is not null. Throws Interrupted on Ctrl-C.
+  virtual double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient = nullptr) const = 0;
+};
+
+//! Plans, runs the CLIK and the setpoints of `problem` (robot.file set) and returns its tuning
+//! cost; throws NumericalFailure when the baseline's closed loop fails.
+std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem);
 
 }  // namespace robotune

@@ -39,7 +39,7 @@ struct BenchNotRun {
 
 struct BenchReport {
   std::vector<BenchRun> runs;
-  std::vector<BenchNotRun> not_run;  //!< e.g. gradient-based optimizers on a robot file's problem
+  std::vector<BenchNotRun> not_run;  //!< e.g. a robot file's problem that fails
   std::vector<std::pair<std::string, double>> best_known;  //!< per problem
   double wall_time_s = 0.0;
   bool interrupted = false;        //!< a stop request (SIGINT, SIGTERM) cut the run short
@@ -49,13 +49,14 @@ struct BenchReport {
 
 //! The problem files of `dir` that have a tuning section, sorted by name: the SCARA's and
 //! those whose robot is a file. A robot file's problem is tuned by the main job's tuning
-//! stage (run_chain_pipeline) with its derivative-free optimizers; the gradient-based ones
-//! (ipopt, LD_*) are listed in BenchReport::not_run for it. Its `simulations` column counts
-//! cost evaluations (each runs every scenario), as the SCARA's does.
+//! stage (run_chain_pipeline), with the derivative-free and the gradient-based optimizers
+//! (the exact gradient: ChainTuningCost). Its `simulations` column counts cost evaluations
+//! (each runs every scenario), as the SCARA's does.
 std::vector<std::string> bench_suite(const std::string& dir);
 
 //! Whether `optimizer` runs on `problem` in the benchmark: every optimizer on the SCARA's
-//! problems, the derivative-free ones on a robot file's.
+//! problems; on a robot file's, those of its tuning (box_minimizer.hpp: derivative-free and
+//! gradient-based).
 bool bench_runs_optimizer(const Problem& problem, const std::string& optimizer);
 
 //! The runs the benchmark plans: per problem, the optimizers that run on it × starts.

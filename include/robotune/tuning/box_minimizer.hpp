@@ -1,8 +1,9 @@
 #pragma once
-//! Derivative-free minimization over a box with NLopt's local and global methods: the engine
-//! of a robot file's tuning (src/pipeline/chain_job.hpp). Compiled once, here, so that the
-//! code instantiated per joint count neither includes NLopt nor depends on whether it is
-//! built in.
+//! Minimization over a box: NLopt's derivative-free local and global methods, NLopt's
+//! gradient-based ones and Ipopt (on the exact gradient the objective supplies). The engine of
+//! a robot file's tuning (src/pipeline/chain_job.hpp). Compiled once, here, so that the code
+//! instantiated per joint count neither includes NLopt or Ipopt nor depends on whether they
+//! are built in.
 
 #include <functional>
 #include <string>
@@ -13,14 +14,15 @@
 namespace robotune {
 
 struct BoxMinimizerSettings {
-  std::string algorithm = "LN_BOBYQA";  //!< one of derivative_free_algorithms()
-  int max_evaluations = 100;
+  std::string algorithm = "LN_BOBYQA";  //!< one of derivative_free_algorithms() or gradient_algorithms()
+  int max_evaluations = 100;            //!< calls of the objective (with or without a gradient)
   unsigned seed = 1;                    //!< randomness of the global methods
   double relative_tolerance = 1e-6;     //!< on the objective
 };
 
 struct BoxMinimizerResult {
-  //! "converged", "max_evaluations", "roundoff_limited" or "failure (<NLopt's words>)".
+  //! "converged", "max_evaluations", "roundoff_limited", "acceptable" (Ipopt) or
+  //! "failure (<the solver's words>)".
   std::string status;
   bool failed = false;  //!< NLopt stopped with an error (status says which)
 };
@@ -28,6 +30,10 @@ struct BoxMinimizerResult {
 //! The objective: x (inside the box) → value. It may throw Interrupted, which stops the
 //! search and propagates from minimize_in_box.
 using BoxObjective = std::function<double(const Eigen::VectorXd& x)>;
+
+//! The objective with its gradient: x → value, and ∂value/∂x into *gradient when it is not
+//! null (the derivative-free methods pass null). It may throw Interrupted, as BoxObjective.
+using BoxGradientObjective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)>;
 
 //! A point drawn uniformly in [lower, upper] from `seed` (std::mt19937, one draw per
 //! coordinate in order): the random starts of `robotune bench`, the same on both robot kinds.
@@ -40,11 +46,28 @@ std::vector<std::string> derivative_free_algorithms();
 //! not one of derivative_free_algorithms(), or saying so when robotune was built without NLopt.
 void check_derivative_free_algorithm(const std::string& name, const std::string& where);
 
+//! The gradient-based algorithms minimize_in_box takes with a BoxGradientObjective: NLopt's
+//! LD_LBFGS, LD_MMA, LD_SLSQP and "ipopt" (L-BFGS Hessian), each when built in.
+std::vector<std::string> gradient_algorithms();
+
+//! True when `name` is one of gradient_algorithms().
+bool is_gradient_algorithm(const std::string& name);
+
+//! Throws robotune::Error "<where>tuning.optimizer = NAME: …" naming the choices when `name`
+//! is neither derivative-free nor gradient-based, or is not built in.
+void check_box_algorithm(const std::string& name, const std::string& where);
+
 //! Minimizes f over [lower, upper] from x0 (checked with check_derivative_free_algorithm).
 //! The caller keeps the best point itself (the objective sees every evaluation); NLopt's own
 //! failures come back in the result, Interrupted is rethrown after NLopt has stopped.
 BoxMinimizerResult minimize_in_box(const BoxObjective& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                    const Eigen::VectorXd& x0, const BoxMinimizerSettings& settings,
                                    const std::string& where);
+
+//! The same with any algorithm of check_box_algorithm; the gradient-based ones ask f for
+//! ∂f/∂x. The budget counts every call of f.
+BoxMinimizerResult minimize_in_box(const BoxGradientObjective& f, const Eigen::VectorXd& lower,
+                                   const Eigen::VectorXd& upper, const Eigen::VectorXd& x0,
+                                   const BoxMinimizerSettings& settings, const std::string& where);
 
 }  // namespace robotune

@@ -5,6 +5,7 @@
 //! shared by every joint (and ρ, ε for the robust controller): per-joint gains on a
 //! 7-joint arm give a derivative-free optimizer 16 dimensions for its budget.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,30 @@ class ChainGainSpace {
   Eigen::VectorXd upper() const { return free_gain_bounds(params_, true); }
   //! The gains at x: the free ones from x, the others from the baseline.
   ChainGains to_gains(const Eigen::VectorXd& x) const;
+  //! The same in Scalar and fixed size N = joints(): with Jets x_j carries the derivative
+  //! direction j, so that a run's cost gets its exact gradient in x (chain_job.hpp).
+  template <typename Scalar, int N>
+  ControllerGains<Scalar, N> to_gains(const Scalar* x) const {
+    using std::pow;
+    const std::vector<double> base = slots(baseline_);
+    std::vector<Scalar> s;
+    s.reserve(base.size());
+    for (double b : base) s.emplace_back(b);
+    for (std::size_t j = 0; j < params_.size(); ++j) {
+      const Scalar value = params_[j].log_scale ? Scalar(pow(Scalar(10.0), x[j])) : x[j];
+      for (int slot : params_[j].slots) s[static_cast<std::size_t>(slot)] = value;
+    }
+    const int n = joints_;
+    ControllerGains<Scalar, N> g;
+    for (int i = 0; i < n; ++i) {
+      g.kp(i) = s[static_cast<std::size_t>(i)];
+      g.kd(i) = s[static_cast<std::size_t>(n + i)];
+    }
+    g.rho = s[static_cast<std::size_t>(2 * n)];
+    g.eps = s[static_cast<std::size_t>(2 * n + 1)];
+    g.p_scale = s[static_cast<std::size_t>(2 * n + 2)];
+    return g;
+  }
 
  private:
   std::vector<double> slots(const ChainGains& g) const;
