@@ -2,7 +2,7 @@
 // BM_ChainGradient/panda evaluates the cost of problems/panda_redundant.yaml (the robust
 // controller on the nominal model, one 4 s closed loop of the 7-joint arm at h = 1 ms with
 // RK4) and its gradient in the four default free gains (kp_shared, kd_shared, rho, eps) by
-// ceres::Jet<double, 17> through the loop; BM_ChainCost/panda is the same cost without the
+// ceres::Jet<double, 4> through the loop (4 directions for up to four free gains); BM_ChainCost/panda is the same cost without the
 // gradient, so that their ratio is the price of the exact gradient. Plan, CLIK and the
 // setpoints are computed once, outside the timed loop (make_chain_tuning_cost).
 

@@ -70,6 +70,18 @@ TEST(ChainTuningGradient, TakesPerJointGainsBeyondFourDirections) {
   expect_exact_gradient(*cost, x, 1e-4);
 }
 
+TEST(ChainTuningGradient, TakesFiveToEightGainsOnEightDirections) {
+  // The default four and p_scale on a linear scale: five coordinates, the eight-direction Jet.
+  Problem p = load_problem(kProblems + "ur5_pick_place.yaml");
+  p.tuning.free = {{"kp_shared", 10.0, 5000.0, true}, {"kd_shared", 1.0, 500.0, true}, {"rho", 1.0, 1000.0, true},
+                   {"eps", 1e-3, 1.0, true},           {"p_scale", 0.2, 5.0, false}};
+  const auto cost = make_chain_tuning_cost(p);
+  ASSERT_EQ(cost->names().size(), 5u);
+  Eigen::VectorXd x = cost->start();
+  x(3) -= 0.5;  // ε / 3.2: the p_scale of P moves the robust term's direction
+  expect_exact_gradient(*cost, x, 1e-4);
+}
+
 TEST(ChainTuningGradient, IsTheWorstScenariosOnAGeneratedSet) {
   // The ceiling-mounted UR5: 8 sampled payloads, the worst-case aggregate.
   const auto cost = make_chain_tuning_cost(load_problem(kProblems + "ur5_ceiling.yaml"));

@@ -239,7 +239,7 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
   for (std::size_t k = 0; k < problems.size(); ++k) {
     if (problems[k] != "ur5_pick_place") continue;
     ++ur5;
-    EXPECT_LE(sims[k], 5 + 1) << k;  // NLopt may overshoot its budget by one evaluation
+    EXPECT_LE(sims[k], 5) << k;  // the budget holds (NLopt's LD_LBFGS passes it unless stopped)
     if (optimizers[k] == "LD_LBFGS") {
       EXPECT_GT(gradients[k], 0) << k;  // the exact gradient of the chain's cost
       continue;
@@ -262,7 +262,27 @@ TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {
     EXPECT_LE(j["simulations"].get<int>(), 12 + 1 + 1) << optimizer;  // the budget and the baseline
     // Gradient steps from the problem's gains: the cost falls well below the baseline's.
     EXPECT_LT(j["tuned_cost"].get<double>(), 0.8 * j["baseline_cost"].get<double>()) << optimizer;
-    EXPECT_NE(j["status"], "failure") << optimizer;
+    EXPECT_EQ(j["status"].get<std::string>().rfind("failure", 0), std::string::npos) << optimizer << ": " << j["status"];
+  }
+  // pd-gravity on the Panda without saturation: the baseline's closed loop chatters out of the
+  // joint limits within 0.02 s, its cost stays finite and its derivatives overflow. The tuning
+  // stops at the first such gradient, says why, and keeps the baseline's gains.
+  write_text(d + "/panda_pd.yaml", "extends: " + kPanda + "\ntuning: {controller: pd-gravity}\n");
+  const nlohmann::json pd =
+      run_json("tune --problem " + d + "/panda_pd.yaml --optimizer LD_LBFGS --max-evals 10 --out " + d + "/pd");
+  ASSERT_FALSE(pd.is_null());
+  EXPECT_EQ(pd["status"].get<std::string>().rfind("failure (the exact gradient is not finite at evaluation 1", 0), 0u)
+      << pd["status"];
+  EXPECT_EQ(pd["simulations"].get<int>(), 2);  // the baseline and the one evaluation
+  EXPECT_LE(pd["tuned_cost"].get<double>(), pd["baseline_cost"].get<double>());
+  // Settings a robot file's tuning does not take are input errors, not ignored.
+  write_text(d + "/ineq.yaml", "extends: " + kUr5 + "\ntuning: {constraint: inequality}\n");
+  write_text(d + "/fd.yaml", "extends: " + kUr5 + "\ntuning: {gradient: finite-difference}\n");
+  for (const char* f : {"/ineq.yaml", "/fd.yaml"}) {
+    const auto r = run_command(cli() + " tune --problem " + d + f + " --out " + d + "/bad");
+    EXPECT_EQ(r.status, 2) << f << r.err;
+    EXPECT_NE(r.err.find(f[1] == 'i' ? "tuning.constraint = inequality" : "tuning.gradient = finite-difference"),
+              std::string::npos) << r.err;
   }
   // A derivative-free method evaluates no gradient.
   const nlohmann::json f = run_json(std::string("tune --problem ") + kUr5 + " --max-evals 4 --out " + d + "/free");

@@ -64,8 +64,20 @@ class ChainJob {
     if (p_.simulation.integrator != "rk4")
       throw Error(p_.source + ": simulation.integrator = " + p_.simulation.integrator +
                   ": a robot file's problem is simulated with rk4 so far (dopri5 is the SCARA's)");
+    if (p_.tuning.constraint != "penalty")
+      throw Error(p_.source + ": tuning.constraint = " + p_.tuning.constraint +
+                  ": a robot file's tuning takes the peak-command limits as the cost's penalty (tuning.constraint: "
+                  "penalty); inequality constraints are the SCARA's so far");
+    if (p_.tuning.gradient != "exact")
+      throw Error(p_.source + ": tuning.gradient = " + p_.tuning.gradient +
+                  ": a robot file's tuning takes the exact gradient (ceres::Jet; tuning.gradient: exact); finite "
+                  "differences are the SCARA's");
     if (model_from_file()) load_controller_model();
   }
+
+  // It keeps references to the problem and the io, and pointers into itself (TuningSetup::model).
+  ChainJob(const ChainJob&) = delete;
+  ChainJob& operator=(const ChainJob&) = delete;
 
   ChainPipelineSummary run() {
     const auto start = Clock::now();
@@ -552,9 +564,10 @@ class ChainJob {
     double baseline_cost = 0.0, failure_cost = 0.0, scale = 1.0;
   };
   // The derivative directions of a gradient: four (the default free gains: K_P and K_D shared,
-  // ρ, ε), or one per gain slot, so that any free-gain list fits. The cost of a Jet run grows
-  // with its directions: on the Panda, 2.2 s with 17 and 0.15 s with 4 (measured).
+  // ρ, ε), eight, or one per gain slot, so that any free-gain list fits. The cost of a Jet run
+  // grows with its directions: on the Panda, 2.2 s with 17 and 0.15 s with 4 (measured).
   using SmallGradientJet = ceres::Jet<double, 4>;
+  using MediumGradientJet = ceres::Jet<double, 8>;
   using GradientJet = ceres::Jet<double, gain_slot_count(N)>;
 
   // Plan, CLIK and setpoints: what the tuning stage needs before it runs (run() does the same).
@@ -613,6 +626,7 @@ class ChainJob {
   double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
     if (t.space.size() <= 4) return jet_cost<SmallGradientJet>(t, x, *gradient, e);
+    if (t.space.size() <= 8 && gain_slot_count(N) > 8) return jet_cost<MediumGradientJet>(t, x, *gradient, e);
     return jet_cost<GradientJet>(t, x, *gradient, e);
   }
 
@@ -671,6 +685,8 @@ class ChainJob {
     Eigen::VectorXd best_x;
     std::vector<std::vector<double>> history;
     const BoxGradientObjective objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+      if (!x.allFinite())
+        throw NumericalFailure("tuning.optimizer = " + t.optimizer + " asked for the cost at a non-finite point");
       Evaluation e;
       tuning_cost(setup, x, g, e);
       ++evaluations;
@@ -687,6 +703,13 @@ class ChainJob {
       row.insert(row.end(), x.data(), x.data() + x.size());
       history.push_back(std::move(row));
       s_.tune_history.push_back(e.cost);
+      // A finite cost whose derivatives are not: the closed loop is unstable there (its state
+      // chatters within bounds that the effort limits or the joint limits keep), and no step
+      // along that gradient means anything.
+      if (g && !g->allFinite())
+        throw NumericalFailure("the exact gradient is not finite at evaluation " + std::to_string(evaluations) +
+                               " (cost " + std::to_string(e.cost) + "): the closed loop is unstable there; a "
+                               "derivative-free optimizer (LN_BOBYQA) does without it");
       return e.cost * setup.scale;
     };
     BoxMinimizerSettings ms;
@@ -701,12 +724,26 @@ class ChainJob {
       r = minimize_in_box(objective, space.lower(), space.upper(), x0, ms, p_.source + ": ");
     } catch (const Interrupted&) {
       r.status = "interrupted";  // Ctrl-C: the best gains so far are the result
+    } catch (const NumericalFailure& e) {
+      r.status = std::string("failure (") + e.what() + ")";  // the best gains so far are the result
+      r.failed = true;
     }
     if (r.failed && best_x.size() == 0)
       throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + r.status);
-    if (best_x.size() == 0 || setup.baseline_cost <= best) {  // never worse than the baseline
-      best_x = bx;
-      best = setup.baseline_cost;
+    if (best_x.size() == 0 || setup.baseline_cost <= best) {
+      // Never worse than the start: the controller section's gains as the box holds them (bx;
+      // their cost is the baseline's unless they are outside the box or differ per joint where
+      // x shares one gain, and then it is evaluated).
+      const ChainGains at = space.to_gains(bx);
+      const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::abs(b); };
+      bool same = near(at.rho, base.rho) && near(at.eps, base.eps) && near(at.p_scale, base.p_scale);
+      for (int i = 0; i < kinematics_.dof(); ++i) same = same && near(at.kp(i), base.kp(i)) && near(at.kd(i), base.kd(i));
+      Evaluation at_start;
+      const double start_cost = same ? setup.baseline_cost : tuning_cost(setup, bx, nullptr, at_start);
+      if (best_x.size() == 0 || start_cost <= best) {
+        best_x = bx;
+        best = start_cost;
+      }
     }
     const int dim = space.size();
     s_.tuned = true;

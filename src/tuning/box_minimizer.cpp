@@ -29,7 +29,7 @@ const std::pair<const char*, nlopt::algorithm> kGradientAlgorithms[] = {
 struct Callback {
   const BoxGradientObjective* f = nullptr;
   nlopt::opt* opt = nullptr;
-  std::exception_ptr interrupted;
+  std::exception_ptr interrupted;  // what the objective threw (Interrupted or another error), rethrown
   int calls = 0, budget = 0;
   bool out_of_budget = false;  // NLopt's line searches (LD_LBFGS) can pass maxeval: stopped here
 };
@@ -145,7 +145,7 @@ BoxMinimizerResult minimize_in_box(const BoxGradientObjective& f, const Eigen::V
           const double value = (*c->f)(Eigen::Map<const Eigen::VectorXd>(x, n), &g);
           Eigen::Map<Eigen::VectorXd>(grad, n) = g;
           return value;
-        } catch (const Interrupted&) {
+        } catch (...) {  // NLopt would turn it into a bare NLOPT_FAILURE
           c->interrupted = std::current_exception();
           c->opt->force_stop();
           return HUGE_VAL;

@@ -44,21 +44,8 @@ Eigen::VectorXd ChainGainSpace::to_x(const ChainGains& gains) const {
 }
 
 ChainGains ChainGainSpace::to_gains(const Eigen::VectorXd& x) const {
-  std::vector<double> s = slots(baseline_);
-  for (std::size_t j = 0; j < params_.size(); ++j) {
-    const double xj = x(static_cast<Eigen::Index>(j));
-    const double value = params_[j].log_scale ? std::pow(10.0, xj) : xj;
-    for (int slot : params_[j].slots) s[static_cast<std::size_t>(slot)] = value;
-  }
-  const int n = joints_;
   ChainGains g = baseline_;
-  for (int i = 0; i < n; ++i) {
-    g.kp(i) = s[static_cast<std::size_t>(i)];
-    g.kd(i) = s[static_cast<std::size_t>(n + i)];
-  }
-  g.rho = s[static_cast<std::size_t>(2 * n)];
-  g.eps = s[static_cast<std::size_t>(2 * n + 1)];
-  g.p_scale = s[static_cast<std::size_t>(2 * n + 2)];
+  assign_slots(slot_values(x.data()), g);
   return g;
 }
 

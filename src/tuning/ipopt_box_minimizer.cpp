@@ -76,7 +76,7 @@ class BoxNlp final : public Ipopt::TNLP {
       ++calls_;
       gradient_ = Eigen::VectorXd::Zero(n);
       value_ = f_(xv, gradient ? &gradient_ : nullptr);
-    } catch (const Interrupted&) {
+    } catch (...) {  // Interrupted or another error: rethrown once Ipopt has stopped
       interrupted_ = std::current_exception();
       return false;
     }
@@ -94,30 +94,39 @@ class BoxNlp final : public Ipopt::TNLP {
   bool has_gradient_ = false;
 };
 
-std::string status_of(Ipopt::ApplicationReturnStatus s) {
-  switch (s) {
-    case Ipopt::Solve_Succeeded: return "converged";
+}  // namespace
+
+const char* ipopt_status_name(int status) {
+  switch (static_cast<Ipopt::ApplicationReturnStatus>(status)) {
+    case Ipopt::Solve_Succeeded: return "success";
     case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
+    case Ipopt::User_Requested_Stop: return "max_evaluations";
+    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
     case Ipopt::Search_Direction_Becomes_Too_Small: return "converged";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max_evaluations";
-    default: return "failure (Ipopt returned status " + std::to_string(static_cast<int>(s)) + ")";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
+    case Ipopt::Restoration_Failed: return "restoration_failed";
+    case Ipopt::Error_In_Step_Computation: return "step_error";
+    case Ipopt::Invalid_Number_Detected: return "invalid_number";
+    default: return "failure";
   }
 }
 
-}  // namespace
+void set_tuning_options(Ipopt::IpoptApplication& app, double relative_tolerance, int max_iterations) {
+  app.Options()->SetIntegerValue("print_level", 0);
+  app.Options()->SetStringValue("sb", "yes");
+  app.Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app.Options()->SetStringValue("mu_strategy", "adaptive");
+  app.Options()->SetNumericValue("tol", relative_tolerance);
+  app.Options()->SetNumericValue("acceptable_tol", 1e-4);
+  app.Options()->SetIntegerValue("max_iter", std::max(1, max_iterations));
+}
 
 BoxMinimizerResult minimize_in_box_ipopt(const BoxGradientObjective& f, const Eigen::VectorXd& lower,
                                          const Eigen::VectorXd& upper, const Eigen::VectorXd& x0,
                                          const BoxMinimizerSettings& settings) {
   Ipopt::SmartPtr<BoxNlp> nlp = new BoxNlp(f, lower, upper, x0, settings.max_evaluations);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  app->Options()->SetNumericValue("tol", settings.relative_tolerance);
-  app->Options()->SetNumericValue("acceptable_tol", 1e-4);
-  app->Options()->SetIntegerValue("max_iter", std::max(1, settings.max_evaluations));
+  set_tuning_options(*app, settings.relative_tolerance, settings.max_evaluations);
   BoxMinimizerResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.status = "failure (Ipopt could not be initialized)";
@@ -126,12 +135,11 @@ BoxMinimizerResult minimize_in_box_ipopt(const BoxGradientObjective& f, const Ei
   }
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   if (nlp->interrupted()) std::rethrow_exception(nlp->interrupted());
-  if (s == Ipopt::User_Requested_Stop || nlp->calls() >= settings.max_evaluations) {
-    result.status = "max_evaluations";
-    return result;
-  }
-  result.status = status_of(s);
-  result.failed = result.status.rfind("failure", 0) == 0;
+  // The words of the SCARA's Ipopt backend (User_Requested_Stop: the budget).
+  result.status = ipopt_status_name(static_cast<int>(s));
+  result.failed = result.status == "failure" || result.status == "invalid_number" ||
+                  result.status == "step_error" || result.status == "restoration_failed";
+  if (result.status == "failure") result.status += " (Ipopt returned status " + std::to_string(static_cast<int>(s)) + ")";
   return result;
 }
 

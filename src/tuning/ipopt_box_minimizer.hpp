@@ -9,6 +9,22 @@
 namespace robotune {
 
 #if ROBOTUNE_WITH_IPOPT
+}  // namespace robotune
+namespace Ipopt {
+class IpoptApplication;
+}
+namespace robotune {
+
+//! The options robotune runs Ipopt with, on the SCARA's tuning and on a box: silent, an
+//! L-BFGS Hessian, adaptive μ, `relative_tolerance` (acceptable at 1e-4) and at most
+//! max(1, max_iterations) iterations.
+void set_tuning_options(Ipopt::IpoptApplication& app, double relative_tolerance, int max_iterations);
+
+//! The status word of an Ipopt::ApplicationReturnStatus: "success", "acceptable",
+//! "max_evaluations" (User_Requested_Stop: the budget), "max_iterations", "converged",
+//! "infeasible", "restoration_failed", "step_error", "invalid_number", else "failure".
+const char* ipopt_status_name(int status);
+
 //! Interior point with an L-BFGS Hessian on f (and its gradient) over [lower, upper] from x0;
 //! stops at settings.max_evaluations calls of f or when f throws Interrupted (rethrown).
 BoxMinimizerResult minimize_in_box_ipopt(const BoxGradientObjective& f, const Eigen::VectorXd& lower,

@@ -10,6 +10,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/tuning/optimizer.hpp"
+#include "tuning/ipopt_box_minimizer.hpp"
 
 namespace robotune {
 namespace {
@@ -126,21 +127,6 @@ class TuningNlp final : public Ipopt::TNLP {
   bool last_gradient_ = false;
 };
 
-const char* status_of(Ipopt::ApplicationReturnStatus s) {
-  switch (s) {
-    case Ipopt::Solve_Succeeded: return "success";
-    case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
-    case Ipopt::User_Requested_Stop: return "max_evaluations";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "converged";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
-    case Ipopt::Restoration_Failed: return "restoration_failed";
-    case Ipopt::Error_In_Step_Computation: return "step_error";
-    case Ipopt::Invalid_Number_Detected: return "invalid_number";
-    default: return "failure";
-  }
-}
-
 class IpoptOptimizer final : public Optimizer {
  public:
   std::string name() const override { return "ipopt"; }
@@ -153,13 +139,7 @@ class IpoptOptimizer final : public Optimizer {
     objective.set_penalty(!settings.constraints);
     Ipopt::SmartPtr<TuningNlp> nlp = new TuningNlp(objective, settings, settings.constraints);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetNumericValue("tol", settings.relative_tolerance);
-    app->Options()->SetNumericValue("acceptable_tol", 1e-4);
-    app->Options()->SetIntegerValue("max_iter", std::max(1, settings.max_evaluations));
+    set_tuning_options(*app, settings.relative_tolerance, settings.max_evaluations);
     TuningResult result;
     result.optimizer = "ipopt";
     if (app->Initialize() != Ipopt::Solve_Succeeded) {
@@ -167,7 +147,7 @@ class IpoptOptimizer final : public Optimizer {
       result.message = "Ipopt could not be initialized";
     } else {
       const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
-      result.status = nlp->stopped() ? "interrupted" : status_of(s);
+      result.status = nlp->stopped() ? "interrupted" : ipopt_status_name(static_cast<int>(s));
       if (result.status == std::string("failure") || s < 0)
         result.message = "Ipopt returned status " + std::to_string(static_cast<int>(s));
     }

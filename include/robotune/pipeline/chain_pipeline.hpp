@@ -127,10 +127,13 @@ class ChainTuningCost {
  public:
   virtual ~ChainTuningCost() = default;
   virtual std::vector<std::string> names() const = 0;  //!< the free gains, in x's order
-  virtual Eigen::VectorXd start() const = 0;           //!< x of the controller section's gains
+  //! x of the controller section's gains (clamped into the box; the mean of the per-joint
+  //! gains where x has one shared gain).
+  virtual Eigen::VectorXd start() const = 0;
   virtual Eigen::VectorXd lower() const = 0;
   virtual Eigen::VectorXd upper() const = 0;
-  virtual double baseline_cost() const = 0;            //!< J at start()
+  //! J at the controller section's gains: J(start()) when the box and the free gains hold them.
+  virtual double baseline_cost() const = 0;
   virtual int scenarios() const = 0;                   //!< closed loops per evaluation
   //! J(x), and ∂J/∂x into *gradient when it is not null. Throws Interrupted on Ctrl-C.
   virtual double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient = nullptr) const = 0;

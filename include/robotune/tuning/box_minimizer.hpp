@@ -32,7 +32,8 @@ struct BoxMinimizerResult {
 using BoxObjective = std::function<double(const Eigen::VectorXd& x)>;
 
 //! The objective with its gradient: x → value, and ∂value/∂x into *gradient when it is not
-//! null (the derivative-free methods pass null). It may throw Interrupted, as BoxObjective.
+//! null (the derivative-free methods pass null). What it throws (Interrupted, an Error) stops
+//! the search and propagates from minimize_in_box.
 using BoxGradientObjective = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)>;
 
 //! A point drawn uniformly in [lower, upper] from `seed` (std::mt19937, one draw per

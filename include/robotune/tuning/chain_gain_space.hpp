@@ -64,6 +64,15 @@ class ChainGainSpace {
   //! direction j, so that a run's cost gets its exact gradient in x (chain_job.hpp).
   template <typename Scalar, int N>
   ControllerGains<Scalar, N> to_gains(const Scalar* x) const {
+    ControllerGains<Scalar, N> g;
+    assign_slots(slot_values(x), g);
+    return g;
+  }
+
+ private:
+  // The gain slots at x: the free ones from x (10^x on a log scale), the others the baseline's.
+  template <typename Scalar>
+  std::vector<Scalar> slot_values(const Scalar* x) const {
     using std::pow;
     const std::vector<double> base = slots(baseline_);
     std::vector<Scalar> s;
@@ -73,8 +82,12 @@ class ChainGainSpace {
       const Scalar value = params_[j].log_scale ? Scalar(pow(Scalar(10.0), x[j])) : x[j];
       for (int slot : params_[j].slots) s[static_cast<std::size_t>(slot)] = value;
     }
+    return s;
+  }
+  // Slots kp1..kpn, kd1..kdn, rho, eps, p_scale into the gains g (ChainGains or ControllerGains).
+  template <typename Scalar, class Gains>
+  void assign_slots(const std::vector<Scalar>& s, Gains& g) const {
     const int n = joints_;
-    ControllerGains<Scalar, N> g;
     for (int i = 0; i < n; ++i) {
       g.kp(i) = s[static_cast<std::size_t>(i)];
       g.kd(i) = s[static_cast<std::size_t>(n + i)];
@@ -82,10 +95,7 @@ class ChainGainSpace {
     g.rho = s[static_cast<std::size_t>(2 * n)];
     g.eps = s[static_cast<std::size_t>(2 * n + 1)];
     g.p_scale = s[static_cast<std::size_t>(2 * n + 2)];
-    return g;
   }
-
- private:
   std::vector<double> slots(const ChainGains& g) const;
   int joints_ = 0;
   std::vector<FreeParameter> params_;
