@@ -37,7 +37,13 @@ cmake --build build-asan -j2 >> build-asan.log
 # CliTune.WhereRobustnessPays… (two 400-evaluation tunings over 16 plants), CliBench (the
 # whole suite, robot files included: ChainBench runs the bench on a robot file here); and,
 # for the joint counts above, ChainRun.SeedAsAChainFile… (4 joints); and
-# ChainTuneInterrupted (its 3 s wait before Ctrl-C is sized for the optimized build).
+# ChainTuneInterrupted (its 3 s wait before Ctrl-C is sized for the optimized build). The
+# exact gradient's ceres::Jet runs about 70 times slower here than in the optimized build:
+# two of its tests run here (ChainTuningGradient.MatchesCentralDifferencesOnTheUr5 and
+# TakesAFifthGainInASecondPass, the Jet code with one pass and with two), while
+# ChainGradientTuning (Ipopt and the LD_ methods tuning on it, 274 s here), the worst-case
+# and per-joint gradients (234 s and 85 s: more scenarios and passes of the same code) run in
+# the plain build only.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted"
+  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains"

@@ -58,8 +58,8 @@ TEST(ChainTuningGradient, MatchesCentralDifferencesOnTheUr5) {
   expect_exact_gradient(*cost, x.cwiseMax(cost->lower()).cwiseMin(cost->upper()), 1e-4);
 }
 
-TEST(ChainTuningGradient, TakesPerJointGainsBeyondFourDirections) {
-  // K_P and K_D per joint and ρ: 13 coordinates, past the four of the default gains' Jet.
+TEST(ChainTuningGradient, TakesPerJointGainsInPassesOfFour) {
+  // K_P and K_D per joint and ρ: 13 coordinates, four passes of four directions.
   Problem p = load_problem(kProblems + "ur5_pick_place.yaml");
   p.tuning.free = {{"kp", 10.0, 5000.0, true}, {"kd", 1.0, 500.0, true}, {"rho", 1.0, 1000.0, true}};
   const auto cost = make_chain_tuning_cost(p);
@@ -70,8 +70,9 @@ TEST(ChainTuningGradient, TakesPerJointGainsBeyondFourDirections) {
   expect_exact_gradient(*cost, x, 1e-4);
 }
 
-TEST(ChainTuningGradient, TakesFiveToEightGainsOnEightDirections) {
-  // The default four and p_scale on a linear scale: five coordinates, the eight-direction Jet.
+TEST(ChainTuningGradient, TakesAFifthGainInASecondPass) {
+  // The default four and p_scale on a linear scale: five coordinates, two passes of four
+  // directions (the second with one lane seeded).
   Problem p = load_problem(kProblems + "ur5_pick_place.yaml");
   p.tuning.free = {{"kp_shared", 10.0, 5000.0, true}, {"kd_shared", 1.0, 500.0, true}, {"rho", 1.0, 1000.0, true},
                    {"eps", 1e-3, 1.0, true},           {"p_scale", 0.2, 5.0, false}};

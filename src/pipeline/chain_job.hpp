@@ -563,12 +563,14 @@ class ChainJob {
     std::shared_ptr<SetpointTable<N>> table;
     double baseline_cost = 0.0, failure_cost = 0.0, scale = 1.0;
   };
-  // The derivative directions of a gradient: four (the default free gains: K_P and K_D shared,
-  // ρ, ε), eight, or one per gain slot, so that any free-gain list fits. The cost of a Jet run
-  // grows with its directions: on the Panda, 2.2 s with 17 and 0.15 s with 4 (measured).
-  using SmallGradientJet = ceres::Jet<double, 4>;
-  using MediumGradientJet = ceres::Jet<double, 8>;
-  using GradientJet = ceres::Jet<double, gain_slot_count(N)>;
+  // A gradient's derivative directions, four per closed-loop pass: the default free gains
+  // (K_P and K_D shared, rho, eps) in one pass, more gains in passes of four. One Jet size
+  // keeps one instantiation of the closed loop per joint count: the 8- and (2N+3)-direction
+  // Jets this replaces cost 370 CPU-seconds of the clean build. Measured on the Panda
+  // (BENCHMARKS.md): 16 gains take 0.60 s in four passes, where one pass of a 17-direction
+  // Jet took 2.2 s.
+  using GradientJet = ceres::Jet<double, 4>;
+  static constexpr int kGradientLanes = 4;
 
   // Plan, CLIK and setpoints: what the tuning stage needs before it runs (run() does the same).
   void prepare_tuning() {
@@ -625,20 +627,32 @@ class ChainJob {
   // is not null: the same closed loops in ceres::Jet, x_j carrying derivative direction j.
   double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
-    if (t.space.size() <= 4) return jet_cost<SmallGradientJet>(t, x, *gradient, e);
-    if (t.space.size() <= 8 && gain_slot_count(N) > 8) return jet_cost<MediumGradientJet>(t, x, *gradient, e);
-    return jet_cost<GradientJet>(t, x, *gradient, e);
+    return jet_cost(t, x, *gradient, e);
   }
 
  private:
-  template <typename Jet>
+  // Pass k seeds the directions of coordinates 4k to 4k+3; every pass runs the same double
+  // values (a Jet's branches follow its value), so the first pass's cost and evaluation
+  // record stand for all.
   double jet_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd& gradient, Evaluation& e) const {
     const int dim = t.space.size();
-    std::vector<Jet> xj;
-    for (int j = 0; j < dim; ++j) xj.emplace_back(x(j), j);
-    const Jet c = evaluate_cost<Jet>(t, t.space.template to_gains<Jet, N>(xj.data()), t.failure_cost, e);
-    gradient = c.v.head(dim);
-    return c.a;
+    gradient.resize(dim);
+    double cost = 0.0;
+    std::vector<GradientJet> xj(dim);
+    for (int first = 0; first < dim || first == 0; first += kGradientLanes) {
+      for (int j = 0; j < dim; ++j)
+        xj[j] = j >= first && j < first + kGradientLanes ? GradientJet(x(j), j - first) : GradientJet(x(j));
+      Evaluation pass;
+      const GradientJet c =
+          evaluate_cost<GradientJet>(t, t.space.template to_gains<GradientJet, N>(xj.data()), t.failure_cost, pass);
+      const int lanes = std::min(kGradientLanes, dim - first);
+      if (lanes > 0) gradient.segment(first, lanes) = c.v.head(lanes);
+      if (first == 0) {
+        cost = c.a;
+        e = pass;
+      }
+    }
+    return cost;
   }
 
   // J over the scenarios (the mean or the worst), each with the peak-command penalty; a run
