@@ -385,9 +385,6 @@ TEST(ChainIdentification, MismatchedInputsAreErrorsNamingTheKey) {
         }
       },
       Error);
-  ChainIdentificationSettings bad_loss;
-  bad_loss.loss = "l1";
-  EXPECT_THROW(identify_chain(plant_of(nominal), nominal, bad_loss), Error);
   // A plant with other kinematics (a longer upper arm) is not this chain with a payload.
   ChainDescription d = with_drives(load_dh_file(robot_path("ur5.yaml")));
   d.joints[2].origin_xyz *= 1.1;

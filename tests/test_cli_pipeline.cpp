@@ -73,6 +73,8 @@ TEST(CliIdentify, GeneratedDataThenTheWrittenLogIdentifyAndValidate) {
   EXPECT_EQ(j["validation_source"], "simulated validation trajectory");
   ASSERT_EQ(j["parameters"].size(), 13u);
   EXPECT_TRUE(j["physically_consistent"].get<bool>());
+  ASSERT_TRUE(j["loss"].is_string()) << j["loss"];  // a name, not the enum's number
+  EXPECT_EQ(j["loss"].get<std::string>(), "none");
   // The seed's noise (σ_τ = 0.05, 20-bit encoders) over 8 s: the well-excited parameters
   // come within 0.5 % of the truth (robotune run: 0.0047); 2 % leaves a factor 4.
   for (const auto& p : j["parameters"]) {
@@ -80,11 +82,13 @@ TEST(CliIdentify, GeneratedDataThenTheWrittenLogIdentifyAndValidate) {
     if (name == "F11" || name == "F22") continue;  // poorly excited, below the torque noise
     EXPECT_LT(std::abs(p["relative_error"].get<double>()), 0.02) << name;
   }
-  // The log the run wrote identifies again, now validated on its own held-out end.
-  const auto again = run_command(cli() + " identify --no-closed-loop --json --data " + out +
+  // The log the run wrote identifies again, now validated on its own held-out end (with
+  // the Huber loss: at 1 σ of the weighted residuals it leaves Gaussian noise nearly as is).
+  const auto again = run_command(cli() + " identify --no-closed-loop --json --loss huber --data " + out +
                                  "/data.csv --out " + out + "/again");
   ASSERT_EQ(again.status, 0) << again.err;
   const auto k = nlohmann::json::parse(again.out);
+  EXPECT_EQ(k["loss"], "huber");
   EXPECT_EQ(k["validation_source"], "held-out log (the last 20 % of the samples)");
   // Torque noise σ = 0.05 N m: a model that fits predicts held-out torques to about σ
   // (observed ≤ 0.074 N m on joint 1 for the simulated validation; 0.1 leaves room).

@@ -103,6 +103,8 @@ TEST(CliSimulate, SingleRobustRunWithIkSetpoints) {
   EXPECT_FALSE(j.contains("robust_nominal")) << "one run, not the comparison";
   EXPECT_EQ(j["setpoints"].get<std::string>(), "ik");
   EXPECT_EQ(j["controller"].get<std::string>(), "robust");
+  ASSERT_TRUE(j["integrator"].is_string()) << j["integrator"];  // a name, not the enum's number
+  EXPECT_EQ(j["integrator"].get<std::string>(), "rk4");
   int rows = 0;
   const std::string header = csv_header(out + "/log.csv", &rows);
   EXPECT_EQ(header.rfind("t,q_d1,q_d2,q_d3,q_d4,q1,", 0), 0u) << header;

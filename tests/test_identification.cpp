@@ -198,10 +198,10 @@ TEST(Identification, RobustLossRejectsOutliers) {
   EstimationSettings es;
   es.torque_sigma = s.noise_tau;
   const double plain = relative_norm(estimate_ceres(nominal_model(p), d, es).pi, truth, true);
-  es.loss = "huber";
+  es.loss = RobustLoss::kHuber;
   es.loss_scale = 3.0;
   const double huber = relative_norm(estimate_ceres(nominal_model(p), d, es).pi, truth, true);
-  es.loss = "cauchy";
+  es.loss = RobustLoss::kCauchy;
   const double cauchy = relative_norm(estimate_ceres(nominal_model(p), d, es).pi, truth, true);
   EXPECT_GT(plain, 1e-2);
   EXPECT_LT(huber, 0.2 * plain);

@@ -130,6 +130,36 @@ TEST(ProblemFile, UnknownSectionAndRobotType) {
   EXPECT_NE(msg.find("robot.type = 'puma'"), std::string::npos) << msg;
 }
 
+TEST(ProblemFile, ClosedSetsParseOnceIntoTheirEnumsAndNameTheirChoices) {
+  // Each closed set is read as its enum; a name outside it names key, value and the choices.
+  std::string text = replace_once(seed_text(), "integrator: rk4", "integrator: dopri5");
+  text = replace_once(text, "on_joint_limit: record", "on_joint_limit: stop");
+  text = replace_once(text, "aggregate: mean", "aggregate: worst");
+  text = replace_once(text, "constraint: penalty", "constraint: inequality");
+  text = replace_once(text, "gradient: exact", "gradient: finite-difference");
+  const Problem p = parse_problem(text, "closed_sets.yaml");
+  EXPECT_EQ(p.simulation.integrator, Integrator::kDopri5);
+  EXPECT_EQ(p.simulation.on_joint_limit, JointLimitAction::kStop);
+  EXPECT_EQ(p.tuning.aggregate, ScenarioAggregate::kWorst);
+  EXPECT_EQ(p.tuning.constraint, TuningConstraint::kInequality);
+  EXPECT_EQ(p.tuning.gradient, GradientMethod::kFiniteDifference);
+  EXPECT_EQ(p.identification.loss, RobustLoss::kNone);
+  EXPECT_EQ(parse_problem(seed_text() + "\nidentification:\n  loss: cauchy\n", "loss.yaml").identification.loss,
+            RobustLoss::kCauchy);
+  const std::string loss = parse_error(seed_text() + "\nidentification:\n  loss: l1\n");
+  EXPECT_NE(loss.find("identification.loss = 'l1': expected one of: none huber cauchy"), std::string::npos) << loss;
+  const std::string integrator = parse_error(replace_once(seed_text(), "integrator: rk4", "integrator: rk5"));
+  EXPECT_NE(integrator.find("simulation.integrator = 'rk5': expected one of: rk4 dopri5 (did you mean 'rk4'?)"),
+            std::string::npos)
+      << integrator;
+  const std::string aggregate = parse_error(replace_once(seed_text(), "aggregate: mean", "aggregate: max"));
+  EXPECT_NE(aggregate.find("tuning.aggregate = 'max': expected one of: mean worst"), std::string::npos) << aggregate;
+  // The names round-trip through one table.
+  for (const std::string& name : choice_names<GradientMethod>())
+    EXPECT_EQ(choice_name(parse_choice<GradientMethod>(name, "gradient")), name);
+  EXPECT_THROW(parse_choice<GradientMethod>("exactly", "--gradient"), Error);
+}
+
 TEST(ProblemFile, SyntaxErrorEmptyAndNonFinite) {
   EXPECT_NE(parse_error("robot: [1, 2\n").find("bad.yaml:"), std::string::npos);
   EXPECT_NE(parse_error("").find("empty"), std::string::npos);

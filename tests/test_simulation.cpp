@@ -125,9 +125,9 @@ TEST(Simulation, Rk4AgreesWithDormandPrince) {
     SimulationSetup setup = base;
     setup.controller = type;
     setup.controller_model = nominal_model(problem);
-    setup.integrator = "rk4";
+    setup.integrator = Integrator::kRk4;
     const SimulationResult<double, 4> rk4 = run_simulation(setup, false);
-    setup.integrator = "dopri5";
+    setup.integrator = Integrator::kDopri5;
     const SimulationResult<double, 4> dp = run_simulation(setup, false);
     ASSERT_EQ(rk4.status, SimulationStatus::kOk) << rk4.brief_report();
     ASSERT_EQ(dp.status, SimulationStatus::kOk) << dp.brief_report();
@@ -451,7 +451,7 @@ TEST(Simulation, ADivergingRunEndsWithAStatus) {
   problem.controller.kd = Vec4::Constant(1e3);
   problem.controller.sample_period = 0.01;
   problem.simulation.saturate = false;
-  problem.simulation.on_joint_limit = "record";
+  problem.simulation.on_joint_limit = JointLimitAction::kRecord;
   SimulationResult<double, 4> r;
   EXPECT_NO_THROW({
     const SimulationSetup setup = make_simulation_setup(problem);
@@ -469,7 +469,7 @@ TEST(Simulation, StopsWhereTheNominalModelSagsPastTheQuillLimit) {
   Problem problem = seed_problem();
   problem.controller.type = "inverse-dynamics";
   problem.controller.model = "nominal";
-  problem.simulation.on_joint_limit = "stop";
+  problem.simulation.on_joint_limit = JointLimitAction::kStop;
   const SimulationSetup setup = make_simulation_setup(problem);
   const SimulationResult<double, 4> r = run_simulation(setup, true);
   EXPECT_EQ(r.status, SimulationStatus::kJointLimit) << r.brief_report();

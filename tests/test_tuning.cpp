@@ -48,7 +48,7 @@ TEST(TuningObjective, ScenarioMeanIsTheMeanOfSingleRunsAndWorstIsTheMax) {
   Problem p = small_problem(true);
   p.tuning.scenarios = {{0.0, 1.0, 3}, {2.5, 1.0, 4}, {5.0, 1.1, 5}};
   TuningObjective mean(p);
-  p.tuning.aggregate = "worst";
+  p.tuning.aggregate = ScenarioAggregate::kWorst;
   TuningObjective worst(p);
   const ControllerGains<double, 4> g = mean.space().baseline();
   double sum = 0, top = 0;

@@ -31,7 +31,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   const int n = problem.chain.dof;
   if (!o.noise_q.empty()) problem.chain.id_noise_q = parse_joint_values("--noise-q", o.noise_q, n, true);
   if (!o.noise_tau.empty()) problem.chain.id_noise_tau = parse_joint_values("--noise-tau", o.noise_tau, n, true);
-  if (!o.loss.empty()) problem.identification.loss = o.loss;
+  if (!o.loss.empty()) problem.identification.loss = parse_choice<RobustLoss>(o.loss, "--loss");
   ChainCommandStages stages{ChainStage::kIdentify, false, !o.no_closed_loop};
   stages.plot = o.plot;
   const ChainCommandResult r = run_chain_command("identify", problem, o.out, o.json, stages);
@@ -39,7 +39,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["identify"];
     j["excitation"] = "fourier";
-    j["loss"] = problem.identification.loss;
+    j["loss"] = choice_name(problem.identification.loss);
     j["noise_q"] = std::vector<double>(problem.chain.id_noise_q.data(), problem.chain.id_noise_q.data() + n);
     j["noise_tau"] = std::vector<double>(problem.chain.id_noise_tau.data(), problem.chain.id_noise_tau.data() + n);
     j["parameters"] = nlohmann::json::array();
@@ -77,7 +77,7 @@ int run_identify(const IdentifyOptions& o) {
   if (!o.noise_tau.empty()) section.noise_tau = parse_vec4("--noise-tau", o.noise_tau, true);
   if ((section.noise_q.array() < 0).any() || (section.noise_tau.array() < 0).any())
     throw Error("--noise-q and --noise-tau must be >= 0");
-  if (!o.loss.empty()) section.loss = o.loss;
+  if (!o.loss.empty()) section.loss = parse_choice<RobustLoss>(o.loss, "--loss");
 
   OutputFolder out(o.out, "identify");  // writable and locked before the work
   const IdentificationReport report = identify(problem, section, o.data, !o.no_closed_loop);
@@ -113,7 +113,7 @@ int run_identify(const IdentifyOptions& o) {
   }
   j["samples"] = report.samples;
   j["excitation"] = o.data.empty() ? section.excitation : "log";
-  j["loss"] = section.loss;
+  j["loss"] = choice_name(section.loss);
   j["noise_q"] = to_json(section.noise_q);
   j["noise_tau"] = to_json(section.noise_tau);
   j["parameters"] = nlohmann::json::array();
@@ -189,7 +189,7 @@ void register_identify(CLI::App& app) {
   sub->add_option("--noise-tau", o->noise_tau,
                   "std dev of the measured tau: V or V1,V2,V3,V4 [N m, N] (default 0.05)");
   sub->add_option("--loss", o->loss, "none, huber or cauchy")
-      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+      ->check(CLI::IsMember(choice_names<RobustLoss>()));
   sub->add_flag("--no-closed-loop", o->no_closed_loop,
                 "skip the closed-loop comparison on the seed scenario");
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");

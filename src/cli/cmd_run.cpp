@@ -106,7 +106,7 @@ int run_pipeline(const RunOptions& o) {
     TuningSettings ts;
     ts.max_evaluations = problem.tuning.max_evaluations;
     ts.seed = problem.tuning.seed;
-    ts.constraints = problem.tuning.constraint == "inequality";
+    ts.constraints = problem.tuning.constraint == TuningConstraint::kInequality;
     tuned = make_optimizer(problem.tuning.optimizer)->minimize(objective, ts);
     GainsFile gains{problem_reference(problem.source, out.final_path("gains.yaml")),
                     problem.tuning.controller, problem.tuning.optimizer, tuned.baseline_cost,

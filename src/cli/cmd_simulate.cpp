@@ -66,7 +66,7 @@ Problem apply_overrides(Problem p, const SimulateOptions& o) {
     if (o.eps == 0) throw Error("--eps must be > 0");
     p.controller.eps = o.eps;
   }
-  if (!o.integrator.empty()) p.simulation.integrator = o.integrator;
+  if (!o.integrator.empty()) p.simulation.integrator = parse_choice<Integrator>(o.integrator, "--integrator");
   if (o.dt >= 0) {
     if (o.dt == 0) throw Error("--dt must be > 0");
     const double n = p.simulation.duration / o.dt;
@@ -263,7 +263,7 @@ int run_simulate(const SimulateOptions& o) {
     j["controller"] = controller_type_name(setup.controller);
     j["model"] = setup.model_name;
     j["setpoints"] = setup.setpoint_source;
-    j["integrator"] = setup.integrator;
+    j["integrator"] = choice_name(setup.integrator);
     j["log"] = file;
     print_json(j);
   } else {
@@ -300,7 +300,7 @@ void register_simulate(CLI::App& app) {
                   "evaluate a gains file from robotune tune exactly as the tuner did (its "
                   "settings and scenarios); prints the same cost");
   sub->add_option("--integrator", o->integrator, "rk4 (fixed step) or dopri5 (adaptive)")
-      ->check(CLI::IsMember({"rk4", "dopri5"}));
+      ->check(CLI::IsMember(choice_names<Integrator>()));
   sub->add_option("--dt", o->dt, "integration (RK4) or output (dopri5) step [s] (> 0)")
       ->check(finite_number(0.0, true));
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");

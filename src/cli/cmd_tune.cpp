@@ -84,7 +84,7 @@ int run_tune(const TuneOptions& o) {
   TuningSettings settings;
   settings.max_evaluations = o.max_evals > 0 ? o.max_evals : problem.tuning.max_evaluations;
   settings.seed = o.seed >= 0 ? static_cast<unsigned>(o.seed) : problem.tuning.seed;
-  settings.constraints = o.constraints || problem.tuning.constraint == "inequality";
+  settings.constraints = o.constraints || problem.tuning.constraint == TuningConstraint::kInequality;
   const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
   std::unique_ptr<Optimizer> optimizer = make_optimizer(name);
   OutputFolder out(o.out, "tune");  // writable and locked before any simulation

@@ -70,11 +70,9 @@ void check_settings(const ChainIdentificationSettings& s) {
     throw Error("identification range_fraction = " + number(s.range_fraction) + ": must lie in (0, 1]");
   if (!(s.effort_fraction > 0.0 && s.effort_fraction <= 1.0))
     throw Error("identification effort_fraction = " + number(s.effort_fraction) + ": must lie in (0, 1]");
-  if (s.loss != "none" && s.loss != "huber" && s.loss != "cauchy")
-    throw Error("identification.loss = '" + s.loss + "': none, huber or cauchy");
 }
 
-Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample, const std::string& loss,
+Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample, RobustLoss loss,
                         double loss_scale) {
   const Eigen::Index rows = W.rows(), P = W.cols();
   const Eigen::VectorXd norms = W.colwise().norm().transpose();
@@ -119,9 +117,8 @@ Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_p
   // Ceres from β = 0, one residual block per sample.
   Eigen::VectorXd beta = Eigen::VectorXd::Zero(P);
   std::unique_ptr<ceres::LossFunction> loss_function;
-  if (loss == "huber") loss_function = std::make_unique<ceres::HuberLoss>(loss_scale);
-  else if (loss == "cauchy") loss_function = std::make_unique<ceres::CauchyLoss>(loss_scale);
-  else if (loss != "none") throw Error("identification.loss = '" + loss + "': none, huber or cauchy");
+  if (loss == RobustLoss::kHuber) loss_function = std::make_unique<ceres::HuberLoss>(loss_scale);
+  else if (loss == RobustLoss::kCauchy) loss_function = std::make_unique<ceres::CauchyLoss>(loss_scale);
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one loss shared by every block
   ceres::Problem problem(problem_options);

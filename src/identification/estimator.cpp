@@ -207,8 +207,6 @@ class SampleResidual final : public ceres::SizedCostFunction<4, P> {
 EstimationResult estimate_ceres(const Model& kin, const IdentificationData& data,
                                 const EstimationSettings& settings) {
   require_derivatives(data);
-  if (settings.loss != "none" && settings.loss != "huber" && settings.loss != "cauchy")
-    throw Error("identification: unknown loss '" + settings.loss + "' (none, huber, cauchy)");
   const auto start = Clock::now();
   const CompressedProblem compressed = compress(kin, data, settings.torque_sigma);
   // Start from the model's own (nominal) parameters, not from the least-squares solution,
@@ -216,13 +214,13 @@ EstimationResult estimate_ceres(const Model& kin, const IdentificationData& data
   Vector<double, P> pi = kin.parameters();
   ceres::Problem problem;
   ceres::Solver::Options options;
-  if (settings.loss == "none") {
+  if (settings.loss == RobustLoss::kNone) {
     problem.AddResidualBlock(new CompressedResidual(compressed), nullptr, pi.data());
     options.linear_solver_type = ceres::DENSE_QR;
   } else {
     for (std::size_t k = 0; k < data.size(); ++k) {
       ceres::LossFunction* loss = nullptr;
-      if (settings.loss == "huber") loss = new ceres::HuberLoss(settings.loss_scale);
+      if (settings.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(settings.loss_scale);
       else loss = new ceres::CauchyLoss(settings.loss_scale);
       problem.AddResidualBlock(new SampleResidual(kin, data, k, settings.torque_sigma), loss,
                                pi.data());

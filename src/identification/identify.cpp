@@ -14,7 +14,7 @@ IdentificationData generate_identification_data(const Problem& problem,
                                                 double duration, unsigned seed) {
   Problem p = problem;
   p.simulation.duration = duration;
-  p.simulation.on_joint_limit = "record";  // keep every sample of the log
+  p.simulation.on_joint_limit = JointLimitAction::kRecord;  // keep every sample of the log
   SimulationSetup setup = make_simulation_setup(p);
   const double step = p.simulation.step;
   if (section.excitation == "fourier") {
@@ -125,7 +125,7 @@ EstimationSettings estimation_settings(const IdentificationSection& section) {
 ClosedLoopComparison compare_closed_loop(const Problem& problem, ControllerType type,
                                          const ScaraModel<double>& identified) {
   Problem p = problem;
-  p.simulation.on_joint_limit = "record";
+  p.simulation.on_joint_limit = JointLimitAction::kRecord;
   const SimulationSetup base = make_simulation_setup(p);
   ClosedLoopComparison c;
   c.controller = controller_type_name(type);

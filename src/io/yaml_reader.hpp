@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robotune/choice.hpp"
 #include "robotune/error.hpp"
 #include "robotune/types.hpp"
 
@@ -73,6 +74,11 @@ class YamlReader {
   //! A string that must be one of `choices`.
   std::string choice_or(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& choices) const;
+  //! A closed set's choice (robotune/choice.hpp), written as its name.
+  template <class E>
+  E choice_or(const std::string& key, E fallback) const {
+    return *find_choice<E>(choice_or(key, choice_name(fallback), choice_names<E>()));
+  }
   //! A list of numbers; `size` > 0 requires exactly that many.
   std::vector<double> numbers(const std::string& key, std::size_t size = 0) const;
   //! A 4-vector, written as one number (all components) or a list of 4.

@@ -61,15 +61,15 @@ class ChainJob {
       : p_(problem), c_(problem.chain), io_(io), kinematics_(problem.robot.file->chain) {
     plant_ = kinematics_.with_payload(p_.plant_payload, c_.plant_payload_com, c_.plant_payload_inertia);
     nominal_ = kinematics_.with_payload(p_.controller_model_payload, c_.model_payload_com, c_.model_payload_inertia);
-    if (p_.simulation.integrator != "rk4")
-      throw Error(p_.source + ": simulation.integrator = " + p_.simulation.integrator +
+    if (p_.simulation.integrator != Integrator::kRk4)
+      throw Error(p_.source + ": simulation.integrator = " + choice_name(p_.simulation.integrator) +
                   ": a robot file's problem is simulated with rk4 so far (dopri5 is the SCARA's)");
-    if (p_.tuning.constraint != "penalty")
-      throw Error(p_.source + ": tuning.constraint = " + p_.tuning.constraint +
+    if (p_.tuning.constraint != TuningConstraint::kPenalty)
+      throw Error(p_.source + ": tuning.constraint = " + choice_name(p_.tuning.constraint) +
                   ": a robot file's tuning takes the peak-command limits as the cost's penalty (tuning.constraint: "
                   "penalty); inequality constraints are the SCARA's so far");
-    if (p_.tuning.gradient != "exact")
-      throw Error(p_.source + ": tuning.gradient = " + p_.tuning.gradient +
+    if (p_.tuning.gradient != GradientMethod::kExact)
+      throw Error(p_.source + ": tuning.gradient = " + choice_name(p_.tuning.gradient) +
                   ": a robot file's tuning takes the exact gradient (ceres::Jet; tuning.gradient: exact); finite "
                   "differences are the SCARA's");
     if (model_from_file()) load_controller_model();
@@ -399,7 +399,7 @@ class ChainJob {
     s.noise_q = noise_q;
     s.noise_qd = noise_qd;
     s.seed = seed;
-    s.stop_at_joint_limit = p_.simulation.on_joint_limit == "stop";
+    s.stop_at_joint_limit = p_.simulation.on_joint_limit == JointLimitAction::kStop;
     s.divergence_threshold = p_.simulation.divergence_threshold;
     s.cost.weights = weights;
     s.cost.effort_weight = effort_weight;
@@ -624,7 +624,7 @@ class ChainJob {
   }
 
   // The tuning cost at optimizer coordinates x, and its exact gradient into *gradient when it
-  // is not null: the same closed loops in ceres::Jet, x_j carrying derivative direction j.
+  // is not null: the same closed loops in ceres::Jet, in passes of four directions (jet_cost).
   double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
     return jet_cost(t, x, *gradient, e);
@@ -660,7 +660,7 @@ class ChainJob {
   template <typename Scalar>
   Scalar evaluate_cost(const TuningSetup& t, const ControllerGains<Scalar, N>& gains, double failure_cost,
                        Evaluation& e) const {
-    const bool worst = p_.tuning.aggregate == "worst";
+    const bool worst = p_.tuning.aggregate == ScenarioAggregate::kWorst;
     Scalar agg(worst ? -std::numeric_limits<double>::infinity() : 0.0);
     const auto& effort = kinematics_.joint_limits().effort;
     for (const Scenario& sc : t.scenarios) {

@@ -337,7 +337,7 @@ void read_controller(const YamlReader& r, ControllerSection& c, const ChainConte
 void read_simulation(const YamlReader& r, SimulationSection& s, const ChainContext* chain) {
   r.check_keys({"integrator", "step", "duration", "rel_tol", "abs_tol", "saturate", "noise_q",
                 "noise_qd", "seed", "on_joint_limit", "divergence_threshold"});
-  s.integrator = r.choice_or("integrator", s.integrator, {"rk4", "dopri5"});
+  s.integrator = r.choice_or("integrator", s.integrator);
   s.step = r.number_or("step", s.step);
   r.require_min("step", s.step, 0.0, true);
   s.duration = r.number_or("duration", s.duration);
@@ -359,7 +359,7 @@ void read_simulation(const YamlReader& r, SimulationSection& s, const ChainConte
   const int seed = r.integer_or("seed", static_cast<int>(s.seed));
   if (seed < 0) r.fail("seed", "must be >= 0");
   s.seed = static_cast<unsigned>(seed);
-  s.on_joint_limit = r.choice_or("on_joint_limit", s.on_joint_limit, {"stop", "record"});
+  s.on_joint_limit = r.choice_or("on_joint_limit", s.on_joint_limit);
   s.divergence_threshold = r.number_or("divergence_threshold", s.divergence_threshold);
   r.require_min("divergence_threshold", s.divergence_threshold, 0.0, true);
 }
@@ -401,7 +401,7 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   const int seed = r.integer_or("seed", static_cast<int>(s.seed));
   if (seed < 0) r.fail("seed", "must be >= 0");
   s.seed = static_cast<unsigned>(seed);
-  s.loss = r.choice_or("loss", s.loss, {"none", "huber", "cauchy"});
+  s.loss = r.choice_or("loss", s.loss);
   s.loss_scale = r.number_or("loss_scale", s.loss_scale);
   r.require_min("loss_scale", s.loss_scale, 0.0, true);
   s.filter_cutoff = r.number_or("filter_cutoff", s.filter_cutoff);
@@ -561,11 +561,11 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
       t.scenarios.push_back(sc);
     }
   }
-  t.aggregate = r.choice_or("aggregate", t.aggregate, {"mean", "worst"});
-  t.constraint = r.choice_or("constraint", t.constraint, {"penalty", "inequality"});
+  t.aggregate = r.choice_or("aggregate", t.aggregate);
+  t.constraint = r.choice_or("constraint", t.constraint);
   t.penalty_weight = r.number_or("penalty_weight", t.penalty_weight);
   r.require_min("penalty_weight", t.penalty_weight, 0.0, false);
-  t.gradient = r.choice_or("gradient", t.gradient, {"exact", "finite-difference"});
+  t.gradient = r.choice_or("gradient", t.gradient);
   if (r.has("evaluation")) {
     const YamlReader e = r.child("evaluation");
     e.check_keys({"sample_period", "noise_q", "noise_qd", "weights", "effort_weight",

@@ -42,7 +42,7 @@ ReportResult write_report(const Problem& problem, const std::string& dir,
       TuningSettings ts;
       ts.max_evaluations = problem.tuning.max_evaluations;
       ts.seed = problem.tuning.seed;
-      ts.constraints = problem.tuning.constraint == "inequality";
+      ts.constraints = problem.tuning.constraint == TuningConstraint::kInequality;
       tuned.push_back(make_optimizer(name)->minimize(objective, ts));
     }
     const auto best = std::min_element(tuned.begin(), tuned.end(), [](const auto& a, const auto& b) {

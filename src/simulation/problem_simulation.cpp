@@ -109,7 +109,7 @@ SimulationSetup make_simulation_setup(const Problem& problem) {
   setup.settings.noise_q = s.noise_q;
   setup.settings.noise_qd = s.noise_qd;
   setup.settings.seed = s.seed;
-  setup.settings.stop_at_joint_limit = s.on_joint_limit == "stop";
+  setup.settings.stop_at_joint_limit = s.on_joint_limit == JointLimitAction::kStop;
   setup.settings.divergence_threshold = s.divergence_threshold;
   setup.settings.cost.weights = problem.cost.weights;
   setup.settings.cost.effort_weight = problem.cost.effort_weight;
@@ -176,7 +176,7 @@ SimulationResult<double, 4> run_simulation(const SimulationSetup& setup, bool re
   const SetpointTable<4>& table = *setup.setpoints;
   return std::visit(
       [&](const auto& ctrl) {
-        if (setup.integrator == "dopri5")
+        if (setup.integrator == Integrator::kDopri5)
           return simulate_dopri5(setup.plant, ctrl, reference_of(setup), settings, table.step,
                                  table.steps * table.step, setup.q0, setup.qd0, setup.rel_tol,
                                  setup.abs_tol);

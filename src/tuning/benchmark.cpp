@@ -159,7 +159,7 @@ BenchReport run_bench(const BenchSettings& settings) {
         ts.max_evaluations =
             settings.max_evaluations > 0 ? settings.max_evaluations : problem.tuning.max_evaluations;
         ts.seed = problem.tuning.seed + static_cast<unsigned>(s);
-        ts.constraints = problem.tuning.constraint == "inequality";
+        ts.constraints = problem.tuning.constraint == TuningConstraint::kInequality;
         if (s > 0) ts.x0 = random_point_in_box(space.lower(), space.upper(), start_seed(problem, s));
         const TuningResult r = optimizer->minimize(objective, ts);
         BenchRun run;

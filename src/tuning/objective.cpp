@@ -50,9 +50,9 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
                                    : problem_.tuning.free,
       base.gains);
   const TuningSection& t = problem_.tuning;
-  worst_case_ = t.aggregate == "worst";
+  worst_case_ = t.aggregate == ScenarioAggregate::kWorst;
   penalty_weight_ = t.penalty_weight;
-  exact_gradient_ = t.gradient == "exact";
+  exact_gradient_ = t.gradient == GradientMethod::kExact;
   std::vector<Scenario> list = t.scenarios;
   if (list.empty()) list.push_back({problem_.plant_payload, 1.0, problem_.simulation.seed, std::nullopt});
   for (const Scenario& s : list) {

@@ -60,6 +60,7 @@
 #include "robotune/error.hpp"
 #include "robotune/identification/data_log.hpp"
 #include "robotune/identification/fourier_series.hpp"
+#include "robotune/identification/robust_loss.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "robotune/model/base_parameters.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
@@ -84,7 +85,7 @@ struct ChainIdentificationSettings {
   unsigned seed = 7;                 //!< excitation and noise seed (identification.seed)
   double range_fraction = 0.7;       //!< share of the half range and velocity limit used
   double effort_fraction = 0.6;      //!< share of the effort limit the nominal torque may use
-  std::string loss = "none";         //!< Ceres loss: "none", "huber" or "cauchy"
+  RobustLoss loss = RobustLoss::kNone;  //!< Ceres loss
   double loss_scale = 1.0;           //!< robust-loss scale, in weighted residual units
   double filter_cutoff = 20.0;       //!< zero-phase low-pass cutoff when q is noisy [Hz]
   double kp = 400.0, kd = 40.0;      //!< K_P [1/s²], K_D [1/s] of the controller that follows the excitation
@@ -150,7 +151,7 @@ inline constexpr std::size_t kMaxSamples = 100000;
 Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, const char* key);
 
 //! Settings that cannot describe a run (non-positive step, period, durations, gains,
-//! cutoff, fractions outside (0, 1], an unknown loss): an Error naming the key and value.
+//! cutoff, loss scale, fractions outside (0, 1]): an Error naming the key and value.
 void check_settings(const ChainIdentificationSettings& s);
 
 //! The weighted least-squares fit of `identify_chain` on W (rows · P, row-major: one sample
@@ -167,7 +168,7 @@ struct Fit {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 //! Throws NumericalFailure when W is rank-deficient or Ceres fails.
 Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
-                        const std::string& loss, double loss_scale);
+                        RobustLoss loss, double loss_scale);
 
 //! Lower and upper bounds of joint i's excitation range: its limits; ±π around 0 where
 //! both are infinite, a 2π range against the finite one where only one is.

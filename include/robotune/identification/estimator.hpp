@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "robotune/identification/data_log.hpp"
+#include "robotune/identification/robust_loss.hpp"
 #include "robotune/model/scara.hpp"
 
 namespace robotune {
@@ -22,7 +23,7 @@ namespace robotune {
 using BaseVector = Vector<double, ScaraModel<double>::kNumBaseParameters>;
 
 struct EstimationSettings {
-  std::string loss = "none";       //!< "none", "huber" or "cauchy"
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;         //!< robust-loss scale, in weighted residual units
   bool physically_consistent = false;
   Vector<double, 4> torque_sigma = Vector<double, 4>::Ones();  //!< row weights 1/σ_j

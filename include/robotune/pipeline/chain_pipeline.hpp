@@ -121,7 +121,7 @@ ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipel
 //! The tuning cost of a robot file's problem, as the tuning stage minimizes it: J with the
 //! peak-command penalty, the mean or the worst over the scenarios, as a function of the
 //! optimizer's coordinates x (the free gains; log10 of those on a log scale), with its exact
-//! gradient (ceres::Jet through every closed loop: one gain slot per derivative direction).
+//! gradient (ceres::Jet through every closed loop, in passes of four derivative directions).
 //! This is what Ipopt and NLopt's LD_* methods use on a chain.
 class ChainTuningCost {
  public:

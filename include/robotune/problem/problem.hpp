@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "robotune/identification/robust_loss.hpp"
 #include "robotune/model/chain_description.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/model/scara.hpp"
 #include "robotune/robot/motor_overrides.hpp"
+#include "robotune/simulation/integrator.hpp"
+#include "robotune/tuning/tuning_choices.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
@@ -124,7 +127,7 @@ struct ControllerSection {
 
 //! The simulated plant run.
 struct SimulationSection {
-  std::string integrator = "rk4";    //!< "rk4" (fixed step) or "dopri5" (adaptive)
+  Integrator integrator = Integrator::kRk4;  //!< rk4 (fixed step) or dopri5 (adaptive)
   double step = 0.001;               //!< RK4 step, and output step of dopri5 [s]
   double duration = 4.0;             //!< simulated time [s]
   double rel_tol = 1e-9;             //!< dopri5 relative tolerance
@@ -133,9 +136,9 @@ struct SimulationSection {
   Vec4 noise_q = Vec4::Zero();       //!< std dev of measurement noise on q [rad, m]
   Vec4 noise_qd = Vec4::Zero();      //!< std dev of measurement noise on q̇ [rad/s, m/s]
   unsigned seed = 1;                 //!< noise seed
-  //! What leaving the joint limits does: "stop" ends the run with a status, "record"
-  //! notes the first excursion and goes on.
-  std::string on_joint_limit = "stop";
+  //! What leaving the joint limits does: stop ends the run with a status, record notes the
+  //! first excursion and goes on.
+  JointLimitAction on_joint_limit = JointLimitAction::kStop;
   //! A state above this norm counts as a runaway.
   double divergence_threshold = 1e6;
 };
@@ -158,7 +161,7 @@ struct IdentificationSection {
   Vec4 noise_q = Vec4::Constant(1e-6);    //!< std dev of measured q [rad, m] (a 20-bit encoder)
   Vec4 noise_tau = Vec4::Constant(0.05);  //!< std dev of measured τ [N m, N]
   unsigned seed = 7;
-  std::string loss = "none";           //!< "none", "huber" or "cauchy"
+  RobustLoss loss = RobustLoss::kNone;  //!< none, huber or cauchy
   double loss_scale = 1.0;             //!< loss scale [N m]
   double filter_cutoff = 20.0;         //!< zero-phase low-pass cutoff [Hz]
   bool physically_consistent = true;
@@ -205,10 +208,10 @@ struct TuningSection {
   int max_evaluations = 300;           //!< simulations of the objective (per start)
   unsigned seed = 1;                   //!< optimizer randomness and random starts
   std::vector<Scenario> scenarios;     //!< empty: the problem's plant alone
-  std::string aggregate = "mean";      //!< "mean" or "worst" over the scenarios
-  std::string constraint = "penalty";  //!< "penalty" or "inequality" (peak |u| ≤ τmax)
+  ScenarioAggregate aggregate = ScenarioAggregate::kMean;  //!< mean or worst over the scenarios
+  TuningConstraint constraint = TuningConstraint::kPenalty;  //!< penalty or inequality (peak |u| ≤ τmax)
   double penalty_weight = 1.0;         //!< weight of the squared constraint violation
-  std::string gradient = "exact";      //!< "exact" (ceres::Jet) or "finite-difference"
+  GradientMethod gradient = GradientMethod::kExact;  //!< exact (ceres::Jet) or finite-difference
   TuningEvaluation evaluation;
 };
 

@@ -7,6 +7,7 @@
 
 #include "robotune/control/controllers.hpp"
 #include "robotune/problem/problem.hpp"
+#include "robotune/simulation/integrator.hpp"
 #include "robotune/simulation/simulator.hpp"
 
 namespace robotune {
@@ -20,7 +21,7 @@ struct SimulationSetup {
   ControllerGains<double, 4> gains;
   std::shared_ptr<const SetpointTable<4>> setpoints;
   SimulationSettings<4> settings;
-  std::string integrator = "rk4";
+  Integrator integrator = Integrator::kRk4;
   double rel_tol = 1e-9, abs_tol = 1e-11;
   Vec4 q0 = Vec4::Zero();   //!< initial plant position: the first setpoint
   Vec4 qd0 = Vec4::Zero();  //!< initial plant velocity: the first setpoint's

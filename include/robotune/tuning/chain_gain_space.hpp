@@ -60,8 +60,8 @@ class ChainGainSpace {
   Eigen::VectorXd upper() const { return free_gain_bounds(params_, true); }
   //! The gains at x: the free ones from x, the others from the baseline.
   ChainGains to_gains(const Eigen::VectorXd& x) const;
-  //! The same in Scalar and fixed size N = joints(): with Jets x_j carries the derivative
-  //! direction j, so that a run's cost gets its exact gradient in x (chain_job.hpp).
+  //! The same in Scalar and fixed size N = joints(): with Jets x carries the derivative
+  //! directions, so that a run's cost gets its exact gradient in x (chain_job.hpp).
   template <typename Scalar, int N>
   ControllerGains<Scalar, N> to_gains(const Scalar* x) const {
     ControllerGains<Scalar, N> g;
