@@ -115,7 +115,7 @@ void BM_ForwardDynamics_kdl(benchmark::State& state) {
 // CLIK setpoints computed once.
 SimulationSetup seed_setup() {
   Problem p = seed_problem();
-  p.controller.type = "robust";
+  p.controller.type = ControllerType::kRobust;
   p.controller.model = "nominal";
   return make_simulation_setup(p);
 }
@@ -225,7 +225,7 @@ void BM_ScenarioCost(benchmark::State& state, int threads) {
 // Growth with the horizon: the seed loop over range(0) ms.
 void BM_SeedSimulationHorizon(benchmark::State& state) {
   Problem p = seed_problem();
-  p.controller.type = "robust";
+  p.controller.type = ControllerType::kRobust;
   p.simulation.duration = static_cast<double>(state.range(0)) / 1000.0;
   p.trajectory.duration = std::max(p.trajectory.duration, p.simulation.duration);
   const SimulationSetup setup = make_simulation_setup(p);

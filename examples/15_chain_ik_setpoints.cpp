@@ -15,12 +15,12 @@ int main(int argc, char** argv) {
     robotune::ChainPipelineIo io;
     io.last_stage = robotune::ChainStage::kSimulate;
     io.all_stages = false;
-    for (const char* source : {"clik", "ik"}) {
+    for (const robotune::SetpointSource source : {robotune::SetpointSource::kClik, robotune::SetpointSource::kIk}) {
       problem.controller.setpoints = source;
       const robotune::ChainPipelineSummary s = robotune::run_chain_pipeline(problem, io);
       for (const robotune::ChainCaseSummary& c : s.cases)
         if (c.name == "inverse_dynamics_exact")
-          std::cout << "setpoints from " << s.setpoints << ": inverse dynamics on the exact model, max |q~| = "
+          std::cout << "setpoints from " << robotune::choice_name(s.setpoints) << ": inverse dynamics on the exact model, max |q~| = "
                     << *std::max_element(c.max_abs_joint_error.begin(), c.max_abs_joint_error.end()) << " rad\n";
     }
     return 0;

@@ -21,6 +21,7 @@ packages=(
   gnuplot-nox              # figures (pngcairo, svg)
   clang                    # libFuzzer targets
   ccache                   # CI: the build without the optional backends reuses the full build's objects
+  ninja-build              # CI: one build graph over all targets keeps both cores busy (.ci/run)
 )
 
 missing=()

@@ -67,7 +67,7 @@ Vector<double, N> start_on(const SerialChain<double, N>& chain, const PosePath& 
   target.rotation = x.R;
   target.yaw = std::atan2(x.R(1, 0), x.R(0, 0));
   IkSettings ik;
-  ik.task = ik_task(task);
+  ik.task = task;
   const IkSolution<N> s = solve_inverse_kinematics(chain, target, Vector<double, N>(q_a.array() + 0.05), ik, &q_a);
   EXPECT_TRUE(s.converged) << s.message;
   return s.q;

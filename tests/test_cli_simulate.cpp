@@ -111,8 +111,8 @@ TEST(CliSimulate, SingleRobustRunWithIkSetpoints) {
   EXPECT_EQ(rows, 4001);
   // The same run in-process.
   Problem problem = seed_problem();
-  problem.controller.type = "robust";
-  problem.controller.setpoints = "ik";
+  problem.controller.type = ControllerType::kRobust;
+  problem.controller.setpoints = SetpointSource::kIk;
   const SimulationResult<double, 4> lib = run_simulation(make_simulation_setup(problem), false);
   // Same code path, round-trip JSON: observed equal bit for bit. Tightened from 1e-6 to 1e-12.
   EXPECT_NEAR(j["cost"].get<double>(), lib.metrics.cost, 1e-12 * lib.metrics.cost);

@@ -123,7 +123,7 @@ TEST(NumericalIk, ScaraPositionAndYawTaskGivesTheClosedFormSolution) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   IkSettings settings;
-  settings.task = IkTask::position_yaw;
+  settings.task = TaskKind::kPositionYaw;
   for (int k = 0; k < 40; ++k) {
     // θ2 ∈ [−1.4, −0.3]: one elbow branch, inside the seed limits [−π/2, π/4].
     const Vector<double, 4> q(1.2 * u(rng), -0.3 - 1.1 * std::abs(u(rng)), 0.5 + 0.2 * u(rng), 2.0 * u(rng));

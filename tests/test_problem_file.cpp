@@ -154,6 +154,35 @@ TEST(ProblemFile, ClosedSetsParseOnceIntoTheirEnumsAndNameTheirChoices) {
       << integrator;
   const std::string aggregate = parse_error(replace_once(seed_text(), "aggregate: mean", "aggregate: max"));
   EXPECT_NE(aggregate.find("tuning.aggregate = 'max': expected one of: mean worst"), std::string::npos) << aggregate;
+  // The controller, the setpoint source, the CLIK method, the path space and the excitation
+  // are enums too; `path` is a setpoint source of joint-space paths, not a choice.
+  text = replace_once(seed_text(), "type: robust ", "type: inverse-dynamics ");
+  text = replace_once(text, "setpoints: clik ", "setpoints: ik ");
+  text = replace_once(text, "method: inverse ", "method: transpose ");
+  text += "\nidentification:\n  excitation: seed\n";
+  const Problem q = parse_problem(text, "closed_sets.yaml");
+  EXPECT_EQ(q.controller.type, ControllerType::kInverseDynamics);
+  EXPECT_EQ(q.controller.setpoints, SetpointSource::kIk);
+  EXPECT_EQ(q.clik.method, ClikMethod::kTranspose);
+  EXPECT_EQ(q.tuning.controller, ControllerType::kRobust);
+  EXPECT_EQ(q.identification.excitation, ExcitationKind::kSeed);
+  EXPECT_EQ(q.trajectory.space, PathSpace::kOperational);
+  const std::string controller = parse_error(replace_once(seed_text(), "type: robust ", "type: sliding "));
+  EXPECT_NE(controller.find("controller.type = 'sliding': expected one of: pd-gravity inverse-dynamics robust"),
+            std::string::npos)
+      << controller;
+  const std::string tuned = parse_error(replace_once(seed_text(), "  controller: robust", "  controller: robustt"));
+  EXPECT_NE(tuned.find("tuning.controller = 'robustt': expected one of: pd-gravity inverse-dynamics robust (did you "
+                       "mean 'robust'?)"),
+            std::string::npos)
+      << tuned;
+  const std::string path = parse_error(replace_once(seed_text(), "setpoints: clik ", "setpoints: path "));
+  EXPECT_NE(path.find("controller.setpoints = 'path': expected one of: clik ik"), std::string::npos) << path;
+  const std::string space = parse_error(replace_once(seed_text(), "space: operational", "space: task"));
+  EXPECT_NE(space.find("trajectory.space = 'task': expected one of: operational joint"), std::string::npos) << space;
+  EXPECT_EQ(parse_controller_type("robust"), ControllerType::kRobust);
+  EXPECT_STREQ(controller_type_name(ControllerType::kPdGravity), "pd-gravity");
+  EXPECT_THROW(parse_controller_type("Robust"), Error);
   // The names round-trip through one table.
   for (const std::string& name : choice_names<GradientMethod>())
     EXPECT_EQ(choice_name(parse_choice<GradientMethod>(name, "gradient")), name);

@@ -49,24 +49,24 @@ double relative_difference(double a, double b) {
 // the error stays at round-off whatever the integrator (the setpoints are sampled at the
 // integrator's own stage times).
 TEST(Simulation, InverseDynamicsOnTheExactModelTracksToRoundOff) {
-  for (const char* source : {"clik", "ik"}) {
+  for (const SetpointSource source : {SetpointSource::kClik, SetpointSource::kIk}) {
     Problem problem = seed_problem();
     problem.controller.setpoints = source;
     SimulationSetup setup = make_simulation_setup(problem);
     setup.controller = ControllerType::kInverseDynamics;
     setup.controller_model = plant_model(problem);
     const SimulationResult<double, 4> r = run_simulation(setup, false);
-    EXPECT_EQ(r.status, SimulationStatus::kOk) << source << ": " << r.brief_report();
+    EXPECT_EQ(r.status, SimulationStatus::kOk) << choice_name(source) << ": " << r.brief_report();
     // 4000 steps of 1 ms: round-off of k·h (observed exactly 4.0).
-    EXPECT_NEAR(r.end_time, 4.0, 1e-12) << source;
-    EXPECT_EQ(r.steps, 4000) << source;
+    EXPECT_NEAR(r.end_time, 4.0, 1e-12) << choice_name(source);
+    EXPECT_EQ(r.steps, 4000) << choice_name(source);
     // Round-off driving a stable linear error system: observed max 8.4e-12 rad (ik) and 0
     // (clik). 1e-8 is 1e4 below the 1.9e-2 m of the nominal-model case it must tell apart.
     for (int i = 0; i < 4; ++i)
-      EXPECT_LT(r.metrics.max_abs_joint_error(i), 1e-8) << source << " joint " << i + 1;
+      EXPECT_LT(r.metrics.max_abs_joint_error(i), 1e-8) << choice_name(source) << " joint " << i + 1;
     // The trajectory is not trivial: the controller does work against gravity and inertia
     // (observed peak 454 N on the quill; gravity alone is 15 kg · 9.81 = 147 N).
-    EXPECT_GT(r.metrics.peak_torque(2), 100.0) << source;
+    EXPECT_GT(r.metrics.peak_torque(2), 100.0) << choice_name(source);
   }
 }
 
@@ -395,7 +395,7 @@ TEST(Simulation, JetDerivativesOfTheCostMatchFiniteDifferences) {
   using Jet = ceres::Jet<double, 2>;
   using JetController = RobustController<Model, Jet>;
   Problem problem = seed_problem();
-  problem.controller.setpoints = "ik";
+  problem.controller.setpoints = SetpointSource::kIk;
   const SimulationSetup setup = make_simulation_setup(problem);
   const Model plant = plant_model(problem), nominal = nominal_model(problem);
   const SetpointTable<4>& table = *setup.setpoints;
@@ -446,7 +446,7 @@ TEST(Simulation, JetDerivativesOfTheCostMatchFiniteDifferences) {
 
 TEST(Simulation, ADivergingRunEndsWithAStatus) {
   Problem problem = seed_problem();
-  problem.controller.type = "pd-gravity";
+  problem.controller.type = ControllerType::kPdGravity;
   problem.controller.kp = Vec4::Constant(1e6);
   problem.controller.kd = Vec4::Constant(1e3);
   problem.controller.sample_period = 0.01;
@@ -467,7 +467,7 @@ TEST(Simulation, ADivergingRunEndsWithAStatus) {
 
 TEST(Simulation, StopsWhereTheNominalModelSagsPastTheQuillLimit) {
   Problem problem = seed_problem();
-  problem.controller.type = "inverse-dynamics";
+  problem.controller.type = ControllerType::kInverseDynamics;
   problem.controller.model = "nominal";
   problem.simulation.on_joint_limit = JointLimitAction::kStop;
   const SimulationSetup setup = make_simulation_setup(problem);
@@ -655,7 +655,7 @@ Summary simulate(bool robust, double h, double duration, int sample_every, bool 
 
 TEST(SeedScenario, MatchesAnIndependentImplementationOfTheSpec) {
   Problem problem = seed_problem();
-  problem.controller.setpoints = "ik";
+  problem.controller.setpoints = SetpointSource::kIk;
   const std::vector<SeedCase> cases = run_seed_scenario(problem, false);
   ASSERT_EQ(cases.size(), 3u);
   for (const auto& [name, robust] :

@@ -213,7 +213,7 @@ TEST(JointPath, PointToPointAndViaPointsFollowTheTimingLawPerJoint) {
   }
   // Through a problem file: a joint-space trajectory section plans and simulates.
   Problem problem = seed_problem();
-  problem.trajectory.space = "joint";
+  problem.trajectory.space = PathSpace::kJoint;
   problem.trajectory.joint_waypoints = {a, b, c};
   problem.trajectory.joint_times = {0.0, 2.0, 3.5};
   EXPECT_EQ(plan_problem(problem).samples.size(), 4001u);

@@ -125,7 +125,7 @@ TEST(Tuning, TunedGainsReproduceTheirCostThroughTheGainsFile) {
   EXPECT_LT(r.best_cost, r.baseline_cost);
   EXPECT_EQ(objective.evaluate_gains(r.best_gains).cost, r.best_cost);
   const std::string path = ::testing::TempDir() + "robotune_gains.yaml";
-  write_gains_file(path, {"<seed>", "robust", "LN_BOBYQA", r.baseline_cost, r.best_cost, r.best_gains});
+  write_gains_file(path, {"<seed>", ControllerType::kRobust, "LN_BOBYQA", r.baseline_cost, r.best_cost, r.best_gains});
   const GainsFile back = load_gains_file(path);
   EXPECT_NEAR(objective.evaluate_gains(back.gains).cost, r.best_cost, 1e-12 * r.best_cost);
   // Every candidate stayed inside the box.

@@ -16,8 +16,8 @@ namespace robotune::cli {
 nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
   nlohmann::json j;
   j["problem"] = s.problem;
-  j["robot"] = {{"file", s.robot}, {"dof", s.dof}, {"task", s.task}, {"space", s.space}};
-  j["controller"] = {{"model", s.controller_model}, {"setpoints", s.setpoints}};
+  j["robot"] = {{"file", s.robot}, {"dof", s.dof}, {"task", choice_name(s.task)}, {"space", choice_name(s.space)}};
+  j["controller"] = {{"model", s.controller_model}, {"setpoints", choice_name(s.setpoints)}};
   j["plan"]["arrival_time"] = s.arrival_time;
   j["plan"]["closest_approach"] = s.closest_approach;
   if (s.has_clik)
@@ -50,7 +50,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
           {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
   }
   if (s.tuned) {
-    j["tune"] = {{"controller", s.tune_controller}, {"optimizer", s.tune_optimizer},
+    j["tune"] = {{"controller", choice_name(s.tune_controller)}, {"optimizer", s.tune_optimizer},
                  {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
                  {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
                  {"scenarios", s.tune_scenarios},   {"gradient_evaluations", s.tune_gradient_evaluations},

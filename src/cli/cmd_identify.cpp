@@ -72,7 +72,7 @@ int run_identify(const IdentifyOptions& o) {
   const Problem problem = load_problem_option(o.problem, true);
   if (problem.robot.file) return run_chain_identify(o, problem);
   IdentificationSection section = problem.identification;
-  if (!o.excitation.empty()) section.excitation = o.excitation;
+  if (!o.excitation.empty()) section.excitation = parse_choice<ExcitationKind>(o.excitation, "--excitation");
   if (!o.noise_q.empty()) section.noise_q = parse_vec4("--noise-q", o.noise_q, true);
   if (!o.noise_tau.empty()) section.noise_tau = parse_vec4("--noise-tau", o.noise_tau, true);
   if ((section.noise_q.array() < 0).any() || (section.noise_tau.array() < 0).any())
@@ -89,7 +89,7 @@ int run_identify(const IdentifyOptions& o) {
   }
   write_model_file(out.stage("identified.yaml"), report.model, &report.estimate.std_dev,
                    "identified by robotune identify from " +
-                       (o.data.empty() ? std::string("generated data (") + section.excitation +
+                       (o.data.empty() ? std::string("generated data (") + choice_name(section.excitation) +
                                              " excitation)"
                                        : o.data));
   // A model file that the model loader would reject is a failed identification, not an
@@ -112,7 +112,7 @@ int run_identify(const IdentifyOptions& o) {
     j["figures"] = figures;
   }
   j["samples"] = report.samples;
-  j["excitation"] = o.data.empty() ? section.excitation : "log";
+  j["excitation"] = o.data.empty() ? choice_name(section.excitation) : "log";
   j["loss"] = choice_name(section.loss);
   j["noise_q"] = to_json(section.noise_q);
   j["noise_tau"] = to_json(section.noise_tau);
@@ -183,7 +183,7 @@ void register_identify(CLI::App& app) {
   sub->add_option("--data", o->data,
                   "CSV log with t, q1..q4, tau1..tau4 [, qd1..qd4, qdd1..qdd4]");
   sub->add_option("--excitation", o->excitation, "seed (the seed path) or fourier (default)")
-      ->check(CLI::IsMember({"seed", "fourier"}));
+      ->check(CLI::IsMember(choice_names<ExcitationKind>()));
   sub->add_option("--noise-q", o->noise_q,
                   "std dev of the measured q: V or V1,V2,V3,V4 [rad, m] (default 1e-6)");
   sub->add_option("--noise-tau", o->noise_tau,

@@ -140,7 +140,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   Eigen::VectorXd given;  // the target's numbers as written
   if (!pose.empty()) {
     option = "--pose", text = pose, task = "pose";
-    settings.task = IkTask::pose;
+    settings.task = TaskKind::kPose;
     const Eigen::VectorXd v = given = parse_target("--pose", pose, 7, "X,Y,Z,QW,QX,QY,QZ");
     const Eigen::Quaterniond u(v(3), v(4), v(5), v(6));
     // The tolerance of a problem file's waypoint quaternion (load_problem.cpp).
@@ -151,17 +151,17 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
     target.rotation = u.normalized().toRotationMatrix();
   } else if (!x.empty()) {
     option = "--x", text = x, task = "position_yaw";
-    settings.task = IkTask::position_yaw;
+    settings.task = TaskKind::kPositionYaw;
     const Eigen::VectorXd v = given = parse_target("--x", x, 4, "X,Y,Z,PHI");
     target.position = v.head<3>();
     target.yaw = v(3);
   } else {
     option = "--position", text = position, task = "position";
-    settings.task = IkTask::position;
+    settings.task = TaskKind::kPosition;
     target.position = given = parse_target("--position", position, 3, "X,Y,Z");
   }
-  if (n < ik_task_size(settings.task))
-    throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(ik_task_size(settings.task)) +
+  if (n < task_rows(settings.task))
+    throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(task_rows(settings.task)) +
                 " rows; " + robot + " has " + std::to_string(n) + " joints");
   const auto& lim = chain.joint_limits();
   Eigen::VectorXd start(n);
@@ -197,7 +197,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   j["position_error"] = s.position_error;
   // For the pose task the angle of R_dᵀR [rad] (the solver's own measure is |e_O| ≈ half of it).
   const Eigen::Matrix3d R = chain.tool_pose(s.q).rotation;
-  j["orientation_error"] = settings.task == IkTask::pose
+  j["orientation_error"] = settings.task == TaskKind::kPose
                                ? Eigen::AngleAxisd(target.rotation.transpose() * R).angle()
                                : s.orientation_error;
   j["iterations"] = s.iterations;

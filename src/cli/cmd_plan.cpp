@@ -85,7 +85,7 @@ struct ClikOptions {
 void run_chain_clik(const ClikOptions& o, Problem problem) {
   reject_options("clik", problem,
                  {{"--method", o.method == "transpose", "a robot file's CLIK uses the damped pseudo-inverse"}});
-  if (problem.trajectory.space == "joint")
+  if (problem.trajectory.space == PathSpace::kJoint)
     throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
   if (o.order != 0) problem.clik.order = o.order;
   ChainCommandStages stages{ChainStage::kClik};
@@ -113,9 +113,7 @@ void run_clik_command(const ClikOptions& o) {
   if (problem.robot.file) return run_chain_clik(o, problem);
   ClikSettings<4> settings = clik_settings(problem.clik);
   if (o.order != 0) settings.order = o.order;
-  if (!o.method.empty())
-    settings.method = o.method == "transpose" ? ClikSettings<4>::Method::kTranspose
-                                              : ClikSettings<4>::Method::kInverse;
+  if (!o.method.empty()) settings.method = parse_choice<ClikMethod>(o.method, "--method");
   OutputFolder out(o.out, "clik");  // writable and locked before the work
   const ClikResult<4> result = run_problem_clik(problem, settings);
   const std::string file = out.final_path("clik.csv");
@@ -178,7 +176,7 @@ void register_clik(CLI::App& app) {
       ->check(CLI::IsMember({1, 2}));
   sub->add_option("--method", o->method,
                   "first-order method: inverse or transpose (default: the problem's)")
-      ->check(CLI::IsMember({"inverse", "transpose"}));
+      ->check(CLI::IsMember(choice_names<ClikMethod>()));
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");

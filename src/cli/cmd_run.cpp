@@ -98,7 +98,7 @@ int run_pipeline(const RunOptions& o) {
   for (const auto& c : id.closed_loop)
     summary["identify"]["closed_loop"][c.controller] = {
         {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
-  step(problem.has_tuning_section ? "tuning the " + problem.tuning.controller + " controller"
+  step(problem.has_tuning_section ? "tuning the " + std::string(choice_name(problem.tuning.controller)) + " controller"
                                    : std::string("no tuning section: tuning skipped"));
   TuningResult tuned;
   if (problem.has_tuning_section) {

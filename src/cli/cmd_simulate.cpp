@@ -54,9 +54,9 @@ struct SimulateOptions {
 
 // The problem with the command-line overrides applied to its sections.
 Problem apply_overrides(Problem p, const SimulateOptions& o) {
-  if (!o.controller.empty()) p.controller.type = o.controller;
+  if (!o.controller.empty()) p.controller.type = parse_choice<ControllerType>(o.controller, "--controller");
   if (!o.model.empty()) p.controller.model = o.model;
-  if (!o.setpoints.empty()) p.controller.setpoints = o.setpoints;
+  if (!o.setpoints.empty()) p.controller.setpoints = parse_choice<SetpointSource>(o.setpoints, "--setpoints");
   if (!o.kp.empty()) p.controller.kp = parse_vec4("--kp", o.kp, true);
   if (!o.kd.empty()) p.controller.kd = parse_vec4("--kd", o.kd, true);
   if ((p.controller.kp.array() <= 0).any() || (p.controller.kd.array() <= 0).any())
@@ -162,7 +162,7 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
                   {"--integrator", !o.integrator.empty(), "a robot file's problem is simulated with rk4"},
                   {"--dt", o.dt >= 0, "set simulation.step in the problem file"}});
   if (!o.model.empty()) problem.controller.model = o.model;  // nominal, or a model file: the *_nominal cases' model
-  if (!o.setpoints.empty()) problem.controller.setpoints = o.setpoints;
+  if (!o.setpoints.empty()) problem.controller.setpoints = parse_choice<SetpointSource>(o.setpoints, "--setpoints");
   const int n = problem.chain.dof;
   if (!o.kp.empty()) problem.chain.controller_kp = parse_joint_values("--kp", o.kp, n, false);
   if (!o.kd.empty()) problem.chain.controller_kd = parse_joint_values("--kd", o.kd, n, false);
@@ -262,7 +262,7 @@ int run_simulate(const SimulateOptions& o) {
     if (o.plot) j["figures"] = figures;
     j["controller"] = controller_type_name(setup.controller);
     j["model"] = setup.model_name;
-    j["setpoints"] = setup.setpoint_source;
+    j["setpoints"] = choice_name(setup.setpoint_source);
     j["integrator"] = choice_name(setup.integrator);
     j["log"] = file;
     print_json(j);
@@ -286,7 +286,7 @@ void register_simulate(CLI::App& app) {
       "exact model, inverse dynamics on the nominal model, robust control on the nominal\n"
       "model, side by side (logs log_<case>.csv).");
   sub->add_option("--controller", o->controller, "pd-gravity, inverse-dynamics or robust")
-      ->check(CLI::IsMember({"pd-gravity", "inverse-dynamics", "robust"}));
+      ->check(CLI::IsMember(choice_names<ControllerType>()));
   sub->add_option("--model", o->model,
                   "controller model: nominal, exact, or a model file (default: the problem's)");
   sub->add_option("--setpoints", o->setpoints, "clik (second-order CLIK) or ik (exact IK)")

@@ -16,9 +16,9 @@ Vec4 clik_start(const Problem& problem) {
 }
 
 ClikResult<4> run_problem_clik(const Problem& problem, const ClikSettings<4>& settings) {
-  if (problem.trajectory.space != "operational")
+  if (problem.trajectory.space != PathSpace::kOperational)
     throw Error(problem.source + ": CLIK needs an operational-space trajectory (trajectory.space"
-                " is '" + problem.trajectory.space + "')");
+                " is '" + choice_name(problem.trajectory.space) + "')");
   const ScaraModel<double> model = nominal_model(problem);
   const ViaPointPath<4> path = operational_path(problem, model);
   return run_clik(model, path, settings, clik_start(problem), problem.trajectory.duration,

@@ -17,7 +17,7 @@ IdentificationData generate_identification_data(const Problem& problem,
   p.simulation.on_joint_limit = JointLimitAction::kRecord;  // keep every sample of the log
   SimulationSetup setup = make_simulation_setup(p);
   const double step = p.simulation.step;
-  if (section.excitation == "fourier") {
+  if (section.excitation == ExcitationKind::kFourier) {
     const FourierExcitation ex =
         design_fourier_excitation(nominal_model(p), section.period, section.harmonics, seed);
     setup.setpoints = std::make_shared<SetpointTable<4>>(

@@ -47,10 +47,6 @@ std::vector<double> to_std(const Vector<double, N>& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-inline IkTask ik_task_of(const std::string& task) {
-  return task == "position" ? IkTask::position : task == "position_yaw" ? IkTask::position_yaw : IkTask::pose;
-}
-
 template <int N>
 class ChainJob {
  public:
@@ -87,7 +83,7 @@ class ChainJob {
     s_.task = c_.task;
     s_.space = p_.trajectory.space;
     s_.controller_model = p_.controller.model;
-    s_.setpoints = s_.space == "joint" ? "path" : p_.controller.setpoints;
+    s_.setpoints = s_.space == PathSpace::kJoint ? SetpointSource::kPath : p_.controller.setpoints;
     const ChainStage last = io_.last_stage;
     const auto runs = [&](ChainStage stage) { return stage == last || (io_.all_stages && stage < last); };
     step("planning the via-point path");
@@ -106,7 +102,7 @@ class ChainJob {
       identify();
     }
     if (last == ChainStage::kTune && p_.has_tuning_section) {
-      step("tuning the " + p_.tuning.controller + " controller with " + p_.tuning.optimizer);
+      step("tuning the " + std::string(controller_type_name(p_.tuning.controller)) + " controller with " + p_.tuning.optimizer);
       tune();
     }
     s_.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -155,7 +151,7 @@ class ChainJob {
 
   // ----------------------------------------------------------------- plan
   void plan() {
-    if (p_.trajectory.space == "joint") {
+    if (p_.trajectory.space == PathSpace::kJoint) {
       std::vector<V> points;
       for (const Eigen::VectorXd& q : c_.joint_waypoints) points.push_back(q);
       try {
@@ -196,7 +192,7 @@ class ChainJob {
     // Orientations: held from the previous waypoint; the first, when it has none, is the
     // tool's at the IK solution of its position from q_start.
     IkSettings ik;
-    ik.task = IkTask::position;
+    ik.task = TaskKind::kPosition;
     std::vector<Eigen::Matrix3d> rotations;
     V q = c_.q_start;
     Eigen::Matrix3d held;
@@ -221,7 +217,7 @@ class ChainJob {
     }
     path_ = PosePath(position, orientation);
     // Every waypoint reachable for the task, each IK continuing from the previous solution.
-    ik.task = ik_task_of(c_.task);
+    ik.task = c_.task;
     for (std::size_t j = 0; j < wps.size(); ++j) {
       IkTarget t;
       t.position = wps[j].position;
@@ -249,7 +245,7 @@ class ChainJob {
     const PoseWaypoint& w = c_.waypoints[static_cast<std::size_t>(j)];
     std::ostringstream m;
     m << "trajectory.waypoints[" << j << "] p = [" << w.position.transpose() << "] is not reachable by "
-      << s_.robot << " for the " << c_.task << " task within its joint limits: the numerical IK stopped "
+      << s_.robot << " for the " << task_kind_name(c_.task) << " task within its joint limits: the numerical IK stopped "
       << sol.position_error << " m and " << sol.orientation_error << " rad away (" << sol.message << ")";
     throw Error(at_line(p_, w.line) + m.str());
   }
@@ -290,7 +286,7 @@ class ChainJob {
   // ----------------------------------------------------------------- clik, setpoints
   ChainClikSettings clik_settings() const {
     ChainClikSettings s;
-    s.task = parse_task_kind(c_.task);
+    s.task = c_.task;
     s.order = p_.clik.order;
     s.gain = c_.clik_gain;
     s.kp_position = c_.clik_kp_position;
@@ -338,11 +334,11 @@ class ChainJob {
   // The simulation's setpoints: the second-order CLIK at the simulation step, or the joint path.
   void setpoints() { table_ = make_table(p_.controller.setpoints, "controller.setpoints"); }
 
-  // The setpoints of `source` ("clik" or "ik"; the joint path itself for a joint-space path).
-  std::shared_ptr<SetpointTable<N>> make_table(const std::string& source, const std::string& key) const {
+  // The setpoints of `source` (clik or ik; the joint path itself for a joint-space path).
+  std::shared_ptr<SetpointTable<N>> make_table(SetpointSource source, const std::string& key) const {
     const double step = p_.simulation.step, duration = p_.simulation.duration;
     if (!s_.has_clik) {
-      if (source == "ik")
+      if (source == SetpointSource::kIk)
         throw Error(p_.source + ": " + key + " = ik: the path is in joint space (trajectory.space: joint), so its "
                     "setpoints are the path itself; ik takes an operational path");
       return std::make_shared<SetpointTable<N>>(timed_setpoint_table<N>(
@@ -353,7 +349,7 @@ class ChainJob {
     }
     ChainClikSettings second = clik_settings();
     second.order = 2;
-    if (source == "ik")
+    if (source == SetpointSource::kIk)
       return std::make_shared<SetpointTable<N>>(chain_ik_setpoint_table(nominal_, path_, second, q0_, duration, step));
     return std::make_shared<SetpointTable<N>>(
         chain_clik_setpoint_table(nominal_, path_, second, q0_, duration, step));
@@ -570,7 +566,7 @@ class ChainJob {
   // (BENCHMARKS.md): 16 gains take 0.60 s in four passes, where one pass of a 17-direction
   // Jet took 2.2 s.
   using GradientJet = ceres::Jet<double, 4>;
-  static constexpr int kGradientLanes = 4;
+  static constexpr int kGradientLanes = GradientJet::DIMENSION;
 
   // Plan, CLIK and setpoints: what the tuning stage needs before it runs (run() does the same).
   void prepare_tuning() {
@@ -588,7 +584,7 @@ class ChainJob {
     base.rho = p_.controller.rho;
     base.eps = p_.controller.eps;
     base.p_scale = p_.controller.p_scale;
-    TuningSetup out{ChainGainSpace(t.free, kinematics_.dof(), base, t.controller), parse_controller_type(t.controller),
+    TuningSetup out{ChainGainSpace(t.free, kinematics_.dof(), base, t.controller), t.controller,
                     p_.controller.model == "exact" ? &plant_ : &nominal_, {}, table_};
     const SimulationSettings<N> settings = simulation_settings(
         ev.sample_period.value_or(p_.controller.sample_period), c_.tuning_noise_q.value_or(c_.noise_q),
@@ -639,15 +635,17 @@ class ChainJob {
     gradient.resize(dim);
     double cost = 0.0;
     std::vector<GradientJet> xj(dim);
-    for (int first = 0; first < dim || first == 0; first += kGradientLanes) {
+    const int passes = std::max(1, (dim + kGradientLanes - 1) / kGradientLanes);
+    for (int pass_index = 0; pass_index < passes; ++pass_index) {
+      const int first = pass_index * kGradientLanes;
       for (int j = 0; j < dim; ++j)
         xj[j] = j >= first && j < first + kGradientLanes ? GradientJet(x(j), j - first) : GradientJet(x(j));
       Evaluation pass;
       const GradientJet c =
           evaluate_cost<GradientJet>(t, t.space.template to_gains<GradientJet, N>(xj.data()), t.failure_cost, pass);
-      const int lanes = std::min(kGradientLanes, dim - first);
+      const int lanes = std::min(kGradientLanes, dim - first);  // 0 only for an empty gain space
       if (lanes > 0) gradient.segment(first, lanes) = c.v.head(lanes);
-      if (first == 0) {
+      if (pass_index == 0) {
         cost = c.a;
         e = pass;
       }

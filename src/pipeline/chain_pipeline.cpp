@@ -64,7 +64,7 @@ R with_joint_count(const Problem& problem, F&& f) {
 
 void check_chain_problem(const Problem& problem, const char* what) {
   if (!problem.robot.file) throw Error(problem.source + ": " + what + " needs a problem whose robot is a file");
-  const bool joint = problem.trajectory.space == "joint";
+  const bool joint = problem.trajectory.space == PathSpace::kJoint;
   if ((joint ? problem.chain.joint_waypoints.size() : problem.chain.waypoints.size()) < 2)
     throw Error(problem.source + ": trajectory.waypoints: a problem whose robot is a file writes its own " +
                 (joint ? "joint-space" : "operational") + " waypoints (at least two; see problems/ur5_pick_place.yaml)");
@@ -89,10 +89,10 @@ std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem) 
 std::string ChainPipelineSummary::brief_report() const {
   std::ostringstream s;
   s.precision(4);
-  s << "  robot     " << robot << " (" << dof << " joints), " << (space == "joint" ? "joint-space path" : task + " task")
+  s << "  robot     " << robot << " (" << dof << " joints), " << (space == PathSpace::kJoint ? std::string("joint-space path") : task_kind_name(task) + std::string(" task"))
     << "\n";
-  if (controller_model != "nominal" || (setpoints != "clik" && setpoints != "path"))
-    s << "  control   controller model " << controller_model << ", setpoints from " << setpoints << "\n";
+  if (controller_model != "nominal" || setpoints == SetpointSource::kIk)
+    s << "  control   controller model " << controller_model << ", setpoints from " << choice_name(setpoints) << "\n";
   s << "  plan      arrival at " << arrival_time << " s";
   if (!closest_approach.empty()) s << ", closest approach to the waypoints [" << list(closest_approach) << "] m";
   s << "\n";
@@ -120,7 +120,7 @@ std::string ChainPipelineSummary::brief_report() const {
     s << "  identify  " << c.controller << std::string(c.controller.size() < 16 ? 16 - c.controller.size() : 1, ' ')
       << " cost on identified " << c.identified << ", nominal " << c.nominal << ", exact " << c.exact << "\n";
   if (tuned) {
-    s << "  tune      " << tune_optimizer << " (" << tune_controller << "): " << tune_status << ", cost "
+    s << "  tune      " << tune_optimizer << " (" << choice_name(tune_controller) << "): " << tune_status << ", cost "
       << tune_baseline_cost << " -> " << tune_tuned_cost << " (" << tune_tuned_cost / tune_baseline_cost << "x) in "
       << tune_simulations << " simulations";
     if (tune_scenarios > 1) s << " (" << tune_scenarios << " scenarios per evaluation)";

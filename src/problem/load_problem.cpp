@@ -31,6 +31,12 @@ namespace {
 
 const std::vector<std::string> kRobotTypes{"scara"};
 
+//! controller.setpoints, tuning.evaluation.setpoints: clik or ik (a joint-space path's
+//! setpoints are the path itself, not a choice).
+SetpointSource read_setpoint_source(const YamlReader& r, SetpointSource fallback) {
+  return *find_choice<SetpointSource>(r.choice_or("setpoints", choice_name(fallback), {"clik", "ik"}));
+}
+
 // The chain a problem's robot file gives, while its sections are read: per-joint keys are
 // sized by it (nullptr: the SCARA, whose sections keep their Vec4 fields).
 struct ChainContext {
@@ -187,10 +193,10 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainConte
     r.check_keys({"space", "acceleration_factor", "anticipation", "duration", "sample_step",
                   "waypoints"});
   if (c) {
-    c->out->task = r.choice_or("task", c->out->task, {"position", "position_yaw", "pose"});
+    c->out->task = r.choice_or("task", c->out->task);
     if (r.has("q_start")) c->out->q_start = r.vector_or("q_start", c->n, 0.0, c->what);
   }
-  t.space = r.choice_or("space", t.space, {"operational", "joint"});
+  t.space = r.choice_or("space", t.space);
   t.acceleration_factor = r.number_or("acceleration_factor", t.acceleration_factor);
   r.require_min("acceleration_factor", t.acceleration_factor, 1.0, false);
   if (r.has("anticipation")) {
@@ -216,7 +222,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainConte
     }
     for (const YamlReader& w : r.sequence("waypoints")) {
       w.require_map();
-      if (c && t.space == "operational") {
+      if (c && t.space == PathSpace::kOperational) {
         w.check_keys({"p", "t", "rpy", "quaternion", "phi"});
         const auto p = w.numbers("p", 3);
         PoseWaypoint wp;
@@ -231,7 +237,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainConte
         if (w.node()["q"].IsScalar()) w.fail("q", "expected a list of " + std::to_string(c->n) + " joint positions");
         t.joint_times.push_back(w.number("t"));
         t.joint_lines.push_back(w.node().Mark().line + 1);
-      } else if (t.space == "operational") {
+      } else if (t.space == PathSpace::kOperational) {
         w.check_keys({"p", "t", "phi"});
         const auto p = w.numbers("p", 3);
         Waypoint wp;
@@ -248,7 +254,7 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainConte
         t.joint_lines.push_back(w.node().Mark().line + 1);
       }
     }
-    const std::size_t n = t.space == "operational"
+    const std::size_t n = t.space == PathSpace::kOperational
                               ? (c ? c->out->waypoints.size() : t.waypoints.size())
                               : t.joint_times.size();
     if (n < 2) r.fail("waypoints", "at least two waypoints are required");
@@ -261,7 +267,7 @@ void read_chain_clik(const YamlReader& r, ClikSection& c, ChainProblem& chain) {
                 "null_space_damping"});
   c.order = r.integer_or("order", c.order);
   if (c.order != 1 && c.order != 2) r.fail("order", "must be 1 or 2");
-  c.method = r.choice_or("method", c.method, {"inverse", "transpose"});
+  c.method = r.choice_or("method", c.method);
   auto positive = [&](const char* key, double& v) {
     if (r.has(key) && !r.node()[key].IsScalar())
       r.fail(key, "one number for a chain (kp and kd act on position, kp_orientation and kd_orientation on orientation)");
@@ -293,7 +299,7 @@ void read_clik(const YamlReader& r, ClikSection& c) {
                 "damping"});
   c.order = r.integer_or("order", c.order);
   if (c.order != 1 && c.order != 2) r.fail("order", "must be 1 or 2");
-  c.method = r.choice_or("method", c.method, {"inverse", "transpose"});
+  c.method = r.choice_or("method", c.method);
   c.gain = r.vec4_or("gain", c.gain);
   c.kp = r.vec4_or("kp", c.kp);
   c.kd = r.vec4_or("kd", c.kd);
@@ -312,7 +318,7 @@ void read_clik(const YamlReader& r, ClikSection& c) {
 void read_controller(const YamlReader& r, ControllerSection& c, const ChainContext* chain) {
   r.check_keys({"type", "kp", "kd", "rho", "eps", "p_scale", "model", "setpoints",
                 "sample_period"});
-  c.type = r.choice_or("type", c.type, {"pd-gravity", "inverse-dynamics", "robust"});
+  c.type = r.choice_or("type", c.type);
   if (chain) {
     chain->out->controller_kp = joint_values(r, "kp", *chain, c.kp(0), true);
     chain->out->controller_kd = joint_values(r, "kd", *chain, c.kd(0), true);
@@ -329,7 +335,7 @@ void read_controller(const YamlReader& r, ControllerSection& c, const ChainConte
   c.p_scale = r.number_or("p_scale", c.p_scale);
   r.require_min("p_scale", c.p_scale, 0.0, true);
   c.model = r.string_or("model", c.model);
-  c.setpoints = r.choice_or("setpoints", c.setpoints, {"clik", "ik"});
+  c.setpoints = read_setpoint_source(r, c.setpoints);
   c.sample_period = r.number_or("sample_period", c.sample_period);
   r.require_min("sample_period", c.sample_period, 0.0, false);
 }
@@ -379,7 +385,7 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   r.check_keys({"excitation", "period", "harmonics", "duration", "validation_duration",
                 "noise_q", "noise_tau", "seed", "loss", "loss_scale", "filter_cutoff",
                 "physically_consistent"});
-  s.excitation = r.choice_or("excitation", s.excitation, {"seed", "fourier"});
+  s.excitation = r.choice_or("excitation", s.excitation);
   s.period = r.number_or("period", s.period);
   r.require_min("period", s.period, 0.0, true);
   s.harmonics = r.integer_or("harmonics", s.harmonics);
@@ -492,7 +498,7 @@ std::vector<Scenario> read_scenario_set(const YamlReader& r, const ChainContext*
 void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chain, double plant_payload) {
   r.check_keys({"controller", "free", "optimizer", "max_evaluations", "seed", "scenarios", "scenario_set",
                 "aggregate", "constraint", "penalty_weight", "gradient", "evaluation"});
-  t.controller = r.choice_or("controller", t.controller, {"pd-gravity", "inverse-dynamics", "robust"});
+  t.controller = r.choice_or("controller", t.controller);
   if (r.has("free")) {
     t.free.clear();
     for (const YamlReader& f : r.sequence("free")) {
@@ -516,8 +522,8 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
       if (g.log_scale && g.lower <= 0.0) f.fail("lower", "must be > 0 on a log scale");
       if (g.lower < 0.0 || (g.lower == 0.0 && g.name != "rho"))
         f.fail("lower", g.name == "rho" ? "must be >= 0" : "must be > 0 (a zero gain is singular)");
-      if ((g.name == "rho" || g.name == "eps" || g.name == "p_scale") && t.controller != "robust")
-        f.fail("name", "a gain of the robust controller; tuning.controller is " + t.controller +
+      if ((g.name == "rho" || g.name == "eps" || g.name == "p_scale") && t.controller != ControllerType::kRobust)
+        f.fail("name", "a gain of the robust controller; tuning.controller is " + std::string(choice_name(t.controller)) +
                            " (it would spend a dimension on a gain that does nothing)");
       t.free.push_back(g);
     }
@@ -600,7 +606,7 @@ void read_tuning(const YamlReader& r, TuningSection& t, const ChainContext* chai
       v.chattering_weight = e.number("chattering_weight");
       e.require_min("chattering_weight", *v.chattering_weight, 0.0, false);
     }
-    if (e.has("setpoints")) v.setpoints = e.choice_or("setpoints", "clik", {"clik", "ik"});
+    if (e.has("setpoints")) v.setpoints = read_setpoint_source(e, SetpointSource::kClik);
   }
 }
 

@@ -5,8 +5,7 @@ namespace robotune {
 ClikSettings<4> clik_settings(const ClikSection& c) {
   ClikSettings<4> s;
   s.order = c.order;
-  s.method = c.method == "transpose" ? ClikSettings<4>::Method::kTranspose
-                                     : ClikSettings<4>::Method::kInverse;
+  s.method = c.method;
   s.gain = c.gain;
   s.kp = c.kp;
   s.kd = c.kd;

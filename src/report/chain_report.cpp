@@ -182,7 +182,7 @@ std::vector<Figure> plot_clik(const Problem& p, const ChainPipelineSummary& s, c
   figs.push_back(render_report_figure(dir, "clik_joints", "CLIK joint positions", caption + ".", bq.str(), 1100, 650));
 
   // A position-only task has no orientation error to show (the CLIK does not compute one).
-  const bool oriented = s.task != "position";
+  const bool oriented = s.task != TaskKind::kPosition;
   std::ostringstream be;
   be << "set datafile separator ','\nset title 'CLIK tool errors along the path'\nset xlabel 't [s]'\n"
      << "set ylabel 'error'\nset logscale y\nset format y '%.0e'\nset key top right\n"
@@ -318,7 +318,7 @@ std::vector<Figure> plot_tuning(const Problem& p, const ChainPipelineSummary& s,
     << "plot " << q(history) << " every ::1 using " << c.at("evaluation") << ":" << c.at("cost")
     << " with points pt 7 ps 0.6 lc rgb '#999999' title 'evaluation', " << q(history) << " every ::1 using "
     << c.at("evaluation") << ":" << c.at("best_cost") << " with steps lw 2 lc rgb '#d62728' title 'best so far'\n";
-  std::string caption = s.tune_optimizer + " on the " + s.tune_controller + " controller: cost " +
+  std::string caption = s.tune_optimizer + " on the " + std::string(choice_name(s.tune_controller)) + " controller: cost " +
                         num(s.tune_baseline_cost) + " -> " + num(s.tune_tuned_cost) + " (" +
                         num(s.tune_tuned_cost / s.tune_baseline_cost, 3) + "x) in " +
                         std::to_string(s.tune_simulations) + " simulations";
@@ -383,7 +383,7 @@ ChainReportResult write_chain_report(const Problem& problem, const std::string& 
   const auto& joints = joints_of(problem);
   std::ostringstream h;
   h << head(problem.name, problem.source);
-  h << "<p>Robot: " << escape(s.robot) << ", " << s.dof << " joints, task " << escape(s.task) << ".</p>\n";
+  h << "<p>Robot: " << escape(s.robot) << ", " << s.dof << " joints, task " << task_kind_name(s.task) << ".</p>\n";
   h << "<h2>Trajectory and CLIK</h2>\n<table>\n"
     << row({"arrival time [s]", "CLIK max position error [m]", "CLIK max orientation error [rad]",
             "min joint-limit margin", "without the null-space motion"}, true)
@@ -420,7 +420,7 @@ ChainReportResult write_chain_report(const Problem& problem, const std::string& 
   if (s.tuned) {
     h << "<h2>Tuning</h2>\n<table>\n"
       << row({"optimizer", "controller", "status", "baseline cost", "tuned cost", "simulations", "wall time [s]"}, true)
-      << row({escape(s.tune_optimizer), escape(s.tune_controller), escape(s.tune_status), num(s.tune_baseline_cost),
+      << row({escape(s.tune_optimizer), escape(choice_name(s.tune_controller)), escape(s.tune_status), num(s.tune_baseline_cost),
               num(s.tune_tuned_cost), std::to_string(s.tune_simulations), num(s.tune_wall_time_s, 3)})
       << "</table>\n<table>\n" << row({"gain", "tuned value"}, true);
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k)

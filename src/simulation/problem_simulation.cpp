@@ -25,22 +25,6 @@ const char* simulation_status_name(SimulationStatus s) {
   return "unknown";
 }
 
-ControllerType parse_controller_type(const std::string& name) {
-  if (name == "pd-gravity") return ControllerType::kPdGravity;
-  if (name == "inverse-dynamics") return ControllerType::kInverseDynamics;
-  if (name == "robust") return ControllerType::kRobust;
-  throw Error("unknown controller '" + name + "' (expected pd-gravity, inverse-dynamics or robust)");
-}
-
-const char* controller_type_name(ControllerType type) {
-  switch (type) {
-    case ControllerType::kPdGravity: return "pd-gravity";
-    case ControllerType::kInverseDynamics: return "inverse-dynamics";
-    case ControllerType::kRobust: return "robust";
-  }
-  return "unknown";
-}
-
 ScaraModel<double> controller_model(const Problem& problem, const std::string& name) {
   if (name == "nominal") return nominal_model(problem);
   if (name == "exact") return plant_model(problem);
@@ -65,11 +49,11 @@ int whole_multiple(double period, double step, const std::string& what) {
 }  // namespace
 
 std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem,
-                                                          const std::string& source,
+                                                          SetpointSource source,
                                                           double step, double duration) {
   whole_multiple(duration, step, "simulation.duration");
   const ScaraModel<double> model = nominal_model(problem);
-  if (problem.trajectory.space == "joint") {
+  if (problem.trajectory.space == PathSpace::kJoint) {
     const ViaPointPath<4> path = joint_path(problem);
     return std::make_shared<SetpointTable<4>>(timed_setpoint_table<4>(
         path.breakpoints(), duration, step, [&](double t) {
@@ -79,10 +63,10 @@ std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem
   }
   const ViaPointPath<4> path = operational_path(problem, model);
   const Vec4 q0 = clik_start(problem);
-  if (source == "ik")
+  if (source == SetpointSource::kIk)
     return std::make_shared<SetpointTable<4>>(ik_setpoint_table(model, path, q0, duration, step));
-  if (source != "clik")
-    throw Error("unknown setpoint source '" + source + "' (expected clik or ik)");
+  if (source != SetpointSource::kClik)
+    throw Error(std::string("the setpoint source '") + choice_name(source) + "' needs a joint-space path (expected clik or ik)");
   return std::make_shared<SetpointTable<4>>(
       clik_setpoint_table(model, path, clik_settings(problem.clik), q0, duration, step));
 }
@@ -95,7 +79,7 @@ SimulationSetup make_simulation_setup(const Problem& problem) {
   setup.controller_model = controller_model(problem, c.model);
   setup.model_name = c.model;
   setup.setpoint_source = c.setpoints;
-  setup.controller = parse_controller_type(c.type);
+  setup.controller = c.type;
   setup.gains.kp = c.kp;
   setup.gains.kd = c.kd;
   setup.gains.rho = c.rho;
@@ -132,7 +116,7 @@ ReferenceOde<4> reference_of(const SimulationSetup& setup) {
   const Problem& problem = *setup.problem;
   ReferenceOde<4> ref;
   const ScaraModel<double> model = nominal_model(problem);
-  if (problem.trajectory.space == "joint") {
+  if (problem.trajectory.space == PathSpace::kJoint) {
     auto path = std::make_shared<ViaPointPath<4>>(joint_path(problem));
     ref.breakpoints = path->breakpoints();
     ref.setpoint = [path](double t, const Vector<double, 8>&) {
@@ -145,7 +129,7 @@ ReferenceOde<4> reference_of(const SimulationSetup& setup) {
   auto path = std::make_shared<ViaPointPath<4>>(operational_path(problem, model));
   ref.breakpoints = path->breakpoints();
   ref.task = [path](double t) { return path->evaluate(t).position; };
-  if (setup.setpoint_source == "ik") {
+  if (setup.setpoint_source == SetpointSource::kIk) {
     auto reference = std::make_shared<Vec4>(setup.q0);
     ref.setpoint = [path, model, reference](double t, const Vector<double, 8>&) {
       const JointSetpoint<4> s = ik_setpoint(model, *path, t, *reference);

@@ -25,7 +25,7 @@ PlanReport plan_problem(const Problem& problem) {
   PlanReport report;
   report.times.reserve(n + 1);
   report.samples.reserve(n + 1);
-  if (tr.space == "operational") {
+  if (tr.space == PathSpace::kOperational) {
     const ViaPointPath<4> path = operational_path(problem, model);
     report.arrival_time = path.arrival_time();
     for (int k = 0; k <= n; ++k) {

@@ -33,8 +33,8 @@ void check_arrival(const Problem& problem, const ViaPointPath<4>& path, int last
 
 ViaPointPath<4> operational_path(const Problem& problem, const ScaraModel<double>& model) {
   const TrajectorySection& t = problem.trajectory;
-  if (t.space != "operational")
-    throw Error(problem.source + ": trajectory.space is '" + t.space +
+  if (t.space != PathSpace::kOperational)
+    throw Error(problem.source + ": trajectory.space is '" + std::string(choice_name(t.space)) +
                 "', not an operational-space path");
   std::vector<Vec4> points;
   std::vector<double> times;
@@ -64,8 +64,8 @@ ViaPointPath<4> operational_path(const Problem& problem, const ScaraModel<double
 
 ViaPointPath<4> joint_path(const Problem& problem) {
   const TrajectorySection& t = problem.trajectory;
-  if (t.space != "joint")
-    throw Error(problem.source + ": trajectory.space is '" + t.space + "', not a joint path");
+  if (t.space != PathSpace::kJoint)
+    throw Error(problem.source + ": trajectory.space is '" + std::string(choice_name(t.space)) + "', not a joint path");
   const auto& lim = problem.robot.limits;
   for (std::size_t j = 0; j < t.joint_waypoints.size(); ++j) {
     for (int i = 0; i < 4; ++i) {

@@ -6,9 +6,9 @@
 
 namespace robotune {
 
-std::vector<FreeGain> default_chain_free_gains(const std::string& controller) {
+std::vector<FreeGain> default_chain_free_gains(ControllerType controller) {
   std::vector<FreeGain> out{{"kp_shared", 10.0, 5000.0, true}, {"kd_shared", 1.0, 500.0, true}};
-  if (controller == "robust") {
+  if (controller == ControllerType::kRobust) {
     out.push_back({"rho", 1.0, 1000.0, true});
     out.push_back({"eps", 1e-3, 1.0, true});
   }
@@ -16,7 +16,7 @@ std::vector<FreeGain> default_chain_free_gains(const std::string& controller) {
 }
 
 ChainGainSpace::ChainGainSpace(const std::vector<FreeGain>& free, int joints, const ChainGains& baseline,
-                               const std::string& controller)
+                               ControllerType controller)
     : joints_(joints),
       params_(expand_free_gains(free.empty() ? default_chain_free_gains(controller) : free, joints)),
       baseline_(baseline) {

@@ -24,9 +24,9 @@ FreeGain default_bounds(const std::string& name) {
 
 }  // namespace
 
-std::vector<FreeGain> default_free_gains(const std::string& controller) {
+std::vector<FreeGain> default_free_gains(ControllerType controller) {
   std::vector<FreeGain> out{default_bounds("kp"), default_bounds("kd")};
-  if (controller == "robust") {
+  if (controller == ControllerType::kRobust) {
     out.push_back(default_bounds("rho"));
     out.push_back(default_bounds("eps"));
   }
@@ -38,7 +38,7 @@ namespace {
 // The gains of `list` (kp, kd, kp_shared, kd_shared, kp1..kpN, kd1..kdN, rho, eps, p_scale for
 // N joints), with the bounds of `known` where it names the same gain and the defaults otherwise.
 std::vector<FreeGain> free_gains_of(const std::string& list, const std::vector<FreeGain>& known,
-                                    const std::string& controller, int joints) {
+                                    ControllerType controller, int joints) {
   std::vector<std::string> names{"kp", "kd", "kp_shared", "kd_shared"};
   for (const char* k : {"kp", "kd"})
     for (int i = 1; i <= joints; ++i) names.push_back(k + std::to_string(i));
@@ -56,8 +56,8 @@ std::vector<FreeGain> free_gains_of(const std::string& list, const std::vector<F
              ", rho, eps, p_scale";
       throw Error(msg);
     }
-    if ((name == "rho" || name == "eps" || name == "p_scale") && controller != "robust")
-      throw Error("--free: " + name + " is a gain of the robust controller, not of " + controller);
+    if ((name == "rho" || name == "eps" || name == "p_scale") && controller != ControllerType::kRobust)
+      throw Error("--free: " + name + " is a gain of the robust controller, not of " + choice_name(controller));
     const auto it = std::find_if(known.begin(), known.end(),
                                  [&](const FreeGain& g) { return g.name == name; });
     out.push_back(it != known.end() ? *it : default_bounds(name));
@@ -76,7 +76,7 @@ std::vector<FreeGain> free_gains_of(const std::string& list, const std::vector<F
 }  // namespace
 
 std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
-                                      const std::string& controller) {
+                                      ControllerType controller) {
   std::vector<FreeGain> out = free_gains_of(list, known, controller, 4);
   try {  // overlaps (kp with kp1), named as the option's
     GainSpace(out, ControllerGains<double, 4>{});
@@ -87,7 +87,7 @@ std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector
 }
 
 std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
-                                      const std::string& controller, int joints) {
+                                      ControllerType controller, int joints) {
   std::vector<FreeGain> out = free_gains_of(list, known, controller, joints);
   try {  // overlaps (kp with kp1), named as the option's
     expand_free_gains(out, joints);
@@ -165,7 +165,7 @@ Eigen::VectorXd free_gain_bounds(const std::vector<FreeParameter>& params, bool 
 }
 
 GainSpace::GainSpace(const std::vector<FreeGain>& free, const ControllerGains<double, 4>& baseline)
-    : params_(expand_free_gains(free.empty() ? default_free_gains("robust") : free, 4)),
+    : params_(expand_free_gains(free.empty() ? default_free_gains(ControllerType::kRobust) : free, 4)),
       baseline_(baseline) {}
 
 Eigen::VectorXd GainSpace::to_x(const ControllerGains<double, 4>& gains) const {

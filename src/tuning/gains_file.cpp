@@ -54,7 +54,7 @@ GainsFile parse_gains(const std::string& text, const std::string& path) {
   f.problem_hash = root.string_or("problem_hash", "");
   if (!f.problem_hash.empty() && !is_hex16(f.problem_hash))
     root.fail("problem_hash", "expected 16 hexadecimal digits (as robotune tune writes it)");
-  f.controller = root.choice_or("controller", f.controller, {"pd-gravity", "inverse-dynamics", "robust"});
+  f.controller = root.choice_or("controller", f.controller);
   f.optimizer = root.string_or("optimizer", "");
   f.baseline_cost = root.number_or("baseline_cost", 0.0);
   f.tuned_cost = root.number_or("tuned_cost", 0.0);
@@ -87,7 +87,7 @@ void write_gains_file(const std::string& path, const GainsFile& f) {
   e << YAML::Key << "problem" << YAML::Value << YAML::DoubleQuoted << f.problem;
   if (!f.problem_hash.empty())
     e << YAML::Key << "problem_hash" << YAML::Value << YAML::DoubleQuoted << f.problem_hash;
-  e << YAML::Key << "controller" << YAML::Value << YAML::DoubleQuoted << f.controller;
+  e << YAML::Key << "controller" << YAML::Value << YAML::DoubleQuoted << choice_name(f.controller);
   if (!f.optimizer.empty())
     e << YAML::Key << "optimizer" << YAML::Value << YAML::DoubleQuoted << f.optimizer;
   e << YAML::Key << "baseline_cost" << YAML::Value << f.baseline_cost;

@@ -52,6 +52,7 @@
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/model/model.hpp"
 #include "robotune/simulation/setpoint_table.hpp"
+#include "robotune/clik/task_kind.hpp"
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/orientation_path.hpp"
 #include "robotune/trajectory/rotation.hpp"
@@ -59,30 +60,6 @@
 #include "robotune/types.hpp"
 
 namespace robotune {
-
-//! The task the tool follows: position (3 rows: vx vy vz), position and yaw (4 rows: vx vy
-//! vz and the yaw row, see the header), or the whole pose (6 rows).
-enum class TaskKind { kPosition, kPositionYaw, kPose };
-
-//! Rows of the task: 3, 4 or 6.
-inline int task_rows(TaskKind task) {
-  return task == TaskKind::kPosition ? 3 : task == TaskKind::kPositionYaw ? 4 : 6;
-}
-//! "position", "position_yaw" or "pose" (the words problem files use).
-inline const char* task_kind_name(TaskKind task) {
-  return task == TaskKind::kPosition ? "position" : task == TaskKind::kPositionYaw ? "position_yaw" : "pose";
-}
-//! The TaskKind named by `name`; an Error naming the value and the choices otherwise.
-inline TaskKind parse_task_kind(const std::string& name) {
-  if (name == "position") return TaskKind::kPosition;
-  if (name == "position_yaw") return TaskKind::kPositionYaw;
-  if (name == "pose") return TaskKind::kPose;
-  throw Error("task: '" + name + "' is not a task (choose position, position_yaw or pose)");
-}
-//! The numerical IK's task of the same rows (for a starting configuration on the path).
-inline IkTask ik_task(TaskKind task) {
-  return task == TaskKind::kPosition ? IkTask::position : task == TaskKind::kPositionYaw ? IkTask::position_yaw : IkTask::pose;
-}
 
 //! The desired tool motion at one instant, base frame.
 struct PoseSample {
@@ -635,7 +612,7 @@ JointSetpoint<Model::kDof> ik_setpoint_at(const Model& m, const PosePath& path, 
   target.rotation = xd.R;
   target.yaw = yaw_of(xd.R);
   IkSettings ik;
-  ik.task = ik_task(s.task);
+  ik.task = s.task;
   ik.null_space_gain = 0.0;  // the nearest solution to the start: the minimum-norm correction
   const IkSolution<N> sol = solve_inverse_kinematics(m, target, start, ik);
   if (!sol.converged) {

@@ -21,9 +21,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/LU>
-
+#include "robotune/clik/clik_law.hpp"
+#include "robotune/clik/clik_settings.hpp"
 #include "robotune/clik/ik_setpoints.hpp"
+#include "robotune/clik/substep_grid.hpp"
 #include "robotune/error.hpp"
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
@@ -31,141 +32,6 @@
 #include "robotune/model/model.hpp"
 
 namespace robotune {
-
-//! CLIK settings; gains are per operational-space component.
-template <int N>
-struct ClikSettings {
-  enum class Method { kInverse, kTranspose };
-  int order = 2;                                      //!< 1 or 2
-  Method method = Method::kInverse;                   //!< first order only
-  Vector<double, N> gain = Vector<double, N>::Constant(500.0);  //!< K [1/s]
-  Vector<double, N> kp = Vector<double, N>::Constant(2500.0);   //!< K_P [1/s²]
-  Vector<double, N> kd = Vector<double, N>::Constant(100.0);    //!< K_D [1/s]
-  double step = 1e-3;                    //!< RK4 step [s]
-  double singularity_threshold = 0.05;   //!< damped least squares below this measure
-  double damping = 1e-4;                 //!< largest λ²
-};
-
-//! One CLIK sample.
-template <int N>
-struct ClikSample {
-  double t = 0.0;                                  //!< [s]
-  Vector<double, N> q, qd, qdd;                    //!< joint position, velocity, acceleration
-  Vector<double, N> e, edot;                       //!< operational error and its rate
-};
-
-//! A CLIK run.
-template <int N>
-struct ClikResult {
-  std::vector<ClikSample<N>> samples;
-  Vector<double, N> max_abs_error = Vector<double, N>::Zero();  //!< max_t |e_i(t)|
-  Vector<double, N> min_margin;  //!< smallest distance to a joint limit, per joint
-  bool limits_violated = false;  //!< some joint left its limits
-  int violation_joint = -1;      //!< first joint to leave its limits (0-based)
-  double violation_time = 0.0;   //!< when it did [s]
-  int damped_steps = 0;          //!< steps that used the damped least-squares inverse
-  bool finite = true;            //!< false if the run produced NaN or Inf
-
-  std::string brief_report() const {
-    std::ostringstream s;
-    s << "CLIK: " << samples.size() << " samples, max |e| = [" << max_abs_error.transpose()
-      << "], min joint-limit margin = [" << min_margin.transpose() << "]";
-    if (limits_violated)
-      s << ", joint " << violation_joint + 1 << " left its limits at t = " << violation_time
-        << " s";
-    if (damped_steps > 0) s << ", " << damped_steps << " damped steps";
-    if (!finite) s << ", DIVERGED (non-finite state)";
-    return s.str();
-  }
-};
-
-namespace detail {
-
-//! J⁻¹ rhs, or the damped least-squares solution near a singularity.
-template <int N>
-Vector<double, N> solve_jacobian(const Matrix<double, N, N>& J, const Vector<double, N>& rhs,
-                                 double measure, double threshold, double damping,
-                                 bool* damped) {
-  if (measure >= threshold || threshold <= 0.0) {
-    *damped = false;
-    return J.partialPivLu().solve(rhs);
-  }
-  const double r = measure / threshold;
-  const double lambda2 = damping * (1.0 - r * r);
-  *damped = true;
-  const Matrix<double, N, N> JJt =
-      J * J.transpose() + lambda2 * Matrix<double, N, N>::Identity();
-  return J.transpose() * JJt.partialPivLu().solve(rhs);
-}
-
-}  // namespace detail
-
-//! The CLIK law at (t, q, q̇): q̈ (second order) or q̇ (first order); optionally e, ė
-//! (second order) and whether the damped inverse was used.
-template <class Model, class Path>
-Vector<double, Model::kDof> clik_rate(const Model& model, const Path& path,
-                                      const ClikSettings<Model::kDof>& settings, double t,
-                                      const Vector<double, Model::kDof>& q,
-                                      const Vector<double, Model::kDof>& qd,
-                                      Vector<double, Model::kDof>* e_out = nullptr,
-                                      Vector<double, Model::kDof>* edot_out = nullptr,
-                                      bool* damped = nullptr) {
-  constexpr int N = Model::kDof;
-  static_assert(check_model<Model>(), "see robotune/model/model.hpp");
-  using V = Vector<double, N>;
-  const PathSample<N> xd = path.evaluate(t);
-  const V e = xd.position - model.forward_kinematics(q);
-  const Matrix<double, N, N> J = model.analytic_jacobian(q);
-  const double m = model.singularity_measure(q);
-  bool d = false;
-  V out;
-  if (settings.order == 2) {
-    const V edot = xd.velocity - J * qd;
-    const V rhs = xd.acceleration + settings.kd.cwiseProduct(edot) +
-                  settings.kp.cwiseProduct(e) - model.jacobian_derivative(q, qd) * qd;
-    out = detail::solve_jacobian<N>(J, rhs, m, settings.singularity_threshold,
-                                    settings.damping, &d);
-    if (edot_out) *edot_out = edot;
-  } else if (settings.method == ClikSettings<N>::Method::kInverse) {
-    out = detail::solve_jacobian<N>(J, V(xd.velocity + settings.gain.cwiseProduct(e)), m,
-                                    settings.singularity_threshold, settings.damping, &d);
-  } else {
-    out = J.transpose() * settings.gain.cwiseProduct(e);
-  }
-  if (damped) *damped = d;
-  if (e_out) *e_out = e;
-  return out;
-}
-
-//! The instants an RK4 integrator over [0, steps·h] visits: the grid steps [k h, (k+1) h],
-//! each split at the breakpoints inside it. `visit(k, t, dt)` is called for every substep of
-//! grid step k in order.
-template <class Visit>
-void for_each_substep(const std::vector<double>& breakpoints, int steps, double h,
-                      Visit&& visit) {
-  std::size_t next = 0;
-  for (int k = 0; k < steps; ++k) {
-    double ta = k * h;
-    const double tb = (k + 1) * h;
-    while (next < breakpoints.size() && breakpoints[next] <= ta + 1e-9 * h) ++next;
-    for (;;) {
-      const bool split = next < breakpoints.size() && breakpoints[next] < tb - 1e-9 * h;
-      const double te = split ? breakpoints[next] : tb;
-      visit(k, ta, te - ta);
-      if (!split) break;
-      ta = te;
-      ++next;
-    }
-  }
-}
-
-//! The time at which RK4 stage s (0..3) of the substep [t, t + h] evaluates the path:
-//! t, t + h/2, t + h/2, t + h, moved inside the substep by 1e-9 h at its ends so that a
-//! path evaluated there takes the one-sided limit of the piece the substep lies on.
-inline double rk4_stage_time(double t, double h, int s) {
-  static constexpr double kOffset[4] = {1e-9, 0.5, 0.5, 1.0 - 1e-9};
-  return t + kOffset[s] * h;
-}
 
 //! Integrates the CLIK from q0 (at rest) along `path` over [0, duration] with RK4 at
 //! settings.step, substeps split at the path's breakpoints. Calls

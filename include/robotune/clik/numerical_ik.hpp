@@ -24,18 +24,13 @@
 #include <Eigen/Core>
 #include <Eigen/SVD>
 
+#include "robotune/clik/task_kind.hpp"
 #include "robotune/model/frame_pose.hpp"
 #include "robotune/model/model.hpp"
 #include "robotune/trajectory/rotation.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
-
-//! What the tool must reach.
-enum class IkTask { position, position_yaw, pose };
-
-//! Rows of the task (3, 4 or 6).
-inline int ik_task_size(IkTask task) { return task == IkTask::position ? 3 : task == IkTask::position_yaw ? 4 : 6; }
 
 //! A target: the tool position [m] and, as the task needs, its yaw φ [rad] about the base z
 //! axis or its rotation (axes in the base frame).
@@ -47,7 +42,7 @@ struct IkTarget {
 
 //! Settings of the solver (defaults suit arms of about a metre).
 struct IkSettings {
-  IkTask task = IkTask::pose;
+  TaskKind task = TaskKind::kPose;
   double position_tolerance = 1e-10;     //!< |p_d − p| at convergence [m]
   double orientation_tolerance = 1e-10;  //!< |e_O| (≈ half the angle) or |Δφ| [rad]
   int max_iterations = 200;
@@ -78,13 +73,13 @@ using TaskJacobian = Eigen::Matrix<double, Eigen::Dynamic, N, 0, 6, N>;
 using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 template <int N, class M>
-TaskVector task_error(const M& model, const Vector<double, N>& q, const IkTarget& target, IkTask task) {
+TaskVector task_error(const M& model, const Vector<double, N>& q, const IkTarget& target, TaskKind task) {
   const FramePose<double> pose = model.tool_pose(q);
-  TaskVector e(ik_task_size(task));
+  TaskVector e(task_rows(task));
   e.head<3>() = target.position - pose.position;
-  if (task == IkTask::position_yaw) {
+  if (task == TaskKind::kPositionYaw) {
     e(3) = wrap_angle(target.yaw - std::atan2(pose.rotation(1, 0), pose.rotation(0, 0)));
-  } else if (task == IkTask::pose) {
+  } else if (task == TaskKind::kPose) {
     UnitQuaternion<double> qd = unit_quaternion<double>(target.rotation);
     const UnitQuaternion<double> qa = unit_quaternion<double>(pose.rotation);
     continue_hemisphere(qd, qa);
@@ -105,7 +100,7 @@ IkSolution<N> solve_inverse_kinematics(const M& model, const IkTarget& target, c
                                        const Vector<double, N>* reference = nullptr) {
   static_assert(check_model<M>(), "solve_inverse_kinematics needs a Model");
   const int n = model.dof();
-  const int m = ik_task_size(settings.task);
+  const int m = task_rows(settings.task);
   const auto& limits = model.joint_limits();
   auto project = [&](Vector<double, N>& q) {
     if (!settings.respect_limits) return;
@@ -138,9 +133,9 @@ IkSolution<N> solve_inverse_kinematics(const M& model, const IkTarget& target, c
     ik_detail::TaskJacobian<N> J(m, n);
     J.topRows(3) = J6.template topRows<3>();
     TaskVector target_rate = e;
-    if (settings.task == IkTask::position_yaw) {
+    if (settings.task == TaskKind::kPositionYaw) {
       J.row(3) = J6.row(5);
-    } else if (settings.task == IkTask::pose) {
+    } else if (settings.task == TaskKind::kPose) {
       J.bottomRows(3) = J6.template bottomRows<3>();
       target_rate.tail<3>() *= 2.0;  // ė_O ≈ −½ ω near the solution: aim ω at 2 e_O
     }

@@ -19,6 +19,7 @@
 #include <variant>
 
 #include "robotune/clik/ik_setpoints.hpp"
+#include "robotune/control/controller_type.hpp"
 #include "robotune/control/lyapunov.hpp"
 #include "robotune/model/model.hpp"
 #include "robotune/types.hpp"
@@ -35,8 +36,6 @@ struct ControllerGains {
   Scalar p_scale = Scalar(1.0);  //!< P = p_scale · I
 };
 
-enum class ControllerType { kPdGravity, kInverseDynamics, kRobust };
-
 //! q̃ = q_d − q and q̃̇ = q̇_d − q̇ of a setpoint against a (Scalar) state.
 template <typename Scalar, int N>
 struct TrackingError {
@@ -49,10 +48,6 @@ struct TrackingError {
     return r.qdd.template cast<Scalar>() + kd.cwiseProduct(ed) + kp.cwiseProduct(e);
   }
 };
-
-//! "pd-gravity", "inverse-dynamics" or "robust".
-ControllerType parse_controller_type(const std::string& name);
-const char* controller_type_name(ControllerType type);
 
 template <class Model, typename Scalar>
 class PdGravityController {

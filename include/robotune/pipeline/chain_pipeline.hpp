@@ -50,12 +50,14 @@ struct ChainClosedLoop {
 };
 
 struct ChainPipelineSummary {
-  std::string problem, robot, task, space;
+  std::string problem, robot;
+  TaskKind task = TaskKind::kPose;
+  PathSpace space = PathSpace::kOperational;
   int dof = 0;
   //! controller.model: "nominal", "exact" or the model file (io/chain_model_file.hpp) that
   //! replaces the nominal model in the cases named *_nominal, identification's prior and tuning.
   std::string controller_model = "nominal";
-  std::string setpoints = "clik";  //!< the simulation's setpoint source: "clik", "ik" or "path" (joint space)
+  SetpointSource setpoints = SetpointSource::kClik;  //!< the simulation's setpoints: clik, ik or path (joint space)
   // plan
   double arrival_time = 0.0;
   std::vector<double> closest_approach;  //!< of the tool position path to each waypoint [m]
@@ -82,7 +84,8 @@ struct ChainPipelineSummary {
   std::vector<ChainClosedLoop> closed_loop;  //!< robust, then inverse dynamics
   // tune
   bool tuned = false;
-  std::string tune_controller, tune_optimizer, tune_status;
+  ControllerType tune_controller = ControllerType::kRobust;
+  std::string tune_optimizer, tune_status;
   double tune_baseline_cost = 0.0, tune_tuned_cost = 0.0, tune_wall_time_s = 0.0;
   int tune_simulations = 0, tune_failed = 0;
   int tune_gradient_evaluations = 0;  //!< evaluations with the exact gradient (Ipopt, LD_*)

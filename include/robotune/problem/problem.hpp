@@ -8,12 +8,18 @@
 #include <string>
 #include <vector>
 
+#include "robotune/clik/clik_settings.hpp"
+#include "robotune/clik/task_kind.hpp"
+#include "robotune/control/controller_type.hpp"
+#include "robotune/identification/excitation_kind.hpp"
 #include "robotune/identification/robust_loss.hpp"
 #include "robotune/model/chain_description.hpp"
 #include "robotune/model/joint_limits.hpp"
 #include "robotune/model/scara.hpp"
 #include "robotune/robot/motor_overrides.hpp"
 #include "robotune/simulation/integrator.hpp"
+#include "robotune/simulation/setpoint_source.hpp"
+#include "robotune/trajectory/path_space.hpp"
 #include "robotune/tuning/tuning_choices.hpp"
 #include "robotune/types.hpp"
 
@@ -76,8 +82,8 @@ struct Waypoint {
 
 //! The trapezoidal via-point path of spec §5.
 struct TrajectorySection {
-  //! Path space: "operational" (waypoints are [px, py, pz, φ]) or "joint".
-  std::string space = "operational";
+  //! Path space: operational (the SCARA's waypoints are [px, py, pz, φ]) or joint.
+  PathSpace space = PathSpace::kOperational;
   std::vector<Waypoint> waypoints;
   //! Joint-space waypoints (space = joint) [rad, rad, m, rad].
   std::vector<Vec4> joint_waypoints;
@@ -96,7 +102,7 @@ struct TrajectorySection {
 //! Closed-loop inverse kinematics (spec §6).
 struct ClikSection {
   int order = 2;                       //!< 1 or 2
-  std::string method = "inverse";      //!< first order: "inverse" or "transpose"
+  ClikMethod method = ClikMethod::kInverse;  //!< first order: inverse or transpose
   Vec4 gain = Vec4::Constant(500.0);   //!< first-order K [1/s]
   Vec4 kp = Vec4::Constant(2500.0);    //!< second-order K_P [1/s²]
   Vec4 kd = Vec4::Constant(100.0);     //!< second-order K_D [1/s]
@@ -109,8 +115,8 @@ struct ClikSection {
 
 //! The controller and its gains (spec §7).
 struct ControllerSection {
-  //! "pd-gravity", "inverse-dynamics" or "robust".
-  std::string type = "robust";
+  //! pd-gravity, inverse-dynamics or robust.
+  ControllerType type = ControllerType::kRobust;
   Vec4 kp = Vec4::Constant(100.0);  //!< K_P [1/s²]
   Vec4 kd = Vec4::Constant(20.0);   //!< K_D [1/s]
   double rho = 70.0;                //!< robust term amplitude ρ [rad/s² or m/s²]
@@ -119,8 +125,9 @@ struct ControllerSection {
   //! Controller model: "nominal" (controller_model payload), "exact" (the plant's), or a
   //! path to a model file written by identification.
   std::string model = "nominal";
-  //! Setpoint source: "clik" (second-order CLIK) or "ik" (exact inverse kinematics).
-  std::string setpoints = "clik";
+  //! Setpoint source: clik (second-order CLIK) or ik (inverse kinematics: the SCARA's closed
+  //! form, a chain's numerical IK); a joint-space path is its own setpoints.
+  SetpointSource setpoints = SetpointSource::kClik;
   //! Controller sample period [s]; 0 = continuous (evaluated at every integrator stage).
   double sample_period = 0.0;
 };
@@ -153,7 +160,7 @@ struct CostSection {
 
 //! Identification settings (issue 5).
 struct IdentificationSection {
-  std::string excitation = "fourier";  //!< "seed" or "fourier"
+  ExcitationKind excitation = ExcitationKind::kFourier;  //!< seed or fourier
   double period = 4.0;                 //!< Fourier period [s]
   int harmonics = 3;                   //!< Fourier harmonics per joint
   double duration = 8.0;               //!< length of the generated log [s]
@@ -197,12 +204,12 @@ struct TuningEvaluation {
   std::optional<Vec4> weights;          //!< cost W
   std::optional<double> effort_weight;  //!< cost λ
   std::optional<double> chattering_weight;  //!< cost μ
-  std::optional<std::string> setpoints;     //!< "clik" or "ik"
+  std::optional<SetpointSource> setpoints;  //!< clik or ik
 };
 
 //! Gain tuning (issue 6).
 struct TuningSection {
-  std::string controller = "robust";   //!< the controller whose gains are tuned
+  ControllerType controller = ControllerType::kRobust;  //!< the controller whose gains are tuned
   std::vector<FreeGain> free;          //!< empty: kp, kd per joint, rho, eps (defaults)
   std::string optimizer = "LN_BOBYQA";
   int max_evaluations = 300;           //!< simulations of the objective (per start)
@@ -231,8 +238,8 @@ struct PoseWaypoint {
 //! of `dof`. For the SCARA (`dof` = 0) the sections' Vec4 fields hold them instead.
 struct ChainProblem {
   int dof = 0;
-  //! Operational task: "position" (3 rows), "position_yaw" (4: vx vy vz ωz) or "pose" (6).
-  std::string task = "pose";
+  //! Operational task: position (3 rows), position_yaw (4: vx vy vz ωz) or pose (6).
+  TaskKind task = TaskKind::kPose;
   std::vector<PoseWaypoint> waypoints;           //!< trajectory.space = operational
   std::vector<Eigen::VectorXd> joint_waypoints;  //!< trajectory.space = joint
   //! The numerical IK's start for the first waypoint (trajectory.q_start; default: the

@@ -26,7 +26,7 @@ struct SimulationSetup {
   Vec4 q0 = Vec4::Zero();   //!< initial plant position: the first setpoint
   Vec4 qd0 = Vec4::Zero();  //!< initial plant velocity: the first setpoint's
   std::string model_name;   //!< "nominal", "exact" or the model file
-  std::string setpoint_source;  //!< "clik" or "ik"
+  SetpointSource setpoint_source = SetpointSource::kClik;  //!< clik or ik
   std::shared_ptr<const Problem> problem;  //!< the problem it was made from
 };
 
@@ -35,7 +35,7 @@ ScaraModel<double> controller_model(const Problem& problem, const std::string& n
 
 //! The setpoint table of the problem's trajectory for a simulation step and duration.
 std::shared_ptr<const SetpointTable<4>> problem_setpoints(const Problem& problem,
-                                                          const std::string& source,
+                                                          SetpointSource source,
                                                           double step, double duration);
 
 //! A setup from the problem's controller and simulation sections.

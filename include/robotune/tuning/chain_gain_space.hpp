@@ -41,15 +41,15 @@ struct ChainGains {
   }
 };
 
-//! kp_shared and kd_shared, and rho, eps for "robust", with the SCARA's default bounds.
-std::vector<FreeGain> default_chain_free_gains(const std::string& controller);
+//! kp_shared and kd_shared, and rho, eps for the robust controller, with the SCARA's default bounds.
+std::vector<FreeGain> default_chain_free_gains(ControllerType controller);
 
 class ChainGainSpace {
  public:
   //! `free` empty: default_chain_free_gains(controller). Throws robotune::Error as
   //! expand_free_gains does.
   ChainGainSpace(const std::vector<FreeGain>& free, int joints, const ChainGains& baseline,
-                 const std::string& controller = "robust");
+                 ControllerType controller = ControllerType::kRobust);
 
   int size() const { return static_cast<int>(params_.size()); }
   int joints() const { return joints_; }

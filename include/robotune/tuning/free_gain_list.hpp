@@ -14,6 +14,6 @@ namespace robotune {
 //! Error naming the option for an unknown gain, an overlap (kp with kp1) or a robust-only
 //! gain of another controller.
 std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
-                                      const std::string& controller, int joints);
+                                      ControllerType controller, int joints);
 
 }  // namespace robotune

@@ -85,11 +85,11 @@ class GainSpace {
 
 //! The default free gains of a robust-controller tuning problem: kp, kd per joint,
 //! rho and eps.
-std::vector<FreeGain> default_free_gains(const std::string& controller);
+std::vector<FreeGain> default_free_gains(ControllerType controller);
 
 //! Parses a --free list such as "kp,kd,rho,eps", with the bounds of `known` where it names
 //! the same gain and the defaults otherwise.
 std::vector<FreeGain> parse_free_list(const std::string& list, const std::vector<FreeGain>& known,
-                                      const std::string& controller);
+                                      ControllerType controller);
 
 }  // namespace robotune

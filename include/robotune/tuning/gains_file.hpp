@@ -18,7 +18,7 @@ namespace robotune {
 
 struct GainsFile {
   std::string problem = "<seed>";
-  std::string controller = "robust";
+  ControllerType controller = ControllerType::kRobust;
   std::string optimizer;
   double baseline_cost = 0.0, tuned_cost = 0.0;
   ControllerGains<double, 4> gains;
