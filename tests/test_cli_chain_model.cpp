@@ -271,8 +271,10 @@ TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {
   const nlohmann::json pd =
       run_json("tune --problem " + d + "/panda_pd.yaml --optimizer LD_LBFGS --max-evals 10 --out " + d + "/pd");
   ASSERT_FALSE(pd.is_null());
-  EXPECT_EQ(pd["status"].get<std::string>().rfind("failure (the exact gradient is not finite at evaluation 1", 0), 0u)
-      << pd["status"];
+  // The status is the closed set's word; the cause is the message beside it (as the SCARA's).
+  EXPECT_EQ(pd["status"], "failure");
+  EXPECT_EQ(pd["message"].get<std::string>().rfind("the exact gradient is not finite at evaluation 1", 0), 0u)
+      << pd["message"];
   EXPECT_EQ(pd["simulations"].get<int>(), 2);  // the baseline and the one evaluation
   EXPECT_LE(pd["tuned_cost"].get<double>(), pd["baseline_cost"].get<double>());
   // Settings a robot file's tuning does not take are input errors, not ignored.

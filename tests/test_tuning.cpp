@@ -9,6 +9,7 @@
 
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
 #include "robotune/tuning/gains_file.hpp"
 #include "robotune/tuning/optimizer.hpp"
 
@@ -21,6 +22,39 @@ Problem small_problem(bool two_gains) {
   p.simulation.duration = 1.0;
   if (two_gains) p.tuning.free = {{"kp_shared", 10, 5000, true}, {"kd_shared", 1, 500, true}};
   return p;
+}
+
+// How a tuning ended is one closed set for every optimizer: the box minimizer of the chains'
+// tuning says what the SCARA's optimizers say (NLopt's codes through one mapping).
+TEST(TuningStatus, OneVocabularyNamedOnceAndClassified) {
+  for (const std::string& name : choice_names<TuningStatus>())
+    EXPECT_EQ(choice_name(parse_choice<TuningStatus>(name, "status")), name);
+  EXPECT_EQ(choice_names<TuningStatus>().size(), 15u);
+  for (TuningStatus s : {TuningStatus::kSuccess, TuningStatus::kConverged, TuningStatus::kAcceptable})
+    EXPECT_TRUE(tuning_converged(s)) << choice_name(s);
+  for (TuningStatus s : {TuningStatus::kMaxEvaluations, TuningStatus::kInterrupted, TuningStatus::kFailure})
+    EXPECT_FALSE(tuning_converged(s)) << choice_name(s);
+  for (TuningStatus s : {TuningStatus::kFailure, TuningStatus::kInvalidNumber, TuningStatus::kStepError})
+    EXPECT_TRUE(tuning_failed(s)) << choice_name(s);
+  for (TuningStatus s : {TuningStatus::kMaxEvaluations, TuningStatus::kInterrupted, TuningStatus::kRoundoffLimited})
+    EXPECT_FALSE(tuning_failed(s)) << choice_name(s);
+
+  // A quadratic bowl (minimum 1 at x = 0.3) in a box: the box minimizer stops by its own test
+  // within a budget of 500 (observed: roundoff_limited, BOBYQA's trust region at round-off)
+  // and reports the budget when it is 3 (BOBYQA's first model needs 5 points).
+  const BoxObjective bowl = [](const Eigen::VectorXd& x) { return 1.0 + (x.array() - 0.3).square().sum(); };
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(2, -1.0), upper = Eigen::VectorXd::Constant(2, 1.0);
+  BoxMinimizerSettings settings;
+  settings.algorithm = "LN_BOBYQA";
+  settings.max_evaluations = 500;
+  const BoxMinimizerResult done = minimize_in_box(bowl, lower, upper, Eigen::VectorXd::Constant(2, 0.9), settings, "");
+  EXPECT_NE(done.status, TuningStatus::kMaxEvaluations) << choice_name(done.status);
+  EXPECT_FALSE(tuning_failed(done.status)) << choice_name(done.status);
+  EXPECT_FALSE(done.failed);
+  EXPECT_TRUE(done.message.empty()) << done.message;
+  settings.max_evaluations = 3;
+  const BoxMinimizerResult cut = minimize_in_box(bowl, lower, upper, Eigen::VectorXd::Constant(2, 0.9), settings, "");
+  EXPECT_EQ(cut.status, TuningStatus::kMaxEvaluations) << choice_name(cut.status);
 }
 
 TEST(TuningObjective, ExactGradientMatchesFiniteDifferences) {

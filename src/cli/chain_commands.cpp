@@ -51,10 +51,11 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
   }
   if (s.tuned) {
     j["tune"] = {{"controller", choice_name(s.tune_controller)}, {"optimizer", s.tune_optimizer},
-                 {"status", s.tune_status},         {"baseline_cost", s.tune_baseline_cost},
+                 {"status", choice_name(s.tune_status)},         {"baseline_cost", s.tune_baseline_cost},
                  {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
                  {"scenarios", s.tune_scenarios},   {"gradient_evaluations", s.tune_gradient_evaluations},
                  {"wall_time_s", s.tune_wall_time_s}};
+    if (!s.tune_message.empty()) j["tune"]["message"] = s.tune_message;
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
   }
   return j;
@@ -117,7 +118,7 @@ ChainCommandResult run_chain_command(const std::string& command, const Problem& 
       r.figures.push_back(out.published(f));
   }
   // A tuning stopped by Ctrl-C keeps what it found (its summary says "interrupted").
-  out.commit(r.summary.tuned && r.summary.tune_status == "interrupted");
+  out.commit(r.summary.tuned && r.summary.tune_status == TuningStatus::kInterrupted);
   return r;
 }
 

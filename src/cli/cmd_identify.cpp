@@ -27,7 +27,8 @@ struct IdentifyOptions {
 int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   reject_options("identify", problem,
                  {{"--data", !o.data.empty(), "identification from a log is the SCARA's so far"},
-                  {"--excitation", o.excitation == "seed", "a robot file's excitation is a Fourier series"}});
+                  {"--excitation", !o.excitation.empty() && parse_choice<ExcitationKind>(o.excitation, "--excitation") == ExcitationKind::kSeed,
+                   "a robot file's excitation is a Fourier series"}});
   const int n = problem.chain.dof;
   if (!o.noise_q.empty()) problem.chain.id_noise_q = parse_joint_values("--noise-q", o.noise_q, n, true);
   if (!o.noise_tau.empty()) problem.chain.id_noise_tau = parse_joint_values("--noise-tau", o.noise_tau, n, true);
@@ -38,7 +39,7 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   const ChainPipelineSummary& s = r.summary;
   if (o.json) {
     nlohmann::json j = chain_summary_json(s)["identify"];
-    j["excitation"] = "fourier";
+    j["excitation"] = choice_name(ExcitationKind::kFourier);
     j["loss"] = choice_name(problem.identification.loss);
     j["noise_q"] = std::vector<double>(problem.chain.id_noise_q.data(), problem.chain.id_noise_q.data() + n);
     j["noise_tau"] = std::vector<double>(problem.chain.id_noise_tau.data(), problem.chain.id_noise_tau.data() + n);

@@ -136,10 +136,10 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   const int n = chain.dof();
   IkTarget target;
   IkSettings settings;
-  std::string option, text, task;
+  std::string option, text;
   Eigen::VectorXd given;  // the target's numbers as written
   if (!pose.empty()) {
-    option = "--pose", text = pose, task = "pose";
+    option = "--pose", text = pose;
     settings.task = TaskKind::kPose;
     const Eigen::VectorXd v = given = parse_target("--pose", pose, 7, "X,Y,Z,QW,QX,QY,QZ");
     const Eigen::Quaterniond u(v(3), v(4), v(5), v(6));
@@ -150,18 +150,18 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
     target.position = v.head<3>();
     target.rotation = u.normalized().toRotationMatrix();
   } else if (!x.empty()) {
-    option = "--x", text = x, task = "position_yaw";
+    option = "--x", text = x;
     settings.task = TaskKind::kPositionYaw;
     const Eigen::VectorXd v = given = parse_target("--x", x, 4, "X,Y,Z,PHI");
     target.position = v.head<3>();
     target.yaw = v(3);
   } else {
-    option = "--position", text = position, task = "position";
+    option = "--position", text = position;
     settings.task = TaskKind::kPosition;
     target.position = given = parse_target("--position", position, 3, "X,Y,Z");
   }
   if (n < task_rows(settings.task))
-    throw Error("ik: " + option + ": the " + task + " task has " + std::to_string(task_rows(settings.task)) +
+    throw Error("ik: " + option + ": the " + task_kind_name(settings.task) + " task has " + std::to_string(task_rows(settings.task)) +
                 " rows; " + robot + " has " + std::to_string(n) + " joints");
   const auto& lim = chain.joint_limits();
   Eigen::VectorXd start(n);
@@ -190,7 +190,7 @@ int run_chain_ik(const ChainDescription& d, const std::string& robot, const std:
   for (int i = 0; i < n; ++i) margins(i) = lim.margin(i, s.q(i));
   nlohmann::json j;
   j["robot"] = robot;
-  j["task"] = task;
+  j["task"] = task_kind_name(settings.task);
   j["target"] = vector_json(given);
   j["q_start"] = vector_json(start);
   j["solutions"] = nlohmann::json::array({vector_json(s.q)});

@@ -84,7 +84,8 @@ struct ClikOptions {
 // joint, the tool pose and its errors), with the null-space motion's effect on the margins.
 void run_chain_clik(const ClikOptions& o, Problem problem) {
   reject_options("clik", problem,
-                 {{"--method", o.method == "transpose", "a robot file's CLIK uses the damped pseudo-inverse"}});
+                 {{"--method", !o.method.empty() && parse_choice<ClikMethod>(o.method, "--method") == ClikMethod::kTranspose,
+                   "a robot file's CLIK uses the damped pseudo-inverse"}});
   if (problem.trajectory.space == PathSpace::kJoint)
     throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
   if (o.order != 0) problem.clik.order = o.order;
@@ -98,7 +99,7 @@ void run_chain_clik(const ClikOptions& o, Problem problem) {
     j["file"] = file;
     j["robot"] = chain_summary_json(s)["robot"];
     j["order"] = s.clik_order;
-    j["method"] = "inverse";
+    j["method"] = choice_name(ClikMethod::kInverse);
     j["samples"] = s.clik_samples;
     j["finite"] = true;
     if (o.plot) j["figures"] = r.figures;
@@ -130,7 +131,7 @@ void run_clik_command(const ClikOptions& o) {
     nlohmann::json j;
     j["file"] = file;
     j["order"] = settings.order;
-    j["method"] = settings.method == ClikSettings<4>::Method::kTranspose ? "transpose" : "inverse";
+    j["method"] = choice_name(settings.method);
     j["samples"] = result.samples.size();
     j["max_abs_error"] = to_json(result.max_abs_error);
     j["joint_limit_margins"] = to_json(result.min_margin);

@@ -48,7 +48,7 @@ int run_chain(const RunOptions& o, const Problem& problem) {
     std::cout << "robotune run on " << problem.source << " (outputs in " << o.out << "/)\n"
               << s.brief_report() << "done in " << std::setprecision(4) << s.wall_time_s << " s\n";
   }
-  if (s.tuned && s.tune_status == "interrupted") {
+  if (s.tuned && s.tune_status == TuningStatus::kInterrupted) {
     std::cerr << "robotune run: the tuning was interrupted by " << stop_signal_name()
               << "; the summary holds the best gains found so far" << std::endl;
     return kExitInterrupted;
@@ -113,7 +113,7 @@ int run_pipeline(const RunOptions& o) {
                     tuned.best_cost, tuned.best_gains, problem.content_hash};
     write_gains_file(out.stage("gains.yaml"), gains);
     write_history_csv(out.stage("history.csv"), objective.space(), tuned);
-    summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", tuned.status},
+    summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", choice_name(tuned.status)},
                        {"baseline_cost", tuned.baseline_cost}, {"tuned_cost", tuned.best_cost},
                        {"simulations", tuned.simulations}, {"wall_time_s", tuned.wall_time_s}};
   }

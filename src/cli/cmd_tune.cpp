@@ -68,7 +68,7 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   } else {
     std::cout << s.brief_report() << "wrote " << history << "\n";
   }
-  if (s.tune_status == "interrupted") {
+  if (s.tune_status == TuningStatus::kInterrupted) {
     std::cerr << "robotune tune: interrupted by " << stop_signal_name() << " after " << s.tune_history.size()
               << " evaluations; kept the best gains found so far (cost " << s.tune_tuned_cost << ")" << std::endl;
     return kExitInterrupted;
@@ -104,7 +104,7 @@ int run_tune(const TuneOptions& o) {
     };
   const TuningResult result = optimizer->minimize(objective, settings);
   if (terminal && !o.progress) std::cerr << "\n";
-  const bool interrupted = result.status == "interrupted" || stop_requested();
+  const bool interrupted = result.status == TuningStatus::kInterrupted || stop_requested();
   if (!std::isfinite(result.best_cost))
     throw NumericalFailure("tune: no evaluation gave a finite cost (best cost " +
                            std::to_string(result.best_cost) + "); nothing was written");
@@ -145,7 +145,7 @@ int run_tune(const TuneOptions& o) {
               << result.simulations << " simulations; kept the best gains so far (cost "
               << std::setprecision(10) << result.best_cost << ") in " << gains_path << std::endl;
   j["optimizer"] = name;
-  j["status"] = interrupted ? std::string("interrupted") : result.status;
+  j["status"] = choice_name(interrupted ? TuningStatus::kInterrupted : result.status);
   j["message"] = result.message;
   j["baseline_cost"] = result.baseline_cost;
   j["tuned_cost"] = result.best_cost;

@@ -735,13 +735,14 @@ class ChainJob {
     try {
       r = minimize_in_box(objective, space.lower(), space.upper(), x0, ms, p_.source + ": ");
     } catch (const Interrupted&) {
-      r.status = "interrupted";  // Ctrl-C: the best gains so far are the result
+      r.status = TuningStatus::kInterrupted;  // Ctrl-C: the best gains so far are the result
     } catch (const NumericalFailure& e) {
-      r.status = std::string("failure (") + e.what() + ")";  // the best gains so far are the result
+      r.status = TuningStatus::kFailure;  // the best gains so far are the result
+      r.message = e.what();
       r.failed = true;
     }
     if (r.failed && best_x.size() == 0)
-      throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + r.status);
+      throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + choice_name(r.status) + " (" + r.message + ")");
     if (best_x.size() == 0 || setup.baseline_cost <= best) {
       // Never worse than the start: the controller section's gains as the box holds them (bx;
       // their cost is the baseline's unless they are outside the box or differ per joint where
@@ -762,6 +763,7 @@ class ChainJob {
     s_.tune_controller = t.controller;
     s_.tune_optimizer = t.optimizer;
     s_.tune_status = r.status;
+    s_.tune_message = r.message;
     s_.tune_baseline_cost = setup.baseline_cost;
     s_.tune_tuned_cost = best;
     s_.tune_simulations = (evaluations + 1) * static_cast<int>(setup.scenarios.size());

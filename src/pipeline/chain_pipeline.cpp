@@ -120,7 +120,7 @@ std::string ChainPipelineSummary::brief_report() const {
     s << "  identify  " << c.controller << std::string(c.controller.size() < 16 ? 16 - c.controller.size() : 1, ' ')
       << " cost on identified " << c.identified << ", nominal " << c.nominal << ", exact " << c.exact << "\n";
   if (tuned) {
-    s << "  tune      " << tune_optimizer << " (" << choice_name(tune_controller) << "): " << tune_status << ", cost "
+    s << "  tune      " << tune_optimizer << " (" << choice_name(tune_controller) << "): " << choice_name(tune_status) << (tune_message.empty() ? "" : " (" + tune_message + ")") << ", cost "
       << tune_baseline_cost << " -> " << tune_tuned_cost << " (" << tune_tuned_cost / tune_baseline_cost << "x) in "
       << tune_simulations << " simulations";
     if (tune_scenarios > 1) s << " (" << tune_scenarios << " scenarios per evaluation)";

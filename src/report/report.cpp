@@ -104,7 +104,7 @@ ReportResult write_report(const Problem& problem, const std::string& dir,
       << row({"optimizer", "status", "baseline cost", "tuned cost", "simulations", "gradients",
               "wall time [s]"}, true);
     for (const TuningResult& r : tuned)
-      h << row({r.optimizer, r.status, num(r.baseline_cost), num(r.best_cost),
+      h << row({r.optimizer, choice_name(r.status), num(r.baseline_cost), num(r.best_cost),
                 std::to_string(r.simulations), std::to_string(r.gradient_evaluations),
                 num(r.wall_time_s, 3)});
     h << "</table>\n";

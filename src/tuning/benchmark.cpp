@@ -102,7 +102,7 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
       report.runs.push_back(run);
       if (settings.progress) {
         std::ostringstream line;
-        line << run.problem << " " << run.optimizer << " start " << s << ": " << run.status << ", cost "
+        line << run.problem << " " << run.optimizer << " start " << s << ": " << choice_name(run.status) << ", cost "
              << run.final_cost << " in " << run.simulations << " evaluations";
         settings.progress(line.str());
       }
@@ -180,11 +180,11 @@ BenchReport run_bench(const BenchSettings& settings) {
         report.runs.push_back(run);
         if (settings.progress) {
           std::ostringstream line;
-          line << run.problem << " " << run.optimizer << " start " << s << ": " << r.status
+          line << run.problem << " " << run.optimizer << " start " << s << ": " << choice_name(r.status)
                << ", cost " << run.final_cost << " in " << run.simulations << " simulations";
           settings.progress(line.str());
         }
-        if (r.status == "interrupted") break;
+        if (r.status == TuningStatus::kInterrupted) break;
       }
       if (tuning_stop_requested()) break;
     }
@@ -200,7 +200,7 @@ BenchReport run_bench(const BenchSettings& settings) {
   // run without a finite cost.
   for (BenchRun& r : report.runs) {
     const auto it = best.find(r.problem);
-    r.success = r.status != "interrupted" && std::isfinite(r.final_cost) && it != best.end() &&
+    r.success = r.status != TuningStatus::kInterrupted && std::isfinite(r.final_cost) && it != best.end() &&
                 r.final_cost <= 1.01 * it->second;
   }
   report.interrupted = tuning_stop_requested();
@@ -227,7 +227,7 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
       out << csv_field(r.problem) << "," << csv_field(r.optimizer) << "," << r.start << ","
           << r.final_cost << "," << r.simulations << "," << r.gradient_evaluations << ","
           << r.wall_time_s << "," << (r.success ? 1 : 0) << "," << r.baseline_cost << ","
-          << csv_field(r.status) << "\n";
+          << csv_field(choice_name(r.status)) << "\n";
   });
   files.push_back(csv);
 

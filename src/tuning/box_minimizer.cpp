@@ -14,6 +14,8 @@
 #include "tuning/ipopt_box_minimizer.hpp"
 #if ROBOTUNE_WITH_NLOPT
 #include <nlopt.hpp>
+
+#include "tuning/nlopt_status.hpp"
 #endif
 
 namespace robotune {
@@ -157,18 +159,19 @@ BoxMinimizerResult minimize_in_box(const BoxGradientObjective& f, const Eigen::V
   double value = 0.0;
   try {
     const nlopt::result r = opt.optimize(x, value);
-    result.status = r == nlopt::MAXEVAL_REACHED ? "max_evaluations" : r == nlopt::FORCED_STOP ? "interrupted" : "converged";
+    result.status = r == nlopt::FORCED_STOP ? TuningStatus::kInterrupted : nlopt_status(r);
   } catch (const nlopt::roundoff_limited&) {
-    result.status = "roundoff_limited";
+    result.status = TuningStatus::kRoundoffLimited;
   } catch (const nlopt::forced_stop&) {
-    result.status = "interrupted";
+    result.status = TuningStatus::kInterrupted;
   } catch (const std::exception& e) {
     if (cb.interrupted) std::rethrow_exception(cb.interrupted);
-    result.status = std::string("failure (") + e.what() + ")";
+    result.status = TuningStatus::kFailure;
+    result.message = e.what();
     result.failed = true;
   }
   if (cb.interrupted) std::rethrow_exception(cb.interrupted);
-  if (cb.out_of_budget) result.status = "max_evaluations";
+  if (cb.out_of_budget) result.status = TuningStatus::kMaxEvaluations;
 #else
   (void)f;
 #endif

@@ -96,18 +96,18 @@ class BoxNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-const char* ipopt_status_name(int status) {
+TuningStatus ipopt_status(int status) {
   switch (static_cast<Ipopt::ApplicationReturnStatus>(status)) {
-    case Ipopt::Solve_Succeeded: return "success";
-    case Ipopt::Solved_To_Acceptable_Level: return "acceptable";
-    case Ipopt::User_Requested_Stop: return "max_evaluations";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "converged";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
-    case Ipopt::Restoration_Failed: return "restoration_failed";
-    case Ipopt::Error_In_Step_Computation: return "step_error";
-    case Ipopt::Invalid_Number_Detected: return "invalid_number";
-    default: return "failure";
+    case Ipopt::Solve_Succeeded: return TuningStatus::kSuccess;
+    case Ipopt::Solved_To_Acceptable_Level: return TuningStatus::kAcceptable;
+    case Ipopt::User_Requested_Stop: return TuningStatus::kMaxEvaluations;
+    case Ipopt::Maximum_Iterations_Exceeded: return TuningStatus::kMaxIterations;
+    case Ipopt::Search_Direction_Becomes_Too_Small: return TuningStatus::kConverged;
+    case Ipopt::Infeasible_Problem_Detected: return TuningStatus::kInfeasible;
+    case Ipopt::Restoration_Failed: return TuningStatus::kRestorationFailed;
+    case Ipopt::Error_In_Step_Computation: return TuningStatus::kStepError;
+    case Ipopt::Invalid_Number_Detected: return TuningStatus::kInvalidNumber;
+    default: return TuningStatus::kFailure;
   }
 }
 
@@ -129,17 +129,17 @@ BoxMinimizerResult minimize_in_box_ipopt(const BoxGradientObjective& f, const Ei
   set_tuning_options(*app, settings.relative_tolerance, settings.max_evaluations);
   BoxMinimizerResult result;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
-    result.status = "failure (Ipopt could not be initialized)";
+    result.status = TuningStatus::kFailure;
+    result.message = "Ipopt could not be initialized";
     result.failed = true;
     return result;
   }
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   if (nlp->interrupted()) std::rethrow_exception(nlp->interrupted());
   // The words of the SCARA's Ipopt backend (User_Requested_Stop: the budget).
-  result.status = ipopt_status_name(static_cast<int>(s));
-  result.failed = result.status == "failure" || result.status == "invalid_number" ||
-                  result.status == "step_error" || result.status == "restoration_failed";
-  if (result.status == "failure") result.status += " (Ipopt returned status " + std::to_string(static_cast<int>(s)) + ")";
+  result.status = ipopt_status(static_cast<int>(s));
+  result.failed = tuning_failed(result.status);
+  if (result.status == TuningStatus::kFailure) result.message = "Ipopt returned status " + std::to_string(static_cast<int>(s));
   return result;
 }
 

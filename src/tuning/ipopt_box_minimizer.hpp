@@ -20,10 +20,11 @@ namespace robotune {
 //! max(1, max_iterations) iterations.
 void set_tuning_options(Ipopt::IpoptApplication& app, double relative_tolerance, int max_iterations);
 
-//! The status word of an Ipopt::ApplicationReturnStatus: "success", "acceptable",
-//! "max_evaluations" (User_Requested_Stop: the budget), "max_iterations", "converged",
-//! "infeasible", "restoration_failed", "step_error", "invalid_number", else "failure".
-const char* ipopt_status_name(int status);
+//! The TuningStatus of an Ipopt::ApplicationReturnStatus: success, acceptable,
+//! max_evaluations (User_Requested_Stop: the budget), max_iterations, converged (the search
+//! direction became too small), infeasible, restoration_failed, step_error, invalid_number,
+//! else failure.
+TuningStatus ipopt_status(int status);
 
 //! Interior point with an L-BFGS Hessian on f (and its gradient) over [lower, upper] from x0;
 //! stops at settings.max_evaluations calls of f or when f throws Interrupted (rethrown).

@@ -143,12 +143,12 @@ class IpoptOptimizer final : public Optimizer {
     TuningResult result;
     result.optimizer = "ipopt";
     if (app->Initialize() != Ipopt::Solve_Succeeded) {
-      result.status = "failure";
+      result.status = TuningStatus::kFailure;
       result.message = "Ipopt could not be initialized";
     } else {
       const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
-      result.status = nlp->stopped() ? "interrupted" : ipopt_status_name(static_cast<int>(s));
-      if (result.status == std::string("failure") || s < 0)
+      result.status = nlp->stopped() ? TuningStatus::kInterrupted : ipopt_status(static_cast<int>(s));
+      if (result.status == TuningStatus::kFailure || s < 0)
         result.message = "Ipopt returned status " + std::to_string(static_cast<int>(s));
     }
     objective.set_penalty(true);

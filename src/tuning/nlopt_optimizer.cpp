@@ -8,6 +8,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/tuning/optimizer.hpp"
+#include "tuning/nlopt_status.hpp"
 
 namespace robotune {
 namespace {
@@ -93,18 +94,6 @@ void constraint_callback(unsigned m, double* result, unsigned n, const double* x
   }
 }
 
-const char* status_of(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval_reached";
-    case nlopt::FTOL_REACHED: return "converged";
-    case nlopt::XTOL_REACHED: return "converged";
-    case nlopt::MAXEVAL_REACHED: return "max_evaluations";
-    case nlopt::MAXTIME_REACHED: return "max_time";
-    default: return "failure";
-  }
-}
-
 TuningResult NloptOptimizer::minimize(TuningObjective& objective, const TuningSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   objective.reset();
@@ -140,14 +129,14 @@ TuningResult NloptOptimizer::minimize(TuningObjective& objective, const TuningSe
   result.optimizer = name_;
   try {
     const nlopt::result r = opt.optimize(x, f);
-    result.status = status_of(r);
+    result.status = nlopt_status(r);
   } catch (const nlopt::forced_stop&) {
-    result.status = ctx.stopped ? "interrupted" : "forced_stop";
+    result.status = ctx.stopped ? TuningStatus::kInterrupted : TuningStatus::kForcedStop;
   } catch (const nlopt::roundoff_limited&) {
-    result.status = "roundoff_limited";
+    result.status = TuningStatus::kRoundoffLimited;
     result.message = "NLopt: roundoff limited the progress (the result is still usable)";
   } catch (const std::exception& e) {
-    result.status = "failure";
+    result.status = TuningStatus::kFailure;
     result.message = std::string("NLopt: ") + e.what();
   }
   objective.set_penalty(true);

@@ -65,7 +65,7 @@ void finish_result(TuningResult& r, const TuningObjective& objective, double wal
 std::string TuningResult::brief_report() const {
   std::ostringstream s;
   s.precision(4);
-  s << optimizer << ": " << status << ", cost " << baseline_cost << " -> " << best_cost << " ("
+  s << optimizer << ": " << choice_name(status) << ", cost " << baseline_cost << " -> " << best_cost << " ("
     << (baseline_cost > 0 ? best_cost / baseline_cost : 1.0) << "x) in " << simulations
     << " simulations (" << gradient_evaluations << " with gradients), " << wall_time_s << " s";
   if (failed_evaluations > 0)

@@ -12,7 +12,6 @@
 
 namespace robotune {
 
-//! CLIK settings; gains are per operational-space component.
 //! A first-order CLIK's law: the Jacobian inverse (q̇ = J_A⁻¹ (ẋ_d + K e)) or its transpose
 //! (q̇ = J_Aᵀ K e). Named in problem files as clik.method.
 enum class ClikMethod { kInverse, kTranspose };
@@ -23,6 +22,7 @@ struct ChoiceNames<ClikMethod> {
       {{ClikMethod::kInverse, "inverse"}, {ClikMethod::kTranspose, "transpose"}}};
 };
 
+//! CLIK settings; gains are per operational-space component.
 template <int N>
 struct ClikSettings {
   using Method = ClikMethod;

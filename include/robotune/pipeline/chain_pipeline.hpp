@@ -16,7 +16,12 @@
 
 #include <Eigen/Core>
 
+#include "robotune/clik/task_kind.hpp"
+#include "robotune/control/controller_type.hpp"
 #include "robotune/problem/problem.hpp"
+#include "robotune/simulation/setpoint_source.hpp"
+#include "robotune/trajectory/path_space.hpp"
+#include "robotune/tuning/tuning_status.hpp"
 
 namespace robotune {
 
@@ -85,7 +90,9 @@ struct ChainPipelineSummary {
   // tune
   bool tuned = false;
   ControllerType tune_controller = ControllerType::kRobust;
-  std::string tune_optimizer, tune_status;
+  std::string tune_optimizer;
+  TuningStatus tune_status = TuningStatus::kSuccess;
+  std::string tune_message;  //!< the solver's or the cost's words where the tuning failed
   double tune_baseline_cost = 0.0, tune_tuned_cost = 0.0, tune_wall_time_s = 0.0;
   int tune_simulations = 0, tune_failed = 0;
   int tune_gradient_evaluations = 0;  //!< evaluations with the exact gradient (Ipopt, LD_*)

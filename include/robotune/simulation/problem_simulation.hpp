@@ -8,6 +8,7 @@
 #include "robotune/control/controllers.hpp"
 #include "robotune/problem/problem.hpp"
 #include "robotune/simulation/integrator.hpp"
+#include "robotune/simulation/setpoint_source.hpp"
 #include "robotune/simulation/simulator.hpp"
 
 namespace robotune {

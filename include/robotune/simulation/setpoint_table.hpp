@@ -11,6 +11,7 @@
 
 #include "robotune/clik/clik.hpp"
 #include "robotune/clik/ik_setpoints.hpp"
+#include "robotune/clik/substep_grid.hpp"
 #include "robotune/step_count.hpp"
 #include "robotune/trajectory/via_point_path.hpp"
 #include "robotune/model/frame_pose.hpp"

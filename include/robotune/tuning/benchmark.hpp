@@ -28,7 +28,7 @@ struct BenchRun {
   int simulations = 0, gradient_evaluations = 0;
   double wall_time_s = 0.0;
   bool success = false;
-  std::string status;
+  TuningStatus status = TuningStatus::kSuccess;
   std::vector<HistoryEntry> history;
 };
 

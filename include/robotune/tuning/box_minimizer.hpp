@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "robotune/tuning/tuning_status.hpp"
+
 namespace robotune {
 
 struct BoxMinimizerSettings {
@@ -21,10 +23,11 @@ struct BoxMinimizerSettings {
 };
 
 struct BoxMinimizerResult {
-  //! "converged", "max_evaluations", "roundoff_limited", "acceptable" (Ipopt) or
-  //! "failure (<the solver's words>)".
-  std::string status;
-  bool failed = false;  //!< NLopt stopped with an error (status says which)
+  //! How the search ended, in the SCARA tuning's words (NLopt's and Ipopt's statuses mapped
+  //! alike); `message` holds the solver's or the cost's own words where it failed.
+  TuningStatus status = TuningStatus::kConverged;
+  std::string message;
+  bool failed = false;  //!< the solver stopped with an error (tuning_failed(status))
 };
 
 //! The objective: x (inside the box) → value. It may throw Interrupted, which stops the

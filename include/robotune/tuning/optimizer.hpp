@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "robotune/tuning/objective.hpp"
+#include "robotune/tuning/tuning_status.hpp"
 
 namespace robotune {
 
@@ -23,7 +24,7 @@ struct TuningSettings {
 
 struct TuningResult {
   std::string optimizer;
-  std::string status;         //!< "success", "max_evaluations", "interrupted", "failure", …
+  TuningStatus status = TuningStatus::kSuccess;  //!< how the run ended (tuning_status.hpp)
   std::string message;        //!< the solver's own words
   bool improved = false;      //!< the best cost is below the baseline
   Eigen::VectorXd best_x;
