@@ -229,6 +229,10 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
   std::vector<std::string> problems, optimizers;
   std::string line;
   std::getline(csv, line);
+  // The columns scripts parse, in order; message (the solver's words on a failure) is last.
+  EXPECT_EQ(line,
+            "problem,optimizer,start,final_cost,simulations,gradient_evaluations,wall_time_s,success,baseline_cost,"
+            "status,message");
   while (std::getline(csv, line)) {
     const std::size_t a = line.find(','), b = line.find(',', a + 1);
     problems.push_back(line.substr(0, a));
@@ -306,6 +310,7 @@ TEST(ChainTuneInterrupted, CtrlCKeepsTheBestGainsFoundSoFar) {
   EXPECT_NE(child.stderr_text().find("kept the best gains found so far"), std::string::npos) << child.stderr_text();
   const nlohmann::json j = nlohmann::json::parse(read_text(d + "/stdout.json"));
   EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_EQ(j["message"], "");  // a stop request is not a failure
   EXPECT_EQ(j["gains"].size(), 4u);  // kp_shared, kd_shared, rho, eps
   // history.csv holds every evaluation made; its best is the tuned cost, and the kept gains
   // are those of that evaluation (x, or 10^x for a gain searched on a log scale).

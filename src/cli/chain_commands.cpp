@@ -55,7 +55,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
                  {"tuned_cost", s.tune_tuned_cost}, {"simulations", s.tune_simulations},
                  {"scenarios", s.tune_scenarios},   {"gradient_evaluations", s.tune_gradient_evaluations},
                  {"wall_time_s", s.tune_wall_time_s}};
-    if (!s.tune_message.empty()) j["tune"]["message"] = s.tune_message;
+    j["tune"]["message"] = s.tune_message;  // empty unless the tuning failed (as the SCARA's)
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k) j["tune"]["gains"][s.tune_gain_names[k]] = s.tune_gains[k];
   }
   return j;

@@ -113,7 +113,7 @@ int run_pipeline(const RunOptions& o) {
                     tuned.best_cost, tuned.best_gains, problem.content_hash};
     write_gains_file(out.stage("gains.yaml"), gains);
     write_history_csv(out.stage("history.csv"), objective.space(), tuned);
-    summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", choice_name(tuned.status)},
+    summary["tune"] = {{"optimizer", tuned.optimizer},    {"status", choice_name(tuned.status)}, {"message", tuned.message},
                        {"baseline_cost", tuned.baseline_cost}, {"tuned_cost", tuned.best_cost},
                        {"simulations", tuned.simulations}, {"wall_time_s", tuned.wall_time_s}};
   }

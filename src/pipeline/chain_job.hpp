@@ -742,7 +742,8 @@ class ChainJob {
       r.failed = true;
     }
     if (r.failed && best_x.size() == 0)
-      throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " + choice_name(r.status) + " (" + r.message + ")");
+      throw NumericalFailure(p_.source + ": tuning.optimizer = " + t.optimizer + " stopped before any evaluation: " +
+                             choice_name(r.status) + (r.message.empty() ? "" : " (" + r.message + ")"));
     if (best_x.size() == 0 || setup.baseline_cost <= best) {
       // Never worse than the start: the controller section's gains as the box holds them (bx;
       // their cost is the baseline's unless they are outside the box or differ per joint where

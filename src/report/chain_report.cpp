@@ -349,6 +349,7 @@ std::vector<Figure> plot_tuning(const Problem& p, const ChainPipelineSummary& s,
   else if (!box.empty())
     caption += converged ? " Every tuned gain lies inside its bounds: the optimizer converged to a minimum inside the box."
                          : " No tuned gain is on a bound of its box; the optimizer stopped (" + std::string(choice_name(s.tune_status)) +
+                               (s.tune_message.empty() ? "" : ": " + s.tune_message) +
                                ") before converging.";
   return {render_report_figure(dir, "tuning_convergence", "Tuning convergence", caption, b.str())};
 }
@@ -420,7 +421,7 @@ ChainReportResult write_chain_report(const Problem& problem, const std::string& 
   if (s.tuned) {
     h << "<h2>Tuning</h2>\n<table>\n"
       << row({"optimizer", "controller", "status", "baseline cost", "tuned cost", "simulations", "wall time [s]"}, true)
-      << row({escape(s.tune_optimizer), escape(choice_name(s.tune_controller)), escape(choice_name(s.tune_status)), num(s.tune_baseline_cost),
+      << row({escape(s.tune_optimizer), escape(choice_name(s.tune_controller)), escape(choice_name(s.tune_status) + (s.tune_message.empty() ? std::string() : ": " + s.tune_message)), num(s.tune_baseline_cost),
               num(s.tune_tuned_cost), std::to_string(s.tune_simulations), num(s.tune_wall_time_s, 3)})
       << "</table>\n<table>\n" << row({"gain", "tuned value"}, true);
     for (std::size_t k = 0; k < s.tune_gain_names.size(); ++k)

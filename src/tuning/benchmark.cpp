@@ -76,6 +76,7 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
         const ChainPipelineSummary sum = run_chain_pipeline(p, io);
         run.baseline_cost = sum.tune_baseline_cost;
         run.status = sum.tune_status;
+        run.message = sum.tune_message;
         run.wall_time_s = sum.tune_wall_time_s;
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < sum.tune_history.size(); ++k) {
@@ -102,7 +103,8 @@ bool run_chain_problem(const Problem& problem, const std::string& path, const Be
       report.runs.push_back(run);
       if (settings.progress) {
         std::ostringstream line;
-        line << run.problem << " " << run.optimizer << " start " << s << ": " << choice_name(run.status) << ", cost "
+        line << run.problem << " " << run.optimizer << " start " << s << ": " << choice_name(run.status)
+             << (run.message.empty() ? "" : " (" + run.message + ")") << ", cost "
              << run.final_cost << " in " << run.simulations << " evaluations";
         settings.progress(line.str());
       }
@@ -176,11 +178,13 @@ BenchReport run_bench(const BenchSettings& settings) {
         run.gradient_evaluations = r.gradient_evaluations;
         run.wall_time_s = r.wall_time_s;
         run.status = r.status;
+        run.message = r.message;
         run.history = r.history;
         report.runs.push_back(run);
         if (settings.progress) {
           std::ostringstream line;
           line << run.problem << " " << run.optimizer << " start " << s << ": " << choice_name(r.status)
+               << (r.message.empty() ? "" : " (" + r.message + ")")
                << ", cost " << run.final_cost << " in " << run.simulations << " simulations";
           settings.progress(line.str());
         }
@@ -222,12 +226,12 @@ std::vector<std::string> write_bench_outputs(const std::string& dir, const Bench
   const std::string csv = join_path(dir, "bench.csv");
   write_file_atomically(csv, [&](std::ostream& out) {
     out << "problem,optimizer,start,final_cost,simulations,gradient_evaluations,wall_time_s,"
-           "success,baseline_cost,status\n";
+           "success,baseline_cost,status,message\n";
     for (const BenchRun& r : report.runs)
       out << csv_field(r.problem) << "," << csv_field(r.optimizer) << "," << r.start << ","
           << r.final_cost << "," << r.simulations << "," << r.gradient_evaluations << ","
           << r.wall_time_s << "," << (r.success ? 1 : 0) << "," << r.baseline_cost << ","
-          << csv_field(choice_name(r.status)) << "\n";
+          << csv_field(choice_name(r.status)) << "," << csv_field(r.message) << "\n";
   });
   files.push_back(csv);
 

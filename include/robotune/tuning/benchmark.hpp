@@ -29,6 +29,7 @@ struct BenchRun {
   double wall_time_s = 0.0;
   bool success = false;
   TuningStatus status = TuningStatus::kSuccess;
+  std::string message;  //!< the solver's or the cost's words where the run failed
   std::vector<HistoryEntry> history;
 };
 
@@ -65,7 +66,7 @@ std::size_t bench_planned_runs(const BenchSettings& settings);
 BenchReport run_bench(const BenchSettings& settings);
 
 //! Writes bench.csv (problem, optimizer, start, final_cost, simulations,
-//! gradient_evaluations, wall_time_s, success, then baseline_cost, status), bench.md, and
+//! gradient_evaluations, wall_time_s, success, then baseline_cost, status, message), bench.md, and
 //! the convergence figure bench_convergence.png/.svg (best cost so far, relative to the
 //! best known, against simulations, start 0 of every optimizer, one panel per problem).
 std::vector<std::string> write_bench_outputs(const std::string& dir, const BenchReport& report,
