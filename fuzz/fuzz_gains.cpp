@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // parse back to the same fields.
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "problem" << YAML::Value << YAML::DoubleQuoted << f.problem
-    << YAML::Key << "controller" << YAML::Value << YAML::DoubleQuoted << f.controller
+    << YAML::Key << "controller" << YAML::Value << YAML::DoubleQuoted << robotune::choice_name(f.controller)
     << YAML::Key << "gains" << YAML::Value << YAML::BeginMap << YAML::Key << "kp" << YAML::Value
     << f.gains.kp(0) << YAML::EndMap << YAML::EndMap;
   const robotune::GainsFile back = robotune::parse_gains(e.c_str(), "fuzz_gains_back.yaml");

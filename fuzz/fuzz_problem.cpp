@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const robotune::Problem p = robotune::parse_problem(text, "fuzz.yaml");
-    if (p.trajectory.space == "operational")
+    if (p.trajectory.space == robotune::PathSpace::kOperational)
       robotune::operational_path(p, robotune::nominal_model(p));
   } catch (const robotune::Error&) {
   }
