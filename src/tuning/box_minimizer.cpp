@@ -159,7 +159,7 @@ BoxMinimizerResult minimize_in_box(const BoxGradientObjective& f, const Eigen::V
   double value = 0.0;
   try {
     const nlopt::result r = opt.optimize(x, value);
-    result.status = r == nlopt::FORCED_STOP ? TuningStatus::kInterrupted : nlopt_status(r);
+    result.status = nlopt_status(r);  // a forced stop is thrown (nlopt::forced_stop), not returned
   } catch (const nlopt::roundoff_limited&) {
     result.status = TuningStatus::kRoundoffLimited;
   } catch (const nlopt::forced_stop&) {
