@@ -52,21 +52,23 @@ if(NOT ROBOTUNE_WITH_NLOPT)
   list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/nlopt_optimizer.cpp$")
 endif()
 # The main job on a robot file is instantiated per joint count (src/pipeline/chain_job_*.cpp,
-# the bulk of the library's compile time). A build for fewer counts is faster; a robot of
-# another count is then an error naming this setting. CI's sanitizer build lists the counts
-# its tests run.
-set(ROBOTUNE_CHAIN_JOINT_COUNTS "1;2;3;4;5;6;7" CACHE STRING
-    "Joint counts (1 to 7) the pipeline on robot files is built for")
-set(_all_counts 1 2 3 4 5 6 7)
+# the bulk of the library's compile time): 1 to 8 by default, up to 12 when listed here. A
+# build for fewer counts is faster; a robot of a count not built is then an error naming this
+# setting. CI's sanitizer build lists the counts its tests run.
+set(_default_counts 1 2 3 4 5 6 7 8)
+set(ROBOTUNE_CHAIN_JOINT_COUNTS "${_default_counts}" CACHE STRING
+    "Joint counts (1 to 12) the pipeline on robot files is built for")
+set(_all_counts 1 2 3 4 5 6 7 8 9 10 11 12)
 if(NOT ROBOTUNE_CHAIN_JOINT_COUNTS)
-  message(FATAL_ERROR "ROBOTUNE_CHAIN_JOINT_COUNTS is empty: list at least one joint count from 1 to 7")
+  message(FATAL_ERROR "ROBOTUNE_CHAIN_JOINT_COUNTS is empty: list at least one joint count from 1 to 12")
 endif()
 foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)
   if(NOT n IN_LIST _all_counts)
-    message(FATAL_ERROR "ROBOTUNE_CHAIN_JOINT_COUNTS: '${n}' is not a joint count from 1 to 7")
+    message(FATAL_ERROR "ROBOTUNE_CHAIN_JOINT_COUNTS: '${n}' is not a joint count from 1 to 12")
   endif()
 endforeach()
-if(NOT ROBOTUNE_CHAIN_JOINT_COUNTS STREQUAL "1;2;3;4;5;6;7")
+if(NOT ROBOTUNE_CHAIN_JOINT_COUNTS STREQUAL "${_default_counts}")
+  list(REMOVE_DUPLICATES ROBOTUNE_CHAIN_JOINT_COUNTS)
   string(REPLACE ";" "," _counts_text "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
   set(_job_defs ROBOTUNE_CHAIN_JOB_SUBSET=1 "ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT=\"${_counts_text}\"")
   foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)

@@ -4,13 +4,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "robotune/error.hpp"
+#include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/run_command.hpp"
 
@@ -270,6 +273,110 @@ TEST(ChainRun, AnUnreachableWaypointNamesItsLine) {
   EXPECT_NE(r.err.find("far.yaml:6"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not reachable"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "out/plan.csv"));
+}
+
+// A spatial arm of n revolute joints, written here (not in robots/): axes z y y z y z y z …,
+// a 0.3 m pedestal, 0.16 m links before the y joints and 0.12 m before the z joints, a
+// 0.1 m tool.
+std::string serial_arm_urdf(int n) {
+  const std::string axes = "zyyzyzyzyzyzyzyz";
+  std::ostringstream u;
+  u << "<?xml version=\"1.0\"?>\n<robot name=\"arm" << n << "\">\n  <link name=\"l0\"/>\n";
+  for (int k = 1; k <= n; ++k) {
+    const bool y = axes[static_cast<std::size_t>(k - 1)] == 'y';
+    const char* origin = k == 1 ? "0 0 0.3" : (y ? "0.16 0 0" : "0 0 0.12");
+    u << "  <link name=\"l" << k << "\"><inertial><origin xyz=\"0.05 0 0.02\"/><mass value=\"" << 3.0 - 0.18 * k
+      << "\"/><inertia ixx=\"0.010\" ixy=\"0\" ixz=\"0\" iyy=\"0.012\" iyz=\"0\" izz=\"0.008\"/></inertial></link>\n"
+      << "  <joint name=\"j" << k << "\" type=\"revolute\"><parent link=\"l" << k - 1 << "\"/><child link=\"l" << k
+      << "\"/><origin xyz=\"" << origin << "\"/><axis xyz=\"" << (y ? "0 1 0" : "0 0 1")
+      << "\"/><limit lower=\"-2.9\" upper=\"2.9\" effort=\"150\" velocity=\"3\"/></joint>\n";
+  }
+  u << "  <link name=\"tool\"/>\n  <joint name=\"tool_joint\" type=\"fixed\"><parent link=\"l" << n
+    << "\"/><child link=\"tool\"/><origin xyz=\"0.1 0 0\"/></joint>\n</robot>\n";
+  return u.str();
+}
+
+bool built_for(int joints) {
+  const std::vector<int> counts = chain_pipeline_joint_counts();
+  return std::find(counts.begin(), counts.end(), joints) != counts.end();
+}
+
+// More joints than the Panda: 8 (a 7-joint arm on a rail, in joint count), on the 6-D pose
+// task with two degrees of redundancy, through every stage of the main job.
+TEST(ChainRun, AnEightJointArmRunsThePipeline) {
+  if (!built_for(8)) GTEST_SKIP() << "this build has no pipeline for 8 joints (ROBOTUNE_CHAIN_JOINT_COUNTS)";
+  const std::string dir = ::testing::TempDir() + "arm8/";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "arm8.urdf") << serial_arm_urdf(8);
+  // q_start puts the tool at [0.5522 0.2338 -0.2000] (the forward kinematics of the URDF
+  // above, by hand); the orientation is held at the first waypoint's.
+  std::ofstream(dir + "arm8.yaml") << R"(robot: {file: arm8.urdf}
+plant: {payload: 0.5}
+trajectory:
+  task: pose
+  q_start: [0.2, 0.5, 0.7, 0.1, 0.6, 0.2, 0.4, 0.1]
+  duration: 2.0
+  waypoints:
+    - {p: [0.552, 0.234, -0.200], t: 0}
+    - {p: [0.50, 0.30, -0.15], t: 1.0}
+    - {p: [0.58, 0.20, -0.12], t: 1.6}
+simulation: {duration: 2.0}
+cost: {effort_weight: 1.0e-4}
+identification: {duration: 30.0, validation_duration: 4.0}
+tuning: {max_evaluations: 20}
+)";
+  const auto r = run_command(cli() + " run --problem " + dir + "arm8.yaml --out " + dir + "out --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"]["dof"], 8);
+  EXPECT_EQ(j["clik"]["redundancy"], 2);
+  EXPECT_LT(j["clik"]["max_position_error"].get<double>(), 1e-6);
+  EXPECT_LT(j["clik"]["max_orientation_error"].get<double>(), 1e-6);
+  const auto& exact = j["simulate"]["inverse_dynamics_exact"]["max_abs_joint_error"];
+  ASSERT_EQ(exact.size(), 8u);
+  for (const auto& e : exact) EXPECT_LT(e.get<double>(), 1e-9);
+  const auto& cl = j["identify"]["closed_loop"]["robust"];
+  // 30 s of excitation: 80 base parameters, 50 of them poorly excited, and still the
+  // identified model controls as well as the exact one to 10 %.
+  EXPECT_LE(cl["cost_identified"].get<double>(), 1.1 * cl["cost_exact"].get<double>());
+  EXPECT_LT(cl["cost_identified"].get<double>(), cl["cost_nominal"].get<double>());
+  ASSERT_EQ(j["identify"]["validation_rms_torque"].size(), 8u);
+  for (const auto& v : j["identify"]["validation_rms_torque"]) {  // the torque noise, 0.05 N m
+    EXPECT_GT(v.get<double>(), 0.04);
+    EXPECT_LT(v.get<double>(), 0.07);
+  }
+  EXPECT_LT(j["tune"]["tuned_cost"].get<double>(), j["tune"]["baseline_cost"].get<double>());
+}
+
+// A joint count this build lacks names the setting that adds it; one beyond the largest
+// that can be compiled says so. Both are input errors (exit 2) before any output.
+TEST(ChainRun, AJointCountThisBuildLacksNamesTheSetting) {
+  const std::string dir = ::testing::TempDir() + "arm_counts/";
+  std::filesystem::create_directories(dir);
+  for (const int n : {9, kMaxChainJobJoints + 1}) {
+    SCOPED_TRACE(n);
+    if (built_for(n)) continue;
+    const std::string name = "arm" + std::to_string(n);
+    std::ofstream(dir + name + ".urdf") << serial_arm_urdf(n);
+    std::ofstream(dir + name + ".yaml") << "robot: {file: " << name << ".urdf}\n"
+                                        << "trajectory:\n  task: position\n  waypoints:\n"
+                                        << "    - {p: [0.5, 0.1, 0.2], t: 0}\n    - {p: [0.5, 0.2, 0.2], t: 1}\n";
+    const auto r = run_command(cli() + " run --problem " + dir + name + ".yaml --out " + dir + name);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(name + ".yaml:1"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("has " + std::to_string(n) + " moving joints"), std::string::npos) << r.err;
+    if (n <= kMaxChainJobJoints) {
+      std::vector<int> counts = chain_pipeline_joint_counts();  // this build's counts and n
+      counts.push_back(n);
+      std::sort(counts.begin(), counts.end());
+      std::string with;
+      for (const int c : counts) with += (with.empty() ? "" : ";") + std::to_string(c);
+      EXPECT_NE(r.err.find("-DROBOTUNE_CHAIN_JOINT_COUNTS=\"" + with + "\""), std::string::npos) << r.err;
+    } else {
+      EXPECT_NE(r.err.find("takes 1 to 12 joints"), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + name + "/plan.csv"));
+  }
 }
 
 }  // namespace

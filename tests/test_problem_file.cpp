@@ -312,6 +312,13 @@ TEST(ProblemRobotFile, ExtendsTheSeedAndReplacesItsRobotWhole) {
   EXPECT_EQ(c.robot.file->path, dir + "ur5.yaml");
   EXPECT_EQ(c.robot.file->origin, dir + "base.yaml");
   EXPECT_DOUBLE_EQ(c.plant_payload, 2.0);
+  // So does the controller's model file; one the extending file writes is relative to it.
+  std::ofstream(dir + "model_base.yaml") << "robot:\n  file: ur5.yaml\ncontroller:\n  model: models/ur5_id.yaml\n";
+  std::ofstream(dir + "sub/model_child.yaml") << "extends: ../model_base.yaml\n";
+  EXPECT_EQ(load_problem(dir + "sub/model_child.yaml").controller.model, dir + "models/ur5_id.yaml");
+  std::ofstream(dir + "sub/model_own.yaml") << "extends: ../model_base.yaml\ncontroller: {model: mine.yaml}\n";
+  EXPECT_EQ(load_problem(dir + "sub/model_own.yaml").controller.model, dir + "sub/mine.yaml");
+  EXPECT_EQ(load_problem(dir + "sub/model_child.yaml").robot.file->path, dir + "ur5.yaml");
 }
 
 TEST(ProblemRobotFile, EachBadEntryNamesFileLineKeyAndValue) {

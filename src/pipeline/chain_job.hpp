@@ -850,17 +850,23 @@ std::unique_ptr<ChainTuningCost> make_chain_job_cost(const Problem& p) {
   return std::make_unique<ChainJobCost<N>>(p);
 }
 
-#define ROBOTUNE_CHAIN_JOB(N)                                                                 \
+// Instantiated in chain_job_*.cpp for the counts this build lists (chain_job_counts.hpp).
+#define ROBOTUNE_CHAIN_JOB_EXTERN(N)                                                          \
   extern template ChainPipelineSummary run_chain_job<N>(const Problem&, const ChainPipelineIo&); \
   extern template std::unique_ptr<ChainTuningCost> make_chain_job_cost<N>(const Problem&);
-ROBOTUNE_CHAIN_JOB(1)
-ROBOTUNE_CHAIN_JOB(2)
-ROBOTUNE_CHAIN_JOB(3)
-ROBOTUNE_CHAIN_JOB(4)
-ROBOTUNE_CHAIN_JOB(5)
-ROBOTUNE_CHAIN_JOB(6)
-ROBOTUNE_CHAIN_JOB(7)
-#undef ROBOTUNE_CHAIN_JOB
+ROBOTUNE_CHAIN_JOB_EXTERN(1)
+ROBOTUNE_CHAIN_JOB_EXTERN(2)
+ROBOTUNE_CHAIN_JOB_EXTERN(3)
+ROBOTUNE_CHAIN_JOB_EXTERN(4)
+ROBOTUNE_CHAIN_JOB_EXTERN(5)
+ROBOTUNE_CHAIN_JOB_EXTERN(6)
+ROBOTUNE_CHAIN_JOB_EXTERN(7)
+ROBOTUNE_CHAIN_JOB_EXTERN(8)
+ROBOTUNE_CHAIN_JOB_EXTERN(9)
+ROBOTUNE_CHAIN_JOB_EXTERN(10)
+ROBOTUNE_CHAIN_JOB_EXTERN(11)
+ROBOTUNE_CHAIN_JOB_EXTERN(12)
+#undef ROBOTUNE_CHAIN_JOB_EXTERN
 
 }  // namespace pipeline_detail
 }  // namespace robotune

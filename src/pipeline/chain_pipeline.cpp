@@ -3,15 +3,12 @@
 
 #include "robotune/pipeline/chain_pipeline.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <type_traits>
 
 #include "pipeline/chain_job.hpp"
 #include "pipeline/chain_job_counts.hpp"
-
-#ifndef ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT
-#define ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT "1,2,3,4,5,6,7"
-#endif
 
 namespace robotune {
 namespace {
@@ -21,6 +18,16 @@ std::string list(const std::vector<double>& v) {
   s.precision(4);
   for (std::size_t i = 0; i < v.size(); ++i) s << (i ? " " : "") << v[i];
   return s.str();
+}
+
+// This build's joint counts with n added, as CMake's list: "1;2;3;4;5;6;7;8;9".
+std::string counts_with(int n) {
+  std::vector<int> counts = chain_pipeline_joint_counts();
+  if (std::find(counts.begin(), counts.end(), n) == counts.end()) counts.push_back(n);
+  std::sort(counts.begin(), counts.end());
+  std::string out;
+  for (int c : counts) out += (out.empty() ? "" : ";") + std::to_string(c);
+  return out;
 }
 
 // f(std::integral_constant<int, n>{}) for the problem's joint count n, among those this build
@@ -50,15 +57,32 @@ R with_joint_count(const Problem& problem, F&& f) {
 #if ROBOTUNE_CHAIN_JOB(7)
     case 7: return f(std::integral_constant<int, 7>{});
 #endif
-    default:
-      if (n >= 1 && n <= kMaxFixedJoints)
-        throw Error(problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) + ": robot.file " +
-                    problem.robot.file->path + " has " + std::to_string(n) +
-                    " moving joints; this robotune was built with the pipeline for fewer joint counts "
-                    "(ROBOTUNE_CHAIN_JOINT_COUNTS = " ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT ")");
-      throw Error(problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) + ": robot.file " +
-                  problem.robot.file->path + " has " + std::to_string(n) + " moving joints; the pipeline takes 1 to " +
-                  std::to_string(kMaxFixedJoints) + " (fixed-size storage per step)");
+#if ROBOTUNE_CHAIN_JOB(8)
+    case 8: return f(std::integral_constant<int, 8>{});
+#endif
+#if ROBOTUNE_CHAIN_JOB(9)
+    case 9: return f(std::integral_constant<int, 9>{});
+#endif
+#if ROBOTUNE_CHAIN_JOB(10)
+    case 10: return f(std::integral_constant<int, 10>{});
+#endif
+#if ROBOTUNE_CHAIN_JOB(11)
+    case 11: return f(std::integral_constant<int, 11>{});
+#endif
+#if ROBOTUNE_CHAIN_JOB(12)
+    case 12: return f(std::integral_constant<int, 12>{});
+#endif
+    default: {
+      const std::string robot = problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) +
+                                ": robot.file " + problem.robot.file->path + " has " + std::to_string(n) +
+                                " moving joints; ";
+      if (n >= 1 && n <= kMaxChainJobJoints)
+        throw Error(robot + "this robotune was built with the pipeline for " ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT
+                    " joints: configure it with -DROBOTUNE_CHAIN_JOINT_COUNTS=\"" + counts_with(n) +
+                    "\" and build again (each count adds about four CPU minutes of compilation)");
+      throw Error(robot + "the pipeline takes 1 to " + std::to_string(kMaxChainJobJoints) +
+                  " joints (fixed-size storage per time step, compiled per joint count)");
+    }
   }
 }
 
@@ -71,6 +95,18 @@ void check_chain_problem(const Problem& problem, const char* what) {
 }
 
 }  // namespace
+
+std::vector<int> chain_pipeline_joint_counts() {
+  const bool built[kMaxChainJobJoints] = {
+      ROBOTUNE_CHAIN_JOB(1), ROBOTUNE_CHAIN_JOB(2),  ROBOTUNE_CHAIN_JOB(3),  ROBOTUNE_CHAIN_JOB(4),
+      ROBOTUNE_CHAIN_JOB(5), ROBOTUNE_CHAIN_JOB(6),  ROBOTUNE_CHAIN_JOB(7),  ROBOTUNE_CHAIN_JOB(8),
+      ROBOTUNE_CHAIN_JOB(9), ROBOTUNE_CHAIN_JOB(10), ROBOTUNE_CHAIN_JOB(11), ROBOTUNE_CHAIN_JOB(12)};
+  std::vector<int> counts;
+  for (int n = 1; n <= kMaxChainJobJoints; ++n)
+    if (built[n - 1]) counts.push_back(n);
+  return counts;
+}
+
 
 ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io) {
   check_chain_problem(problem, "run_chain_pipeline");

@@ -660,16 +660,18 @@ struct ResolvedTree {
   YAML::Node tree;
   std::shared_ptr<YamlOrigins> origins = std::make_shared<YamlOrigins>();
   std::string texts;
-  //! The file whose `robot.file` the tree holds (the path is relative to its folder).
-  std::string robot_file_source;
+  //! The files whose `robot.file` and `controller.model` the tree holds (a path in either is
+  //! relative to the folder of the file that writes it, not of a file that extends it).
+  std::string robot_file_source, controller_model_source;
 };
 
-// Whether a problem file's own tree gives its robot as a file.
-bool sets_robot_file(const YAML::Node& root) {
+// Whether a problem file's own tree writes `section.key`.
+bool sets_key(const YAML::Node& root, const char* section, const char* key) {
   if (!root.IsMap()) return false;
-  const YAML::Node robot = root["robot"];
-  return robot && robot.IsMap() && robot["file"];
+  const YAML::Node s = root[section];
+  return s && s.IsMap() && s[key];
 }
+bool sets_robot_file(const YAML::Node& root) { return sets_key(root, "robot", "file"); }
 
 ResolvedTree resolve(std::string_view text, const std::string& source, int depth) {
   ResolvedTree r;
@@ -677,6 +679,7 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
   r.origins->files.emplace_back(source, root.node());
   r.texts = std::string(text);
   if (sets_robot_file(root.node())) r.robot_file_source = source;
+  if (sets_key(root.node(), "controller", "model")) r.controller_model_source = source;
   if (!root.has("extends")) {
     r.tree = root.node();
     return r;
@@ -710,6 +713,7 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
   const YAML::Node base_tree =
       sets_robot_file(over) && base.tree.IsMap() ? without_robot(base.tree) : base.tree;
   if (r.robot_file_source.empty()) r.robot_file_source = base.robot_file_source;
+  if (r.controller_model_source.empty()) r.controller_model_source = base.controller_model_source;
   r.tree = merge(base_tree, over, *r.origins);
   r.origins->merged.emplace_back(r.tree, root.node());
   r.texts += "\n--- extends " + base_path + "\n" + base.texts;
@@ -936,7 +940,8 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
     whole_multiple("controller.sample_period", p.controller.sample_period, "controller",
                    "sample_period", p.simulation.step);
   if (p.controller.model != "nominal" && p.controller.model != "exact")
-    p.controller.model = relative_to(source, p.controller.model);
+    p.controller.model = relative_to(resolved.controller_model_source.empty() ? source : resolved.controller_model_source,
+                                     p.controller.model);
   return p;
 }
 

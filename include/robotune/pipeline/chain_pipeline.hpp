@@ -6,8 +6,9 @@
 //! the closed loop on the identified model, and the tuning of the problem's controller.
 //! `robotune run --problem FILE` is a thin consumer of run_chain_pipeline.
 //!
-//! The chain is built with fixed-size storage for 1 to kMaxFixedJoints joints; a longer
-//! chain is an Error (the simulator's per-step storage is fixed-size).
+//! The job is compiled per joint count, with fixed-size storage in every time step: for 1 to
+//! 8 joints by default, and for the counts CMake's ROBOTUNE_CHAIN_JOINT_COUNTS lists (1 to
+//! kMaxChainJobJoints). A robot of a count this build lacks is an Error that names the setting.
 
 #include <functional>
 #include <memory>
@@ -124,6 +125,12 @@ struct ChainPipelineIo {
   //! random_point_in_box(lower, upper, tune_start_seed) of the optimizer's box (`robotune bench`).
   unsigned tune_start_seed = 0;
 };
+
+//! The largest joint count the main job can be compiled for (ROBOTUNE_CHAIN_JOINT_COUNTS).
+inline constexpr int kMaxChainJobJoints = 12;
+
+//! The joint counts this build has the main job for, ascending (1 to 8 by default).
+std::vector<int> chain_pipeline_joint_counts();
 
 //! Runs the main job on `problem` (robot.file set; Error otherwise).
 ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io = {});

@@ -1,0 +1,14 @@
+// Instantiations of the main job on a robot file for 8 joints (chain_job.hpp): a 7-joint
+// arm on a rail, or one with a redundant wrist.
+
+#include "pipeline/chain_job.hpp"
+#include "pipeline/chain_job_counts.hpp"
+
+namespace robotune::pipeline_detail {
+
+#if ROBOTUNE_CHAIN_JOB(8)
+template ChainPipelineSummary run_chain_job<8>(const Problem&, const ChainPipelineIo&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<8>(const Problem&);
+#endif
+
+}  // namespace robotune::pipeline_detail
