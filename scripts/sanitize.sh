@@ -13,21 +13,22 @@ cd "$(dirname "$0")/.."
 # states a fact and makes both sides agree.
 flags="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
-# The pipeline on robot files for 3 joints (the user's URDF: prismatic and fixed joints),
-# 6 (UR5, Puma) and 7 (the Panda: redundancy, the null-space motion): the other counts are
-# the same code, and each costs about 4.5 CPU minutes under the sanitizers here (measured:
-# chain_job_6.cpp 265 s at -O1 with ASan and UBSan).
+# The pipeline on robot files for 3 joints (the user's URDF: prismatic and fixed joints) and
+# 6 (UR5, Puma): the other counts are the same code, and each costs about 4.5 CPU minutes
+# under the sanitizers here (measured: chain_job_6.cpp 265 s at -O1 with ASan and UBSan). The
+# Panda's 7 joints (the redundant CLIK and its null-space motion) run in the plain build: here
+# its pipeline took about 150 s per test, and the build of its count 4.5 CPU minutes more.
 # The test executables built here: every family but the model core's numerical tests
 # (test_serial_chain, test_chain_kdl, test_chain_clik: the chain's dynamics, KDL oracle,
 # CLIK and numerical IK at every joint count, 12 min of compilation at -O3 here). The same
 # header code runs under the sanitizers through the CLI tests on robot files (the whole
-# pipeline on 3-, 4-, 6- and 7-joint chains). The install test rebuilds an outside project
+# pipeline on 3- and 6-joint chains). The install test rebuilds an outside project
 # without the sanitizer runtime, so it is left out too.
 tests="test_model;test_trajectory;test_cli;test_kdl;test_simulation;test_identification;test_tuning"
 tests="$tests;test_report;test_reliability;test_identification_memory"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;6;7" \
+  -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;6" \
   "-DROBOTUNE_TEST_EXECUTABLES=$tests" > build-asan.log
 cmake --build build-asan -j2 >> build-asan.log
 # Left out of the run here, each for repeating whole pipelines that other tests run here
@@ -36,7 +37,8 @@ cmake --build build-asan -j2 >> build-asan.log
 # whole report on the UR5: ChainMount's clik --plot runs the report's code here) and
 # CliTune.WhereRobustnessPays… (two 400-evaluation tunings over 16 plants), CliBench (the
 # whole suite, robot files included: ChainBench runs the bench on a robot file here); and,
-# for the joint counts above, ChainRun.SeedAsAChainFile… (4 joints); and
+# for the joint counts above, ChainRun.SeedAsAChainFile… (4 joints), ChainRun.PandaRedundant…
+# and ChainIkSetpoints.RedundantArm… (7; ChainRun.AnEightJointArm… skips itself); and
 # ChainTuneInterrupted (its 3 s wait before Ctrl-C is sized for the optimized build). The
 # exact gradient's ceres::Jet runs about 70 times slower here than in the optimized build:
 # two of its tests run here (ChainTuningGradient.MatchesCentralDifferencesOnTheUr5 and
@@ -46,4 +48,4 @@ cmake --build build-asan -j2 >> build-asan.log
 # the plain build only.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains"
+  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains|PandaRedundantEndToEnd|RedundantArmAndTheTuningsOwnSource"

@@ -15,14 +15,20 @@ function(robotune_test_selected name out)
 endfunction()
 
 # One executable per family keeps the build within two cores.
+# robotune::fast_jet (Eigen's kernels forced inline) only where a test runs ceres::Jet closed
+# loops itself (test_simulation, test_tuning): elsewhere it is compile time for nothing (the
+# chain CLIK's tests compile in 130 s instead of 203 s without it).
+set(_fast_jet_tests test_simulation test_tuning)
 function(robotune_test name)
   robotune_test_selected(${name} selected)
   if(NOT selected)
     return()
   endif()
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE robotune::robotune robotune::fast_jet GTest::gtest GTest::gtest_main
-                        nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE robotune::robotune GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  if(name IN_LIST _fast_jet_tests)
+    target_link_libraries(${name} PRIVATE robotune::fast_jet)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     ROBOTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
