@@ -379,5 +379,40 @@ TEST(ChainRun, AJointCountThisBuildLacksNamesTheSetting) {
   }
 }
 
+// A task with more rows than the arm has joints is an input error at the task key (or the
+// trajectory section, when the task is the default pose), before any stage runs.
+TEST(ChainProblemFile, ATaskWithMoreRowsThanJointsNamesTheKey) {
+  const std::string dir = ::testing::TempDir() + "arm_rows/";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "arm2.urdf") << serial_arm_urdf(2);
+  std::ofstream(dir + "arm5.urdf") << serial_arm_urdf(5);
+  const std::string waypoints = "  waypoints:\n    - {p: [0.3, 0.1, 0.2], t: 0}\n    - {p: [0.3, 0.2, 0.2], t: 1}\n";
+  std::ofstream(dir + "position.yaml") << "robot: {file: arm2.urdf}\ntrajectory:\n  task: position\n" << waypoints;
+  std::ofstream(dir + "pose.yaml") << "robot: {file: arm5.urdf}\ntrajectory:\n" << waypoints;
+  std::ofstream(dir + "joint.yaml") << "robot: {file: arm2.urdf}\ntrajectory:\n  space: joint\n  waypoints:\n"
+                                    << "    - {q: [0, 0], t: 0}\n    - {q: [0.5, 0.5], t: 1}\n";
+  const auto error = [&](const std::string& name) -> std::string {
+    try {
+      load_problem(dir + name);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string a = error("position.yaml");
+  EXPECT_NE(a.find("position.yaml:3"), std::string::npos) << a;
+  EXPECT_NE(a.find("trajectory.task = 'position': the position task has 3 rows"), std::string::npos) << a;
+  EXPECT_NE(a.find("(2 joints)"), std::string::npos) << a;
+  EXPECT_NE(a.find("trajectory.space: joint"), std::string::npos) << a;
+  const std::string b = error("pose.yaml");
+  EXPECT_NE(b.find("pose.yaml:"), std::string::npos) << b;
+  EXPECT_NE(b.find("the pose task has 6 rows"), std::string::npos) << b;
+  EXPECT_NE(b.find("(5 joints)"), std::string::npos) << b;
+  EXPECT_EQ(error("joint.yaml"), "");  // a joint-space path takes the 2-joint arm
+  const auto r = run_command(cli() + " run --problem " + dir + "position.yaml --out " + dir + "out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "out"));
+}
+
 }  // namespace
 }  // namespace robotune
