@@ -56,6 +56,22 @@ endif()
 # build for fewer counts is faster; a robot of a count not built is then an error naming this
 # setting. CI's sanitizer build lists the counts its tests run.
 set(_default_counts 1 2 3 4 5 6 7 8)
+# A build folder configured before with the default of its time (1 to 7 until 8 joints were
+# built by default; later defaults are recorded below) follows the new default; a list the
+# user set stays. (ROBOTUNE_FORCE_INLINE is cached below: a folder configured before.)
+if(DEFINED CACHE{ROBOTUNE_CHAIN_JOINT_COUNTS} AND DEFINED CACHE{ROBOTUNE_FORCE_INLINE})
+  if(DEFINED CACHE{ROBOTUNE_CHAIN_JOINT_COUNTS_DEFAULT})
+    set(_earlier_default "${ROBOTUNE_CHAIN_JOINT_COUNTS_DEFAULT}")
+  else()
+    set(_earlier_default "1;2;3;4;5;6;7")
+  endif()
+  if(ROBOTUNE_CHAIN_JOINT_COUNTS STREQUAL _earlier_default AND NOT _earlier_default STREQUAL "${_default_counts}")
+    message(STATUS "ROBOTUNE_CHAIN_JOINT_COUNTS: the earlier default ${_earlier_default} becomes the new default ${_default_counts}")
+    set(ROBOTUNE_CHAIN_JOINT_COUNTS "${_default_counts}" CACHE STRING
+        "Joint counts (1 to 12) the pipeline on robot files is built for" FORCE)
+  endif()
+endif()
+set(ROBOTUNE_CHAIN_JOINT_COUNTS_DEFAULT "${_default_counts}" CACHE INTERNAL "the default of ROBOTUNE_CHAIN_JOINT_COUNTS")
 set(ROBOTUNE_CHAIN_JOINT_COUNTS "${_default_counts}" CACHE STRING
     "Joint counts (1 to 12) the pipeline on robot files is built for")
 set(_all_counts 1 2 3 4 5 6 7 8 9 10 11 12)
@@ -69,8 +85,7 @@ foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)
 endforeach()
 if(NOT ROBOTUNE_CHAIN_JOINT_COUNTS STREQUAL "${_default_counts}")
   list(REMOVE_DUPLICATES ROBOTUNE_CHAIN_JOINT_COUNTS)
-  string(REPLACE ";" "," _counts_text "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
-  set(_job_defs ROBOTUNE_CHAIN_JOB_SUBSET=1 "ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT=\"${_counts_text}\"")
+  set(_job_defs ROBOTUNE_CHAIN_JOB_SUBSET=1)
   foreach(n IN LISTS ROBOTUNE_CHAIN_JOINT_COUNTS)
     list(APPEND _job_defs ROBOTUNE_CHAIN_JOB_${n}=1)
   endforeach()

@@ -17,7 +17,7 @@ endfunction()
 # One executable per family keeps the build within two cores.
 # robotune::fast_jet (Eigen's kernels forced inline) only where a test runs ceres::Jet closed
 # loops itself (test_simulation, test_tuning): elsewhere it is compile time for nothing (the
-# chain CLIK's tests compile in 130 s instead of 203 s without it).
+# chain CLIK's tests compile in 118 s instead of 203 s without it).
 set(_fast_jet_tests test_simulation test_tuning)
 function(robotune_test name)
   robotune_test_selected(${name} selected)
@@ -50,6 +50,11 @@ robotune_test(test_chain_clik test_numerical_ik.cpp test_chain_clik.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
               test_cli_report.cpp test_cli_bad_inputs.cpp test_cli_chain_run.cpp test_cli_chain_commands.cpp
               test_cli_chain_mount.cpp test_cli_chain_model.cpp)
+# The joint counts CMake configured, for a test that the library dispatches to exactly those.
+if(TARGET test_cli)
+  string(REPLACE ";" "," _configured_counts "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
+  target_compile_definitions(test_cli PRIVATE ROBOTUNE_CONFIGURED_CHAIN_JOINT_COUNTS="${_configured_counts}")
+endif()
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).
 robotune_test(test_kdl test_kdl_oracle.cpp)

@@ -404,14 +404,30 @@ TEST(ChainProblemFile, ATaskWithMoreRowsThanJointsNamesTheKey) {
   EXPECT_NE(a.find("trajectory.task = 'position': the position task has 3 rows"), std::string::npos) << a;
   EXPECT_NE(a.find("(2 joints)"), std::string::npos) << a;
   EXPECT_NE(a.find("trajectory.space: joint"), std::string::npos) << a;
-  const std::string b = error("pose.yaml");
-  EXPECT_NE(b.find("pose.yaml:"), std::string::npos) << b;
-  EXPECT_NE(b.find("the pose task has 6 rows"), std::string::npos) << b;
-  EXPECT_NE(b.find("(5 joints)"), std::string::npos) << b;
   EXPECT_EQ(error("joint.yaml"), "");  // a joint-space path takes the 2-joint arm
   const auto r = run_command(cli() + " run --problem " + dir + "position.yaml --out " + dir + "out");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "out"));
+  // The default pose task on 5 joints: the problem loads (model and ik take its robot), the
+  // pipeline refuses it at the robot.file line.
+  EXPECT_EQ(error("pose.yaml"), "");
+  const auto b = run_command(cli() + " run --problem " + dir + "pose.yaml --out " + dir + "out");
+  EXPECT_EQ(b.status, 2) << b.err;
+  EXPECT_NE(b.err.find("pose.yaml:1: robot.file"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("has 5 moving joints, fewer than the 6 rows of the pose task"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("trajectory.task: position"), std::string::npos) << b.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "out"));
+}
+
+// The joint counts the library dispatches to are the ones CMake configured (a stale or
+// mistyped list would otherwise only show as a skipped test).
+TEST(ChainRun, TheBuildHasTheConfiguredJointCounts) {
+  std::vector<int> configured;
+  std::stringstream list(ROBOTUNE_CONFIGURED_CHAIN_JOINT_COUNTS);
+  for (std::string item; std::getline(list, item, ',');) configured.push_back(std::stoi(item));
+  std::sort(configured.begin(), configured.end());
+  configured.erase(std::unique(configured.begin(), configured.end()), configured.end());
+  EXPECT_EQ(chain_pipeline_joint_counts(), configured) << ROBOTUNE_CONFIGURED_CHAIN_JOINT_COUNTS;
 }
 
 }  // namespace

@@ -20,14 +20,21 @@ std::string list(const std::vector<double>& v) {
   return s.str();
 }
 
+std::string joined(const std::vector<int>& counts, const char* separator) {
+  std::string out;
+  for (int c : counts) out += (out.empty() ? "" : separator) + std::to_string(c);
+  return out;
+}
+
+// This build's joint counts, ascending: "1, 2, 3".
+std::string counts_text(const char* separator) { return joined(chain_pipeline_joint_counts(), separator); }
+
 // This build's joint counts with n added, as CMake's list: "1;2;3;4;5;6;7;8;9".
 std::string counts_with(int n) {
   std::vector<int> counts = chain_pipeline_joint_counts();
   if (std::find(counts.begin(), counts.end(), n) == counts.end()) counts.push_back(n);
   std::sort(counts.begin(), counts.end());
-  std::string out;
-  for (int c : counts) out += (out.empty() ? "" : ";") + std::to_string(c);
-  return out;
+  return joined(counts, ";");
 }
 
 // f(std::integral_constant<int, n>{}) for the problem's joint count n, among those this build
@@ -77,7 +84,7 @@ R with_joint_count(const Problem& problem, F&& f) {
                                 ": robot.file " + problem.robot.file->path + " has " + std::to_string(n) +
                                 " moving joints; ";
       if (n >= 1 && n <= kMaxChainJobJoints)
-        throw Error(robot + "this robotune was built with the pipeline for " ROBOTUNE_CHAIN_JOINT_COUNTS_TEXT
+        throw Error(robot + "this robotune was built with the pipeline for " + counts_text(", ") +
                     " joints: configure it with -DROBOTUNE_CHAIN_JOINT_COUNTS=\"" + counts_with(n) +
                     "\" and build again (each count adds about four CPU minutes of compilation)");
       throw Error(robot + "the pipeline takes 1 to " + std::to_string(kMaxChainJobJoints) +
@@ -92,6 +99,13 @@ void check_chain_problem(const Problem& problem, const char* what) {
   if ((joint ? problem.chain.joint_waypoints.size() : problem.chain.waypoints.size()) < 2)
     throw Error(problem.source + ": trajectory.waypoints: a problem whose robot is a file writes its own " +
                 (joint ? "joint-space" : "operational") + " waypoints (at least two; see problems/ur5_pick_place.yaml)");
+  const int rows = task_rows(problem.chain.task), n = static_cast<int>(problem.robot.file->chain.joints.size());
+  if (!joint && rows > n)  // the task is the default (load_problem refuses one a file writes)
+    throw Error(problem.robot.file->origin + ":" + std::to_string(problem.robot.file->line) + ": robot.file " +
+                problem.robot.file->path + " has " + std::to_string(n) + " moving joints, fewer than the " +
+                std::to_string(rows) + " rows of the " + task_kind_name(problem.chain.task) +
+                " task (trajectory.task, not written: the default): write trajectory.task: position (3 rows) or "
+                "position_yaw (4), or a joint-space path (trajectory.space: joint)");
 }
 
 }  // namespace

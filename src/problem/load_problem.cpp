@@ -197,8 +197,10 @@ void read_trajectory(const YamlReader& r, TrajectorySection& t, const ChainConte
     if (r.has("q_start")) c->out->q_start = r.vector_or("q_start", c->n, 0.0, c->what);
   }
   t.space = r.choice_or("space", t.space);
-  if (c && t.space == PathSpace::kOperational && task_rows(c->out->task) > c->n)
-    r.fail(r.has("task") ? "task" : "",
+  // A task the problem writes (a default pose task is the pipeline's to refuse: `model` and
+  // `ik` on such a problem's robot need no task).
+  if (c && r.has("task") && t.space == PathSpace::kOperational && task_rows(c->out->task) > c->n)
+    r.fail("task",
            std::string("the ") + task_kind_name(c->out->task) + " task has " + std::to_string(task_rows(c->out->task)) +
                " rows and " + c->what + ": a task needs at least as many joints as rows (position 3, "
                "position_yaw 4, pose 6; a joint-space path, trajectory.space: joint, takes any arm)");
