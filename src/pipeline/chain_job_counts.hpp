@@ -2,7 +2,8 @@
 // Which joint counts this build instantiates the main job on a robot file for: 1 to 8 by
 // default; CMake's ROBOTUNE_CHAIN_JOINT_COUNTS may list fewer (a faster build, e.g. the
 // sanitizer build of CI) or more, up to kMaxChainJobJoints (it then defines
-// ROBOTUNE_CHAIN_JOB_SUBSET and ROBOTUNE_CHAIN_JOB_<n> for each n listed, on chain_job_*.cpp and chain_pipeline.cpp only).
+// ROBOTUNE_CHAIN_JOB_SUBSET and ROBOTUNE_CHAIN_JOB_<n> for each n listed, on chain_job_*.cpp
+// and chain_pipeline.cpp only).
 
 #ifdef ROBOTUNE_CHAIN_JOB_SUBSET
 #define ROBOTUNE_CHAIN_JOB(n) ROBOTUNE_CHAIN_JOB_##n

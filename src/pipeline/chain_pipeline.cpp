@@ -121,7 +121,6 @@ std::vector<int> chain_pipeline_joint_counts() {
   return counts;
 }
 
-
 ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io) {
   check_chain_problem(problem, "run_chain_pipeline");
   return with_joint_count<ChainPipelineSummary>(problem, [&](auto n) -> ChainPipelineSummary {
