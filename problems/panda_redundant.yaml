@@ -48,6 +48,9 @@ cost:
 identification:
   noise_tau: 0.05
   duration: 8.0
+  # For `robotune excite`: the joint acceleration limits Franka publishes for the Panda
+  # (Franka Control Interface documentation, robot and interface specifications) [rad/s^2].
+  acceleration_limit: [15, 7.5, 10, 12.5, 15, 20, 20]
 
 tuning:
   controller: robust

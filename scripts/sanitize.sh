@@ -45,7 +45,9 @@ cmake --build build-asan -j2 >> build-asan.log
 # TakesAFifthGainInASecondPass, the Jet code with one pass and with two), while
 # ChainGradientTuning (Ipopt and the LD_ methods tuning on it, 274 s here), the worst-case
 # and per-joint gradients (234 s and 85 s: more scenarios and passes of the same code) run in
-# the plain build only.
+# the plain build only. The excitation design's tests (ExcitationDesign, Excite) optimize the
+# Panda's excitation (about 1500 evaluations of its stacked regressor, once per test process)
+# and identify on its 7 joints, a count this build lacks: the plain build runs them.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains|PandaRedundantEndToEnd|RedundantArmAndTheTuningsOwnSource"
+  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains|PandaRedundantEndToEnd|RedundantArmAndTheTuningsOwnSource|ExcitationDesign|Excite\."

@@ -49,7 +49,7 @@ robotune_test(test_trajectory test_trajectory.cpp test_orientation_path.cpp)
 robotune_test(test_chain_clik test_numerical_ik.cpp test_chain_clik.cpp)
 robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cpp test_cli_tune.cpp test_cli_pipeline.cpp
               test_cli_report.cpp test_cli_bad_inputs.cpp test_cli_chain_run.cpp test_cli_chain_commands.cpp
-              test_cli_chain_mount.cpp test_cli_chain_model.cpp)
+              test_cli_chain_mount.cpp test_cli_chain_model.cpp test_cli_identify_log.cpp)
 # The joint counts CMake configured, for a test that the library dispatches to exactly those.
 if(TARGET test_cli)
   string(REPLACE ";" "," _configured_counts "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
@@ -76,7 +76,8 @@ if(selected)
 endif()
 
 robotune_test(test_simulation test_simulation.cpp)
-robotune_test(test_identification test_identification.cpp test_chain_identification.cpp)
+robotune_test(test_identification test_identification.cpp test_chain_identification.cpp
+              test_consistent_identification.cpp test_joint_log.cpp test_excitation_design.cpp)
 robotune_test(test_tuning test_tuning.cpp test_chain_gradient.cpp)
 
 # Report captions computed from each run's data (writes figures through gnuplot).

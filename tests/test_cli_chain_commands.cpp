@@ -167,7 +167,7 @@ TEST(ChainCommands, TuneLowersTheCostWithinItsBudget) {
 TEST(ChainCommands, ScaraOnlyOptionsAreUsageErrors) {
   std::filesystem::remove_all(out_dir("refused"));  // a previous run's, if any
   for (const std::string& args : {"clik --method transpose --problem " + kUr5, "simulate --controller robust --problem " + kUr5,
-                                  "identify --data x.csv --problem " + kUr5, "tune --sweep 5 --problem " + kUr5}) {
+                                  "identify --excitation seed --problem " + kUr5, "tune --sweep 5 --problem " + kUr5}) {
     const auto r = run_command(cli() + " " + args + " --out " + out_dir("refused"));
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("ur5_pick_place.yaml"), std::string::npos) << r.err;

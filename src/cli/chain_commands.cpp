@@ -44,7 +44,37 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
                      {"max_relative_error", s.id_max_relative_error},
                      {"poorly_excited", s.id_poorly_excited},
                      {"validation_rms_torque", s.id_validation_rms_torque},
-                     {"condition_number", s.id_condition_number}};
+                     {"condition_number", s.id_condition_number},
+                     {"physically_consistent", s.id_physically_consistent},
+                     {"consistent", s.id_consistent},
+                     {"linear_nonphysical_links", s.id_linear_nonphysical_links}};
+    j["identify"]["source"] = s.id_from_log ? s.id_log : "generated";
+    if (s.id_from_log) j["identify"].erase("max_relative_error");  // a log has no truth
+    j["identify"]["friction"] = s.id_friction;
+    if (!s.id_offsets.empty()) {
+      j["identify"]["offsets"] = s.id_offsets;
+      j["identify"]["offset_std_dev"] = s.id_offset_std_dev;
+    }
+    if (s.id_from_log)
+      j["identify"]["log"] = {{"file", s.id_log},
+                              {"validation_file", s.id_validation_log},
+                              {"validation", s.id_validation_log == s.id_log ? "held_out_block" : "second_log"},
+                              {"validation_starts_at", s.id_split_time},
+                              {"validation_samples", s.id_validation_samples},
+                              {"step", s.id_log_step},
+                              {"gaps", s.id_log_gaps},
+                              {"longest_gap", s.id_log_longest_gap},
+                              {"resampled", s.id_log_resampled},
+                              {"fit_segments", s.id_fit_segments},
+                              {"validation_segments", s.id_validation_segments},
+                              {"derivatives", s.id_derivatives},
+                              {"filter_cutoff", s.id_log_cutoff},
+                              {"cutoff_from_spectrum", s.id_cutoff_from_spectrum}};
+    if (s.id_consistent) {
+      j["identify"]["consistent_differs"] = s.id_consistent_differs;
+      j["identify"]["consistent_max_shift"] = s.id_consistent_max_shift;
+      j["identify"]["consistent_report"] = s.id_consistent_report;
+    }
     for (const ChainClosedLoop& c : s.closed_loop)
       j["identify"]["closed_loop"][c.controller] = {
           {"cost_identified", c.identified}, {"cost_nominal", c.nominal}, {"cost_exact", c.exact}};
@@ -107,6 +137,8 @@ ChainCommandResult run_chain_command(const std::string& command, const Problem& 
   io.last_stage = stages.last;
   io.all_stages = stages.all_stages;
   io.identification_closed_loop = stages.identification_closed_loop;
+  io.identification_log = stages.identification_log;
+  io.validation_log = stages.validation_log;
   r.summary = run_chain_pipeline(problem, io);
   if (commit_if && !commit_if(r.summary)) {
     r.files.clear();

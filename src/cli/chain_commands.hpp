@@ -4,6 +4,7 @@
 // summary. The SCARA's commands keep their own code (cmd_*.cpp).
 
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,6 +53,8 @@ struct ChainCommandStages {
   bool identification_closed_loop = true;
   //! Also draw the figures of the stages that ran (report/chain_report.hpp; `--plot`).
   bool plot = false;
+  //! Identification from a recorded log (`identify --data`, ChainPipelineIo).
+  std::shared_ptr<const JointLog> identification_log, validation_log;
 };
 
 //! Runs the main job on `problem` for `robotune <command>`, with the outputs in `out_dir`

@@ -63,6 +63,7 @@ void register_clik(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_run(CLI::App& app);
 void register_identify(CLI::App& app);
+void register_excite(CLI::App& app);
 void register_tune(CLI::App& app);
 void register_bench(CLI::App& app);
 void register_report(CLI::App& app);

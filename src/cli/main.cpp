@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   register_clik(app);
   register_simulate(app);
   register_identify(app);
+  register_excite(app);
   register_tune(app);
   register_bench(app);
   register_report(app);

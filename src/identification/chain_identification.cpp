@@ -1,9 +1,13 @@
 #include "robotune/identification/chain_identification.hpp"
 
+#include <iterator>
 #include <memory>
 
 #include <ceres/ceres.h>
+#include <ceres/jet.h>
 #include <Eigen/SVD>
+
+#include "robotune/identification/log_cholesky.hpp"
 
 namespace robotune {
 namespace chain_identification_detail {
@@ -42,7 +46,275 @@ class SampleEquations final : public ceres::CostFunction {
   int n_, p_;
 };
 
+// The consistent fit's residuals: [A π(θ) − b], A = [R; √w diag(s)], b = [z; √w diag(s) π_prior],
+// with one 10-entry block of log-Cholesky coordinates per link and one block of the 4 n drive
+// parameters (π's entries 10 n … 14 n − 1 as they are). dπ_l/dθ_l comes from Jets.
+class ConsistentResiduals final : public ceres::CostFunction {
+ public:
+  ConsistentResiduals(Eigen::MatrixXd A, Eigen::VectorXd b, int links, int extra)
+      : A_(std::move(A)), b_(std::move(b)), n_(links), extra_(extra) {
+    set_num_residuals(static_cast<int>(A_.rows()));
+    for (int l = 0; l < n_; ++l) mutable_parameter_block_sizes()->push_back(10);
+    mutable_parameter_block_sizes()->push_back(4 * n_);
+    if (extra_ > 0) mutable_parameter_block_sizes()->push_back(extra_);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    using Jet = ceres::Jet<double, 10>;
+    const int P = 14 * n_ + extra_;
+    Eigen::VectorXd pi(P);
+    std::vector<Eigen::Matrix<double, 10, 10>> dpi(static_cast<std::size_t>(n_));
+    for (int l = 0; l < n_; ++l) {
+      Jet theta[10];
+      for (int k = 0; k < 10; ++k) theta[k] = Jet(parameters[l][k], k);
+      const Eigen::Matrix<Jet, 10, 1> p = log_cholesky_to_parameters<Jet>(theta);
+      for (int r = 0; r < 10; ++r) {
+        pi(10 * l + r) = p(r).a;
+        dpi[static_cast<std::size_t>(l)].row(r) = p(r).v.transpose();
+      }
+    }
+    pi.segment(10 * n_, 4 * n_) = Eigen::Map<const Eigen::VectorXd>(parameters[n_], 4 * n_);
+    if (extra_ > 0) pi.tail(extra_) = Eigen::Map<const Eigen::VectorXd>(parameters[n_ + 1], extra_);
+    if (!pi.allFinite()) return false;  // exp overflowed: Ceres shortens the step
+    Eigen::Map<Eigen::VectorXd>(residuals, A_.rows()) = A_ * pi - b_;
+    if (jacobians == nullptr) return true;
+    using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    for (int l = 0; l < n_; ++l)
+      if (jacobians[l] != nullptr)
+        Eigen::Map<RowBlock>(jacobians[l], A_.rows(), 10) = A_.middleCols<10>(10 * l) * dpi[static_cast<std::size_t>(l)];
+    if (jacobians[n_] != nullptr) Eigen::Map<RowBlock>(jacobians[n_], A_.rows(), 4 * n_) = A_.middleCols(10 * n_, 4 * n_);
+    if (extra_ > 0 && jacobians[n_ + 1] != nullptr)
+      Eigen::Map<RowBlock>(jacobians[n_ + 1], A_.rows(), extra_) = A_.rightCols(extra_);
+    return true;
+  }
+
+ private:
+  Eigen::MatrixXd A_;
+  Eigen::VectorXd b_;
+  int n_, extra_;
+};
+
+// √μ (θ − θ₀) on one link's log-Cholesky coordinates: the shape prior of the continuation in
+// fit_consistent, whose weight μ (shared, changed between solves) goes to 0.
+class ShapeAnchor final : public ceres::SizedCostFunction<10, 10> {
+ public:
+  ShapeAnchor(const Eigen::Matrix<double, 10, 1>& theta0, const double* root_mu) : theta0_(theta0), root_mu_(root_mu) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Eigen::Map<const Eigen::Matrix<double, 10, 1>> theta(parameters[0]);
+    Eigen::Map<Eigen::Matrix<double, 10, 1>> r(residuals);
+    r = *root_mu_ * (theta - theta0_);
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 10, 10, Eigen::RowMajor>> J(jacobians[0]);
+      J = *root_mu_ * Eigen::Matrix<double, 10, 10>::Identity();
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Matrix<double, 10, 1> theta0_;
+  const double* root_mu_;
+};
+
 }  // namespace
+
+RowCompressor::RowCompressor(int columns)
+    : M_(Eigen::MatrixXd::Zero(columns + 1 + 1024, columns + 1)), fill_(columns + 1), columns_(columns) {}
+
+void RowCompressor::reduce() {
+  const Eigen::Index top = columns_ + 1;
+  if (fill_ == top) return;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(M_.topRows(fill_));
+  const Eigen::MatrixXd T = qr.matrixQR().topRows(top).triangularView<Eigen::Upper>();
+  M_.setZero();
+  M_.topRows(top) = T;
+  fill_ = top;
+}
+
+void RowCompressor::add(const double* row, double y) {
+  M_.row(fill_).head(columns_) = Eigen::Map<const Eigen::RowVectorXd>(row, columns_);
+  M_(fill_, columns_) = y;
+  ++rows_;
+  if (++fill_ == M_.rows()) reduce();
+}
+
+void RowCompressor::finish(Eigen::MatrixXd& R, Eigen::VectorXd& z, double& rest_sq) {
+  reduce();
+  R = M_.topLeftCorner(columns_, columns_);
+  z = M_.col(columns_).head(columns_);
+  rest_sq = M_(columns_, columns_) * M_(columns_, columns_);
+}
+
+std::vector<int> nonphysical_links(const Eigen::VectorXd& pi, int links) {
+  std::vector<int> out;
+  for (int l = 0; l < links; ++l)
+    if (!physical_link(pi.segment<10>(10 * l))) out.push_back(l);
+  return out;
+}
+
+bool drives_nonnegative(const Eigen::VectorXd& pi, int links) {
+  const Eigen::VectorXd d = pi.tail(4 * links);
+  return d.allFinite() && (d.array() >= -1e-12 * (1.0 + d.cwiseAbs().maxCoeff())).all();
+}
+
+ConsistentFit fit_consistent(const Eigen::MatrixXd& R_in, const Eigen::VectorXd& z, double rest_sq, Eigen::Index rows,
+                             int links, const Eigen::VectorXd& start, const Eigen::VectorXd& prior,
+                             double prior_weight, const std::vector<bool>& zero_drives, int extra,
+                             bool symmetric_coulomb) {
+  const int P = 14 * links + extra;
+  if (extra < 0 || R_in.rows() != P || R_in.cols() != P || z.size() != P || start.size() != P || prior.size() != P)
+    throw Error("fit_consistent: the compressed regressor, start and prior must have 14 n + extra = " +
+                std::to_string(P) + " entries");
+  if (!zero_drives.empty() && zero_drives.size() != static_cast<std::size_t>(4 * links))
+    throw Error("fit_consistent: zero_drives has " + std::to_string(zero_drives.size()) + " flags, 4 n = " +
+                std::to_string(4 * links) + " expected");
+  if (!(prior_weight >= 0.0) || !std::isfinite(prior_weight))
+    throw Error("identification.prior_weight = " + number(prior_weight) + ": must be finite and >= 0");
+  // A drive parameter held at 0 has no column: nothing moves it, the prior keeps it at 0.
+  Eigen::MatrixXd R = R_in;
+  for (std::size_t k = 0; k < zero_drives.size(); ++k)
+    if (zero_drives[k]) R.col(10 * links + static_cast<Eigen::Index>(k)).setZero();
+  // A symmetric Coulomb coefficient F_c+ = F_c−: the F_c+ entry carries both columns.
+  if (symmetric_coulomb)
+    for (int i = 0; i < links; ++i) {
+      R.col(12 * links + i) += R.col(13 * links + i);
+      R.col(13 * links + i).setZero();
+    }
+  Eigen::VectorXd s = R.colwise().norm().transpose();
+  double mean = 0.0;
+  int excited = 0;
+  for (int c = 0; c < P; ++c)
+    if (s(c) > 0.0) {
+      mean += s(c);
+      ++excited;
+    }
+  if (excited == 0) throw NumericalFailure("identification: the data excite no parameter");
+  mean /= excited;
+  for (int c = 0; c < P; ++c)
+    if (!(s(c) > 1e-12 * mean)) s(c) = mean;
+  // The prior acts where the data say nothing: on the null space of the column-scaled
+  // regressor R S⁻¹ (eigenvalues of its Gram matrix below kNullSpace of the largest), in the
+  // scaled coordinates S π, so that it pins the combinations no data can see and leaves
+  // what the data determine to them.
+  const Eigen::MatrixXd Rs = R * s.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(Rs.transpose() * Rs);
+  constexpr double kNullSpace = 1e-10;
+  const double top = gram.eigenvalues().maxCoeff();
+  int null_dim = 0;
+  while (null_dim < P && gram.eigenvalues()(null_dim) < kNullSpace * top) ++null_dim;
+  const Eigen::MatrixXd Nt = gram.eigenvectors().leftCols(null_dim).transpose() * s.asDiagonal();  // N̂ᵀ S
+  const double root_w = std::sqrt(prior_weight);
+  const Eigen::Index prior_rows = prior_weight > 0.0 ? null_dim : 0;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P + prior_rows, P);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(P + prior_rows);
+  A.topRows(P) = R;
+  b.head(P) = z;
+  if (prior_rows > 0) {
+    A.bottomRows(prior_rows) = root_w * Nt;
+    b.tail(prior_rows) = root_w * (Nt * prior);
+  }
+
+  std::vector<Eigen::Matrix<double, 10, 1>> theta(static_cast<std::size_t>(links));
+  for (int l = 0; l < links; ++l) theta[static_cast<std::size_t>(l)] = parameters_to_log_cholesky(start.segment<10>(10 * l));
+  Eigen::VectorXd drives = start.segment(10 * links, 4 * links).cwiseMax(0.0);
+  Eigen::VectorXd more = start.tail(extra);
+  for (std::size_t k = 0; k < zero_drives.size(); ++k)
+    if (zero_drives[k]) drives(static_cast<Eigen::Index>(k)) = 0.0;
+  ceres::Problem problem;
+  std::vector<double*> blocks;
+  for (auto& t : theta) blocks.push_back(t.data());
+  blocks.push_back(drives.data());
+  if (extra > 0) blocks.push_back(more.data());
+  problem.AddResidualBlock(new ConsistentResiduals(A, b, links, extra), nullptr, blocks);
+  for (int k = 0; k < 4 * links; ++k) problem.SetParameterLowerBound(drives.data(), k, 0.0);
+  double root_mu = 0.0;
+  for (auto& t : theta) problem.AddResidualBlock(new ShapeAnchor(t, &root_mu), nullptr, t.data());
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  // Gauss–Newton steps from the start (a wide trust region): with the default radius the
+  // first steps are so damped that 3000 iterations from the nominal UR5 did not converge
+  // (weighted residual RMS 1.5 against the linear fit's 1.003); with 1e14, 127 iterations
+  // reach 1.004.
+  options.initial_trust_region_radius = 1e14;
+  options.max_num_iterations = 1000;
+  options.function_tolerance = 1e-11;
+  options.gradient_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-10;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  // Continuation on a shape anchor √μ (θ − θ₀): with μ = 0 from the start, Levenberg–Marquardt
+  // drove a UR5 wrist link towards a degenerate body (where exp(·) flattens the coordinates)
+  // and stopped at a weighted residual RMS of 1.00435 against the linear fit's 1.00274, with
+  // base parameters 9 standard deviations off; releasing the anchor in steps (μ / rows = 1,
+  // 1e-2, 1e-4, 1e-6, 0, each solve warm-started) reached 1.0028 and 2 standard deviations.
+  double first_cost = 0.0;
+  int iterations = 0;
+  const double scale = static_cast<double>(std::max<Eigen::Index>(1, rows));
+  const double mus[] = {1.0, 1e-2, 1e-4, 1e-6, 0.0};
+  for (std::size_t k = 0; k < std::size(mus); ++k) {
+    root_mu = std::sqrt(mus[k] * scale);
+    ceres::Solve(options, &problem, &summary);
+    if (k == 0) first_cost = summary.initial_cost;
+    iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable()) break;
+  }
+  summary.initial_cost = first_cost;
+  ConsistentFit fit;
+  fit.solver_report = summary.BriefReport();
+  fit.iterations = iterations;
+  fit.initial_cost = summary.initial_cost;
+  fit.final_cost = summary.final_cost;
+  fit.parameters.resize(P);
+  for (int l = 0; l < links; ++l)
+    fit.parameters.segment<10>(10 * l) = log_cholesky_to_parameters<double>(theta[static_cast<std::size_t>(l)].data());
+  fit.parameters.segment(10 * links, 4 * links) = drives;
+  if (symmetric_coulomb) fit.parameters.segment(13 * links, links) = drives.segment(2 * links, links);
+  if (extra > 0) fit.parameters.tail(extra) = more;
+  if (!summary.IsSolutionUsable() || !fit.parameters.allFinite())
+    throw NumericalFailure("identification: the physically consistent fit failed: " + summary.BriefReport());
+  fit.nonphysical_links = nonphysical_links(fit.parameters.head(14 * links), links);
+  const double res_sq = (R_in * fit.parameters - z).squaredNorm() + rest_sq;
+  fit.residual_rms = std::sqrt(res_sq / static_cast<double>(std::max<Eigen::Index>(1, rows)));
+  return fit;
+}
+
+FrictionColumns friction_columns(const BaseParameterSet& base, int n, FrictionFit friction) {
+  const int P = base.rank;
+  FrictionColumns out;
+  if (friction == FrictionFit::kModel) {
+    out.T = Eigen::MatrixXd::Identity(P, P);
+    return out;
+  }
+  // The base parameter of each Coulomb entry of π (12 n + i: F_c+ of joint i, 13 n + i: F_c−).
+  std::vector<int> plus(static_cast<std::size_t>(n), -1), minus(static_cast<std::size_t>(n), -1);
+  for (int c = 0; c < P; ++c) {
+    const int col = base.columns[static_cast<std::size_t>(c)];
+    if (col < 12 * n) continue;
+    const Eigen::RowVectorXd row = base.full_to_base.row(c);
+    if (std::abs(row(col) - 1.0) > 1e-9 || (row.array().abs() > 1e-9).count() != 1)
+      throw Error("identification.friction = " + std::string(choice_name(friction)) + ": base parameter " +
+                  base.names[static_cast<std::size_t>(c)] + " combines a Coulomb coefficient with others");
+    (col < 13 * n ? plus : minus)[static_cast<std::size_t>(col % n)] = c;
+  }
+  std::vector<int> theta_of(static_cast<std::size_t>(P), -1);
+  int q = 0;
+  for (int c = 0; c < P; ++c) {
+    const bool coulomb = base.columns[static_cast<std::size_t>(c)] >= 12 * n;
+    if (!coulomb) theta_of[static_cast<std::size_t>(c)] = q++;
+  }
+  if (friction == FrictionFit::kCoulomb) {
+    out.offsets = true;
+    for (int i = 0; i < n; ++i) {
+      const int a = plus[static_cast<std::size_t>(i)], b = minus[static_cast<std::size_t>(i)];
+      if (a < 0 && b < 0) continue;
+      if (a >= 0) theta_of[static_cast<std::size_t>(a)] = q;
+      if (b >= 0) theta_of[static_cast<std::size_t>(b)] = q;
+      ++q;
+    }
+  }
+  out.T = Eigen::MatrixXd::Zero(P, q);
+  for (int c = 0; c < P; ++c)
+    if (theta_of[static_cast<std::size_t>(c)] >= 0) out.T(c, theta_of[static_cast<std::size_t>(c)]) = 1.0;
+  return out;
+}
 
 Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, const char* key) {
   if (given.size() == 0) return Eigen::VectorXd::Constant(n, fallback);
@@ -62,6 +334,8 @@ void check_settings(const ChainIdentificationSettings& s) {
   require_positive(s.duration, "identification.duration", " s");
   require_positive(s.validation_duration, "identification.validation_duration", " s");
   require_positive(s.filter_cutoff, "identification.filter_cutoff", " Hz");
+  if (!(s.prior_weight >= 0.0) || !std::isfinite(s.prior_weight))
+    throw Error("identification.prior_weight = " + number(s.prior_weight) + ": must be finite and >= 0");
   require_positive(s.loss_scale, "identification.loss_scale", "");
   require_positive(s.kp, "identification kp", " 1/s^2");
   require_positive(s.kd, "identification kd", " 1/s");

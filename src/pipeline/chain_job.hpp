@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <variant>
@@ -494,7 +495,43 @@ class ChainJob {
     s.loss = sec.loss;
     s.loss_scale = sec.loss_scale;
     s.filter_cutoff = sec.filter_cutoff;
-    const ChainIdentification<Chain> id = identify_chain(plant_, nominal_, s);
+    s.consistent = sec.consistent;
+    s.prior_weight = sec.prior_weight;
+    s.friction = sec.friction;
+    s.torque_offset = c_.id_torque_offset;
+    if (!sec.excitation_file.empty()) s.excitation = load_excitation_file(sec.excitation_file, kinematics_.joint_names());
+    const ChainIdentification<Chain> id = io_.identification_log ? identify_from_log(s) : identify_chain(plant_, nominal_, s);
+    if (id.from_log) {
+      const ChainLogReport& g = id.log;
+      s_.id_from_log = true;
+      s_.id_log = g.source;
+      s_.id_validation_log = g.validation_source;
+      s_.id_derivatives = choice_name(g.derivatives);
+      s_.id_log_step = g.step;
+      s_.id_log_cutoff = g.cutoff;
+      s_.id_cutoff_from_spectrum = g.cutoff_from_spectrum;
+      s_.id_log_resampled = g.resampled;
+      s_.id_log_gaps = g.gaps;
+      s_.id_log_longest_gap = g.longest_gap;
+      s_.id_fit_segments = g.fit_segments;
+      s_.id_validation_segments = g.validation_segments;
+      s_.id_split_time = g.split_time;
+      s_.id_validation_samples = static_cast<int>(id.validation.size());
+    }
+    s_.id_physically_consistent = id.physically_consistent;
+    s_.id_friction = choice_name(id.friction);
+    s_.id_offsets.assign(id.offset.data(), id.offset.data() + id.offset.size());
+    s_.id_offset_std_dev.assign(id.offset_std_dev.data(), id.offset_std_dev.data() + id.offset_std_dev.size());
+    s_.id_consistent = id.consistent;
+    for (int l : id.linear_nonphysical_links) s_.id_linear_nonphysical_links.push_back(l + 1);
+    if (id.consistent) {
+      s_.id_consistent_report = id.consistent_report;
+      for (int k = 0; k < id.base.rank; ++k) {
+        const double shift = std::abs(id.consistent_shift(k));
+        s_.id_consistent_max_shift = std::max(s_.id_consistent_max_shift, shift);
+        if (shift > 3.0) s_.id_consistent_differs.push_back(id.base.names[static_cast<std::size_t>(k)]);
+      }
+    }
     s_.id_samples = id.samples;
     s_.id_base_parameters = id.base.rank;
     s_.id_condition_number = id.condition_number;
@@ -502,25 +539,61 @@ class ChainJob {
                                        id.validation_rms_torque.data() + id.validation_rms_torque.size());
     for (int k = 0; k < id.base.rank; ++k) {
       const bool poor = std::find(id.poorly_excited.begin(), id.poorly_excited.end(), k) != id.poorly_excited.end();
+      // A log has no truth: NaN, which JSON writes as null.
+      const double truth = id.from_log ? std::nan("") : id.truth(k);
+      const double error = id.from_log ? std::nan("") : id.relative_error(k);
       if (poor) s_.id_poorly_excited.push_back(id.base.names[static_cast<std::size_t>(k)]);
-      else s_.id_max_relative_error = std::max(s_.id_max_relative_error, std::abs(id.relative_error(k)));
-      s_.id_parameters.push_back(
-          {id.base.names[static_cast<std::size_t>(k)], id.estimate(k), id.truth(k), id.std_dev(k), id.relative_error(k), poor});
+      else if (!id.from_log) s_.id_max_relative_error = std::max(s_.id_max_relative_error, std::abs(error));
+      s_.id_parameters.push_back({id.base.names[static_cast<std::size_t>(k)], id.estimate(k), truth, id.std_dev(k), error,
+                                  poor, id.consistent ? id.consistent_estimate(k) : 0.0,
+                                  relative_std_dev(id, k)});
     }
     identified_ = id.model;
     if (writes()) {
-      write_csv(io_.stage("identified_base_parameters.csv"), {"index", "estimate", "truth", "std_dev", "relative_error"},
-                [&](CsvWriter& w) {
-                  for (int k = 0; k < id.base.rank; ++k) {
-                    w << double(k + 1) << id.estimate(k) << id.truth(k) << id.std_dev(k) << id.relative_error(k);
-                    w.end_row();
-                  }
-                });
+      // A log has no truth: its file has no truth and relative_error columns.
+      std::vector<std::string> columns{"index", "estimate"};
+      if (!id.from_log) columns.insert(columns.end(), {"truth", "std_dev", "relative_error"});
+      else columns.insert(columns.end(), {"std_dev", "relative_std_dev"});
+      if (id.consistent) columns.push_back("consistent_estimate");
+      write_csv(io_.stage("identified_base_parameters.csv"), columns, [&](CsvWriter& w) {
+        for (int k = 0; k < id.base.rank; ++k) {
+          w << double(k + 1) << id.estimate(k);
+          if (!id.from_log) w << id.truth(k) << id.std_dev(k) << id.relative_error(k);
+          else w << id.std_dev(k) << relative_std_dev(id, k);
+          if (id.consistent) w << id.consistent_estimate(k);
+          w.end_row();
+        }
+      });
+      // The held-out (or second-trajectory) torque, measured and as the identified model
+      // predicts it: t, tau1..N, tau_hat1..N.
+      std::vector<std::string> vh{"t"};
+      for (const char* prefix : {"tau", "tau_hat"})
+        for (const std::string& c : numbered_columns(prefix, N)) vh.push_back(c);
+      write_csv(io_.stage("validation_torque.csv"), vh, [&](CsvWriter& w) {
+        for (std::size_t k = 0; k < id.validation.size(); ++k) {
+          V predicted = id.model.inverse_dynamics(id.validation.q[k], id.validation.qd[k], id.validation.qdd[k]);
+          if (id.offset.size() == N) predicted += id.offset;
+          w << id.validation.t[k] << id.validation.tau[k] << predicted;
+          w.end_row();
+        }
+      });
+      if (!id.from_log) {  // the generated log as the sensors gave it, for identify --data
+        std::vector<std::string> lh{"t"};
+        for (const char* prefix : {"q", "tau"})
+          for (const std::string& c : numbered_columns(prefix, N)) lh.push_back(c);
+        write_csv(io_.stage("identification_log.csv"), lh, [&](CsvWriter& w) {
+          for (std::size_t k = 0; k < id.raw_data.size(); ++k) {
+            w << id.raw_data.t[k] << id.raw_data.q[k] << id.raw_data.tau[k];
+            w.end_row();
+          }
+        });
+      }
       ChainModelFile m = expected_model_file();
       m.robot_file = s_.robot;
       m.parameters = identified_.parameters();
       for (int k = 0; k < id.base.rank; ++k)
-        m.base_parameters.push_back({id.base.names[static_cast<std::size_t>(k)], id.estimate(k), id.std_dev(k)});
+        m.base_parameters.push_back(
+            {id.base.names[static_cast<std::size_t>(k)], id.model_base_parameters()(k), id.std_dev(k)});
       write_chain_model_file(io_.stage("identified.yaml"), m,
                              "identified by robotune from " + p_.source + "; use it with --model or controller.model");
     }
@@ -534,6 +607,21 @@ class ChainJob {
       c.exact = case_cost(type, true, settings);
       s_.closed_loop.push_back(c);
     }
+  }
+
+  // std dev / |estimate|; 0 for a parameter the fit held at 0 (a viscous fit's Coulomb ones).
+  static double relative_std_dev(const ChainIdentification<Chain>& id, int k) {
+    return id.estimate(k) != 0.0 ? id.std_dev(k) / std::abs(id.estimate(k)) : 0.0;
+  }
+
+  // The identification of a recorded log (io_.identification_log, load_problem_log).
+  ChainIdentification<Chain> identify_from_log(const ChainIdentificationSettings& s) const {
+    const IdentificationSection& sec = p_.identification;
+    ChainLogSettings ls;
+    ls.validation_fraction = sec.validation_fraction;
+    ls.derivatives = sec.derivatives;
+    ls.cutoff = sec.filter_cutoff_given ? sec.filter_cutoff : 0.0;
+    return identify_chain_from_log(nominal_, *io_.identification_log, io_.validation_log.get(), ls, s);
   }
 
   // ----------------------------------------------------------------- tuning

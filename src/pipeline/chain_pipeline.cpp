@@ -110,6 +110,26 @@ void check_chain_problem(const Problem& problem, const char* what) {
 
 }  // namespace
 
+JointLog load_problem_log(const Problem& problem, const std::string& path, JointLogFormat format) {
+  if (!problem.robot.file) throw Error(problem.source + ": a joint log is read for a robot file's problem (robot.file)");
+  const ChainDescription& d = problem.robot.file->chain;
+  const int n = static_cast<int>(d.joints.size());
+  std::vector<bool> prismatic;
+  format.gear_ratios.clear();
+  format.torque_constants.clear();
+  for (int i = 0; i < n; ++i) {
+    const JointDescription& j = d.joints[static_cast<std::size_t>(i)];
+    prismatic.push_back(j.type == JointType::kPrismatic);
+    format.gear_ratios.push_back(j.motor.gear_ratio);
+  }
+  const Eigen::VectorXd& kt = problem.chain.id_torque_constants;
+  if (format.currents && kt.size() != n)
+    throw Error(problem.source + ": --units tau=A (motor currents) needs identification.torque_constants, one value "
+                                 "per joint [N m/A at the motor], in the problem file");
+  for (Eigen::Index i = 0; i < kt.size(); ++i) format.torque_constants.push_back(kt(i));
+  return load_joint_log(path, prismatic, format);
+}
+
 std::vector<int> chain_pipeline_joint_counts() {
   const bool built[kMaxChainJobJoints] = {
       ROBOTUNE_CHAIN_JOB(1), ROBOTUNE_CHAIN_JOB(2),  ROBOTUNE_CHAIN_JOB(3),  ROBOTUNE_CHAIN_JOB(4),
@@ -165,6 +185,14 @@ std::string ChainPipelineSummary::brief_report() const {
     << id_max_relative_error << " on the well-excited ones (poorly excited: "
     << (id_poorly_excited.empty() ? std::string("none") : std::to_string(id_poorly_excited.size())) << "), validation torque RMS ["
     << list(id_validation_rms_torque) << "]\n";
+  if (id_samples > 0 && id_consistent) {
+    s << "  identify  consistent fit: every link a physical body " << (id_physically_consistent ? "yes" : "NO")
+      << "; differs from the linear fit by " << id_consistent_max_shift << " std dev at most";
+    if (!id_consistent_differs.empty()) s << " (" << id_consistent_differs.size() << " base parameters beyond 3)";
+    s << "; the linear fit's model is " << (id_linear_nonphysical_links.empty() ? "physical" : "not physical on links");
+    for (int l : id_linear_nonphysical_links) s << " " << l;
+    s << "\n";
+  }
   for (const ChainClosedLoop& c : closed_loop)
     s << "  identify  " << c.controller << std::string(c.controller.size() < 16 ? 16 - c.controller.size() : 1, ' ')
       << " cost on identified " << c.identified << ", nominal " << c.nominal << ", exact " << c.exact << "\n";

@@ -391,7 +391,9 @@ void read_cost(const YamlReader& r, CostSection& c, const ChainContext* chain) {
 void read_identification(const YamlReader& r, IdentificationSection& s, const ChainContext* chain) {
   r.check_keys({"excitation", "period", "harmonics", "duration", "validation_duration",
                 "noise_q", "noise_tau", "seed", "loss", "loss_scale", "filter_cutoff",
-                "physically_consistent"});
+                "physically_consistent", "consistent", "prior_weight", "derivatives", "validation_fraction",
+                "torque_constants", "acceleration_limit", "excitation_file", "excite_evaluations", "friction",
+                "torque_offset"});
   s.excitation = r.choice_or("excitation", s.excitation);
   s.period = r.number_or("period", s.period);
   r.require_min("period", s.period, 0.0, true);
@@ -417,9 +419,34 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   s.loss = r.choice_or("loss", s.loss);
   s.loss_scale = r.number_or("loss_scale", s.loss_scale);
   r.require_min("loss_scale", s.loss_scale, 0.0, true);
+  s.filter_cutoff_given = s.filter_cutoff_given || r.has("filter_cutoff");
   s.filter_cutoff = r.number_or("filter_cutoff", s.filter_cutoff);
   r.require_min("filter_cutoff", s.filter_cutoff, 0.01, false);
   s.physically_consistent = r.boolean_or("physically_consistent", s.physically_consistent);
+  s.consistent = r.boolean_or("consistent", s.consistent);
+  s.prior_weight = r.number_or("prior_weight", s.prior_weight);
+  r.require_min("prior_weight", s.prior_weight, 0.0, false);
+  s.derivatives = r.choice_or("derivatives", s.derivatives);
+  s.validation_fraction = r.number_or("validation_fraction", s.validation_fraction);
+  if (!(s.validation_fraction > 0.0 && s.validation_fraction <= 0.9))
+    r.fail("validation_fraction", "the held-out share of a log must lie in (0, 0.9]");
+  s.excitation_file = r.string_or("excitation_file", s.excitation_file);
+  s.excite_evaluations = r.integer_or("excite_evaluations", s.excite_evaluations);
+  if (s.excite_evaluations < 1 || s.excite_evaluations > 1000000) r.fail("excite_evaluations", "must be in [1, 1000000]");
+  s.friction = r.choice_or("friction", s.friction);
+  for (const char* key : {"consistent", "prior_weight", "derivatives", "validation_fraction", "torque_constants",
+                          "acceleration_limit", "excitation_file", "excite_evaluations", "friction", "torque_offset"})
+    if (!chain && r.has(key))
+      r.fail(key, "is for robot files (robot.file); the SCARA's fit is bounded by physically_consistent and its "
+                  "logs have their own format (README, identify)");
+  if (chain && r.has("torque_constants"))
+    chain->out->id_torque_constants = joint_values(r, "torque_constants", *chain, 0.0, true);
+  if (chain && r.has("torque_offset")) {
+    chain->out->id_torque_offset = r.vector_or("torque_offset", chain->n, 0.0, chain->what);
+    if (!chain->out->id_torque_offset.allFinite()) r.fail("torque_offset", "must be finite");
+  }
+  if (chain && r.has("acceleration_limit"))
+    chain->out->id_acceleration_limit = joint_values(r, "acceleration_limit", *chain, 0.0, true);
 }
 
 const std::vector<std::string> kFreeGainNames{
@@ -669,7 +696,7 @@ struct ResolvedTree {
   std::string texts;
   //! The files whose `robot.file` and `controller.model` the tree holds (a path in either is
   //! relative to the folder of the file that writes it, not of a file that extends it).
-  std::string robot_file_source, controller_model_source;
+  std::string robot_file_source, controller_model_source, excitation_file_source;
 };
 
 // Whether a problem file's own tree writes `section.key`.
@@ -687,6 +714,7 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
   r.texts = std::string(text);
   if (sets_robot_file(root.node())) r.robot_file_source = source;
   if (sets_key(root.node(), "controller", "model")) r.controller_model_source = source;
+  if (sets_key(root.node(), "identification", "excitation_file")) r.excitation_file_source = source;
   if (!root.has("extends")) {
     r.tree = root.node();
     return r;
@@ -721,6 +749,7 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
       sets_robot_file(over) && base.tree.IsMap() ? without_robot(base.tree) : base.tree;
   if (r.robot_file_source.empty()) r.robot_file_source = base.robot_file_source;
   if (r.controller_model_source.empty()) r.controller_model_source = base.controller_model_source;
+  if (r.excitation_file_source.empty()) r.excitation_file_source = base.excitation_file_source;
   r.tree = merge(base_tree, over, *r.origins);
   r.origins->merged.emplace_back(r.tree, root.node());
   r.texts += "\n--- extends " + base_path + "\n" + base.texts;
@@ -949,6 +978,10 @@ Problem parse_problem_at_depth(std::string_view text, const std::string& source,
   if (p.controller.model != "nominal" && p.controller.model != "exact")
     p.controller.model = relative_to(resolved.controller_model_source.empty() ? source : resolved.controller_model_source,
                                      p.controller.model);
+  if (!p.identification.excitation_file.empty())
+    p.identification.excitation_file =
+        relative_to(resolved.excitation_file_source.empty() ? source : resolved.excitation_file_source,
+                    p.identification.excitation_file);
   return p;
 }
 

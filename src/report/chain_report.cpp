@@ -259,8 +259,63 @@ std::vector<Figure> plot_control(const Problem& p, const ChainPipelineSummary& s
           render_report_figure(dir, "control_torques", "Joint torques", torque_caption, bt.str(), 1100, 260 * rows + 80)};
 }
 
+// A log has no truth: its figure shows each base parameter's relative standard deviation.
+std::vector<Figure> plot_log_identification(const ChainPipelineSummary& s, const std::string& dir) {
+  const std::string data = report_data_file(dir, "identification_parameters");
+  int below = 0;
+  write_file_atomically(data, [&](std::ostream& out) {
+    out << "# index relative_std_dev poorly_excited\n";
+    for (std::size_t i = 0; i < s.id_parameters.size(); ++i) {
+      const ChainBaseParameter& b = s.id_parameters[i];
+      const double r = std::isfinite(b.relative_std_dev) ? std::max(b.relative_std_dev, 1e-16) : 1e16;
+      out << i + 1 << " " << r << " " << (b.poorly_excited ? 1 : 0) << "\n";
+      below += b.relative_std_dev <= 0.01 ? 1 : 0;
+    }
+  });
+  std::ostringstream b;
+  b << "set title 'Identified base parameters: relative standard deviation'\n"
+    << "set xlabel 'base parameter (index in the table)'\nset ylabel 'std dev / |estimate|'\n"
+    << "set logscale y\nset format y '%.0e'\nset key top left\nset xrange [0:" << s.id_parameters.size() + 1 << "]\n"
+    << "plot " << q(data) << " using 1:($3 == 0 ? $2 : 1/0) with impulses lw 3 lc rgb '#1f77b4' title 'well excited', "
+    << q(data) << " using 1:($3 == 1 ? $2 : 1/0) with impulses lw 3 lc rgb '#bbbbbb' title 'poorly excited'\n";
+  const std::string caption = "Relative standard deviation of each of the " + std::to_string(s.id_parameters.size()) +
+                              " base parameters identified from " + s.id_log + " (a log has no truth); " +
+                              std::to_string(below) + " are known to 1 % or better, " +
+                              std::to_string(s.id_poorly_excited.size()) + " are poorly excited (above 10 %).";
+  return {render_report_figure(dir, "identification_parameters", "Identified base parameters", caption, b.str(), 1100)};
+}
+
+// Measured torque against the identified model's prediction on the validation samples (the
+// held-out block of a log, or the second trajectory), one panel per joint.
+std::vector<Figure> plot_validation_torque(const Problem& p, const ChainPipelineSummary& s, const std::string& dir) {
+  const std::string file = join_path(dir, "validation_torque.csv");
+  if (!has_file(file)) return {};
+  const auto c = csv_columns(file);
+  const int n = static_cast<int>(joints_of(p).size());
+  std::ostringstream b;
+  b << "set datafile separator ','\nset multiplot layout " << n << ",1 title 'Validation torque: measured and predicted'\n"
+    << "set xlabel 't [s]'\nset key outside right font ',8'\n";
+  std::string caption = std::string("Measured joint torque (raw) and the identified model's prediction on ") +
+                        (s.id_from_log ? "the held-out samples of the log" : "the validation trajectory") +
+                        "; RMS of the difference per joint:";
+  for (int i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i + 1);
+    b << "set ylabel " << q("tau" + k + " [" + unit(joints_of(p)[static_cast<std::size_t>(i)], "N m", "N") + "]")
+      << "\nplot " << q(file) << " every ::1 using 1:" << c.at("tau" + k) << " with lines lw 1 lc rgb '#bbbbbb' title "
+      << q("measured, joint " + joint_label(p, i)) << ", " << q(file) << " every ::1 using 1:" << c.at("tau_hat" + k)
+      << " with lines lw 1.5 lc rgb '#d62728' title 'predicted'\n";
+    if (static_cast<std::size_t>(i) < s.id_validation_rms_torque.size())
+      caption += " " + joint_label(p, i) + " " + num(s.id_validation_rms_torque[static_cast<std::size_t>(i)], 3) + ";";
+  }
+  b << "unset multiplot\n";
+  caption.back() = '.';
+  return {render_report_figure(dir, "identification_validation_torque", "Validation torque", caption, b.str(), 1100,
+                               200 * n + 80)};
+}
+
 std::vector<Figure> plot_identification(const ChainPipelineSummary& s, const std::string& dir) {
   if (s.id_parameters.empty()) return {};
+  if (s.id_from_log) return plot_log_identification(s, dir);
   const std::string data = report_data_file(dir, "identification_parameters");
   int within = 0, well = 0;
   double worst = -1.0;
@@ -365,6 +420,7 @@ std::vector<Figure> plot_chain_run(const Problem& problem, const ChainPipelineSu
   add(plot_clik(problem, summary, dir));
   add(plot_control(problem, summary, dir));
   add(plot_identification(summary, dir));
+  add(plot_validation_torque(problem, summary, dir));
   add(plot_tuning(problem, summary, dir));
   return figs;
 }

@@ -38,9 +38,17 @@
 //! 4. **Identified model**: π̂ = π_nom + F⁺ (β̂ − F π_nom), the minimum-norm change of the
 //!    nominal parameters with F π̂ = β̂ (F⁺ by CompleteOrthogonalDecomposition); it may be
 //!    non-physical and is meant for a controller's inverse dynamics, Y π̂ = Y_b β̂.
+//! 4b. **Physically consistent fit** (settings.consistent): every link's ten parameters in
+//!    log-Cholesky coordinates (log_cholesky.hpp), the drive parameters bounded below by 0,
+//!    fitted by Ceres to the whole weighted regressor (compressed to 14 N rows) from the
+//!    nominal model, with a prior on the nominal model of relative weight prior_weight
+//!    (`fit_consistent`). Its π̂ is a physical body on every link by construction and
+//!    becomes the identified model; consistent_shift says where the base parameters it
+//!    implies differ from the linear fit's, in the linear fit's standard deviations.
 //! 5. **Validation** on a second simulated trajectory (excitation and noise seed + 1000):
 //!    the RMS per joint of the *measured* (unfiltered) τ minus Y_b β̂ evaluated on the
-//!    estimated state. With a right model it is the torque noise σ_j.
+//!    estimated state (β̂ of the identified model: the consistent fit's when it ran). With
+//!    a right model it is the torque noise σ_j.
 //!
 //! Fixed-size chains only (SerialChain<double, N> with N > 0): the simulator's settings are
 //! fixed-size.
@@ -48,6 +56,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -59,7 +70,11 @@
 #include "robotune/control/controllers.hpp"
 #include "robotune/error.hpp"
 #include "robotune/identification/data_log.hpp"
+#include "robotune/identification/excitation_design.hpp"
 #include "robotune/identification/fourier_series.hpp"
+#include "robotune/identification/friction_fit.hpp"
+#include "robotune/identification/joint_log.hpp"
+#include "robotune/identification/log_cholesky.hpp"
 #include "robotune/identification/robust_loss.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "robotune/model/base_parameters.hpp"
@@ -89,6 +104,47 @@ struct ChainIdentificationSettings {
   double loss_scale = 1.0;           //!< robust-loss scale, in weighted residual units
   double filter_cutoff = 20.0;       //!< zero-phase low-pass cutoff when q is noisy [Hz]
   double kp = 400.0, kd = 40.0;      //!< K_P [1/s²], K_D [1/s] of the controller that follows the excitation
+  //! Also the physically consistent fit (log-Cholesky per link, drives ≥ 0), whose model
+  //! becomes the identified one (identification.consistent, robotune identify --consistent).
+  bool consistent = false;
+  //! Its prior's weight w, relative to the data's own weight of each parameter
+  //! (identification.prior_weight; see fit_consistent); the prior is the nominal model.
+  double prior_weight = 1e-6;
+  //! Which friction the fit takes (identification.friction, identify --friction).
+  FrictionFit friction = FrictionFit::kModel;
+  //! A constant bias added to the generated torque log per joint [N m or N] (a torque
+  //! sensor's or current measurement's offset; identification.torque_offset); empty: none.
+  Eigen::VectorXd torque_offset;
+  //! The excitation to follow (robotune excite's file, identification.excitation_file)
+  //! instead of design_chain_excitation's; the validation trajectory stays a random design.
+  std::optional<FourierExcitationCoefficients> excitation;
+};
+
+//! How `identify_chain_from_log` reads a recorded log.
+struct ChainLogSettings {
+  //! The last share of the log's time held out for validation (a contiguous block: random
+  //! samples would leak through the filter) when no validation log is given
+  //! (identification.validation_fraction).
+  double validation_fraction = 0.25;
+  DerivativeMethod derivatives = DerivativeMethod::kFilter;  //!< identification.derivatives
+  //! The low-pass cutoff [Hz] (identification.filter_cutoff when the problem writes it);
+  //! 0: chosen from the log's spectrum (cutoff_from_spectrum).
+  double cutoff = 0.0;
+};
+
+//! What `identify_chain_from_log` made of the log.
+struct ChainLogReport {
+  std::string source, validation_source;  //!< the files (the same file when a block is held out)
+  double step = 0.0;                      //!< the median step [s]
+  int gaps = 0;                           //!< in the fitted and the held-out part
+  double longest_gap = 0.0;               //!< [s]
+  bool resampled = false;                 //!< some samples were off the uniform grid
+  double cutoff = 0.0;                    //!< the low-pass cutoff used [Hz]
+  bool cutoff_from_spectrum = false;      //!< it was chosen from the log
+  DerivativeMethod derivatives = DerivativeMethod::kFilter;
+  int fit_segments = 0, validation_segments = 0;
+  double fit_seconds = 0.0, validation_seconds = 0.0;  //!< of log time, before the trimmed ends
+  double split_time = 0.0;  //!< where the held-out block starts [s] (held-out block only)
 };
 
 //! The samples `identify_chain` fits or validates on, q̈ estimated from the log.
@@ -169,6 +225,65 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 //! Throws NumericalFailure when W is rank-deficient or Ceres fails.
 Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
                         RobustLoss loss, double loss_scale);
+
+//! [W y] compressed to its triangular factor, W streamed row by row (W = Q R, [z; ρ] = Qᵀ y),
+//! so that ‖W π − y‖² = ‖R π − z‖² + ρ² for every π without keeping W.
+class RowCompressor {
+ public:
+  explicit RowCompressor(int columns);
+  //! Appends one row of W (columns() entries) and its entry of y.
+  void add(const double* row, double y);
+  //! The factor of the rows so far.
+  void finish(Eigen::MatrixXd& R, Eigen::VectorXd& z, double& rest_sq);
+  Eigen::Index rows() const { return rows_; }
+
+ private:
+  void reduce();
+  Eigen::MatrixXd M_;
+  Eigen::Index fill_, rows_ = 0;
+  int columns_;
+};
+
+//! The physically consistent fit (log_cholesky.hpp): every link's ten parameters in
+//! log-Cholesky coordinates, the 4 n drive parameters (I_m, F_v, F_c+, F_c−) bounded below by
+//! 0, Ceres' Levenberg–Marquardt on
+//!
+//!   ‖R π(θ) − z‖² + w Σ_c ‖W_c‖² (π_c(θ) − π_prior,c)²,
+//!
+//! R, z the compressed full regressor (14 n columns, RowCompressor), ‖W_c‖ its column norms
+//! (the mean of the non-zero ones for a column the data do not excite): the prior's weight
+//! w is relative to what the data say about each parameter, and pins the combinations the
+//! data cannot see. Started from `start` (moved onto a physical body if it is not one).
+struct ConsistentFit {
+  Eigen::VectorXd parameters;  //!< π̂, 14 n, a physical body on every link (then the extra unknowns)
+  std::vector<int> nonphysical_links;  //!< of π̂ (empty unless the solver failed)
+  double residual_rms = 0.0;   //!< weighted data residual RMS at π̂ (the prior not included)
+  std::string solver_report;
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+};
+//! `zero_drives` (empty, or 4 n flags): drive parameters held at 0 (a fit without Coulomb
+//! friction). `extra` free unknowns follow π in R's columns (the torque offsets), unbounded,
+//! with the prior too. `symmetric_coulomb`: F_c+ = F_c− on every joint.
+ConsistentFit fit_consistent(const Eigen::MatrixXd& R, const Eigen::VectorXd& z, double rest_sq, Eigen::Index rows,
+                             int links, const Eigen::VectorXd& start, const Eigen::VectorXd& prior,
+                             double prior_weight, const std::vector<bool>& zero_drives = {}, int extra = 0,
+                             bool symmetric_coulomb = false);
+
+//! The fit's unknowns for a friction choice: β = T θ over the base parameters (kModel: T = 1;
+//! kViscous: the Coulomb base parameters Fc+ᵢ, Fc−ᵢ left out, so 0; kCoulomb: each joint's
+//! two made one, a symmetric Coulomb coefficient), and whether N offsets follow. An Error when
+//! a Coulomb parameter is not a base parameter by itself.
+struct FrictionColumns {
+  Eigen::MatrixXd T;
+  bool offsets = false;
+};
+FrictionColumns friction_columns(const BaseParameterSet& base, int joints, FrictionFit friction);
+
+//! The links (0-based) whose ten parameters in π (SerialChain order, 14 n entries) are not a
+//! physical body, and whether every drive parameter is ≥ 0.
+std::vector<int> nonphysical_links(const Eigen::VectorXd& pi, int links);
+bool drives_nonnegative(const Eigen::VectorXd& pi, int links);
 
 //! Lower and upper bounds of joint i's excitation range: its limits; ±π around 0 where
 //! both are infinite, a 2π range against the finite one where only one is.
@@ -355,16 +470,16 @@ void filter_chain_log(ChainIdentificationLog<N>& log, double h, double cutoff) {
 }
 
 //! Simulates `plant` tracking `excitation` for `duration` under the inverse-dynamics
-//! controller on `nominal` (K_P, K_D of the settings), logs q + noise_q, q̇, τ + noise_tau
-//! (noise seed `noise_seed`) and estimates q̈ from the log (see the header's comment).
-//! A diverged run is a NumericalFailure carrying the run's message; a stop request ends it
-//! with Interrupted.
+//! controller on `nominal` (K_P, K_D of the settings) and logs what sensors give: q +
+//! noise_q, the plant's q̇, τ + noise_tau (noise seed `noise_seed`); qdd is empty. A diverged
+//! run is a NumericalFailure carrying the run's message; a stop request ends it with
+//! Interrupted.
 template <class Chain>
-ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
+ChainIdentificationLog<Chain::kDof> simulate_chain_raw_log(
     const Chain& plant, const Chain& nominal, const ChainFourierExcitation<Chain::kDof>& excitation,
     double duration, const ChainIdentificationSettings& settings, unsigned noise_seed) {
   constexpr int N = Chain::kDof;
-  static_assert(N > 0, "simulate_chain_identification_log: a fixed-size chain (SerialChain<double, N>)");
+  static_assert(N > 0, "simulate_chain_raw_log: a fixed-size chain (SerialChain<double, N>)");
   using V = Vector<double, N>;
   const Eigen::VectorXd sq = chain_identification_detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
   const Eigen::VectorXd st =
@@ -392,7 +507,6 @@ ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
   ChainIdentificationLog<N> log;
   std::mt19937_64 rng(static_cast<std::uint64_t>(noise_seed) * 7919u + 17u);
   std::normal_distribution<double> normal(0.0, 1.0);
-  const bool noisy_q = (sq.array() > 0.0).any();
   const std::size_t n = run.log.size();
   log.t.reserve(n);
   log.q.reserve(n);
@@ -403,12 +517,33 @@ ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
     for (int i = 0; i < N; ++i) {
       if (sq(i) > 0) q(i) += sq(i) * normal(rng);
       if (st(i) > 0) tau(i) += st(i) * normal(rng);
+      if (settings.torque_offset.size() == N) tau(i) += settings.torque_offset(i);
     }
     log.t.push_back(row.t);
     log.q.push_back(q);
     log.qd.push_back(row.qd);
     log.tau.push_back(tau);
   }
+  return log;
+}
+
+template <int N>
+ChainIdentificationLog<N> estimate_chain_log(ChainIdentificationLog<N> log, const ChainIdentificationSettings& settings);
+
+//! simulate_chain_raw_log, then q̈ (and with noisy encoders q, q̇) estimated from the log
+//! (see the header's comment).
+template <class Chain>
+ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
+    const Chain& plant, const Chain& nominal, const ChainFourierExcitation<Chain::kDof>& excitation,
+    double duration, const ChainIdentificationSettings& settings, unsigned noise_seed) {
+  return estimate_chain_log(simulate_chain_raw_log(plant, nominal, excitation, duration, settings, noise_seed), settings);
+}
+
+//! q̈ (and with noisy encoders q, q̇) of a raw generated log (see the header's comment).
+template <int N>
+ChainIdentificationLog<N> estimate_chain_log(ChainIdentificationLog<N> log, const ChainIdentificationSettings& settings) {
+  const Eigen::VectorXd sq = chain_identification_detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
+  const bool noisy_q = (sq.array() > 0.0).any();
   if (noisy_q) {
     filter_chain_log(log, settings.step, settings.filter_cutoff);
   } else if (log.size() >= 5) {
@@ -417,6 +552,27 @@ ChainIdentificationLog<Chain::kDof> simulate_chain_identification_log(
     log = ChainIdentificationLog<N>{};
   }
   return log;
+}
+
+//! A raw log (simulate_chain_raw_log) as load_joint_log would read it from a file:
+//! t, q, tau, and q̇ with `with_velocity`; rows numbered from 2 as in a CSV with a header.
+template <int N>
+JointLog joint_log_of(const ChainIdentificationLog<N>& raw, const std::string& source, bool with_velocity = false) {
+  JointLog out;
+  out.source = source;
+  out.t = raw.t;
+  const Eigen::Index n = static_cast<Eigen::Index>(raw.size());
+  out.q.resize(n, N);
+  out.tau.resize(n, N);
+  if (with_velocity) out.qd.resize(n, N);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    out.q.row(k) = raw.q[i].transpose();
+    out.tau.row(k) = raw.tau[i].transpose();
+    if (with_velocity) out.qd.row(k) = raw.qd[i].transpose();
+    out.rows.push_back(i + 2);
+  }
+  return out;
 }
 
 //! The result of `identify_chain`: β (base parameters of the nominal chain's
@@ -443,6 +599,35 @@ struct ChainIdentification {
   double solver_initial_cost = 0;  //!< Ceres' cost ½ Σ ρ(‖r_k‖²) at its start β = 0
   double solver_final_cost = 0;    //!< and at β̂
   double wall_time_s = 0;          //!< the whole identify_chain call
+  //! The links (0-based) where the linear fit's model (π_nom + F⁺(β̂ − F π_nom)) is not a
+  //! physical body (log_cholesky.hpp's physical_link), and whether its drives are ≥ 0.
+  std::vector<int> linear_nonphysical_links;
+  bool linear_drives_nonnegative = true;
+  // The physically consistent fit (settings.consistent):
+  bool consistent = false;             //!< it ran, and `model` is its estimate
+  Eigen::VectorXd consistent_estimate;  //!< F π̂ of its model (the base parameters it implies)
+  //! (β_consistent − β̂) / std_dev per base parameter: where the two fits differ, in the
+  //! linear fit's standard deviations.
+  Eigen::VectorXd consistent_shift;
+  double consistent_residual_rms = 0;  //!< its weighted data residual RMS (the linear one: residual_rms)
+  std::string consistent_report;       //!< Ceres' BriefReport
+  int consistent_iterations = 0;
+  double consistent_initial_cost = 0;  //!< Ceres' cost at its start (the nominal model)
+  double consistent_final_cost = 0;
+  //! Every link of `model` is a physical body and its drive parameters are ≥ 0.
+  bool physically_consistent = false;
+  FrictionFit friction = FrictionFit::kModel;  //!< the friction the fit took
+  //! With FrictionFit::kCoulomb: the per-joint torque offsets o fitted with the base
+  //! parameters (τ = Y_b β + o) and their standard deviations; empty otherwise.
+  Eigen::VectorXd offset, offset_std_dev;
+  //! The fitted log as the sensors gave it (t, q, τ; q̇ as logged), for generated data.
+  ChainIdentificationLog<N> raw_data;
+  //! From a recorded log (identify_chain_from_log): then truth and relative_error are empty,
+  //! there is no excitation, and `log` says how the log was read.
+  bool from_log = false;
+  ChainLogReport log;
+  //! The base parameters `model` implies: consistent_estimate, or estimate.
+  const Eigen::VectorXd& model_base_parameters() const { return consistent ? consistent_estimate : estimate; }
 
   //! Whether β_i is well excited (not in poorly_excited).
   bool well_excited(int i) const {
@@ -455,13 +640,143 @@ struct ChainIdentification {
     for (Eigen::Index i = 0; i < relative_error.size(); ++i)
       if (well_excited(static_cast<int>(i))) worst = std::max(worst, std::abs(relative_error(i)));
     s << "chain identification: " << base.rank << " base parameters from " << samples << " samples of " << N
-      << " joints; condition number " << condition_number << "; " << poorly_excited.size()
-      << " poorly excited; max relative error of the well-excited " << worst << "; validation torque RMS [";
+      << " joints; condition number " << condition_number << "; " << poorly_excited.size() << " poorly excited; ";
+    if (from_log) s << "from " << log.source << "; held-out torque RMS [";
+    else s << "max relative error of the well-excited " << worst << "; validation torque RMS [";
     for (Eigen::Index i = 0; i < validation_rms_torque.size(); ++i) s << (i ? " " : "") << validation_rms_torque(i);
     s << "]; " << wall_time_s << " s; Ceres: " << solver_report;
     return s.str();
   }
 };
+
+namespace chain_identification_detail {
+
+//! The fit of `identify_chain` on r.data (r.base set): the weighted base regressor, the
+//! linear fit, its model, and the consistent fit when the settings ask for it; fills r's
+//! estimate, statistics, model and physical flags.
+template <class Chain>
+void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settings, const Eigen::VectorXd& sigma_tau,
+                 ChainIdentification<Chain>& r) {
+  constexpr int N = Chain::kDof;
+  using V = Vector<double, N>;
+  namespace detail = chain_identification_detail;
+  const int P = r.base.rank;
+  const Eigen::VectorXd pi_nominal = nominal.parameters();
+  r.samples = static_cast<int>(r.data.size());
+  // Weighted base regressor W and torques y, row j of a sample scaled by 1/σ_j; for the
+  // consistent fit the whole weighted regressor too, compressed as it streams.
+  V weight;
+  for (int j = 0; j < N; ++j) weight(j) = sigma_tau(j) > 0 ? 1.0 / sigma_tau(j) : 1.0;
+  // The fit's unknowns θ: β = T θ (T a 0/1 matrix: the Coulomb base parameters dropped with
+  // FrictionFit::kViscous, each joint's Fc+ and Fc− made one with kCoulomb), then the N
+  // offsets with kCoulomb.
+  r.friction = settings.friction;
+  const detail::FrictionColumns fc = detail::friction_columns(r.base, N, settings.friction);
+  const Eigen::MatrixXd& T = fc.T;
+  const int Q = static_cast<int>(T.cols()), K = Q + (fc.offsets ? N : 0);
+  detail::RowMatrix W(static_cast<Eigen::Index>(r.data.size()) * N, K);
+  Eigen::VectorXd y(W.rows());
+  constexpr int kFull = Chain::kNumParameters;
+  std::unique_ptr<detail::RowCompressor> full;
+  if (settings.consistent) full = std::make_unique<detail::RowCompressor>(kFull + (fc.offsets ? N : 0));
+  for (std::size_t k = 0; k < r.data.size(); ++k) {
+    const auto Y = nominal.template regressor<double>(r.data.q[k], r.data.qd[k], r.data.qdd[k]);
+    const Eigen::Index row = static_cast<Eigen::Index>(k) * N;
+    Eigen::Matrix<double, N, Eigen::Dynamic> Yb(N, P);
+    for (int c = 0; c < P; ++c) Yb.col(c) = Y.col(r.base.columns[static_cast<std::size_t>(c)]).cwiseProduct(weight);
+    W.block(row, 0, N, Q) = Yb * T;
+    if (fc.offsets) W.block(row, Q, N, N) = Eigen::Matrix<double, N, N>(weight.asDiagonal());
+    y.segment<N>(row) = r.data.tau[k].cwiseProduct(weight);
+    if (full) {
+      Eigen::Matrix<double, N, Eigen::Dynamic, Eigen::RowMajor> Yw(N, kFull + (fc.offsets ? N : 0));
+      Yw.leftCols(kFull) = weight.asDiagonal() * Y;
+      if (fc.offsets) Yw.rightCols(N) = Eigen::Matrix<double, N, N>(weight.asDiagonal());
+      for (int j = 0; j < N; ++j) full->add(Yw.row(j).data(), y(row + j));
+    }
+  }
+  const detail::Fit fit = detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
+  W.resize(0, 0);
+  // Back to β (T's rows have one 1 at most: a β shares its θ's value and std dev; a dropped
+  // Coulomb parameter is 0, with std dev 0).
+  r.estimate = T * fit.estimate.head(Q);
+  r.baseline = T * fit.baseline.head(Q);
+  r.std_dev = T * fit.std_dev.head(Q);
+  if (fc.offsets) {
+    r.offset = fit.estimate.tail(N);
+    r.offset_std_dev = fit.std_dev.tail(N);
+  }
+  r.condition_number = fit.condition_number;
+  r.residual_rms = fit.residual_rms;
+  r.solver_report = fit.solver_report;
+  r.solver_iterations = fit.iterations;
+  r.solver_initial_cost = fit.initial_cost;
+  r.solver_final_cost = fit.final_cost;
+  for (int i = 0; i < P; ++i)
+    if (r.std_dev(i) > 0.1 * std::abs(r.estimate(i))) r.poorly_excited.push_back(i);
+
+  // π̂ = π_nom + F⁺ (β̂ − F π_nom): the minimum-norm change with F π̂ = β̂.
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(r.base.full_to_base);
+  const Eigen::VectorXd pi_hat = pi_nominal + cod.solve(Eigen::VectorXd(r.estimate - r.base.full_to_base * pi_nominal));
+  r.model = nominal.with_parameters(typename Chain::Parameters(pi_hat));
+  r.linear_nonphysical_links = detail::nonphysical_links(pi_hat, N);
+  r.linear_drives_nonnegative = detail::drives_nonnegative(pi_hat, N);
+  if (full) {  // log-Cholesky from the nominal model, which is also the prior
+    Eigen::MatrixXd R;
+    Eigen::VectorXd z;
+    double rest_sq = 0.0;
+    full->finish(R, z, rest_sq);
+    // The Coulomb parameters a viscous fit leaves out stay 0; the offsets (kCoulomb) are
+    // free extra unknowns after π, started and pinned by the prior at 0.
+    std::vector<bool> zero(static_cast<std::size_t>(4 * N), false);
+    for (int i = 0; i < N && settings.friction == FrictionFit::kViscous; ++i)
+      zero[static_cast<std::size_t>(2 * N + i)] = zero[static_cast<std::size_t>(3 * N + i)] = true;
+    const int extra = fc.offsets ? N : 0;
+    Eigen::VectorXd start = Eigen::VectorXd::Zero(kFull + extra);
+    start.head(kFull) = pi_nominal;
+    if (settings.friction == FrictionFit::kViscous) start.segment(12 * N, 2 * N).setZero();
+    const detail::ConsistentFit c = detail::fit_consistent(R, z, rest_sq, full->rows(), N, start, start,
+                                                           settings.prior_weight, zero, extra,
+                                                           settings.friction == FrictionFit::kCoulomb);
+    full.reset();
+    r.consistent = true;
+    if (fc.offsets) r.offset = c.parameters.tail(N);
+    const Eigen::VectorXd pi_consistent = c.parameters.head(kFull);
+    r.consistent_estimate = r.base.full_to_base * pi_consistent;
+    r.consistent_shift = (r.consistent_estimate - r.estimate).cwiseQuotient(r.std_dev);
+    r.consistent_residual_rms = c.residual_rms;
+    r.consistent_report = c.solver_report;
+    r.consistent_iterations = c.iterations;
+    r.consistent_initial_cost = c.initial_cost;
+    r.consistent_final_cost = c.final_cost;
+    r.model = nominal.with_parameters(typename Chain::Parameters(pi_consistent));
+  }
+  {
+    const Eigen::VectorXd pi_model = r.model.parameters();
+    r.physically_consistent = detail::nonphysical_links(pi_model, N).empty() && detail::drives_nonnegative(pi_model, N);
+  }
+
+}
+
+//! r.validation_rms_torque: the RMS per joint of the measured τ of r.validation minus what
+//! the identified model's base parameters predict.
+template <class Chain>
+void validate(const Chain& nominal, ChainIdentification<Chain>& r) {
+  constexpr int N = Chain::kDof;
+  using V = Vector<double, N>;
+  const int P = r.base.rank;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N);
+  for (std::size_t k = 0; k < r.validation.size(); ++k) {
+    const auto Y = nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]);
+    V predicted = V::Zero();
+    for (int c = 0; c < P; ++c)
+      predicted += Y.col(r.base.columns[static_cast<std::size_t>(c)]) * r.model_base_parameters()(c);
+    if (r.offset.size() == N) predicted += r.offset;
+    sum += (r.validation.tau[k] - predicted).cwiseAbs2();
+  }
+  r.validation_rms_torque = (sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+}
+
+}  // namespace chain_identification_detail
 
 //! Identifies `plant` (the true robot, payload included) starting from `nominal` (the
 //! model a controller has; the same kinematics and drives): see the header's comment.
@@ -496,7 +811,7 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
       throw Error("identify_chain: the plant and the nominal model differ in kinematics or drives "
                   "(their regressors differ); only the inertial and friction parameters may differ");
   }
-  const Eigen::VectorXd pi_plant = plant.parameters(), pi_nominal = nominal.parameters();
+  const Eigen::VectorXd pi_plant = plant.parameters();
   r.truth = r.base.full_to_base * pi_plant;
 
   const int nodes = step_count(settings.duration, settings.step, "identification.duration") + 1;
@@ -507,9 +822,23 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
       << " one fit takes (the weighted regressor is samples x " << N << " x " << P << " doubles, held twice)";
     throw Error(s.str());
   }
-  r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
-                                         settings.range_fraction, settings.effort_fraction);
-  r.data = simulate_chain_identification_log(plant, nominal, r.excitation, settings.duration, settings, settings.seed);
+  if (settings.excitation) {
+    const FourierExcitationCoefficients& x = *settings.excitation;
+    if (x.joints() != N)
+      throw Error("identification.excitation_file: an excitation of " + std::to_string(x.joints()) +
+                  " joints for a robot of " + std::to_string(N));
+    std::vector<V> a(static_cast<std::size_t>(x.harmonics())), b(a.size());
+    for (int l = 0; l < x.harmonics(); ++l) {
+      a[static_cast<std::size_t>(l)] = x.sine.row(l).transpose();
+      b[static_cast<std::size_t>(l)] = x.cosine.row(l).transpose();
+    }
+    r.excitation = ChainFourierExcitation<N>(x.period, x.centre, std::move(a), std::move(b));
+  } else {
+    r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
+                                           settings.range_fraction, settings.effort_fraction);
+  }
+  r.raw_data = simulate_chain_raw_log(plant, nominal, r.excitation, settings.duration, settings, settings.seed);
+  r.data = estimate_chain_log(r.raw_data, settings);
   const std::size_t need = static_cast<std::size_t>((2 * P + N - 1) / N);  // twice as many equations as unknowns
   const bool noisy_q = (sigma_q.array() > 0.0).any();
   auto dropped_text = [&]() {
@@ -529,41 +858,11 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
       << " equations) are needed";
     throw Error(s.str());
   }
-  r.samples = static_cast<int>(r.data.size());
-
-  // Weighted base regressor W and torques y, row j of a sample scaled by 1/σ_j.
-  V weight;
-  for (int j = 0; j < N; ++j) weight(j) = sigma_tau(j) > 0 ? 1.0 / sigma_tau(j) : 1.0;
-  detail::RowMatrix W(static_cast<Eigen::Index>(r.data.size()) * N, P);
-  Eigen::VectorXd y(W.rows());
-  for (std::size_t k = 0; k < r.data.size(); ++k) {
-    const auto Y = nominal.template regressor<double>(r.data.q[k], r.data.qd[k], r.data.qdd[k]);
-    const Eigen::Index row = static_cast<Eigen::Index>(k) * N;
-    for (int c = 0; c < P; ++c) W.block(row, c, N, 1) = Y.col(r.base.columns[static_cast<std::size_t>(c)]).cwiseProduct(weight);
-    y.segment<N>(row) = r.data.tau[k].cwiseProduct(weight);
-  }
-  const detail::Fit fit = detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
-  W.resize(0, 0);
-  r.estimate = fit.estimate;
-  r.baseline = fit.baseline;
-  r.std_dev = fit.std_dev;
-  r.condition_number = fit.condition_number;
-  r.residual_rms = fit.residual_rms;
-  r.solver_report = fit.solver_report;
-  r.solver_iterations = fit.iterations;
-  r.solver_initial_cost = fit.initial_cost;
-  r.solver_final_cost = fit.final_cost;
-  for (int i = 0; i < P; ++i)
-    if (r.std_dev(i) > 0.1 * std::abs(r.estimate(i))) r.poorly_excited.push_back(i);
+  detail::fit_samples(nominal, settings, sigma_tau, r);
   r.relative_error.resize(P);
   for (int i = 0; i < P; ++i)
     r.relative_error(i) = r.truth(i) != 0.0 ? (r.estimate(i) - r.truth(i)) / std::abs(r.truth(i))
                                             : r.estimate(i) - r.truth(i);
-
-  // π̂ = π_nom + F⁺ (β̂ − F π_nom): the minimum-norm change with F π̂ = β̂.
-  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(r.base.full_to_base);
-  const Eigen::VectorXd pi_hat = pi_nominal + cod.solve(Eigen::VectorXd(r.estimate - r.base.full_to_base * pi_nominal));
-  r.model = nominal.with_parameters(typename Chain::Parameters(pi_hat));
 
   // Validation on a second trajectory, never fitted: measured τ against Y_b β̂.
   r.validation_excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed + 1000u,
@@ -576,14 +875,140 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
       << settings.step << " s leaves no usable sample (" << dropped_text() << ")";
     throw Error(s.str());
   }
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N);
-  for (std::size_t k = 0; k < r.validation.size(); ++k) {
-    const auto Y = nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]);
-    V predicted = V::Zero();
-    for (int c = 0; c < P; ++c) predicted += Y.col(r.base.columns[static_cast<std::size_t>(c)]) * r.estimate(c);
-    sum += (r.validation.tau[k] - predicted).cwiseAbs2();
+  detail::validate(nominal, r);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+namespace chain_identification_detail {
+
+//! The samples of differentiated segments, in order, as one log of fixed-size vectors.
+template <int N>
+ChainIdentificationLog<N> samples_of(const std::vector<DifferentiatedSegment>& segments) {
+  ChainIdentificationLog<N> out;
+  out.filtered = true;
+  for (const DifferentiatedSegment& g : segments)
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      const Eigen::Index r = static_cast<Eigen::Index>(k);
+      out.t.push_back(g.t[k]);
+      out.q.push_back(g.q.row(r).transpose());
+      out.qd.push_back(g.qd.row(r).transpose());
+      out.qdd.push_back(g.qdd.row(r).transpose());
+      out.tau.push_back(g.tau.row(r).transpose());
+    }
+  return out;
+}
+
+}  // namespace chain_identification_detail
+
+//! Identifies the robot that recorded `log` (in SI units, load_joint_log), starting from
+//! `nominal`: the log is split into the fitted part and, unless `validation_log` is given,
+//! a held-out contiguous block at its end (validation_fraction of its time); each part is
+//! split at gaps, put on a uniform grid and differentiated by itself (joint_log.hpp), then
+//! fitted as `identify_chain` fits generated data (settings: noise_tau weights the joints,
+//! loss, consistent, prior_weight). The validation RMS is the measured torque of the
+//! held-out samples minus the identified model's prediction. A fit longer than kMaxSamples
+//! is thinned to every k-th sample (after differentiation). Errors name the log, the key
+//! and the counts: a joint count other than the chain's, a validation share outside
+//! (0, 0.9], a cutoff at or above 0.45 of the sampling rate, too few samples.
+template <class Chain>
+ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const JointLog& log,
+                                                   const JointLog* validation_log, const ChainLogSettings& ls,
+                                                   const ChainIdentificationSettings& settings) {
+  constexpr int N = Chain::kDof;
+  static_assert(N > 0, "identify_chain_from_log: a fixed-size chain (SerialChain<double, N>)");
+  namespace detail = chain_identification_detail;
+  const auto start = std::chrono::steady_clock::now();
+  auto number = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  for (const JointLog* l : {&log, validation_log})
+    if (l && l->q.cols() != N)
+      throw Error(l->source + ": the log has " + std::to_string(l->q.cols()) + " joints, the robot " + std::to_string(N));
+  if (!validation_log && !(ls.validation_fraction > 0.0 && ls.validation_fraction <= 0.9))
+    throw Error("identification.validation_fraction = " + number(ls.validation_fraction) +
+                ": the held-out share of the log must lie in (0, 0.9]");
+  if (!(ls.cutoff >= 0.0) || !std::isfinite(ls.cutoff))
+    throw Error("identification.filter_cutoff = " + number(ls.cutoff) + " Hz: must be finite and > 0");
+  const Eigen::VectorXd sigma_tau = detail::per_joint(settings.noise_tau, N, 0.05, "identification.noise_tau");
+  ChainIdentification<Chain> r;
+  r.from_log = true;
+  r.base = compute_base_parameters(nominal);
+  const int P = r.base.rank;
+  ChainLogReport& info = r.log;
+  info.source = log.source;
+  info.validation_source = validation_log ? validation_log->source : log.source;
+  info.derivatives = ls.derivatives;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double split = validation_log ? inf : log.t.front() + (1.0 - ls.validation_fraction) * (log.t.back() - log.t.front());
+  info.split_time = validation_log ? 0.0 : split;
+  JointLogLayout fit_layout, val_layout;
+  const std::vector<JointLogSegment> fit_segments = uniform_segments(log, -inf, split, &fit_layout);
+  const std::vector<JointLogSegment> val_segments =
+      validation_log ? uniform_segments(*validation_log, -inf, inf, &val_layout) : uniform_segments(log, split, inf, &val_layout);
+  info.step = fit_layout.step;
+  info.gaps = fit_layout.gaps + val_layout.gaps;
+  info.longest_gap = std::max(fit_layout.longest_gap, val_layout.longest_gap);
+  info.resampled = fit_layout.resampled || val_layout.resampled;
+  info.fit_segments = static_cast<int>(fit_segments.size());
+  info.validation_segments = static_cast<int>(val_segments.size());
+  for (const auto& g : fit_segments) info.fit_seconds += static_cast<double>(g.size()) * g.step;
+  for (const auto& g : val_segments) info.validation_seconds += static_cast<double>(g.size()) * g.step;
+  if (fit_segments.empty()) throw Error(log.source + ": no sample before the held-out block");
+  if (val_segments.empty()) throw Error(info.validation_source + ": no sample to validate on");
+  if (ls.cutoff > 0.0) {
+    info.cutoff = ls.cutoff;
+  } else {
+    const auto longest = std::max_element(fit_segments.begin(), fit_segments.end(),
+                                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    info.cutoff = cutoff_from_spectrum(*longest);
+    info.cutoff_from_spectrum = true;
   }
-  r.validation_rms_torque = (sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  for (double h : {fit_layout.step, val_layout.step})
+    if (info.cutoff >= 0.45 / h)
+      throw Error("identification.filter_cutoff = " + number(info.cutoff) + " Hz: at or above 0.45 of the log's rate " +
+                  number(1.0 / h) + " Hz");
+  std::vector<DifferentiatedSegment> fit_d, val_d;
+  for (const auto& g : fit_segments) fit_d.push_back(differentiate(g, ls.derivatives, info.cutoff));
+  for (const auto& g : val_segments) val_d.push_back(differentiate(g, ls.derivatives, info.cutoff));
+  r.data = detail::samples_of<N>(fit_d);
+  r.validation = detail::samples_of<N>(val_d);
+  const std::size_t need = static_cast<std::size_t>((2 * P + N - 1) / N);
+  auto dropped = [&](const std::vector<JointLogSegment>& segs) {
+    std::ostringstream s;
+    s << segs.size() << " segment(s) of " << (segs.empty() ? 0.0 : segs.front().step) << " s steps; the "
+      << choice_name(ls.derivatives) << " drops "
+      << derivative_trim(ls.derivatives, segs.empty() ? 1.0 : segs.front().step, info.cutoff)
+      << " samples at each end of each (cutoff " << info.cutoff << " Hz)";
+    return s.str();
+  };
+  if (r.data.size() < need) {
+    std::ostringstream s;
+    s << log.source << ": " << r.data.size() << " usable samples to fit (" << dropped(fit_segments) << "), "
+      << r.data.size() * N << " equations for " << P << " base parameters; at least " << need << " samples ("
+      << 2 * P << " equations) are needed";
+    throw Error(s.str());
+  }
+  if (r.validation.size() == 0)
+    throw Error(info.validation_source + ": no usable sample to validate on (" + dropped(val_segments) +
+                "); a longer log or a larger identification.validation_fraction");
+  if (r.data.size() > detail::kMaxSamples) {  // thin to every k-th sample
+    const std::size_t k = (r.data.size() + detail::kMaxSamples - 1) / detail::kMaxSamples;
+    ChainIdentificationLog<N> thin;
+    thin.filtered = true;
+    for (std::size_t i = 0; i < r.data.size(); i += k) {
+      thin.t.push_back(r.data.t[i]);
+      thin.q.push_back(r.data.q[i]);
+      thin.qd.push_back(r.data.qd[i]);
+      thin.qdd.push_back(r.data.qdd[i]);
+      thin.tau.push_back(r.data.tau[i]);
+    }
+    r.data = std::move(thin);
+  }
+  detail::fit_samples(nominal, settings, sigma_tau, r);
+  detail::validate(nominal, r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -19,6 +19,7 @@
 
 #include "robotune/clik/task_kind.hpp"
 #include "robotune/control/controller_type.hpp"
+#include "robotune/identification/joint_log.hpp"
 #include "robotune/problem/problem.hpp"
 #include "robotune/simulation/setpoint_source.hpp"
 #include "robotune/trajectory/path_space.hpp"
@@ -33,8 +34,10 @@ enum class ChainStage { kPlan, kClik, kSimulate, kIdentify, kTune };
 //! One identified base parameter (a combination of the chain's standard parameters).
 struct ChainBaseParameter {
   std::string name;  //!< the combination, e.g. "Izz1 + 0.5 m2"
-  double estimate = 0.0, truth = 0.0, std_dev = 0.0, relative_error = 0.0;
+  double estimate = 0.0, truth = 0.0, std_dev = 0.0, relative_error = 0.0;  //!< of the linear fit
   bool poorly_excited = false;
+  double consistent_estimate = 0.0;  //!< what the consistent fit's model implies (when it ran)
+  double relative_std_dev = 0.0;     //!< std_dev / |estimate|
 };
 
 //! One closed-loop run.
@@ -87,6 +90,24 @@ struct ChainPipelineSummary {
   std::vector<ChainBaseParameter> id_parameters;
   std::vector<double> id_validation_rms_torque;
   double id_condition_number = 0.0;
+  //! From a recorded log: the files, how they were read (identification/chain_identification.hpp).
+  bool id_from_log = false;
+  std::string id_log, id_validation_log, id_derivatives;
+  double id_log_step = 0.0, id_log_cutoff = 0.0, id_log_longest_gap = 0.0, id_split_time = 0.0;
+  bool id_cutoff_from_spectrum = false, id_log_resampled = false;
+  int id_log_gaps = 0, id_fit_segments = 0, id_validation_segments = 0, id_validation_samples = 0;
+  //! Every link of the identified model is a physical body and its drive parameters are ≥ 0.
+  bool id_physically_consistent = false;
+  bool id_consistent = false;  //!< the log-Cholesky fit ran (identification.consistent) and gave the model
+  //! The links (1-based) where the linear fit's model is not a physical body.
+  std::vector<int> id_linear_nonphysical_links;
+  //! With the consistent fit: the base parameters where it differs from the linear fit by
+  //! more than 3 of the linear fit's standard deviations, and the largest such difference.
+  std::vector<std::string> id_consistent_differs;
+  double id_consistent_max_shift = 0.0;
+  std::string id_consistent_report;  //!< Ceres' BriefReport of the consistent fit
+  std::string id_friction = "model";  //!< the friction the fit took (identification.friction)
+  std::vector<double> id_offsets, id_offset_std_dev;  //!< per joint, with friction: coulomb
   std::vector<ChainClosedLoop> closed_loop;  //!< robust, then inverse dynamics
   // tune
   bool tuned = false;
@@ -121,6 +142,10 @@ struct ChainPipelineIo {
   //! Identification also runs the closed loop on the identified model (robust and inverse
   //! dynamics against the nominal and exact models).
   bool identification_closed_loop = true;
+  //! Identification from a recorded log (robotune identify --data) instead of generated data:
+  //! the log, an optional second log to validate on (else a held-out block at the log's end,
+  //! identification.validation_fraction), both read by load_problem_log.
+  std::shared_ptr<const JointLog> identification_log, validation_log;
   //! The tuning's start: 0, the controller section's gains; else the point
   //! random_point_in_box(lower, upper, tune_start_seed) of the optimizer's box (`robotune bench`).
   unsigned tune_start_seed = 0;
@@ -131,6 +156,11 @@ inline constexpr int kMaxChainJobJoints = 12;
 
 //! The joint counts this build has the main job for, ascending (1 to 8 by default).
 std::vector<int> chain_pipeline_joint_counts();
+
+//! Reads a log of `problem`'s robot (robot.file) with `format`'s columns and units: the
+//! joint types (revolute or prismatic), and for currents (tau=A) the robot's gear ratios
+//! and identification.torque_constants (an Error naming the key when the problem has none).
+JointLog load_problem_log(const Problem& problem, const std::string& path, JointLogFormat format);
 
 //! Runs the main job on `problem` (robot.file set; Error otherwise).
 ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipelineIo& io = {});

@@ -11,7 +11,10 @@
 #include "robotune/clik/clik_settings.hpp"
 #include "robotune/clik/task_kind.hpp"
 #include "robotune/control/controller_type.hpp"
+#include "robotune/identification/derivative_method.hpp"
 #include "robotune/identification/excitation_kind.hpp"
+#include "robotune/identification/friction_fit.hpp"
+#include "robotune/identification/derivative_method.hpp"
 #include "robotune/identification/robust_loss.hpp"
 #include "robotune/model/chain_description.hpp"
 #include "robotune/model/joint_limits.hpp"
@@ -171,7 +174,20 @@ struct IdentificationSection {
   RobustLoss loss = RobustLoss::kNone;  //!< none, huber or cauchy
   double loss_scale = 1.0;             //!< loss scale [N m]
   double filter_cutoff = 20.0;         //!< zero-phase low-pass cutoff [Hz]
-  bool physically_consistent = true;
+  bool physically_consistent = true;  //!< the SCARA's bounded fit (base parameters >= 0)
+  //! Robot files: also the log-Cholesky fit, whose physical model becomes the identified one.
+  bool consistent = false;
+  double prior_weight = 1e-6;  //!< its prior's relative weight (the nominal model)
+  bool filter_cutoff_given = false;  //!< the file writes filter_cutoff (a log's is otherwise chosen from its spectrum)
+  //! Recorded logs (robot files, robotune identify --data): the derivative estimator and the
+  //! share of the log's time held out at its end for validation.
+  DerivativeMethod derivatives = DerivativeMethod::kFilter;
+  double validation_fraction = 0.25;
+  //! An excitation file (robotune excite) the generated identification follows instead of its
+  //! random Fourier design; relative to the problem file that writes it. Empty: none.
+  std::string excitation_file;
+  int excite_evaluations = 1500;  //!< robotune excite's optimizer budget
+  FrictionFit friction = FrictionFit::kModel;  //!< the friction a robot file's fit takes
 };
 
 //! One scenario of a tuning scenario set, written by hand (tuning.scenarios) or generated
@@ -257,6 +273,15 @@ struct ChainProblem {
   Eigen::VectorXd noise_q, noise_qd;             //!< simulation.noise_q, noise_qd
   Eigen::VectorXd weights;                       //!< cost.weights
   Eigen::VectorXd id_noise_q, id_noise_tau;      //!< identification.noise_q, noise_tau
+  //! identification.torque_constants: k_t per joint [N m/A] for logs of motor currents
+  //! (--units tau=A); empty when not given.
+  Eigen::VectorXd id_torque_constants;
+  //! identification.acceleration_limit: |q̈| per joint for the excitation [rad/s² or m/s²]
+  //! (robot files carry none); empty when not given.
+  Eigen::VectorXd id_acceleration_limit;
+  //! identification.torque_offset: a constant bias of the generated torque log per joint
+  //! [N m or N]; empty when not given.
+  Eigen::VectorXd id_torque_offset;
   std::optional<Eigen::VectorXd> tuning_noise_q, tuning_noise_qd, tuning_weights;  //!< tuning.evaluation
   //! Payload bodies on the tool frame: centre of mass [m] and inertia about it [kg m²],
   //! tool-frame coordinates (plant.payload_com, plant.payload_inertia: [Ixx, Iyy, Izz] or

@@ -1,0 +1,112 @@
+#pragma once
+//! Optimized excitation for identification (issue 14, item 3; Swevers et al., IEEE T-RA
+//! 1997; Gautier and Khalil, 1992): per joint a finite Fourier series
+//!
+//!   q_i(t) = c_i + Σ_{l=1..H} ( a_il sin(l ω t) + b_il cos(l ω t) ),   ω = 2π / period,
+//!
+//! that starts and ends at rest: q̇(0) = Σ_l l ω a_il = 0 and q̈(0) = −Σ_l (l ω)² b_il = 0,
+//! which fix a_i1 and b_i1 from the others (so H ≥ 2); the series is periodic, so it is at
+//! rest at every multiple of the period too, about the centre c_i of each joint's range.
+//! Its coefficients are chosen by NLopt
+//! (minimize_in_box, derivative-free) to minimize the condition number of the base
+//! regressor stacked over the period (2-norm, unit-norm columns), or to maximize the
+//! log-determinant of its normalized information matrix.
+//!
+//! Every candidate is first put inside the limits, so the optimizer's box needs no
+//! constraints: each joint's amplitude is scaled so that q stays within range_fraction of
+//! the half range about the range's centre, |q̇| within range_fraction of the velocity limit and
+//! |q̈| within the acceleration limit (identification.acceleration_limit; robot files carry
+//! none), on a fine grid with the bound on what a peak adds between grid points; then all
+//! joints together by the largest common factor (bisection) that keeps the nominal model's
+//! torque within effort_fraction of the effort limit.
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robotune/choice.hpp"
+#include "robotune/model/base_parameters.hpp"
+#include "robotune/model/serial_chain.hpp"
+
+namespace robotune {
+
+//! What the excitation design optimizes (robotune excite --criterion).
+enum class ExcitationCriterion { kCond, kLogdet };
+
+template <>
+struct ChoiceNames<ExcitationCriterion> {
+  static constexpr std::array<ChoiceName<ExcitationCriterion>, 2> kNames{
+      {{ExcitationCriterion::kCond, "cond"}, {ExcitationCriterion::kLogdet, "logdet"}}};
+};
+
+//! A Fourier excitation of n joints with H harmonics (row l − 1 of sine/cosine: harmonic l).
+struct FourierExcitationCoefficients {
+  double period = 4.0;     //!< [s]
+  Eigen::VectorXd centre;  //!< c [rad or m]
+  Eigen::MatrixXd sine, cosine;  //!< a, b: H × n
+  int joints() const { return static_cast<int>(centre.size()); }
+  int harmonics() const { return static_cast<int>(sine.rows()); }
+  //! q, q̇, q̈ at t (analytic).
+  void evaluate(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const;
+};
+
+struct ExcitationDesignSettings {
+  double period = 4.0;               //!< identification.period [s]
+  int harmonics = 3;                 //!< identification.harmonics, at least 2
+  unsigned seed = 7;                 //!< identification.seed: the random draws and NLopt
+  double range_fraction = 0.7;       //!< share of the half range and velocity limit
+  double effort_fraction = 0.6;      //!< share of the effort limit for the nominal torque
+  //! Per joint |q̈| limit [rad/s² or m/s²] (identification.acceleration_limit); empty or
+  //! infinite: none.
+  Eigen::VectorXd acceleration_limit;
+  ExcitationCriterion criterion = ExcitationCriterion::kCond;
+  int grid = 100;                    //!< points per period where the regressor is stacked
+  int max_evaluations = 1500;        //!< NLopt's budget (identification.excite_evaluations)
+  int random_draws = 10;             //!< random excitations of the same harmonics to compare with
+  std::string algorithm = "LN_SBPLX";
+};
+
+struct ExcitationDesign {
+  FourierExcitationCoefficients excitation;
+  double condition_number = 0.0;  //!< of the optimized excitation (the 2-norm, unit-norm columns)
+  double log_det = 0.0;           //!< log det of its normalized information matrix
+  //! The random draws (coefficients uniform in [−1, 1] / l, then put inside the same limits),
+  //! in draw order; the optimizer starts from the best of them.
+  std::vector<double> random_condition_numbers;
+  double median_random_condition_number = 0.0;
+  //! Per joint the largest share used of each limit: |q − range centre| / (range_fraction ·
+  //! half range),
+  //! |q̇| / (range_fraction · velocity limit), |q̈| / acceleration limit, |τ| / (effort_fraction
+  //! · effort) (0 where a limit is infinite).
+  Eigen::VectorXd position_share, velocity_share, acceleration_share, effort_share;
+  int evaluations = 0;
+  std::string status;   //!< NLopt's, in the tuning's words (converged, max_evaluations, …)
+  double wall_time_s = 0.0;
+};
+
+//! The condition number (criterion kCond) or −log det (kLogdet) of `base`'s regressor of
+//! `nominal` stacked on `grid` points of one period of `x`, columns scaled to unit norm.
+double excitation_criterion(const SerialChain<double>& nominal, const BaseParameterSet& base,
+                            const FourierExcitationCoefficients& x, int grid, ExcitationCriterion criterion);
+
+//! Designs the excitation (see the header's comment). Errors name the key: fewer than 2
+//! harmonics, a non-positive period, fractions outside (0, 1], an acceleration limit of
+//! another length or ≤ 0, a torque at rest at the range centres above the effort share.
+//! `progress` (optional) is called after each evaluation with the count and the best value.
+ExcitationDesign design_optimal_excitation(const SerialChain<double>& nominal, const ExcitationDesignSettings& s,
+                                           const std::function<void(int, double)>& progress = {});
+
+//! The excitation file `robotune excite` writes and identification.excitation_file reads:
+//! YAML with period, joint names, centre, sine and cosine (one list of n per harmonic).
+void write_excitation_file(const std::string& path, const FourierExcitationCoefficients& x,
+                           const std::vector<std::string>& joint_names, const std::string& comment);
+//! Reads it for a robot with `joint_names`; other joints, a non-positive period, ragged or
+//! non-finite coefficients are Errors naming the file, line and key.
+FourierExcitationCoefficients load_excitation_file(const std::string& path, const std::vector<std::string>& joint_names);
+//! One period of the excitation sampled every `step` seconds: t, q1..qn, qd1..qdn, qdd1..qdn.
+void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step);
+
+}  // namespace robotune

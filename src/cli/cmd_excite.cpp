@@ -1,0 +1,108 @@
+// robotune excite: an optimized identification excitation for a robot file's problem.
+
+#include <iostream>
+#include <memory>
+
+#include "common.hpp"
+#include "robotune/error.hpp"
+#include "robotune/identification/excitation_design.hpp"
+#include "robotune/io/output_folder.hpp"
+#include "robotune/model/serial_chain.hpp"
+
+namespace robotune::cli {
+namespace {
+
+struct ExciteOptions {
+  std::string problem, criterion = "cond", out = "out", optimizer;
+  int max_evals = 0;
+  bool json = false;
+};
+
+int run_excite(const ExciteOptions& o) {
+  const Problem problem = load_problem_option(o.problem, true);
+  if (!problem.robot.file)
+    throw Error("excite: " + problem.source + " is the SCARA's problem; excite designs the excitation of a robot file "
+                "(robot.file); the SCARA's Fourier excitation is identification.excitation: fourier");
+  const IdentificationSection& sec = problem.identification;
+  ExcitationDesignSettings s;
+  s.period = sec.period;
+  s.harmonics = sec.harmonics;
+  s.seed = sec.seed;
+  s.acceleration_limit = problem.chain.id_acceleration_limit;
+  s.criterion = parse_choice<ExcitationCriterion>(o.criterion, "--criterion");
+  s.max_evaluations = o.max_evals > 0 ? o.max_evals : sec.excite_evaluations;
+  if (!o.optimizer.empty()) s.algorithm = o.optimizer;
+  const SerialChain<double> nominal = SerialChain<double>(problem.robot.file->chain)
+                                          .with_payload(problem.controller_model_payload, problem.chain.model_payload_com,
+                                                        problem.chain.model_payload_inertia);
+  OutputFolder out(o.out, "excite");  // writable and locked before the work
+  const bool progress = stderr_is_terminal() && !o.json;
+  const ExcitationDesign d = design_optimal_excitation(nominal, s, [&](int k, double best) {
+    if (progress && (k % 100 == 0 || k == s.max_evaluations))
+      std::cerr << "\rrobotune excite: " << k << "/" << s.max_evaluations << " evaluations, best "
+                << (s.criterion == ExcitationCriterion::kCond ? "log10(cond) " : "-log det ") << best << std::flush;
+  });
+  if (progress) std::cerr << "\n";
+  write_excitation_file(out.stage("excitation.yaml"), d.excitation, nominal.joint_names(),
+                        "robotune excite (" + std::string(choice_name(s.criterion)) + ") for " + problem.source +
+                            "; use it with identification.excitation_file");
+  write_excitation_csv(out.stage("excitation.csv"), d.excitation, problem.simulation.step);
+  out.commit();
+  auto share = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  nlohmann::json j{{"criterion", choice_name(s.criterion)},
+                   {"condition_number", d.condition_number},
+                   {"log_det", d.log_det},
+                   {"random_condition_numbers", d.random_condition_numbers},
+                   {"median_random_condition_number", d.median_random_condition_number},
+                   {"improvement", d.median_random_condition_number / d.condition_number},
+                   {"period", s.period},
+                   {"harmonics", s.harmonics},
+                   {"evaluations", d.evaluations},
+                   {"status", d.status},
+                   {"wall_time_s", d.wall_time_s},
+                   {"position_share", share(d.position_share)},
+                   {"velocity_share", share(d.velocity_share)},
+                   {"acceleration_share", share(d.acceleration_share)},
+                   {"effort_share", share(d.effort_share)},
+                   {"excitation_file", out.final_path("excitation.yaml")},
+                   {"trajectory_file", out.final_path("excitation.csv")}};
+  if (o.json) {
+    print_json(j);
+    return kExitOk;
+  }
+  std::cout << "excitation: condition number " << d.condition_number << " (" << choice_name(s.criterion)
+            << "), the median of " << d.random_condition_numbers.size() << " random draws "
+            << d.median_random_condition_number << " (" << d.median_random_condition_number / d.condition_number
+            << "x); " << d.evaluations << " evaluations, " << d.status << ", " << d.wall_time_s << " s\n"
+            << "wrote " << out.final_path("excitation.yaml") << " (identification.excitation_file) and "
+            << out.final_path("excitation.csv") << " (t, q, qd, qdd of one period)\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_excite(CLI::App& app) {
+  auto o = std::make_shared<ExciteOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "excite",
+      "Design an identification excitation for a robot file's problem: Fourier-series joint\n"
+      "trajectories that start and end at rest, inside the joint position, velocity,\n"
+      "acceleration (identification.acceleration_limit) and effort limits, whose coefficients\n"
+      "NLopt chooses to minimize the condition number of the base regressor (or maximize its\n"
+      "log-determinant). Writes excitation.yaml (identification.excitation_file) and\n"
+      "excitation.csv (t, q, qd, qdd), and compares with 10 random draws.");
+  sub->add_option("--problem", o->problem, "problem file with robot.file");
+  sub->add_option("--criterion", o->criterion, "cond (default) or logdet")
+      ->check(CLI::IsMember(choice_names<ExcitationCriterion>()));
+  sub->add_option("--max-evals", o->max_evals, "the optimizer's budget (default identification.excite_evaluations, 1500)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--optimizer", o->optimizer, "an NLopt derivative-free algorithm (default LN_SBPLX)");
+  sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->callback([o] {
+    const int rc = run_excite(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace robotune::cli

@@ -1,0 +1,446 @@
+#include "robotune/identification/excitation_design.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <yaml-cpp/yaml.h>
+
+#include "robotune/error.hpp"
+#include "robotune/io/atomic_file.hpp"
+#include "robotune/io/csv.hpp"
+#include "robotune/io/input_file.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
+#include "robotune/types.hpp"
+
+namespace robotune {
+namespace {
+
+using Chain = SerialChain<double>;
+
+//! Points per period where the limits are checked (with the bound between them).
+constexpr int kFineGrid = 1000;
+//! The common amplitude factor keeps the torque below this share of the effort allowance on
+//! the coarse grid (between its points the torque can rise a little; the final design is
+//! checked on the fine grid).
+constexpr double kEffortMargin = 0.97;
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+struct Limits {
+  Eigen::VectorXd centre, half, velocity, acceleration, effort;  // allowances (infinite: none)
+};
+
+Limits limits_of(const Chain& nominal, const ExcitationDesignSettings& s) {
+  const int n = nominal.dof();
+  const auto& lim = nominal.joint_limits();
+  Limits L;
+  L.centre.resize(n);
+  L.half.resize(n);
+  L.velocity.resize(n);
+  L.acceleration = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  L.effort.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const bool lo = std::isfinite(lim.lower[i]), hi = std::isfinite(lim.upper[i]);
+    double a = -kPi, b = kPi;
+    if (lo && hi) a = lim.lower[i], b = lim.upper[i];
+    else if (lo) a = lim.lower[i], b = lim.lower[i] + 2.0 * kPi;
+    else if (hi) a = lim.upper[i] - 2.0 * kPi, b = lim.upper[i];
+    L.centre(i) = 0.5 * (a + b);
+    L.half(i) = 0.5 * (b - a) * s.range_fraction;
+    L.velocity(i) = s.range_fraction * lim.velocity[i];
+    L.effort(i) = s.effort_fraction * lim.effort[i];
+    if (s.acceleration_limit.size() == n) L.acceleration(i) = s.acceleration_limit(i);
+  }
+  return L;
+}
+
+void check(const Chain& nominal, const ExcitationDesignSettings& s) {
+  if (s.harmonics < 2)
+    throw Error("identification.harmonics = " + std::to_string(s.harmonics) +
+                ": an excitation that starts and ends at rest needs at least 2 harmonics");
+  if (!(s.period > 0.0) || !std::isfinite(s.period))
+    throw Error("identification.period = " + number(s.period) + " s: must be finite and > 0");
+  if (!(s.range_fraction > 0.0 && s.range_fraction <= 1.0))
+    throw Error("identification range_fraction = " + number(s.range_fraction) + ": must lie in (0, 1]");
+  if (!(s.effort_fraction > 0.0 && s.effort_fraction <= 1.0))
+    throw Error("identification effort_fraction = " + number(s.effort_fraction) + ": must lie in (0, 1]");
+  if (s.acceleration_limit.size() != 0 && s.acceleration_limit.size() != nominal.dof())
+    throw Error("identification.acceleration_limit: " + std::to_string(s.acceleration_limit.size()) +
+                " values, the robot has " + std::to_string(nominal.dof()) + " joints");
+  for (Eigen::Index i = 0; i < s.acceleration_limit.size(); ++i)
+    if (!(s.acceleration_limit(i) > 0.0))
+      throw Error("identification.acceleration_limit[" + std::to_string(i) + "] = " + number(s.acceleration_limit(i)) +
+                  ": must be > 0");
+  if (s.grid < 10) throw Error("excitation design: a grid of " + std::to_string(s.grid) + " points is too coarse");
+  if (s.max_evaluations < 1 || s.random_draws < 1)
+    throw Error("excitation design: at least one evaluation and one random draw");
+}
+
+// The coefficients of the free variables x (per joint i, harmonics l = 2..H: a_il then b_il,
+// each x / l), with a_i1 and b_i1 from the rest conditions, about the centres of the ranges.
+// (Free centres, up to half the allowance off, were tried: on the Panda they ended at a
+// condition number of 39 against 36 with fixed centres, for the same 1500 evaluations.)
+FourierExcitationCoefficients from_free(const Eigen::VectorXd& x, int n, int H, double period, const Limits& L) {
+  FourierExcitationCoefficients c;
+  c.period = period;
+  c.centre = L.centre;
+  c.sine = Eigen::MatrixXd::Zero(H, n);
+  c.cosine = Eigen::MatrixXd::Zero(H, n);
+  Eigen::Index k = 0;
+  for (int i = 0; i < n; ++i)
+    for (int l = 2; l <= H; ++l) {
+      c.sine(l - 1, i) = x(k++) / l;
+      c.cosine(l - 1, i) = x(k++) / l;
+    }
+  for (int i = 0; i < n; ++i) {
+    double sa = 0.0, sb = 0.0;
+    for (int l = 2; l <= H; ++l) {
+      sa += l * c.sine(l - 1, i);
+      sb += static_cast<double>(l * l) * c.cosine(l - 1, i);
+    }
+    c.sine(0, i) = -sa;    // q̇(0) = ω Σ l a_l = 0
+    c.cosine(0, i) = -sb;  // q̈(0) = −ω² Σ l² b_l = 0
+  }
+  return c;
+}
+
+// The largest ratio |τ_i| / allowance_i of the nominal model on `points` points of a period.
+double effort_ratio(const Chain& nominal, const FourierExcitationCoefficients& c, const Limits& L, int points,
+                    Eigen::VectorXd* per_joint = nullptr) {
+  const int n = c.joints();
+  Eigen::VectorXd q(n), qd(n), qdd(n), worst = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < points; ++k) {
+    c.evaluate(c.period * k / points, q, qd, qdd);
+    const Eigen::VectorXd tau = nominal.inverse_dynamics<double>(q, qd, qdd);
+    for (int i = 0; i < n; ++i)
+      if (std::isfinite(L.effort(i))) worst(i) = std::max(worst(i), std::abs(tau(i)) / L.effort(i));
+  }
+  if (per_joint) *per_joint = worst;
+  return worst.maxCoeff();
+}
+
+FourierExcitationCoefficients scaled(FourierExcitationCoefficients c, double s) {
+  c.sine *= s;
+  c.cosine *= s;
+  return c;
+}
+
+// Shares of the position, velocity and acceleration allowances on the fine grid, with the
+// bound on what a peak adds between grid points (Δ²/8 times a bound of the next derivative);
+// `swing` (optional) gets each joint's bound on |q − c| alone (its centre's offset aside).
+void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, Eigen::VectorXd& sq, Eigen::VectorXd& sv,
+                      Eigen::VectorXd& sa, Eigen::VectorXd* swing = nullptr) {
+  const int n = c.joints(), H = c.harmonics();
+  const double w = 2.0 * kPi / c.period, dt = c.period / kFineGrid, between = dt * dt / 8.0;
+  Eigen::VectorXd pq = Eigen::VectorXd::Zero(n), pv = pq, pa = pq, b2 = pq, b3 = pq, b4 = pq;
+  Eigen::VectorXd q(n), qd(n), qdd(n);
+  for (int k = 0; k < kFineGrid; ++k) {
+    c.evaluate(k * dt, q, qd, qdd);
+    pq = pq.cwiseMax((q - c.centre).cwiseAbs());
+    pv = pv.cwiseMax(qd.cwiseAbs());
+    pa = pa.cwiseMax(qdd.cwiseAbs());
+  }
+  for (int l = 1; l <= H; ++l) {
+    const double wl = w * l;
+    const Eigen::VectorXd amp = (c.sine.row(l - 1).cwiseAbs2() + c.cosine.row(l - 1).cwiseAbs2()).cwiseSqrt().transpose();
+    b2 += wl * wl * amp;
+    b3 += wl * wl * wl * amp;
+    b4 += wl * wl * wl * wl * amp;
+  }
+  sq.resize(n);
+  sv.resize(n);
+  sa.resize(n);
+  if (swing) *swing = pq + between * b2;
+  for (int i = 0; i < n; ++i) {
+    sq(i) = (std::abs(c.centre(i) - L.centre(i)) + pq(i) + between * b2(i)) / L.half(i);
+    sv(i) = std::isfinite(L.velocity(i)) ? (pv(i) + between * b3(i)) / L.velocity(i) : 0.0;
+    sa(i) = std::isfinite(L.acceleration(i)) ? (pa(i) + between * b4(i)) / L.acceleration(i) : 0.0;
+  }
+}
+
+// Puts c inside the limits: each joint scaled to its tightest kinematic allowance, then all
+// joints by the largest common factor (bisection on `points` points, margin kEffortMargin)
+// that keeps the nominal torque inside the effort allowance.
+FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitationCoefficients c, const Limits& L,
+                                            int points, double margin) {
+  Eigen::VectorXd sq, sv, sa, swing;
+  kinematic_shares(c, L, sq, sv, sa, &swing);
+  for (int i = 0; i < c.joints(); ++i) {
+    // |c − centre| + f |q − c| ≤ half, f |q̇| ≤ velocity, f |q̈| ≤ acceleration.
+    const double room = L.half(i) - std::abs(c.centre(i) - L.centre(i));
+    const double fq = swing(i) > 0.0 ? room / swing(i) : 0.0;
+    const double share = std::max(sv(i), sa(i));
+    const double f = std::min(fq, share > 0.0 ? 1.0 / share : fq);
+    c.sine.col(i) *= f;
+    c.cosine.col(i) *= f;
+  }
+  if (effort_ratio(nominal, c, L, points) <= margin) return c;
+  if (effort_ratio(nominal, scaled(c, 0.0), L, points) > margin) {
+    Eigen::VectorXd per;
+    effort_ratio(nominal, scaled(c, 0.0), L, points, &per);
+    Eigen::Index j = 0;
+    per.maxCoeff(&j);
+    throw Error("excitation design: at rest at the centre of the joint ranges, joint " + std::to_string(j + 1) +
+                " needs " + number(per(j)) + " of its effort allowance (effort_fraction · effort); raise "
+                "identification effort_fraction or check the robot's effort limits");
+  }
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 10; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (effort_ratio(nominal, scaled(c, mid), L, points) <= margin ? lo : hi) = mid;
+  }
+  return scaled(c, lo);
+}
+
+// G = Σ Y_bᵀ Y_b over the grid, normalized to unit diagonal: its eigenvalues.
+Eigen::VectorXd information_eigenvalues(const Chain& nominal, const BaseParameterSet& base,
+                                        const FourierExcitationCoefficients& x, int grid) {
+  const int n = x.joints(), P = base.rank;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(P, P), Yb(n, P);
+  Eigen::VectorXd q(n), qd(n), qdd(n);
+  for (int k = 0; k < grid; ++k) {
+    x.evaluate(x.period * k / grid, q, qd, qdd);
+    const auto Y = nominal.regressor<double>(q, qd, qdd);
+    for (int c = 0; c < P; ++c) Yb.col(c) = Y.col(base.columns[static_cast<std::size_t>(c)]);
+    G.selfadjointView<Eigen::Lower>().rankUpdate(Yb.transpose());
+  }
+  G = G.selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd d = G.diagonal();
+  for (int c = 0; c < P; ++c)
+    if (!(d(c) > 0.0)) return Eigen::VectorXd::Zero(P);  // a column the motion does not excite
+  const Eigen::VectorXd s = d.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Gn = s.asDiagonal() * G * s.asDiagonal();
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Gn, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+double condition_of(const Eigen::VectorXd& lambda) {
+  const double lo = lambda.minCoeff(), hi = lambda.maxCoeff();
+  return lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
+}
+
+double log_det_of(const Eigen::VectorXd& lambda) {
+  if (!(lambda.minCoeff() > 0.0)) return -std::numeric_limits<double>::infinity();
+  return lambda.array().log().sum();
+}
+
+}  // namespace
+
+void FourierExcitationCoefficients::evaluate(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+                                             Eigen::VectorXd& qdd) const {
+  const double w = 2.0 * kPi / period;
+  q = centre;
+  qd.setZero(centre.size());
+  qdd.setZero(centre.size());
+  for (int l = 1; l <= harmonics(); ++l) {
+    const double wl = w * l, sn = std::sin(wl * t), cs = std::cos(wl * t);
+    const auto a = sine.row(l - 1).transpose(), b = cosine.row(l - 1).transpose();
+    q += a * sn + b * cs;
+    qd += wl * (a * cs - b * sn);
+    qdd -= wl * wl * (a * sn + b * cs);
+  }
+}
+
+double excitation_criterion(const Chain& nominal, const BaseParameterSet& base, const FourierExcitationCoefficients& x,
+                            int grid, ExcitationCriterion criterion) {
+  const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, x, grid);
+  return criterion == ExcitationCriterion::kCond ? condition_of(lambda) : -log_det_of(lambda);
+}
+
+ExcitationDesign design_optimal_excitation(const Chain& nominal, const ExcitationDesignSettings& s,
+                                           const std::function<void(int, double)>& progress) {
+  check(nominal, s);
+  const auto start = std::chrono::steady_clock::now();
+  const int n = nominal.dof(), H = s.harmonics;
+  const Limits L = limits_of(nominal, s);
+  const BaseParameterSet base = compute_base_parameters(nominal);
+  const Eigen::Index free = static_cast<Eigen::Index>(2 * (H - 1) * n);
+  const double inf = std::numeric_limits<double>::infinity();
+  // The value the optimizer minimizes: log10 of the condition number (its range spans
+  // decades), or −log det; +inf-like for a candidate that excites a base parameter not at all.
+  auto value_of = [&](const FourierExcitationCoefficients& c) {
+    const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, c, s.grid);
+    if (s.criterion == ExcitationCriterion::kCond) {
+      const double k = condition_of(lambda);
+      return std::isfinite(k) ? std::log10(k) : 300.0;
+    }
+    const double ld = log_det_of(lambda);
+    return std::isfinite(ld) ? -ld : 1e300;
+  };
+  auto project = [&](const Eigen::VectorXd& x) {
+    return inside_limits(nominal, from_free(x, n, H, s.period, L), L, s.grid, kEffortMargin);
+  };
+
+  ExcitationDesign d;
+  std::mt19937 rng(s.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd best_x(free);
+  double best = inf;
+  for (int r = 0; r < s.random_draws; ++r) {
+    Eigen::VectorXd x(free);
+    for (Eigen::Index k = 0; k < free; ++k) x(k) = u(rng);
+    const FourierExcitationCoefficients c = project(x);
+    d.random_condition_numbers.push_back(condition_of(information_eigenvalues(nominal, base, c, s.grid)));
+    const double v = value_of(c);
+    if (v < best) {
+      best = v;
+      best_x = x;
+    }
+  }
+  std::vector<double> sorted = d.random_condition_numbers;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t m = sorted.size();
+  d.median_random_condition_number = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+
+  int evaluations = 0;
+  const BoxObjective f = [&](const Eigen::VectorXd& x) {
+    const double v = value_of(project(x));
+    ++evaluations;
+    if (v < best) {
+      best = v;
+      best_x = x;
+    }
+    if (progress) progress(evaluations, best);
+    return v;
+  };
+  BoxMinimizerSettings bs;
+  bs.algorithm = s.algorithm;
+  bs.max_evaluations = s.max_evaluations;
+  bs.seed = s.seed;
+  bs.relative_tolerance = 1e-8;
+  const BoxMinimizerResult result = minimize_in_box(f, Eigen::VectorXd::Constant(free, -1.0),
+                                                    Eigen::VectorXd::Constant(free, 1.0), best_x, bs, "excite: ");
+  d.evaluations = evaluations;
+  d.status = choice_name(result.status);
+  if (result.failed) throw NumericalFailure("excite: the optimizer failed: " + result.message);
+
+  // The best point, checked for the torque on the fine grid (shrunk further if needed).
+  FourierExcitationCoefficients c = project(best_x);
+  if (effort_ratio(nominal, c, L, kFineGrid) > 1.0) c = inside_limits(nominal, c, L, kFineGrid, 1.0);
+  d.excitation = c;
+  const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, c, s.grid);
+  d.condition_number = condition_of(lambda);
+  d.log_det = log_det_of(lambda);
+  kinematic_shares(c, L, d.position_share, d.velocity_share, d.acceleration_share);
+  effort_ratio(nominal, c, L, kFineGrid, &d.effort_share);
+  d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return d;
+}
+
+void write_excitation_file(const std::string& path, const FourierExcitationCoefficients& x,
+                           const std::vector<std::string>& joint_names, const std::string& comment) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "# " << comment << "\n"
+    << "# q_i(t) = centre_i + sum_l ( sine[l-1][i] sin(l w t) + cosine[l-1][i] cos(l w t) ), w = 2 pi / period\n"
+    << "period: " << x.period << "\njoints: [";
+  for (std::size_t i = 0; i < joint_names.size(); ++i) s << (i ? ", " : "") << joint_names[i];
+  auto row = [&](const Eigen::VectorXd& v) {
+    s << "[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v(i);
+    s << "]";
+  };
+  s << "]\ncentre: ";
+  row(x.centre);
+  for (const char* key : {"sine", "cosine"}) {
+    s << "\n" << key << ":";
+    const Eigen::MatrixXd& M = std::string(key) == "sine" ? x.sine : x.cosine;
+    for (Eigen::Index l = 0; l < M.rows(); ++l) {
+      s << "\n  - ";
+      row(M.row(l).transpose());
+    }
+  }
+  s << "\n";
+  const std::string text = s.str();
+  write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+FourierExcitationCoefficients load_excitation_file(const std::string& path, const std::vector<std::string>& names) {
+  const int n = static_cast<int>(names.size());
+  YAML::Node root;
+  try {
+    root = YAML::Load(read_input_file(path, "excitation file"));
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ": not an excitation file: " + e.msg);
+  }
+  auto at = [&](const YAML::Node& node, const std::string& key) {
+    return path + ":" + std::to_string(node.Mark().line + 1) + ": " + key;
+  };
+  if (!root.IsMap()) throw Error(path + ": an excitation file is a map with period, joints, centre, sine, cosine");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "period" && k != "joints" && k != "centre" && k != "sine" && k != "cosine")
+      throw Error(at(kv.first, k) + ": unknown key (period, joints, centre, sine, cosine)");
+  }
+  for (const char* key : {"period", "joints", "centre", "sine", "cosine"})
+    if (!root[key]) throw Error(path + ": missing key '" + key + "'");
+  FourierExcitationCoefficients x;
+  auto scalar = [&](const YAML::Node& node, const std::string& key) {
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      throw Error(at(node, key) + ": expected a number");
+    }
+    if (!std::isfinite(v)) throw Error(at(node, key) + " = " + node.as<std::string>() + ": must be finite");
+    return v;
+  };
+  auto vector = [&](const YAML::Node& node, const std::string& key) {
+    if (!node.IsSequence() || static_cast<int>(node.size()) != n)
+      throw Error(at(node, key) + ": expected a list of " + std::to_string(n) + " numbers (one per joint)");
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v(i) = scalar(node[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]");
+    return v;
+  };
+  x.period = scalar(root["period"], "period");
+  if (!(x.period > 0.0)) throw Error(at(root["period"], "period") + " = " + number(x.period) + ": must be > 0");
+  const YAML::Node& joints = root["joints"];
+  if (!joints.IsSequence() || static_cast<int>(joints.size()) != n)
+    throw Error(at(joints, "joints") + ": expected the robot's " + std::to_string(n) + " joint names");
+  for (int i = 0; i < n; ++i)
+    if (joints[static_cast<std::size_t>(i)].as<std::string>() != names[static_cast<std::size_t>(i)])
+      throw Error(at(joints, "joints") + "[" + std::to_string(i) + "] = " +
+                  joints[static_cast<std::size_t>(i)].as<std::string>() + ": the robot's joint " +
+                  std::to_string(i + 1) + " is '" + names[static_cast<std::size_t>(i)] + "'");
+  x.centre = vector(root["centre"], "centre");
+  const YAML::Node &sine = root["sine"], &cosine = root["cosine"];
+  if (!sine.IsSequence() || !cosine.IsSequence() || sine.size() == 0 || sine.size() != cosine.size())
+    throw Error(at(sine, "sine") + ": sine and cosine are lists of as many harmonics (one list of " + std::to_string(n) +
+                " numbers each)");
+  const Eigen::Index H = static_cast<Eigen::Index>(sine.size());
+  x.sine.resize(H, n);
+  x.cosine.resize(H, n);
+  for (Eigen::Index l = 0; l < H; ++l) {
+    x.sine.row(l) = vector(sine[static_cast<std::size_t>(l)], "sine[" + std::to_string(l) + "]").transpose();
+    x.cosine.row(l) = vector(cosine[static_cast<std::size_t>(l)], "cosine[" + std::to_string(l) + "]").transpose();
+  }
+  return x;
+}
+
+void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step) {
+  const int n = x.joints();
+  std::vector<std::string> header{"t"};
+  for (const char* p : {"q", "qd", "qdd"})
+    for (const auto& c : numbered_columns(p, n)) header.push_back(c);
+  const int samples = static_cast<int>(std::llround(x.period / step));
+  write_csv(path, header, [&](CsvWriter& w) {
+    Eigen::VectorXd q, qd, qdd;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = k * step;
+      x.evaluate(t, q, qd, qdd);
+      w << t << q << qd << qdd;
+      w.end_row();
+    }
+  });
+}
+
+}  // namespace robotune

@@ -1,0 +1,410 @@
+#include "robotune/identification/joint_log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <Eigen/QR>
+#include <unsupported/Eigen/FFT>
+#include <yaml-cpp/yaml.h>
+
+#include "robotune/error.hpp"
+#include "robotune/identification/data_log.hpp"
+#include "robotune/io/input_file.hpp"
+#include "robotune/types.hpp"
+
+namespace robotune {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, sep)) out.push_back(trim(cell));
+  if (!line.empty() && line.back() == sep) out.push_back("");
+  return out;
+}
+
+std::set<std::string> log_keys(int joints) {
+  std::set<std::string> keys{"t"};
+  for (int i = 1; i <= joints; ++i)
+    for (const char* p : {"q", "qd", "tau"}) keys.insert(p + std::to_string(i));
+  return keys;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+}  // namespace
+
+std::map<std::string, std::string> parse_log_columns(const std::string& text, int joints) {
+  const std::set<std::string> keys = log_keys(joints);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  std::string where = "--columns";
+  if (ends_with(text, ".yaml") || ends_with(text, ".yml")) {
+    where = text;
+    YAML::Node root;
+    try {
+      root = YAML::Load(read_input_file(text, "column map"));
+    } catch (const YAML::Exception& e) {
+      throw Error(text + ":" + std::to_string(e.mark.line + 1) + ": not a YAML map of log columns: " + e.msg);
+    }
+    if (!root.IsMap()) throw Error(text + ": a column map is a YAML map, key: column (e.g. q1: pos_0)");
+    for (const auto& kv : root) {
+      if (!kv.second.IsScalar())
+        throw Error(text + ":" + std::to_string(kv.second.Mark().line + 1) + ": " + kv.first.as<std::string>() +
+                    ": the column name must be text");
+      pairs.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+    }
+  } else {
+    for (const std::string& item : split(text, ',')) {
+      if (item.empty()) continue;
+      const auto eq = item.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+        throw Error("--columns '" + item + "': expected key=column (e.g. q1=pos_0)");
+      pairs.emplace_back(trim(item.substr(0, eq)), trim(item.substr(eq + 1)));
+    }
+  }
+  std::map<std::string, std::string> out;
+  std::map<std::string, std::string> used;  // column → key
+  for (const auto& [key, column] : pairs) {
+    if (!keys.count(key)) {
+      std::ostringstream s;
+      s << where << ": '" << key << "' is not a log key; a log of " << joints
+        << " joints has t, q1..q" << joints << ", qd1..qd" << joints << " (optional) and tau1..tau" << joints;
+      throw Error(s.str());
+    }
+    if (out.count(key)) throw Error(where + ": '" + key + "' is given twice");
+    if (used.count(column))
+      throw Error(where + ": column '" + column + "' is given for both '" + used[column] + "' and '" + key + "'");
+    out[key] = column;
+    used[column] = key;
+  }
+  return out;
+}
+
+void parse_log_units(const std::string& text, JointLogFormat& f) {
+  std::string q_unit, qd_unit;
+  for (const std::string& item : split(text, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    const std::string key = trim(item.substr(0, eq)), unit = eq == std::string::npos ? "" : trim(item.substr(eq + 1));
+    auto bad = [&](const char* allowed) {
+      throw Error("--units " + key + "=" + unit + ": " + key + " takes " + allowed);
+    };
+    if (eq == std::string::npos) throw Error("--units '" + item + "': expected quantity=unit (e.g. q=deg)");
+    if (key == "t") {
+      if (unit == "s") f.time_scale = 1.0;
+      else if (unit == "ms") f.time_scale = 1e-3;
+      else bad("s or ms");
+    } else if (key == "q") {
+      if (unit == "rad") f.angle_scale = 1.0;
+      else if (unit == "deg") f.angle_scale = kPi / 180.0;
+      else bad("rad or deg (prismatic joints: d=m or d=mm)");
+      q_unit = unit;
+    } else if (key == "qd") {
+      if (unit != "rad/s" && unit != "deg/s") bad("rad/s or deg/s");
+      qd_unit = unit;
+    } else if (key == "d") {
+      if (unit == "m") f.length_scale = 1.0;
+      else if (unit == "mm") f.length_scale = 1e-3;
+      else bad("m or mm (for prismatic positions, and m/s or mm/s for their velocities)");
+    } else if (key == "tau") {
+      if (unit == "Nm" || unit == "N") f.currents = false;
+      else if (unit == "A") f.currents = true;
+      else bad("Nm (N for a prismatic joint) or A (motor currents, with identification.torque_constants)");
+    } else {
+      throw Error("--units: '" + key + "' is not a quantity; the quantities are t, q, qd, d and tau");
+    }
+  }
+  const std::string q_given = q_unit.empty() ? "rad" : q_unit;
+  if (!qd_unit.empty() && qd_unit != q_given + "/s")
+    throw Error("--units: qd=" + qd_unit + " with q=" + q_given + ": velocities are in the positions' unit per second");
+}
+
+JointLog load_joint_log(const std::string& path, const std::vector<bool>& prismatic, const JointLogFormat& f) {
+  const int n = static_cast<int>(prismatic.size());
+  check_input_file(path, "data file", kMaxDataFileBytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the data file");
+  std::string line;
+  if (!std::getline(in, line)) throw Error(path + ": the data file is empty");
+  if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+  if (line.find('\0') != std::string::npos) throw Error(path + ": not a text CSV file");
+  const std::vector<std::string> header = split(line, ',');
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (col.count(header[i]))
+      throw Error(path + ":1: column '" + header[i] + "' appears twice (columns " + std::to_string(col[header[i]] + 1) +
+                  " and " + std::to_string(i + 1) + ")");
+    col[header[i]] = i;
+  }
+  auto name_of = [&](const std::string& key) {
+    const auto it = f.columns.find(key);
+    return it == f.columns.end() ? key : it->second;
+  };
+  auto require = [&](const std::string& key) {
+    const std::string name = name_of(key);
+    if (!col.count(name)) {
+      std::ostringstream s;
+      s << path << ":1: no column '" << name << "' for " << key << " (the header has:";
+      for (const std::string& h : header) s << " " << h;
+      s << "); map it with --columns " << key << "=NAME";
+      throw Error(s.str());
+    }
+    return col[name];
+  };
+  const std::size_t ct = require("t");
+  std::vector<std::size_t> cq(n), ctau(n), cqd(n);
+  int velocities = 0;
+  for (int i = 0; i < n; ++i) {
+    cq[i] = require("q" + std::to_string(i + 1));
+    ctau[i] = require("tau" + std::to_string(i + 1));
+    velocities += col.count(name_of("qd" + std::to_string(i + 1))) ? 1 : 0;
+  }
+  if (velocities != 0 && velocities != n)
+    throw Error(path + ":1: " + std::to_string(velocities) + " of the " + std::to_string(n) +
+                " velocity columns qd1..qd" + std::to_string(n) + " are there: give all of them or none");
+  const bool has_qd = velocities == n;
+  if (has_qd)
+    for (int i = 0; i < n; ++i) cqd[i] = col[name_of("qd" + std::to_string(i + 1))];
+  if (f.currents && (static_cast<int>(f.torque_constants.size()) != n || static_cast<int>(f.gear_ratios.size()) != n))
+    throw Error(path + ": --units tau=A needs a torque constant per joint (identification.torque_constants, " +
+                std::to_string(n) + " values) and the robot's gear ratios");
+
+  std::vector<double> t;
+  std::vector<std::vector<double>> q, qd, tau;
+  std::vector<std::size_t> rows;
+  std::size_t row = 1;
+  std::vector<double> vq(n), vqd(n), vtau(n);
+  while (std::getline(in, line)) {
+    ++row;
+    if (trim(line).empty()) continue;
+    if (t.size() >= kMaxLogRows) {
+      std::ostringstream s;
+      s << path << ":" << row << ": more than " << kMaxLogRows << " samples, the limit of a log (one hour at 1 kHz)";
+      throw Error(s.str());
+    }
+    const std::vector<std::string> cells = split(line, ',');
+    if (cells.size() != header.size()) {
+      std::ostringstream s;
+      s << path << ":" << row << ": " << cells.size() << " columns, the header has " << header.size();
+      throw Error(s.str());
+    }
+    auto value = [&](std::size_t c) {
+      const std::string& text = cells[c];
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+        std::ostringstream s;
+        s << path << ":" << row << ": column '" << header[c] << "' = '" << text << "': expected a finite number";
+        throw Error(s.str());
+      }
+      return v;
+    };
+    const double time = value(ct) * f.time_scale;
+    if (!t.empty() && !(time > t.back())) {
+      std::ostringstream s;
+      s << path << ":" << row << ": column '" << header[ct] << "' = " << cells[ct]
+        << ": time must increase (previous row: " << t.back() / f.time_scale << ")";
+      throw Error(s.str());
+    }
+    for (int i = 0; i < n; ++i) {
+      const double scale = prismatic[static_cast<std::size_t>(i)] ? f.length_scale : f.angle_scale;
+      vq[i] = value(cq[i]) * scale;
+      if (has_qd) vqd[i] = value(cqd[i]) * scale;
+      vtau[i] = value(ctau[i]);
+      if (f.currents) vtau[i] *= f.torque_constants[static_cast<std::size_t>(i)] * f.gear_ratios[static_cast<std::size_t>(i)];
+    }
+    t.push_back(time);
+    q.push_back(vq);
+    if (has_qd) qd.push_back(vqd);
+    tau.push_back(vtau);
+    rows.push_back(row);
+  }
+  if (t.size() < 2) throw Error(path + ": " + std::to_string(t.size()) + " samples; a log needs at least 2 rows of data");
+  JointLog log;
+  log.source = path;
+  log.t = std::move(t);
+  log.rows = std::move(rows);
+  const Eigen::Index m = static_cast<Eigen::Index>(log.t.size());
+  auto fill = [&](Eigen::MatrixXd& M, const std::vector<std::vector<double>>& v) {
+    M.resize(m, n);
+    for (Eigen::Index k = 0; k < m; ++k)
+      for (int i = 0; i < n; ++i) M(k, i) = v[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
+  };
+  fill(log.q, q);
+  fill(log.tau, tau);
+  if (has_qd) fill(log.qd, qd);
+  return log;
+}
+
+std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begin, double t_end,
+                                              JointLogLayout* layout) {
+  JointLogLayout info;
+  std::vector<double> steps(log.size() - 1);
+  for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double h = sorted[sorted.size() / 2];
+  info.step = h;
+  const int n = static_cast<int>(log.q.cols());
+  std::vector<JointLogSegment> out;
+  std::size_t k = 0;
+  while (k < log.size() && log.t[k] < t_begin) ++k;
+  while (k < log.size() && log.t[k] < t_end) {
+    std::size_t e = k + 1;  // one past the segment's last sample
+    while (e < log.size() && log.t[e] < t_end && log.t[e] - log.t[e - 1] <= kGapFactor * h) ++e;
+    if (e < log.size() && log.t[e] < t_end) {
+      ++info.gaps;
+      info.longest_gap = std::max(info.longest_gap, log.t[e] - log.t[e - 1]);
+    }
+    JointLogSegment s;
+    s.t0 = log.t[k];
+    s.step = h;
+    s.first_row = log.rows[k];
+    const std::size_t m = static_cast<std::size_t>(std::floor((log.t[e - 1] - s.t0) / h + 1e-9)) + 1;
+    s.q.resize(static_cast<Eigen::Index>(m), n);
+    s.tau.resize(s.q.rows(), n);
+    if (log.has_velocity()) s.qd.resize(s.q.rows(), n);
+    std::size_t j = k;  // the sample at or before the grid time
+    for (std::size_t g = 0; g < m; ++g) {
+      const double tg = s.t0 + static_cast<double>(g) * h;
+      while (j + 1 < e && log.t[j + 1] <= tg) ++j;
+      const Eigen::Index r = static_cast<Eigen::Index>(g);
+      const auto row = static_cast<Eigen::Index>(j);
+      const double off = tg - log.t[j];
+      info.max_jitter = std::max(info.max_jitter, std::abs(off) / h);
+      if (off <= 1e-6 * h || j + 1 >= e) {
+        s.q.row(r) = log.q.row(row);
+        s.tau.row(r) = log.tau.row(row);
+        if (log.has_velocity()) s.qd.row(r) = log.qd.row(row);
+      } else {
+        info.resampled = true;
+        const double w = off / (log.t[j + 1] - log.t[j]);
+        s.q.row(r) = (1.0 - w) * log.q.row(row) + w * log.q.row(row + 1);
+        s.tau.row(r) = (1.0 - w) * log.tau.row(row) + w * log.tau.row(row + 1);
+        if (log.has_velocity()) s.qd.row(r) = (1.0 - w) * log.qd.row(row) + w * log.qd.row(row + 1);
+      }
+    }
+    out.push_back(std::move(s));
+    k = e;
+  }
+  if (layout) *layout = info;
+  return out;
+}
+
+int savitzky_golay_half_window(double step, double cutoff) {
+  constexpr double kDegree = 4.0;
+  const double nyquist_fraction = cutoff * 2.0 * step;  // f_c / (f_s / 2)
+  const double m = ((kDegree + 1.0) / nyquist_fraction + 4.6) / 3.2;
+  return std::max(3, static_cast<int>(std::ceil(m)));
+}
+
+std::size_t derivative_trim(DerivativeMethod method, double step, double cutoff) {
+  if (method == DerivativeMethod::kSavitzkyGolay) return static_cast<std::size_t>(savitzky_golay_half_window(step, cutoff));
+  return static_cast<std::size_t>(std::ceil(2.0 / (cutoff * step)));  // 2 / cutoff seconds, as the generated logs
+}
+
+DifferentiatedSegment differentiate(const JointLogSegment& seg, DerivativeMethod method, double cutoff) {
+  DifferentiatedSegment out;
+  const std::size_t n = seg.size(), trim_n = derivative_trim(method, seg.step, cutoff);
+  const Eigen::Index joints = seg.q.cols();
+  if (n <= 2 * trim_n + 2) return out;
+  const double h = seg.step;
+  const Eigen::Index m = static_cast<Eigen::Index>(n - 2 * trim_n), b = static_cast<Eigen::Index>(trim_n);
+  out.q.resize(m, joints);
+  out.qd.resize(m, joints);
+  out.qdd.resize(m, joints);
+  out.tau = seg.tau.middleRows(b, m);
+  out.t.resize(static_cast<std::size_t>(m));
+  for (Eigen::Index k = 0; k < m; ++k) out.t[static_cast<std::size_t>(k)] = seg.t0 + static_cast<double>(b + k) * h;
+  const bool logged_qd = seg.qd.size() > 0;
+  if (method == DerivativeMethod::kFilter) {
+    const double rate = 1.0 / h;
+    std::vector<double> ch(n);
+    auto lowpass = [&](const Eigen::MatrixXd& M, Eigen::Index i) {
+      for (std::size_t k = 0; k < n; ++k) ch[k] = M(static_cast<Eigen::Index>(k), i);
+      return zero_phase_lowpass(ch, cutoff, rate);
+    };
+    for (Eigen::Index i = 0; i < joints; ++i) {
+      const std::vector<double> fq = lowpass(seg.q, i);
+      const std::vector<double> fv = logged_qd ? lowpass(seg.qd, i) : std::vector<double>{};
+      for (Eigen::Index k = 0; k < m; ++k) {
+        const std::size_t c = static_cast<std::size_t>(b + k);
+        out.q(k, i) = fq[c];
+        if (logged_qd) {
+          out.qd(k, i) = fv[c];
+          out.qdd(k, i) = (fv[c + 1] - fv[c - 1]) / (2.0 * h);
+        } else {
+          out.qd(k, i) = (fq[c + 1] - fq[c - 1]) / (2.0 * h);
+          out.qdd(k, i) = (fq[c + 1] - 2.0 * fq[c] + fq[c - 1]) / (h * h);
+        }
+      }
+    }
+    return out;
+  }
+  // Savitzky–Golay: the least-squares polynomial of degree 4 over offsets −w..w (in steps);
+  // row d of (AᵀA)⁻¹Aᵀ gives its d-th coefficient, so the value is row 0, the first
+  // derivative row 1 / h and the second 2 · row 2 / h².
+  const int w = static_cast<int>(trim_n), degree = 4;
+  Eigen::MatrixXd A(2 * w + 1, degree + 1);
+  for (int j = -w; j <= w; ++j)
+    for (int d = 0; d <= degree; ++d) A(j + w, d) = std::pow(static_cast<double>(j), d);
+  const Eigen::MatrixXd C = A.colPivHouseholderQr().solve(Eigen::MatrixXd::Identity(2 * w + 1, 2 * w + 1));
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const auto window_q = seg.q.middleRows(k, 2 * w + 1);
+    out.q.row(k) = C.row(0) * window_q;
+    if (logged_qd) {
+      const auto window_v = seg.qd.middleRows(k, 2 * w + 1);
+      out.qd.row(k) = C.row(0) * window_v;
+      out.qdd.row(k) = C.row(1) * window_v / h;
+    } else {
+      out.qd.row(k) = C.row(1) * window_q / h;
+      out.qdd.row(k) = 2.0 * C.row(2) * window_q / (h * h);
+    }
+  }
+  return out;
+}
+
+double cutoff_from_spectrum(const JointLogSegment& seg) {
+  const std::size_t n = seg.size();
+  const double h = seg.step;
+  if (n < 16) return 0.2 / h;
+  Eigen::FFT<double> fft;
+  std::vector<double> power(n / 2 + 1, 0.0), x(n);
+  std::vector<std::complex<double>> X;
+  for (Eigen::Index i = 0; i < seg.q.cols(); ++i) {
+    // Detrend (the line through the ends) so that the jump of the periodic extension does
+    // not spread power over every frequency.
+    const double a = seg.q(0, i), slope = (seg.q(static_cast<Eigen::Index>(n - 1), i) - a) / static_cast<double>(n - 1);
+    for (std::size_t k = 0; k < n; ++k) x[k] = seg.q(static_cast<Eigen::Index>(k), i) - a - slope * static_cast<double>(k);
+    fft.fwd(X, x);
+    for (std::size_t k = 1; k < power.size(); ++k) power[k] += std::norm(X[k]);
+  }
+  double total = 0.0;
+  for (double p : power) total += p;
+  if (!(total > 0.0)) return 0.2 / h;
+  double sum = 0.0;
+  std::size_t k99 = power.size() - 1;
+  for (std::size_t k = 1; k < power.size(); ++k) {
+    sum += power[k];
+    if (sum >= 0.999 * total) {
+      k99 = k;
+      break;
+    }
+  }
+  const double f99 = static_cast<double>(k99) / (static_cast<double>(n) * h);
+  return std::clamp(10.0 * f99, 1.0, 0.2 / h);
+}
+
+}  // namespace robotune

@@ -1,0 +1,390 @@
+// Recorded logs of any chain (issue 14, items 4 and 5): the derivative estimators against
+// analytic sinusoids and polynomials, the column mapping and units against the SI values
+// they stand for, gaps and jitter, the errors of bad logs, and identification from a log
+// of the UR5 plant (friction, payload, encoder and torque noise) whose q̇ and q̈ come from
+// the filter alone: held-out validation at the torque noise, the same model from a log
+// with other column names, degrees, milliseconds and a 5 ms gap.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "robotune/error.hpp"
+#include "robotune/identification/chain_identification.hpp"
+#include "robotune/identification/joint_log.hpp"
+#include "robotune/model/serial_chain.hpp"
+#include "robotune/problem/load_problem.hpp"
+#include "robotune/robot/dh_loader.hpp"
+
+namespace robotune {
+namespace {
+
+using Ur5 = SerialChain<double, 6>;
+
+// Two joints: q1 = 0.5 sin(ω t) + 0.2 cos(3 ω t + 0.3), q2 = 0.3 sin(2 ω t), ω = π rad/s
+// (0.5 Hz), at 1 kHz for 4 s.
+struct Sinusoids {
+  static constexpr double w = kPi;
+  static double q(int i, double t) { return i == 0 ? 0.5 * std::sin(w * t) + 0.2 * std::cos(3 * w * t + 0.3) : 0.3 * std::sin(2 * w * t); }
+  static double qd(int i, double t) {
+    return i == 0 ? 0.5 * w * std::cos(w * t) - 0.6 * w * std::sin(3 * w * t + 0.3) : 0.6 * w * std::cos(2 * w * t);
+  }
+  static double qdd(int i, double t) {
+    return i == 0 ? -0.5 * w * w * std::sin(w * t) - 1.8 * w * w * std::cos(3 * w * t + 0.3)
+                  : -1.2 * w * w * std::sin(2 * w * t);
+  }
+};
+
+JointLogSegment sinusoid_segment(double noise, bool with_velocity) {
+  JointLogSegment s;
+  s.t0 = 0.0;
+  s.step = 1e-3;
+  const int n = 4000;
+  s.q.resize(n, 2);
+  s.tau.setZero(n, 2);
+  if (with_velocity) s.qd.resize(n, 2);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> e(0.0, noise > 0 ? noise : 1.0);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < 2; ++i) {
+      s.q(k, i) = Sinusoids::q(i, k * s.step) + (noise > 0 ? e(rng) : 0.0);
+      if (with_velocity) s.qd(k, i) = Sinusoids::qd(i, k * s.step);
+    }
+  return s;
+}
+
+// The largest error of q, q̇, q̈ over the kept samples, relative to each signal's peak (1 for
+// q̈ ≈ 18 rad/s²).
+Eigen::Vector3d errors(const DifferentiatedSegment& d) {
+  Eigen::Vector3d e = Eigen::Vector3d::Zero(), peak = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < d.size(); ++k)
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Index r = static_cast<Eigen::Index>(k);
+      const double t = d.t[k];
+      e(0) = std::max(e(0), std::abs(d.q(r, i) - Sinusoids::q(i, t)));
+      e(1) = std::max(e(1), std::abs(d.qd(r, i) - Sinusoids::qd(i, t)));
+      e(2) = std::max(e(2), std::abs(d.qdd(r, i) - Sinusoids::qdd(i, t)));
+      peak = peak.cwiseMax(Eigen::Vector3d(std::abs(Sinusoids::q(i, t)), std::abs(Sinusoids::qd(i, t)),
+                                           std::abs(Sinusoids::qdd(i, t))));
+    }
+  return e.cwiseQuotient(peak);
+}
+
+// Noise-free: the zero-phase filter at 20 Hz passes 1.5 Hz with gain 1 − (1.5/20)⁴ = 1 − 3e-5
+// and the central differences err by h² q⁽⁴⁾/12: q̈ within 1e-4 of its peak (observed
+// below); Savitzky–Golay (degree 4, window 83 samples at 20 Hz) within 1e-3 (its error on
+// a sinusoid grows as (ω m h)⁴). With encoder noise σ = 1e-6 rad both stay within 2e-3 on
+// q̈ — the noise amplified by 1/h² = 1e6 without a filter would be 100 % of the peak (the
+// filter's dropped ends excluded). From a logged q̇ the filter's q̈ is one difference of q̇.
+TEST(LogDerivatives, FilterAndSavitzkyGolayAgainstAnalyticSinusoids) {
+  for (const DerivativeMethod m : {DerivativeMethod::kFilter, DerivativeMethod::kSavitzkyGolay}) {
+    const DifferentiatedSegment clean = differentiate(sinusoid_segment(0.0, false), m, 20.0);
+    ASSERT_GT(clean.size(), 3000u);
+    const Eigen::Vector3d e = errors(clean);
+    const double tol = m == DerivativeMethod::kFilter ? 1e-4 : 1e-3;
+    EXPECT_LT(e(0), tol) << choice_name(m);
+    EXPECT_LT(e(1), tol) << choice_name(m);
+    EXPECT_LT(e(2), tol) << choice_name(m);
+    const Eigen::Vector3d noisy = errors(differentiate(sinusoid_segment(1e-6, false), m, 20.0));
+    EXPECT_LT(noisy(2), 2e-3) << choice_name(m);
+    const Eigen::Vector3d logged = errors(differentiate(sinusoid_segment(0.0, true), m, 20.0));
+    EXPECT_LT(logged(2), tol) << choice_name(m);
+  }
+  // The measured torque is kept as it is, never filtered.
+  JointLogSegment s = sinusoid_segment(0.0, false);
+  s.tau.col(0).setLinSpaced(-1.0, 1.0);
+  const DifferentiatedSegment d = differentiate(s, DerivativeMethod::kFilter, 20.0);
+  const Eigen::Index trim = static_cast<Eigen::Index>(derivative_trim(DerivativeMethod::kFilter, 1e-3, 20.0));
+  EXPECT_EQ(d.tau(0, 0), s.tau(trim, 0));
+}
+
+// A degree-4 polynomial is what Savitzky–Golay fits: its value and both derivatives come
+// back to round-off on any window; the trim is the half window.
+TEST(LogDerivatives, SavitzkyGolayIsExactOnAQuarticPolynomial) {
+  JointLogSegment s;
+  s.step = 2e-3;
+  s.t0 = -1.0;
+  const int n = 600;
+  s.q.resize(n, 1);
+  s.tau.setZero(n, 1);
+  auto p = [](double t) { return 0.3 - 0.5 * t + 0.7 * t * t - 0.2 * t * t * t + 0.9 * t * t * t * t; };
+  auto pd = [](double t) { return -0.5 + 1.4 * t - 0.6 * t * t + 3.6 * t * t * t; };
+  auto pdd = [](double t) { return 1.4 - 1.2 * t + 10.8 * t * t; };
+  for (int k = 0; k < n; ++k) s.q(k, 0) = p(s.t0 + k * s.step);
+  const DifferentiatedSegment d = differentiate(s, DerivativeMethod::kSavitzkyGolay, 10.0);
+  EXPECT_EQ(d.size(), static_cast<std::size_t>(n) - 2 * derivative_trim(DerivativeMethod::kSavitzkyGolay, 2e-3, 10.0));
+  double worst = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const double t = d.t[k];
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    worst = std::max({worst, std::abs(d.q(r, 0) - p(t)), std::abs(d.qd(r, 0) - pd(t)), std::abs(d.qdd(r, 0) - pdd(t)) * 1e-3});
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_EQ(savitzky_golay_half_window(1e-3, 20.0), 41);  // ((4 + 1) / 0.04 + 4.6) / 3.2 = 40.5
+}
+
+std::string temp_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Columns by other names, t in ms, q in deg (revolute) and mm (prismatic), currents in A:
+// the SI values they stand for. Bad logs name file, row, column and value.
+TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
+  const std::string path = temp_file("units.csv",
+                                     "time_ms,pos_a,pos_b,cur_a,cur_b\n"
+                                     "0,90,10,1,2\n"
+                                     "1,180,20,0.5,-1\n"
+                                     "2,-45,-5,0,0\n");
+  JointLogFormat f;
+  f.columns = parse_log_columns("t=time_ms,q1=pos_a,q2=pos_b,tau1=cur_a,tau2=cur_b", 2);
+  parse_log_units("t=ms,q=deg,d=mm,tau=A", f);
+  f.torque_constants = {0.1, 0.2};
+  f.gear_ratios = {100.0, 50.0};
+  const JointLog log = load_joint_log(path, {false, true}, f);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_DOUBLE_EQ(log.t[1], 1e-3);
+  EXPECT_DOUBLE_EQ(log.q(1, 0), kPi);     // 180 deg
+  EXPECT_DOUBLE_EQ(log.q(1, 1), 0.02);    // 20 mm
+  EXPECT_DOUBLE_EQ(log.tau(0, 0), 10.0);  // 1 A · 0.1 N m/A · 100
+  EXPECT_DOUBLE_EQ(log.tau(1, 1), -10.0);
+  EXPECT_FALSE(log.has_velocity());
+  EXPECT_EQ(log.rows[2], 4u);
+
+  // The same map from a YAML file.
+  const std::string map = temp_file("columns.yaml", "t: time_ms\nq1: pos_a\nq2: pos_b\ntau1: cur_a\ntau2: cur_b\n");
+  EXPECT_EQ(parse_log_columns(map, 2), f.columns);
+
+  const std::string nan = temp_file("nan.csv", "t,q1,tau1\n0,0,0\n0.001,nan,0\n");
+  EXPECT_NE(error_of([&] { load_joint_log(nan, {false}, JointLogFormat{}); }).find(":3: column 'q1' = 'nan'"),
+            std::string::npos);
+  const std::string back = temp_file("back.csv", "t,q1,tau1\n0,0,0\n0.002,0,0\n0.001,0,0\n");
+  EXPECT_NE(error_of([&] { load_joint_log(back, {false}, JointLogFormat{}); }).find(":4: column 't' = 0.001: time must increase"),
+            std::string::npos);
+  const std::string missing = error_of([&] { load_joint_log(path, {false, true}, JointLogFormat{}); });
+  EXPECT_NE(missing.find(":1: no column 't' for t"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("--columns t=NAME"), std::string::npos) << missing;
+  EXPECT_NE(error_of([&] { parse_log_columns("q3=x", 2); }).find("'q3' is not a log key"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_log_columns("q1=x,q2=x", 2); }).find("column 'x' is given for both"), std::string::npos);
+  JointLogFormat g;
+  EXPECT_NE(error_of([&] { parse_log_units("q=deg,qd=rad/s", g); }).find("velocities are in the positions' unit"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s or ms"), std::string::npos);
+  JointLogFormat amps;
+  amps.columns = f.columns;
+  parse_log_units("t=ms,tau=A", amps);
+  EXPECT_NE(error_of([&] { load_joint_log(path, {false, true}, amps); }).find("torque constant"), std::string::npos);
+}
+
+// A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
+// the grid by linear interpolation (exact on a linear signal).
+TEST(JointLogFile, GapsSplitTheLogAndJitterIsResampled) {
+  JointLog log;
+  log.source = "synthetic";
+  std::vector<double> t;
+  for (int k = 0; k < 100; ++k) t.push_back(k * 1e-3 + (k % 2 ? 2e-4 : 0.0));  // jitter of 0.2 steps
+  for (int k = 0; k < 100; ++k) t.push_back(0.104 + k * 1e-3);                // after a 5 ms step
+  log.t = t;
+  log.q.resize(static_cast<Eigen::Index>(t.size()), 1);
+  log.tau.resize(log.q.rows(), 1);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    log.q(static_cast<Eigen::Index>(k), 0) = 2.0 * t[k] + 1.0;
+    log.tau(static_cast<Eigen::Index>(k), 0) = -t[k];
+    log.rows.push_back(k + 2);
+  }
+  JointLogLayout layout;
+  const auto segs = uniform_segments(log, -1.0, 1.0, &layout);
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(layout.gaps, 1);
+  EXPECT_NEAR(layout.longest_gap, 0.104 - t[99], 1e-12);  // the last jittered sample to the next stretch
+  EXPECT_TRUE(layout.resampled);
+  EXPECT_NEAR(layout.step, 1e-3, 1e-12);
+  EXPECT_EQ(segs[1].first_row, 102u);
+  for (const auto& s : segs)
+    for (Eigen::Index k = 0; k < s.q.rows(); ++k) {
+      const double tk = s.t0 + static_cast<double>(k) * s.step;
+      EXPECT_NEAR(s.q(k, 0), 2.0 * tk + 1.0, 1e-12);
+      EXPECT_NEAR(s.tau(k, 0), -tk, 1e-12);
+    }
+  // A window: only the samples in [0.05, 0.15) s.
+  const auto part = uniform_segments(log, 0.05, 0.15);
+  ASSERT_EQ(part.size(), 2u);
+  EXPECT_GE(part[0].t0, 0.05);
+}
+
+std::string robot_path(const std::string& name) { return std::string(ROBOTUNE_SOURCE_DIR) + "/robots/" + name; }
+
+Ur5 ur5_with_drives() {
+  ChainDescription d = load_dh_file(robot_path("ur5.yaml"));
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    JointDescription& j = d.joints[i];
+    const bool big = i < 3;
+    j.motor.gear_ratio = 100.0;
+    j.motor.rotor_inertia = big ? 1e-5 : 2e-6;
+    j.friction.viscous = big ? 3.0 : 0.8;
+    j.friction.coulomb = big ? 4.0 : 1.0;
+    j.friction.coulomb_negative = big ? 3.0 : 1.2;  // asymmetric: an offset of ±0.5 N m with the sign of q̇
+  }
+  return Ur5(d);
+}
+
+// The UR5 plant's raw log: 16 s of the default excitation, encoders σ = 1e-5 rad, torque
+// σ = 0.05 N m; q̇ and q̈ are left to the log reader.
+const ChainIdentificationLog<6>& ur5_raw_log() {
+  static const ChainIdentificationLog<6> raw = [] {
+    const Ur5 nominal = ur5_with_drives();
+    const Ur5 plant = nominal.with_payload(3.0, Eigen::Vector3d(0.0, 0.0, 0.05), Eigen::Matrix3d::Identity() * 0.01);
+    ChainIdentificationSettings s;
+    s.noise_q = Eigen::VectorXd::Constant(6, 1e-5);
+    const auto ex = design_chain_excitation(nominal, s.period, s.harmonics, s.seed);
+    return simulate_chain_raw_log(plant, nominal, ex, 16.0, s, 11u);
+  }();
+  return raw;
+}
+
+// Identification from the log: the last quarter held out; on it the RMS of the raw measured
+// torque minus the prediction is within [0.9, 1.2] σ on every joint, with both derivative
+// estimators and with the consistent fit, which is physical on every link.
+TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
+  const Ur5 nominal = ur5_with_drives();
+  const JointLog log = joint_log_of(ur5_raw_log(), "ur5_raw");
+  for (const DerivativeMethod m : {DerivativeMethod::kFilter, DerivativeMethod::kSavitzkyGolay}) {
+    ChainLogSettings ls;
+    ls.derivatives = m;
+    ChainIdentificationSettings s;
+    s.consistent = true;
+    const ChainIdentification<Ur5> r = identify_chain_from_log(nominal, log, nullptr, ls, s);
+    EXPECT_TRUE(r.from_log);
+    EXPECT_TRUE(r.physically_consistent) << r.consistent_report;
+    EXPECT_TRUE(r.log.cutoff_from_spectrum);
+    EXPECT_GT(r.log.cutoff, 1.0);
+    EXPECT_NEAR(r.log.split_time, 12.0, 1e-9);
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_GT(r.validation_rms_torque(j), 0.9 * 0.05) << choice_name(m) << " joint " << j;
+      EXPECT_LT(r.validation_rms_torque(j), 1.2 * 0.05) << choice_name(m) << " joint " << j;
+    }
+    for (double t : r.validation.t) ASSERT_GE(t, 12.0);  // no held-out sample was fitted
+    for (double t : r.data.t) ASSERT_LT(t, 12.0);
+  }
+}
+
+// The same log written as a user's file would be — columns time/pos_i/eff_i, t in ms, q in
+// degrees, 1 kHz — with 4 rows cut out (a 5 ms step), read with the column map and units:
+// the well-excited base parameters (relative std dev below 2 %) within 1 % of those of the
+// clean log read in SI, and the gap is seen.
+TEST(LogIdentification, RenamedColumnsDegreesAndAGapGiveTheSameModel) {
+  const Ur5 nominal = ur5_with_drives();
+  const auto& raw = ur5_raw_log();
+  const std::string path = ::testing::TempDir() + "/ur5_user_log.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "time";
+    for (int i = 0; i < 6; ++i) out << ",pos_" << i;
+    for (int i = 0; i < 6; ++i) out << ",eff_" << i;
+    out << "\n";
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      if (k >= 5000 && k < 5004) continue;  // the gap
+      out << raw.t[k] * 1e3;
+      for (int i = 0; i < 6; ++i) out << "," << raw.q[k](i) * 180.0 / kPi;
+      for (int i = 0; i < 6; ++i) out << "," << raw.tau[k](i);
+      out << "\n";
+    }
+  }
+  JointLogFormat f;
+  std::string map = "t=time";
+  for (int i = 0; i < 6; ++i) map += ",q" + std::to_string(i + 1) + "=pos_" + std::to_string(i);
+  for (int i = 0; i < 6; ++i) map += ",tau" + std::to_string(i + 1) + "=eff_" + std::to_string(i);
+  f.columns = parse_log_columns(map, 6);
+  parse_log_units("t=ms,q=deg", f);
+  const JointLog user = load_joint_log(path, std::vector<bool>(6, false), f);
+  ChainLogSettings ls;
+  ls.cutoff = 20.0;
+  const ChainIdentificationSettings s;
+  const ChainIdentification<Ur5> clean = identify_chain_from_log(nominal, joint_log_of(raw, "clean"), nullptr, ls, s);
+  const ChainIdentification<Ur5> r = identify_chain_from_log(nominal, user, nullptr, ls, s);
+  EXPECT_EQ(r.log.gaps, 1);
+  EXPECT_EQ(r.log.fit_segments, 2);
+  EXPECT_NEAR(r.log.longest_gap, 5e-3, 1e-9);
+  int checked = 0;
+  for (int i = 0; i < clean.base.rank; ++i) {
+    if (clean.std_dev(i) > 0.02 * std::abs(clean.estimate(i))) continue;
+    ++checked;
+    EXPECT_NEAR(r.estimate(i), clean.estimate(i), 0.01 * std::abs(clean.estimate(i))) << clean.base.names[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(checked, 20);
+  std::remove(path.c_str());
+}
+
+// Issue 14's must-show on the Panda: the problem's robot with viscous and symmetric Coulomb
+// friction on every joint, a torque offset per joint, the 3 kg payload, torque noise
+// σ = 0.05 N m, encoders σ = 1e-5 rad; q̇ and q̈ from the filter alone; the consistent fit with
+// the Coulomb friction and offsets: physical on every link, and on the held-out last quarter
+// the RMS of raw measured minus predicted torque within [0.9, 1.2] σ on every joint.
+TEST(LogIdentification, PandaHeldOutBlockAtTheNoiseWithFrictionAndOffsets) {
+  const Problem p = load_problem(std::string(ROBOTUNE_SOURCE_DIR) + "/problems/panda_redundant.yaml");
+  ChainDescription d = p.robot.file->chain;
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    d.joints[i].friction.viscous = i < 4 ? 2.0 : 0.6;
+    d.joints[i].friction.coulomb = d.joints[i].friction.coulomb_negative = i < 4 ? 1.5 : 0.5;
+  }
+  using Panda = SerialChain<double, 7>;
+  const Panda nominal(d);
+  const Panda plant = nominal.with_payload(3.0, Eigen::Vector3d(0.0, 0.0, 0.05), Eigen::Matrix3d::Identity() * 0.01);
+  ChainIdentificationSettings s;
+  s.noise_q = Eigen::VectorXd::Constant(7, 1e-5);
+  s.torque_offset = Eigen::VectorXd::LinSpaced(7, 0.4, -0.2);
+  const auto ex = design_chain_excitation(nominal, s.period, s.harmonics, s.seed);
+  const auto raw = simulate_chain_raw_log(plant, nominal, ex, 16.0, s, 21u);
+  s.friction = FrictionFit::kCoulomb;
+  s.consistent = true;
+  const ChainIdentification<Panda> r = identify_chain_from_log(nominal, joint_log_of(raw, "panda"), nullptr, {}, s);
+  EXPECT_TRUE(r.physically_consistent) << r.consistent_report;
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_GT(r.validation_rms_torque(j), 0.9 * 0.05) << j;
+    EXPECT_LT(r.validation_rms_torque(j), 1.2 * 0.05) << j;
+  }
+}
+
+TEST(LogIdentification, ALogOfAnotherJointCountOrTooShortIsAnErrorNamingIt) {
+  const Ur5 nominal = ur5_with_drives();
+  JointLog two;
+  two.source = "two.csv";
+  two.t = {0.0, 1e-3};
+  two.q.setZero(2, 2);
+  two.tau.setZero(2, 2);
+  two.rows = {2, 3};
+  EXPECT_NE(error_of([&] { identify_chain_from_log(nominal, two, nullptr, {}, {}); }).find("two.csv: the log has 2 joints, the robot 6"),
+            std::string::npos);
+  ChainIdentificationLog<6> raw = ur5_raw_log();
+  raw.t.resize(150);  // 0.15 s: the filter's ends (0.1 s each) leave nothing
+  raw.q.resize(150);
+  raw.tau.resize(150);
+  ChainLogSettings at20;
+  at20.cutoff = 20.0;  // 0.1 s dropped at each end of each part
+  const std::string e = error_of([&] { identify_chain_from_log(nominal, joint_log_of(raw, "short.csv"), nullptr, at20, {}); });
+  EXPECT_NE(e.find("short.csv"), std::string::npos) << e;
+  EXPECT_NE(e.find("usable samples"), std::string::npos) << e;
+  ChainLogSettings bad;
+  bad.validation_fraction = 0.95;
+  EXPECT_NE(error_of([&] { identify_chain_from_log(nominal, joint_log_of(ur5_raw_log(), "x"), nullptr, bad, {}); })
+                .find("identification.validation_fraction = 0.95"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace robotune
