@@ -31,23 +31,30 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DROBOTUNE_BUILD_BENCHMARKS=OFF -DROBOTUNE_BUILD_EXAMPLES=OFF "-DROBOTUNE_CHAIN_JOINT_COUNTS=3;6" \
   "-DROBOTUNE_TEST_EXECUTABLES=$tests" > build-asan.log
 cmake --build build-asan -j2 >> build-asan.log
-# Left out of the run here, each for repeating whole pipelines that other tests run here
-# once (under the sanitizers a Panda pipeline takes about 150 s): ChainCommands (the separate
-# commands on robot files: ChainRun covers the same stages), CliReport.ChainFigures… (the
-# whole report on the UR5: ChainMount's clik --plot runs the report's code here) and
-# CliTune.WhereRobustnessPays… (two 400-evaluation tunings over 16 plants), CliBench (the
-# whole suite, robot files included: ChainBench runs the bench on a robot file here); and,
-# for the joint counts above, ChainRun.SeedAsAChainFile… (4 joints), ChainRun.PandaRedundant…
-# and ChainIkSetpoints.RedundantArm… (7; ChainRun.AnEightJointArm… skips itself); and
-# ChainTuneInterrupted (its 3 s wait before Ctrl-C is sized for the optimized build). The
-# exact gradient's ceres::Jet runs about 70 times slower here than in the optimized build:
-# two of its tests run here (ChainTuningGradient.MatchesCentralDifferencesOnTheUr5 and
-# TakesAFifthGainInASecondPass, the Jet code with one pass and with two), while
-# ChainGradientTuning (Ipopt and the LD_ methods tuning on it, 274 s here), the worst-case
-# and per-joint gradients (234 s and 85 s: more scenarios and passes of the same code) run in
-# the plain build only. The excitation design's tests (ExcitationDesign, Excite) optimize the
-# Panda's excitation (about 1500 evaluations of its stacked regressor, once per test process)
-# and identify on its 7 joints, a count this build lacks: the plain build runs them.
+# Left out of the run here, each for repeating under the sanitizers (20 to 70 times slower
+# than the optimized build) what a test run here already covers, within CI's budget:
+# - whole pipelines on robot files: ChainRun.Ur5PickPlaceEndToEnd (plan, CLIK, the three
+#   cases, identify, tune on 6 joints) and ChainRun.AUsersUrdfRunsWithNoCodeChange (3 joints,
+#   prismatic and fixed) run here; ChainCommands (the separate commands), CliReport.Chain…
+#   (the whole report on the UR5), CliTune.WhereRobustnessPays… (two 400-evaluation tunings
+#   over 16 plants), CliBench and ChainBench (the suite), ChainRun.PlanAndClikCsvColumns
+#   (150 s here), ChainModelFile.IdentifyWrites… (64 s), ChainMount's generated-scenario and
+#   turned-gravity runs (26 to 75 s each; its ceiling-mounted run stays) and
+#   Reliability2Interruption.CtrlCInALongSimulation… (a long simulation on purpose) do not;
+# - joint counts this build lacks: ChainRun.SeedAsAChainFile… (4), ChainRun.PandaRedundant…
+#   and ChainIkSetpoints.RedundantArm… (7; ChainRun.AnEightJointArm… skips itself);
+# - ChainTuneInterrupted: its 3 s wait before Ctrl-C is sized for the optimized build;
+# - the exact gradient's ceres::Jet (about 70 times slower here): two of its tests run here
+#   (ChainTuningGradient.MatchesCentralDifferencesOnTheUr5 and TakesAFifthGainInASecondPass,
+#   one pass and two), while ChainGradientTuning (Ipopt and the LD_ methods on it, 274 s
+#   here) and the worst-case and per-joint gradients (234 s and 85 s) run in the plain build;
+# - identification on recorded and generated logs: the log reader, the derivative filters,
+#   the log-Cholesky map, the consistent fit on direct observation and the bad-log errors
+#   run here; the fits of whole logs (ConsistentIdentification's three data sets,
+#   LogIdentification's held-out, renamed and Panda logs, IdentifyLog's two CLI runs: Ceres
+#   and the regressor on 10^4 samples, minutes each here) run in the plain build, as do the
+#   excitation design's (ExcitationDesign, Excite: about 1500 evaluations of the Panda's
+#   stacked regressor, on 7 joints, a count this build lacks).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 \
-  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains|PandaRedundantEndToEnd|RedundantArmAndTheTuningsOwnSource|ExcitationDesign|Excite\."
+  -E "ChainCommands|ChainFiguresForNJoints|WhereRobustnessPays|CliBench|ChainBench|SeedAsAChainFile|ChainTuneInterrupted|ChainGradientTuning|IsTheWorstScenarios|TakesPerJointGains|PandaRedundantEndToEnd|RedundantArmAndTheTuningsOwnSource|ExcitationDesign|Excite\.|PlanAndClikCsvColumns|IdentifyWritesAModel|TuneEvaluatesEveryGeneratedScenario|AGeneratedScenarioIsThePlant|ExactModelTracksUnderTheTurnedGravity|CtrlCInALongSimulation|ConsistentIdentification\.(RichData|PoorlyExcited|CoulombFriction)|LogIdentification\.(HeldOut|Renamed|Panda)|IdentifyLog\.(AUserLog|TheGeneratedLog)"

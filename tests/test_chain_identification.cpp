@@ -15,6 +15,7 @@
 #include "robotune/identification/chain_identification.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
+#include "support/dh_drives.hpp"
 
 namespace robotune {
 namespace {
@@ -22,26 +23,12 @@ namespace {
 using Ur5 = SerialChain<double, 6>;
 using Panda = SerialChain<double, 7>;
 
-std::string robot_path(const std::string& name) { return std::string(ROBOTUNE_SOURCE_DIR) + "/robots/" + name; }
-
-// The DH files carry no drives; these are of the order of a UR5's harmonic drives (gear
-// 100, rotor 1e-5 kg m² → 0.1 kg m² armature; viscous 3 N m s/rad, Coulomb 4 N m on the
-// big joints), so that rotor and friction parameters are identified too.
-ChainDescription with_drives(ChainDescription d) {
-  for (std::size_t i = 0; i < d.joints.size(); ++i) {
-    JointDescription& j = d.joints[i];
-    const bool big = i < 3;
-    j.motor.gear_ratio = 100.0;
-    j.motor.rotor_inertia = big ? 1e-5 : 2e-6;
-    j.friction.viscous = big ? 3.0 : 0.8;
-    j.friction.coulomb = big ? 4.0 : 1.0;
-  }
-  return d;
-}
+using testing::robot_path;
+using testing::with_drives;
 
 template <class Chain>
 Chain nominal_chain(const char* file) {
-  return Chain(with_drives(load_dh_file(robot_path(file))));
+  return Chain(testing::dh_with_drives(file));
 }
 
 // The plant: the nominal chain with a 3 kg payload 5 cm out along the tool's z axis that

@@ -15,6 +15,7 @@
 #include "robotune/identification/log_cholesky.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
+#include "support/dh_drives.hpp"
 
 namespace robotune {
 namespace {
@@ -132,21 +133,7 @@ TEST(ConsistentFit, DirectObservationReturnsThePhysicalTargetAndProjectsTheOther
   EXPECT_THROW(fit_consistent(R.topRows(P - 1), target, 0.0, P, n, start, start, 0.0), Error);
 }
 
-std::string robot_path(const std::string& name) { return std::string(ROBOTUNE_SOURCE_DIR) + "/robots/" + name; }
-
-// The drives of test_chain_identification.cpp (the DH file has none).
-Ur5 ur5_with_drives() {
-  ChainDescription d = load_dh_file(robot_path("ur5.yaml"));
-  for (std::size_t i = 0; i < d.joints.size(); ++i) {
-    JointDescription& j = d.joints[i];
-    const bool big = i < 3;
-    j.motor.gear_ratio = 100.0;
-    j.motor.rotor_inertia = big ? 1e-5 : 2e-6;
-    j.friction.viscous = big ? 3.0 : 0.8;
-    j.friction.coulomb = big ? 4.0 : 1.0;
-  }
-  return Ur5(d);
-}
+Ur5 ur5_with_drives() { return Ur5(testing::dh_with_drives("ur5.yaml")); }
 
 Ur5 plant_of(const Ur5& nominal) {
   return nominal.with_payload(3.0, Eigen::Vector3d(0.0, 0.0, 0.05), Eigen::Matrix3d::Identity() * 0.01);
@@ -203,14 +190,8 @@ TEST(ConsistentIdentification, PoorlyExcitedDataGiveANonPhysicalLinearModelAndAP
 // noise, linear and consistent; `viscous` on a plant without Coulomb friction holds the
 // Coulomb parameters at 0 and validates at the noise too.
 TEST(ConsistentIdentification, CoulombFrictionAndTorqueOffsetsAreFittedWithTheInertia) {
-  ChainDescription d = load_dh_file(robot_path("ur5.yaml"));
-  for (std::size_t i = 0; i < d.joints.size(); ++i) {
-    JointDescription& j = d.joints[i];
-    j.motor.gear_ratio = 100.0;
-    j.motor.rotor_inertia = i < 3 ? 1e-5 : 2e-6;
-    j.friction.viscous = i < 3 ? 3.0 : 0.8;
-    j.friction.coulomb = j.friction.coulomb_negative = i < 3 ? 4.0 : 1.0;
-  }
+  ChainDescription d = testing::dh_with_drives("ur5.yaml");
+  for (JointDescription& j : d.joints) j.friction.coulomb_negative = j.friction.coulomb;  // symmetric
   const Ur5 nominal(d);
   Eigen::VectorXd offset(6);
   offset << 0.8, -0.5, 0.3, 0.2, -0.1, 0.05;

@@ -19,6 +19,7 @@
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "robotune/robot/dh_loader.hpp"
+#include "support/dh_drives.hpp"
 
 namespace robotune {
 namespace {
@@ -226,19 +227,10 @@ TEST(JointLogFile, GapsSplitTheLogAndJitterIsResampled) {
   EXPECT_GE(part[0].t0, 0.05);
 }
 
-std::string robot_path(const std::string& name) { return std::string(ROBOTUNE_SOURCE_DIR) + "/robots/" + name; }
-
 Ur5 ur5_with_drives() {
-  ChainDescription d = load_dh_file(robot_path("ur5.yaml"));
-  for (std::size_t i = 0; i < d.joints.size(); ++i) {
-    JointDescription& j = d.joints[i];
-    const bool big = i < 3;
-    j.motor.gear_ratio = 100.0;
-    j.motor.rotor_inertia = big ? 1e-5 : 2e-6;
-    j.friction.viscous = big ? 3.0 : 0.8;
-    j.friction.coulomb = big ? 4.0 : 1.0;
-    j.friction.coulomb_negative = big ? 3.0 : 1.2;  // asymmetric: an offset of ±0.5 N m with the sign of q̇
-  }
+  ChainDescription d = testing::dh_with_drives("ur5.yaml");
+  for (std::size_t i = 0; i < d.joints.size(); ++i)  // asymmetric: an offset of ±0.5 N m with the sign of q̇
+    d.joints[i].friction.coulomb_negative = i < 3 ? 3.0 : 1.2;
   return Ur5(d);
 }
 

@@ -36,7 +36,9 @@ int run_chain_identify(const IdentifyOptions& o, Problem problem) {
   if (!o.loss.empty()) problem.identification.loss = parse_choice<RobustLoss>(o.loss, "--loss");
   if (o.consistent) problem.identification.consistent = true;
   if (!o.friction.empty()) problem.identification.friction = parse_choice<FrictionFit>(o.friction, "--friction");
-  ChainCommandStages stages{ChainStage::kIdentify, false, !o.no_closed_loop};
+  ChainCommandStages stages;
+  stages.last = ChainStage::kIdentify;
+  stages.identification_closed_loop = !o.no_closed_loop;
   stages.plot = o.plot;
   if (o.data.empty() && (!o.columns.empty() || !o.units.empty() || !o.validation_data.empty()))
     throw Error(std::string("identify ") +

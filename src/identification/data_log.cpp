@@ -7,25 +7,11 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
+#include "io/csv_cells.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
 
 namespace robotune {
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
-}  // namespace
 
 IdentificationData load_data_csv(const std::string& path, std::size_t min_samples) {
   check_input_file(path, "data file", kMaxDataFileBytes);
@@ -35,7 +21,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   if (!std::getline(in, line)) throw Error(path + ": the data file is empty");
   if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
   if (line.find('\0') != std::string::npos) throw Error(path + ": not a text CSV file");
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (col.count(header[i]))
@@ -79,7 +65,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
         << " samples; the limit of a log is " << kMaxLogRows << " rows (one hour at 1 kHz)";
       throw Error(s.str());
     }
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split_csv_line(line);
     if (cells.size() != header.size()) {
       std::ostringstream s;
       s << path << ":" << row << ": " << cells.size() << " columns, the header has "
@@ -88,9 +74,8 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
     }
     auto value = [&](std::size_t c) {
       const std::string& text = cells[c];
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+      double v = 0.0;
+      if (!parse_finite_cell(text, &v)) {
         std::ostringstream s;
         s << path << ":" << row << ": column '" << header[c] << "' = '" << text
           << "': expected a finite number";

@@ -136,10 +136,9 @@ FourierExcitationCoefficients scaled(FourierExcitationCoefficients c, double s) 
 }
 
 // Shares of the position, velocity and acceleration allowances on the fine grid, with the
-// bound on what a peak adds between grid points (Δ²/8 times a bound of the next derivative);
-// `swing` (optional) gets each joint's bound on |q − c| alone (its centre's offset aside).
+// bound on what a peak adds between grid points (Δ²/8 times a bound of the next derivative).
 void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, Eigen::VectorXd& sq, Eigen::VectorXd& sv,
-                      Eigen::VectorXd& sa, Eigen::VectorXd* swing = nullptr) {
+                      Eigen::VectorXd& sa) {
   const int n = c.joints(), H = c.harmonics();
   const double w = 2.0 * kPi / c.period, dt = c.period / kFineGrid, between = dt * dt / 8.0;
   Eigen::VectorXd pq = Eigen::VectorXd::Zero(n), pv = pq, pa = pq, b2 = pq, b3 = pq, b4 = pq;
@@ -160,7 +159,6 @@ void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, E
   sq.resize(n);
   sv.resize(n);
   sa.resize(n);
-  if (swing) *swing = pq + between * b2;
   for (int i = 0; i < n; ++i) {
     sq(i) = (std::abs(c.centre(i) - L.centre(i)) + pq(i) + between * b2(i)) / L.half(i);
     sv(i) = std::isfinite(L.velocity(i)) ? (pv(i) + between * b3(i)) / L.velocity(i) : 0.0;
@@ -173,14 +171,11 @@ void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, E
 // that keeps the nominal torque inside the effort allowance.
 FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitationCoefficients c, const Limits& L,
                                             int points, double margin) {
-  Eigen::VectorXd sq, sv, sa, swing;
-  kinematic_shares(c, L, sq, sv, sa, &swing);
+  Eigen::VectorXd sq, sv, sa;
+  kinematic_shares(c, L, sq, sv, sa);
   for (int i = 0; i < c.joints(); ++i) {
-    // |c − centre| + f |q − c| ≤ half, f |q̇| ≤ velocity, f |q̈| ≤ acceleration.
-    const double room = L.half(i) - std::abs(c.centre(i) - L.centre(i));
-    const double fq = swing(i) > 0.0 ? room / swing(i) : 0.0;
-    const double share = std::max(sv(i), sa(i));
-    const double f = std::min(fq, share > 0.0 ? 1.0 / share : fq);
+    const double share = std::max({sq(i), sv(i), sa(i)});
+    const double f = share > 0.0 ? 1.0 / share : 0.0;
     c.sine.col(i) *= f;
     c.cosine.col(i) *= f;
   }

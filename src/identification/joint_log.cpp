@@ -13,6 +13,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/identification/data_log.hpp"
+#include "io/csv_cells.hpp"
 #include "robotune/io/input_file.hpp"
 #include "robotune/types.hpp"
 
@@ -24,14 +25,6 @@ std::string trim(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, sep)) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == sep) out.push_back("");
-  return out;
-}
 
 std::set<std::string> log_keys(int joints) {
   std::set<std::string> keys{"t"};
@@ -66,7 +59,7 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
       pairs.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
     }
   } else {
-    for (const std::string& item : split(text, ',')) {
+    for (const std::string& item : split_csv_line(text)) {
       if (item.empty()) continue;
       const auto eq = item.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
@@ -94,7 +87,7 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
 
 void parse_log_units(const std::string& text, JointLogFormat& f) {
   std::string q_unit, qd_unit;
-  for (const std::string& item : split(text, ',')) {
+  for (const std::string& item : split_csv_line(text)) {
     if (item.empty()) continue;
     const auto eq = item.find('=');
     const std::string key = trim(item.substr(0, eq)), unit = eq == std::string::npos ? "" : trim(item.substr(eq + 1));
@@ -140,7 +133,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   if (!std::getline(in, line)) throw Error(path + ": the data file is empty");
   if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
   if (line.find('\0') != std::string::npos) throw Error(path + ": not a text CSV file");
-  const std::vector<std::string> header = split(line, ',');
+  const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (col.count(header[i]))
@@ -194,7 +187,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       s << path << ":" << row << ": more than " << kMaxLogRows << " samples, the limit of a log (one hour at 1 kHz)";
       throw Error(s.str());
     }
-    const std::vector<std::string> cells = split(line, ',');
+    const std::vector<std::string> cells = split_csv_line(line);
     if (cells.size() != header.size()) {
       std::ostringstream s;
       s << path << ":" << row << ": " << cells.size() << " columns, the header has " << header.size();
@@ -202,9 +195,8 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
     }
     auto value = [&](std::size_t c) {
       const std::string& text = cells[c];
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+      double v = 0.0;
+      if (!parse_finite_cell(text, &v)) {
         std::ostringstream s;
         s << path << ":" << row << ": column '" << header[c] << "' = '" << text << "': expected a finite number";
         throw Error(s.str());

@@ -1,8 +1,33 @@
 #include "robotune/io/csv.hpp"
 
 #include "robotune/io/atomic_file.hpp"
+#include "io/csv_cells.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
 
 namespace robotune {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+bool parse_finite_cell(const std::string& text, double* value) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
 
 std::string csv_field(const std::string& text) {
   const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||

@@ -1,0 +1,16 @@
+#pragma once
+//! CSV input for the data-log readers (data_log.cpp, joint_log.cpp): a line's cells and a
+//! cell's number. Private to the library.
+
+#include <string>
+#include <vector>
+
+namespace robotune {
+
+//! The cells of one line split at commas, each trimmed of spaces, tabs and a carriage
+//! return; a trailing comma gives a last empty cell.
+std::vector<std::string> split_csv_line(const std::string& line);
+//! The cell as a finite number; false for an empty cell, trailing text, NaN or Inf.
+bool parse_finite_cell(const std::string& text, double* value);
+
+}  // namespace robotune
