@@ -13,14 +13,14 @@ cd "$(dirname "$0")/.."
 # states a fact and makes both sides agree.
 flags="-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
-# What runs here is sized for CI's budget (the whole CI within 45 to 90 min on 2 cores): the
-# library's unit families under the sanitizers, not the CLI's whole pipelines. With the CLI
-# families (test_cli, test_reliability, test_identification_memory: the main job on 3- and
-# 6-joint robot files, 20 to 70 times slower than in the optimized build) this stage took
-# 22 min of a 57 min CI, and with the identification of whole logs added the CI ran past its
-# 90 min. The CLI, its pipelines and
-# its input errors run in the plain build and, for the loaders, in the fuzz run (libFuzzer
-# with AddressSanitizer).
+# What runs here: the library's unit families under the sanitizers, not the CLI's whole
+# pipelines. .ci/run runs this script only with ROBOTUNE_CI_SANITIZERS=1 (29 min here,
+# 26 of them its build, which CI's 90 min do not leave beside the plain build and suite).
+# With the CLI families (test_cli, test_reliability, test_identification_memory: the main job
+# on 3- and 6-joint robot files, 20 to 70 times slower than in the optimized build) this stage
+# took 22 min of a 57 min CI, and with the identification of whole logs added the CI ran past
+# its 90 min. The CLI, its pipelines and its input errors run in the plain build and, for the
+# loaders, in the fuzz run (libFuzzer with AddressSanitizer and UBSan).
 # The test executables built here: the model and problem files (test_model), the path
 # (test_trajectory), KDL on the SCARA (test_kdl), the simulator, identification (SCARA and
 # chains: regressor, base parameters, log reader, filters, log-Cholesky, consistent fit),
@@ -28,7 +28,7 @@ flags="$flags -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 # report's captions. Not the model core's numerical tests (test_serial_chain, test_chain_kdl,
 # test_chain_clik: every joint count, 12 min of compilation at -O3 here).
 # The library's job on robot files is built for 6 joints only (the UR5 of test_tuning; each
-# count costs about 4.5 CPU minutes here: chain_job_6.cpp 265 s at -O1 with ASan and UBSan).
+# count costs about 8 CPU minutes here: chain_job_6.cpp 476 s at -O1 with ASan and UBSan).
 tests="test_model;test_trajectory;test_kdl;test_simulation;test_identification;test_tuning;test_report"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DROBOTUNE_FORCE_INLINE=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
