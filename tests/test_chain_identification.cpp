@@ -23,9 +23,6 @@ namespace {
 using Ur5 = SerialChain<double, 6>;
 using Panda = SerialChain<double, 7>;
 
-using testing::robot_path;
-using testing::with_drives;
-
 template <class Chain>
 Chain nominal_chain(const char* file) {
   return Chain(testing::dh_with_drives(file));
@@ -276,7 +273,7 @@ TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) 
   // A tight effort share: the shoulder's gravity torque binds, all joints shrink together.
   expect_excitation_inside_the_limits(nominal_chain<Panda>("panda.yaml"), 0.5, 0.3, false);
   // No position or velocity limits: ±π about 0 bounds the motion.
-  ChainDescription d = with_drives(load_dh_file(robot_path("ur5.yaml")));
+  ChainDescription d = testing::dh_with_drives("ur5.yaml");
   for (JointDescription& j : d.joints) {
     j.lower = -JointLimits<6>::kInf;
     j.upper = JointLimits<6>::kInf;
@@ -373,7 +370,7 @@ TEST(ChainIdentification, MismatchedInputsAreErrorsNamingTheKey) {
       },
       Error);
   // A plant with other kinematics (a longer upper arm) is not this chain with a payload.
-  ChainDescription d = with_drives(load_dh_file(robot_path("ur5.yaml")));
+  ChainDescription d = testing::dh_with_drives("ur5.yaml");
   d.joints[2].origin_xyz *= 1.1;
   EXPECT_THROW(identify_chain(Ur5(d), nominal, ChainIdentificationSettings{}), Error);
 }

@@ -25,7 +25,6 @@ std::string trim(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-
 std::set<std::string> log_keys(int joints) {
   std::set<std::string> keys{"t"};
   for (int i = 1; i <= joints; ++i)
