@@ -5,6 +5,7 @@
 
 #include <ceres/ceres.h>
 #include <ceres/jet.h>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "robotune/identification/log_cholesky.hpp"

@@ -24,9 +24,7 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 namespace robotune {
 
@@ -73,33 +71,13 @@ Eigen::Matrix<T, 10, 1> log_cholesky_to_parameters(const T* theta) {
 //! with J ≻ 0 (a point mass, a massless link, an identified non-physical estimate) is first
 //! moved to the nearest such body on J's eigenvalues: each below `floor` · (1 + max|λ|) is
 //! raised to that, so that the start of a fit is defined for any π.
-inline Eigen::Matrix<double, 10, 1> parameters_to_log_cholesky(const Eigen::Matrix<double, 10, 1>& pi,
-                                                               double floor = 1e-6) {
-  Eigen::Matrix4d J = pseudo_inertia<double>(pi);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(J);
-  const double lo = floor * (1.0 + eig.eigenvalues().cwiseAbs().maxCoeff());
-  if (eig.eigenvalues().minCoeff() < lo)
-    J = eig.eigenvectors() * eig.eigenvalues().cwiseMax(lo).asDiagonal() * eig.eigenvectors().transpose();
-  // J = U Uᵀ with U upper triangular: P J P = L Lᵀ (P the exchange matrix), U = P L P.
-  const Eigen::Matrix4d P = Eigen::Matrix4d::Identity().rowwise().reverse();
-  const Eigen::Matrix4d L = Eigen::LLT<Eigen::Matrix4d>(P * J * P).matrixL();
-  const Eigen::Matrix4d U = P * L * P;
-  const double a = U(3, 3);
-  Eigen::Matrix<double, 10, 1> theta;
-  theta << std::log(a), std::log(U(0, 0) / a), std::log(U(1, 1) / a), std::log(U(2, 2) / a), U(0, 1) / a,
-      U(1, 2) / a, U(0, 2) / a, U(0, 3) / a, U(1, 3) / a, U(2, 3) / a;
-  return theta;
-}
+Eigen::Matrix<double, 10, 1> parameters_to_log_cholesky(const Eigen::Matrix<double, 10, 1>& pi,
+                                                        double floor = 1e-6);
 
 //! Whether the ten link parameters π are a physical body: J ⪰ 0, with a tolerance of
 //! `tolerance` · max|λ(J)| for rounding (a point mass or a massless link is physical; a
 //! negative mass, an inertia that breaks a triangle inequality or a centre of mass the
 //! inertia cannot carry is not).
-inline bool physical_link(const Eigen::Matrix<double, 10, 1>& pi, double tolerance = 1e-9) {
-  if (!pi.allFinite()) return false;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(pseudo_inertia<double>(pi), Eigen::EigenvaluesOnly);
-  const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
-  return eig.eigenvalues().minCoeff() >= -tolerance * scale;
-}
+bool physical_link(const Eigen::Matrix<double, 10, 1>& pi, double tolerance = 1e-9);
 
 }  // namespace robotune

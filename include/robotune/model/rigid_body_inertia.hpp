@@ -15,7 +15,6 @@
 #include <string>
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "robotune/model/chain_description.hpp"
@@ -65,32 +64,11 @@ inline Eigen::Matrix4d pseudo_inertia(const RigidBodyInertia& b) {
 //! What is wrong with a body's numbers, or "" when nothing: a negative or non-finite mass,
 //! a non-symmetric or non-positive-semi-definite inertia tensor. Tolerances are relative to
 //! the largest inertia component (1e-9) so that rounding in published tables passes.
-inline std::string inertia_error(const RigidBodyInertia& b) {
-  if (!(b.mass >= 0.0) || !std::isfinite(b.mass)) return "mass " + std::to_string(b.mass) + " kg is negative or not finite";
-  if (!b.com.allFinite()) return "centre of mass is not finite";
-  if (!b.inertia.allFinite()) return "inertia tensor is not finite";
-  const double scale = std::max(1.0, b.inertia.cwiseAbs().maxCoeff());
-  if ((b.inertia - b.inertia.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return "inertia tensor is not symmetric";
-  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia).eigenvalues()(0);
-  if (lmin < -1e-9 * scale) return "inertia tensor is not positive semi-definite (smallest eigenvalue " + std::to_string(lmin) + " kg m^2)";
-  return "";
-}
+std::string inertia_error(const RigidBodyInertia& b);
 
 //! Why a body with valid numbers (inertia_error empty) is not a body with volume, or "":
 //! a violated triangle inequality of the principal moments, or a pseudo-inertia that is not
 //! positive definite (a point mass, a massless link with inertia, a flat or thin body).
-inline std::string inertia_warning(const RigidBodyInertia& b) {
-  const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia).eigenvalues();
-  const double scale = std::max(1e-12, p.cwiseAbs().maxCoeff());
-  for (int i = 0; i < 3; ++i) {
-    if (p(i) > p((i + 1) % 3) + p((i + 2) % 3) + 1e-9 * scale) {
-      return "principal moments violate the triangle inequality (" + std::to_string(p(i)) + " > " +
-             std::to_string(p((i + 1) % 3)) + " + " + std::to_string(p((i + 2) % 3)) + ")";
-    }
-  }
-  const double jmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(pseudo_inertia(b)).eigenvalues()(0);
-  if (!(jmin > 0.0)) return "pseudo-inertia is not positive definite (smallest eigenvalue " + std::to_string(jmin) + ")";
-  return "";
-}
+std::string inertia_warning(const RigidBodyInertia& b);
 
 }  // namespace robotune
