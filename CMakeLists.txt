@@ -29,6 +29,14 @@ find_package(PkgConfig REQUIRED)
 if(ROBOTUNE_WITH_IPOPT)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 endif()
+# MPI spreads `robotune bench` over the ranks of mpirun or srun (the CLI only: the library
+# does not use it). On when MPI is found (scripts/setup.sh installs Open MPI).
+find_package(MPI COMPONENTS CXX QUIET)
+option(ROBOTUNE_WITH_MPI "Spread robotune bench over MPI ranks" ${MPI_CXX_FOUND})
+if(ROBOTUNE_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "ROBOTUNE_WITH_MPI is on but no MPI was found: install libopenmpi-dev and openmpi-bin "
+                      "(scripts/setup.sh), or configure with -DROBOTUNE_WITH_MPI=OFF")
+endif()
 
 set(ROBOTUNE_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -136,6 +144,12 @@ set_target_properties(robotune_cli PROPERTIES OUTPUT_NAME robotune)
 target_link_libraries(robotune_cli PRIVATE robotune robotune_fast_jet CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_include_directories(robotune_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(robotune_cli PRIVATE ${ROBOTUNE_WARNINGS})
+if(ROBOTUNE_WITH_MPI)
+  target_link_libraries(robotune_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(robotune_cli PRIVATE ROBOTUNE_WITH_MPI=1)
+else()
+  target_compile_definitions(robotune_cli PRIVATE ROBOTUNE_WITH_MPI=0)
+endif()
 # Where `robotune bench` finds its suite when ./problems does not exist.
 target_compile_definitions(robotune_cli PRIVATE
   ROBOTUNE_INSTALLED_PROBLEMS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/robotune/problems"

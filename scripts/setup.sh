@@ -18,6 +18,7 @@ packages=(
   liburdfdom-dev           # URDF parser of the robot loader
   libkdl-parser-dev        # URDF → KDL tree for the chain tests and benchmarks
   libdart-dev libdart-utils-urdf-dev  # DART: benchmark peer reading the same URDF
+  libopenmpi-dev openmpi-bin  # MPI: robotune bench over the ranks of mpirun or srun
   gnuplot-nox              # figures (pngcairo, svg)
   clang                    # libFuzzer targets
   ccache                   # CI: the build without the optional backends reuses the full build's objects

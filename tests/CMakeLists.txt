@@ -54,6 +54,12 @@ robotune_test(test_cli test_cli_model.cpp test_cli_plan.cpp test_cli_simulate.cp
 if(TARGET test_cli)
   string(REPLACE ";" "," _configured_counts "${ROBOTUNE_CHAIN_JOINT_COUNTS}")
   target_compile_definitions(test_cli PRIVATE ROBOTUNE_CONFIGURED_CHAIN_JOINT_COUNTS="${_configured_counts}")
+  # mpirun for the tests of bench on MPI ranks ("" in a build without MPI: they are skipped).
+  if(ROBOTUNE_WITH_MPI)
+    target_compile_definitions(test_cli PRIVATE ROBOTUNE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  else()
+    target_compile_definitions(test_cli PRIVATE ROBOTUNE_MPIEXEC="")
+  endif()
 endif()
 
 # KDL-facing code is built without -march=native (Debian's KDL crashed with it).

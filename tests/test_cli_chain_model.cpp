@@ -198,17 +198,39 @@ TEST(ChainIkSetpoints, RedundantArmAndTheTuningsOwnSource) {
   EXPECT_NEAR(t["baseline_cost"].get<double>(), c["baseline_cost"].get<double>(), 0.01 * c["baseline_cost"].get<double>());
 }
 
-TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
-  const std::string d = fresh("bench");
+// A suite in d/p of one SCARA problem (and the seed it extends, which has a tuning section
+// too), one robot file's problem, and a robot file's problem whose tuning baseline fails
+// (every state counts as diverged).
+void write_bench_suite(const std::string& d) {
   std::filesystem::create_directories(d + "/p");
-  // A suite of one SCARA problem (and the seed it extends, which has a tuning section too) and
-  // one robot file's problem.
   for (const char* name : {"scara_seed.yaml", "tune_robust_noisy.yaml", "ur5_pick_place.yaml"})
     std::filesystem::copy_file(kSource + "/problems/" + name, d + "/p/" + name);
   std::filesystem::copy(kSource + "/robots", d + "/robots", std::filesystem::copy_options::recursive);
-  // A robot file's problem whose tuning baseline fails (every state counts as diverged):
-  // listed once as not run, and the others go on.
   write_text(d + "/p/z_fails.yaml", "extends: ur5_pick_place.yaml\nsimulation: {divergence_threshold: 1.0e-6}\n");
+}
+
+// bench.csv without its wall_time_s column, line by line.
+std::vector<std::string> csv_without_wall_time(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::size_t from = 0;
+    for (std::size_t comma; (comma = line.find(',', from)) != std::string::npos; from = comma + 1)
+      cells.push_back(line.substr(from, comma - from));
+    cells.push_back(line.substr(from));
+    if (cells.size() > 6) cells.erase(cells.begin() + 6);  // problem,...,gradient_evaluations,[wall_time_s],...
+    std::string kept;
+    for (const std::string& c : cells) kept += c + ",";
+    out.push_back(kept);
+  }
+  return out;
+}
+
+TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
+  const std::string d = fresh("bench");
+  // The failing problem is listed once as not run, and the others go on.
+  write_bench_suite(d);
   const nlohmann::json j = run_json("bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 "
                                     "--max-evals 5 --no-figure --out " + d + "/o");
   ASSERT_FALSE(j.is_null());
@@ -253,6 +275,87 @@ TEST(ChainBench, RobotFileProblemsRunBesideTheScarasWithEveryOptimizer) {
     else EXPECT_NE(cost[k], t["tuned_cost"].get<double>());  // a random start in the box
   }
   EXPECT_EQ(ur5, 4);
+}
+
+// A job array's shards (--shard I/K) merged (--merge) write the bench.csv of one run, wall
+// times aside, for K = 2 and 3 (the runs of one problem spread over the shards; each shard
+// meets the failing problem and the merge lists it once); a missing, repeated or foreign
+// shard is an input error.
+TEST(ChainBench, ShardsMergedEqualOneRun) {
+  const std::string d = fresh("bench_shards");
+  write_bench_suite(d);
+  const std::string suite = "bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 --max-evals 5 ";
+  const nlohmann::json one = run_json(suite + "--no-figure --json --out " + d + "/one");
+  ASSERT_FALSE(one.is_null());
+  const std::vector<std::string> expected = csv_without_wall_time(d + "/one/bench.csv");
+  ASSERT_EQ(expected.size(), 13u);  // the header and 12 runs
+  for (const int k : {2, 3}) {
+    std::string dirs;
+    int runs = 0;
+    for (int i = 1; i <= k; ++i) {
+      const std::string dir = d + "/s" + std::to_string(k) + "_" + std::to_string(i);
+      const nlohmann::json s = run_json(suite + "--shard " + std::to_string(i) + "/" + std::to_string(k) +
+                                        " --json --out " + dir);
+      ASSERT_FALSE(s.is_null());
+      EXPECT_EQ(s["shard"].get<int>(), i);
+      EXPECT_FALSE(s.contains("best_known"));  // over every shard only
+      runs += s["runs"].get<int>();
+      dirs += " " + dir;
+    }
+    EXPECT_EQ(runs, 12) << k;
+    const nlohmann::json m = run_json("bench --merge" + dirs + " --no-figure --json --out " + d + "/m" + std::to_string(k));
+    ASSERT_FALSE(m.is_null());
+    EXPECT_EQ(csv_without_wall_time(d + "/m" + std::to_string(k) + "/bench.csv"), expected) << k;
+    EXPECT_EQ(m["best_known"], one["best_known"]) << k;
+    EXPECT_EQ(m["not_run"], one["not_run"]) << k;
+    EXPECT_EQ(m["successes"], one["successes"]) << k;
+    EXPECT_TRUE(m["complete"].get<bool>());
+  }
+  const auto missing = run_command(cli() + " bench --merge " + d + "/s3_1 " + d + "/s3_3 --out " + d + "/bad");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("shard 2 of 3 missing"), std::string::npos) << missing.err;
+  const auto twice = run_command(cli() + " bench --merge " + d + "/s2_1 " + d + "/s2_1 " + d + "/s2_2 --out " + d + "/bad");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("is also"), std::string::npos) << twice.err;
+  const auto mixed = run_command(cli() + " bench --merge " + d + "/s2_1 " + d + "/s3_2 " + d + "/s3_3 --out " + d + "/bad");
+  EXPECT_EQ(mixed.status, 2);
+  EXPECT_NE(mixed.err.find("not a shard of the same benchmark"), std::string::npos) << mixed.err;
+  const auto bad = run_command(cli() + " " + suite + "--shard 3/2 --out " + d + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--shard 3/2"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/bad"));  // nothing half-written
+}
+
+// mpirun -n 2 and -n 3 (oversubscribed on two cores; CI runs as root): rank 0 hands the runs
+// out and writes the bench.csv of one process, wall times aside. Another command under
+// mpirun is refused: it would run whole on every rank.
+TEST(ChainBench, MpiRanksWriteTheCsvOfOneProcess) {
+  const std::string mpiexec = ROBOTUNE_MPIEXEC;
+  if (mpiexec.empty()) GTEST_SKIP() << "built without MPI (ROBOTUNE_WITH_MPI off)";
+  const std::string d = fresh("bench_mpi");
+  write_bench_suite(d);
+  const std::string suite = "bench --problems " + d + "/p --optimizers LN_BOBYQA,LD_LBFGS --starts 2 --max-evals 5 "
+                            "--threads 1 --no-figure --json ";
+  const nlohmann::json one = run_json(suite + "--out " + d + "/one");
+  ASSERT_FALSE(one.is_null());
+  EXPECT_EQ(one["ranks"].get<int>(), 1);
+  const std::string launcher =
+      mpiexec + " --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none -n ";
+  for (const int k : {2, 3}) {
+    const std::string out = d + "/mpi" + std::to_string(k);
+    const auto r = run_command(launcher + std::to_string(k) + " " + cli() + " " + suite + "--out " + out);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);  // rank 0 alone prints
+    EXPECT_EQ(j["ranks"].get<int>(), k);
+    EXPECT_EQ(csv_without_wall_time(out + "/bench.csv"), csv_without_wall_time(d + "/one/bench.csv")) << k;
+    EXPECT_EQ(j["best_known"], one["best_known"]) << k;
+    EXPECT_EQ(j["not_run"], one["not_run"]) << k;
+    EXPECT_TRUE(j["complete"].get<bool>());
+  }
+  const auto tune = run_command(launcher + "2 " + cli() + " tune --max-evals 2 --out " + d + "/tune");
+  EXPECT_NE(tune.status, 0);
+  EXPECT_NE(tune.err.find("only `robotune bench` shares its work"), std::string::npos) << tune.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/tune"));
 }
 
 TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {

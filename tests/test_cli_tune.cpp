@@ -101,6 +101,25 @@ TEST(CliTune, InterruptKeepsTheBestGainsSoFar) {
   EXPECT_NEAR(nlohmann::json::parse(s.out)["cost"].get<double>(), tuned, 1e-9 * tuned);
 }
 
+// --threads sets the threads of one cost evaluation: scenario s runs on thread s mod T and
+// writes only its own slot, so a 16-plant cost tunes to the same gains and cost on 1 and on
+// 3 threads; 0 is a usage error.
+TEST(CliTune, ThreadsDoNotChangeTheResult) {
+  const std::string out = ::testing::TempDir() + "robotune_tune_threads";
+  const std::string tune = cli() + " tune --problem " ROBOTUNE_SOURCE_DIR "/problems/tune_robust_pays.yaml "
+                           "--optimizer LN_BOBYQA --max-evals 4 --json --out " + out;
+  const auto one = run_command(tune + "1 --threads 1");
+  const auto three = run_command(tune + "3 --threads 3");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(three.status, 0) << three.err;
+  const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(three.out);
+  EXPECT_EQ(a["tuned_cost"].get<double>(), b["tuned_cost"].get<double>());
+  EXPECT_EQ(a["gains"], b["gains"]);
+  const auto zero = run_command(tune + "0 --threads 0");
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--threads"), std::string::npos) << zero.err;
+}
+
 TEST(CliBench, WritesTheTableTheCsvAndTheFigure) {
   const std::string out = ::testing::TempDir() + "robotune_bench";
   const auto r = run_command(cli() + " bench --problems " ROBOTUNE_SOURCE_DIR

@@ -9,6 +9,7 @@
 
 #include "chain_commands.hpp"
 #include "common.hpp"
+#include "threads_option.hpp"
 #include "robotune/clik/problem_clik.hpp"
 #include "robotune/identification/identify.hpp"
 #include "robotune/io/atomic_file.hpp"
@@ -170,6 +171,7 @@ void register_run(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print the summary as JSON");
+  add_threads_option(sub);
   sub->callback([o] {
     const int rc = run_pipeline(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -8,6 +8,7 @@
 
 #include "chain_commands.hpp"
 #include "common.hpp"
+#include "threads_option.hpp"
 #include "robotune/tuning/free_gain_list.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/atomic_file.hpp"
@@ -203,6 +204,7 @@ void register_tune(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  add_threads_option(sub);
   sub->add_option("--sweep", o->sweep,
                   "write sweep.csv: N-point 1-D cost sweeps through the tuned gains")
       ->check(CLI::Range(3, 1000));

@@ -1,4 +1,5 @@
 #include "common.hpp"
+#include "threads_option.hpp"
 
 #include <cmath>
 #include <iostream>
@@ -6,6 +7,7 @@
 #include <unistd.h>
 
 #include "robotune/error.hpp"
+#include "robotune/tuning/evaluation_threads.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/problem/load_problem.hpp"
 
@@ -123,5 +125,13 @@ void print_json(const nlohmann::json& j) {
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+void add_threads_option(CLI::App* sub) {
+  sub->add_option_function<int>(
+         "--threads", [](const int& n) { set_evaluation_threads(n); },
+         "threads of one cost evaluation (its scenarios; a SCARA problem's: a robot file's\n"
+         "evaluates its scenarios on one thread); default one per core")
+      ->check(CLI::PositiveNumber);
+}
 
 }  // namespace robotune::cli

@@ -1,12 +1,14 @@
 // robotune: trajectory planning, control, identification and gain tuning of manipulators.
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
 #include <glog/logging.h>
 
 #include "common.hpp"
+#include "mpi_session.hpp"
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/interrupt.hpp"
@@ -56,8 +58,36 @@ int check_stdout(int rc) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+// Under mpirun or srun, only bench shares its work over the ranks: any other command would
+// run whole on every rank, into the same files. Refused on every rank (rank 0 says why).
+int refuse_ranks(int argc, char** argv) {
   using namespace robotune::cli;
+  const int without_mpi = processes_without_mpi(), ranks = std::max(mpi_world().size, without_mpi);
+  if (ranks <= 1) return 0;
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (!rank) rank = std::getenv("PMI_RANK");
+  if (!rank) rank = std::getenv("PMIX_RANK");
+  const bool first = mpi_world().size > 1 ? mpi_world().rank == 0 : (!rank || std::atoi(rank) == 0);
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (without_mpi > 1) {
+    if (first)
+      std::cerr << "robotune: started as " << ranks << " processes by mpirun or srun, but this robotune was "
+                << "built without MPI (ROBOTUNE_WITH_MPI off): it cannot share work over them; run it as one process, "
+                << "or rebuild with MPI (scripts/setup.sh installs it)" << std::endl;
+    return kExitUsage;
+  }
+  if (command == "bench" || command == "--help" || command == "-h" || command == "--version") return 0;
+  if (first)
+    std::cerr << "robotune " << command << ": runs in one process; under mpirun (" << ranks
+              << " ranks) only `robotune bench` shares its work over the ranks: run it without mpirun" << std::endl;
+  return kExitUsage;
+}
+
+int run(int argc, char** argv) {
+  using namespace robotune::cli;
+  if (const int rc = refuse_ranks(argc, argv)) return rc;
   // Before anything else: a Ctrl-C or a SIGTERM from now on sets the stop flag that every
   // long loop polls (see robotune/io/interrupt.hpp).
   robotune::install_stop_handlers();
@@ -122,4 +152,14 @@ int main(int argc, char** argv) {
     }
   }
   return check_stdout(rc);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // MPI only when a launcher started this process (nothing otherwise: mpi_session.hpp).
+  robotune::cli::MpiSession mpi(argc, argv);
+  const int rc = run(argc, argv);
+  mpi.finish(rc);
+  return rc;
 }

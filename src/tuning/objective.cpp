@@ -1,6 +1,7 @@
 #include "robotune/tuning/objective.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <thread>
@@ -10,9 +11,12 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/interrupt.hpp"
+#include "robotune/tuning/evaluation_threads.hpp"
 
 namespace robotune {
 namespace {
+
+std::atomic<int> g_evaluation_threads{0};  // 0: one per core
 
 using TuningJet = ceres::Jet<double, kGainSlots>;
 
@@ -22,6 +26,16 @@ using TuningJet = ceres::Jet<double, kGainSlots>;
 void request_tuning_stop() { request_stop(); }
 void clear_tuning_stop() { clear_stop(); }
 bool tuning_stop_requested() { return stop_requested(); }
+
+void set_evaluation_threads(int threads) {
+  if (threads < 0) throw Error("threads = " + std::to_string(threads) + ": must be >= 1 (or 0: one per core)");
+  g_evaluation_threads = threads;
+}
+
+int evaluation_threads() {
+  const int n = g_evaluation_threads;
+  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 Problem tuning_problem(const Problem& problem) {
   Problem p = problem;
@@ -38,7 +52,7 @@ Problem tuning_problem(const Problem& problem) {
 }
 
 TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_problem(problem)) {
-  threads_ = std::max(1u, std::thread::hardware_concurrency());
+  threads_ = evaluation_threads();
   const SimulationSetup base = make_simulation_setup(problem_);
   controller_ = base.controller;
   controller_model_ = base.controller_model;
