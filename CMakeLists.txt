@@ -37,6 +37,15 @@ if(ROBOTUNE_WITH_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "ROBOTUNE_WITH_MPI is on but no MPI was found: install libopenmpi-dev and openmpi-bin "
                       "(scripts/setup.sh), or configure with -DROBOTUNE_WITH_MPI=OFF")
 endif()
+# pagmo2's population methods (pagmo_cmaes, pagmo_xnes, pagmo_sade, pagmo_pso_gen) beside
+# NLopt's; on when pagmo2 is found (scripts/setup.sh installs libpagmo-dev). Its headers
+# (Boost) are included by one translation unit only, src/tuning/pagmo_box_minimizer.cpp.
+find_package(Pagmo QUIET)
+option(ROBOTUNE_WITH_PAGMO "Build the pagmo2 tuning backends" ${Pagmo_FOUND})
+if(ROBOTUNE_WITH_PAGMO AND NOT Pagmo_FOUND)
+  message(FATAL_ERROR "ROBOTUNE_WITH_PAGMO is on but pagmo2 was not found: install libpagmo-dev "
+                      "(scripts/setup.sh), or configure with -DROBOTUNE_WITH_PAGMO=OFF")
+endif()
 
 set(ROBOTUNE_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -58,6 +67,9 @@ if(NOT ROBOTUNE_WITH_IPOPT)
 endif()
 if(NOT ROBOTUNE_WITH_NLOPT)
   list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/nlopt_optimizer.cpp$")
+endif()
+if(NOT ROBOTUNE_WITH_PAGMO)
+  list(FILTER ROBOTUNE_SOURCES EXCLUDE REGEX "/src/tuning/pagmo_box_minimizer.cpp$")
 endif()
 # The main job on a robot file is instantiated per joint count (src/pipeline/chain_job_*.cpp,
 # the bulk of the library's compile time): 1 to 8 by default, up to 12 when listed here. A
@@ -120,6 +132,9 @@ if(ROBOTUNE_WITH_NLOPT)
 endif()
 if(ROBOTUNE_WITH_IPOPT)
   target_link_libraries(robotune PRIVATE PkgConfig::IPOPT)
+endif()
+if(ROBOTUNE_WITH_PAGMO)
+  target_link_libraries(robotune PRIVATE Pagmo::pagmo)
 endif()
 target_compile_options(robotune PRIVATE ${ROBOTUNE_WARNINGS})
 # Eigen leaves its small kernels to GCC's inliner, which gives up on the expressions of

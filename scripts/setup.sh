@@ -19,6 +19,7 @@ packages=(
   libkdl-parser-dev        # URDF → KDL tree for the chain tests and benchmarks
   libdart-dev libdart-utils-urdf-dev  # DART: benchmark peer reading the same URDF
   libopenmpi-dev openmpi-bin  # MPI: robotune bench over the ranks of mpirun or srun
+  libpagmo-dev             # pagmo2: population optimizers (pagmo_cmaes, pagmo_sade, …)
   gnuplot-nox              # figures (pngcairo, svg)
   clang                    # libFuzzer targets
   ccache                   # CI: the build without the optional backends reuses the full build's objects

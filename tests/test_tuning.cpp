@@ -246,7 +246,7 @@ class EveryBackend : public ::testing::TestWithParam<std::string> {
 TEST_P(EveryBackend, ReachesTheGridMinimumOfASmallProblem) {
   TuningObjective objective(small_problem(true));
   TuningSettings s;
-  const bool global = GetParam().rfind("GN_", 0) == 0;
+  const bool global = GetParam().rfind("GN_", 0) == 0 || GetParam().rfind("pagmo_", 0) == 0;
   s.max_evaluations = global ? 1500 : 300;
   const TuningResult r = make_optimizer(GetParam())->minimize(objective, s);
   EXPECT_LT(r.best_cost, r.baseline_cost) << r.brief_report();

@@ -1,4 +1,4 @@
-// Minimization over a box with NLopt and Ipopt (tuning/box_minimizer.hpp).
+// Minimization over a box with NLopt, Ipopt and pagmo2 (tuning/box_minimizer.hpp).
 
 #include "robotune/tuning/box_minimizer.hpp"
 
@@ -12,6 +12,7 @@
 #include "robotune/error.hpp"
 #include "robotune/io/interrupt.hpp"
 #include "tuning/ipopt_box_minimizer.hpp"
+#include "tuning/pagmo_box_minimizer.hpp"
 #if ROBOTUNE_WITH_NLOPT
 #include <nlopt.hpp>
 
@@ -57,11 +58,27 @@ Eigen::VectorXd random_point_in_box(const Eigen::VectorXd& lower, const Eigen::V
   return x;
 }
 
+std::vector<std::string> pagmo_algorithms() {
+  if (!ROBOTUNE_WITH_PAGMO) return {};
+  return {"pagmo_cmaes", "pagmo_xnes", "pagmo_sade", "pagmo_pso_gen"};
+}
+
+int pagmo_population_size(const std::string& algorithm, long dimension, int max_evaluations) {
+  const int minimum = algorithm == "pagmo_sade" ? 7 : 5;
+  if (max_evaluations < 2 * minimum)
+    throw Error("tuning.optimizer = " + algorithm + ": a budget of " + std::to_string(max_evaluations) +
+                " evaluations is below the " + std::to_string(2 * minimum) +
+                " of its smallest population (" + std::to_string(minimum) + ") and one generation");
+  const int default_size = 4 + static_cast<int>(std::floor(3.0 * std::log(static_cast<double>(std::max(1L, dimension)))));
+  return std::min(std::max(default_size, minimum), max_evaluations / 2);
+}
+
 std::vector<std::string> derivative_free_algorithms() {
   std::vector<std::string> out;
 #if ROBOTUNE_WITH_NLOPT
   for (const auto& a : kAlgorithms) out.emplace_back(a.first);
 #endif
+  for (const std::string& a : pagmo_algorithms()) out.push_back(a);
   return out;
 }
 
@@ -79,15 +96,15 @@ std::vector<std::string> gradient_algorithms() {
 bool is_gradient_algorithm(const std::string& name) { return listed(gradient_algorithms(), name); }
 
 void check_derivative_free_algorithm(const std::string& name, const std::string& where) {
-#if ROBOTUNE_WITH_NLOPT
-  if (listed(derivative_free_algorithms(), name)) return;
-  throw Error(where + "tuning.optimizer = " + name + ": not a derivative-free NLopt algorithm (" +
-              joined(derivative_free_algorithms()) + ")");
-#else
-  throw Error(where + "tuning.optimizer = " + name +
-              ": this robotune was built without NLopt (ROBOTUNE_WITH_NLOPT=OFF), which the derivative-free "
-              "tuning of a robot file's problem uses");
-#endif
+  const std::vector<std::string> all = derivative_free_algorithms();
+  if (listed(all, name)) return;
+  if (!ROBOTUNE_WITH_PAGMO && name.rfind("pagmo_", 0) == 0)
+    throw Error(where + "tuning.optimizer = " + name + ": this robotune was built without pagmo2 (ROBOTUNE_WITH_PAGMO=OFF)");
+  if (all.empty())
+    throw Error(where + "tuning.optimizer = " + name +
+                ": this robotune was built without NLopt (ROBOTUNE_WITH_NLOPT=OFF) and pagmo2 "
+                "(ROBOTUNE_WITH_PAGMO=OFF), which the derivative-free tuning of a robot file's problem uses");
+  throw Error(where + "tuning.optimizer = " + name + ": not a derivative-free algorithm (" + joined(all) + ")");
 }
 
 void check_box_algorithm(const std::string& name, const std::string& where) {
@@ -98,6 +115,8 @@ void check_box_algorithm(const std::string& name, const std::string& where) {
   if (!ROBOTUNE_WITH_NLOPT && (name.rfind("LN_", 0) == 0 || name.rfind("GN_", 0) == 0 || name.rfind("LD_", 0) == 0))
     missing = "; this robotune was built without NLopt (ROBOTUNE_WITH_NLOPT=OFF)";
   if (!ROBOTUNE_WITH_IPOPT && name == "ipopt") missing = "; this robotune was built without Ipopt (ROBOTUNE_WITH_IPOPT=OFF)";
+  if (!ROBOTUNE_WITH_PAGMO && name.rfind("pagmo_", 0) == 0)
+    missing = "; this robotune was built without pagmo2 (ROBOTUNE_WITH_PAGMO=OFF)";
   throw Error(where + "tuning.optimizer = " + name + ": a robot file's tuning takes one of " +
               (all.empty() ? std::string("nothing (no optimizer is built in)") : joined(all)) + missing);
 }
@@ -118,6 +137,14 @@ BoxMinimizerResult minimize_in_box(const BoxGradientObjective& f, const Eigen::V
   if (lower.size() != dim || upper.size() != dim || dim == 0)
     throw Error(where + "minimize_in_box: the box and the start differ in size or are empty");
   if (settings.algorithm == "ipopt") return minimize_in_box_ipopt(f, lower, upper, x0, settings);
+  if (listed(pagmo_algorithms(), settings.algorithm)) {
+    try {
+      pagmo_population_size(settings.algorithm, dim, settings.max_evaluations);
+    } catch (const Error& e) {
+      throw Error(where + e.what());
+    }
+    return minimize_in_box_pagmo(f, lower, upper, x0, settings);
+  }
   BoxMinimizerResult result;
 #if ROBOTUNE_WITH_NLOPT
   nlopt::algorithm algorithm = nlopt::LN_BOBYQA;

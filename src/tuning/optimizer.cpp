@@ -1,10 +1,12 @@
 #include "robotune/tuning/optimizer.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 #include "robotune/config.hpp"
 #include "robotune/error.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
 #include "io/yaml_reader.hpp"
 
 namespace robotune {
@@ -14,12 +16,53 @@ const std::vector<std::string> kNlopt{"LN_BOBYQA", "LN_COBYLA",  "LN_NELDERMEAD"
                                       "GN_CRS2_LM", "GN_ISRES",  "LD_LBFGS",      "LD_SLSQP",
                                       "LD_MMA"};
 
+// A method of the box minimizer (pagmo2's) on the SCARA's objective: J / J(baseline) with the
+// peak-command penalty over the gain space's box, from settings.x0 or the baseline.
+class BoxOptimizer final : public Optimizer {
+ public:
+  explicit BoxOptimizer(std::string algorithm) : name_(std::move(algorithm)) {}
+  std::string name() const override { return name_; }
+  bool uses_gradient() const override { return false; }
+  bool supports_constraints() const override { return false; }
+
+  TuningResult minimize(TuningObjective& objective, const TuningSettings& settings) override {
+    const auto start = std::chrono::steady_clock::now();
+    objective.reset();
+    objective.set_penalty(true);
+    const GainSpace& space = objective.space();
+    const double scale = 1.0 / objective.baseline_cost();
+    const Eigen::VectorXd x0 = settings.x0.size() == space.size() ? settings.x0 : space.to_x(space.baseline());
+    BoxMinimizerSettings box;
+    box.algorithm = name_;
+    box.max_evaluations = settings.max_evaluations;
+    box.seed = settings.seed;
+    box.relative_tolerance = settings.relative_tolerance;
+    TuningResult result;
+    result.optimizer = name_;
+    try {
+      const BoxMinimizerResult r = minimize_in_box(
+          [&](const Eigen::VectorXd& x) { return objective.evaluate(x).value * scale; }, space.lower(),
+          space.upper(), x0, box, "");
+      result.status = r.status;
+      result.message = r.message;
+    } catch (const TuningStopped&) {
+      result.status = TuningStatus::kInterrupted;
+    }
+    finish_result(result, objective, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return result;
+  }
+
+ private:
+  std::string name_;
+};
+
 }  // namespace
 
 std::vector<std::string> optimizer_names() {
   std::vector<std::string> out;
   if (ROBOTUNE_WITH_IPOPT) out.push_back("ipopt");
   if (ROBOTUNE_WITH_NLOPT) out.insert(out.end(), kNlopt.begin(), kNlopt.end());
+  for (const std::string& name : pagmo_algorithms()) out.push_back(name);
   return out;
 }
 
@@ -31,6 +74,10 @@ std::unique_ptr<Optimizer> make_optimizer(const std::string& name) {
 #if ROBOTUNE_WITH_NLOPT
   if (nlopt_name) return make_nlopt_optimizer(name);
 #endif
+  const std::vector<std::string> pagmo = pagmo_algorithms();
+  if (std::find(pagmo.begin(), pagmo.end(), name) != pagmo.end()) return std::make_unique<BoxOptimizer>(name);
+  if (!ROBOTUNE_WITH_PAGMO && name.rfind("pagmo_", 0) == 0)
+    throw Error("optimizer '" + name + "': this robotune was built without pagmo2 (ROBOTUNE_WITH_PAGMO=OFF)");
   if (name == "ipopt" || nlopt_name)
     throw Error("optimizer '" + name + "': this robotune was built without " +
                 (nlopt_name ? "NLopt (ROBOTUNE_WITH_NLOPT=OFF)" : "Ipopt (ROBOTUNE_WITH_IPOPT=OFF)"));

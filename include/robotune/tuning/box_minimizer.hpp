@@ -1,5 +1,6 @@
 #pragma once
-//! Minimization over a box: NLopt's derivative-free local and global methods, NLopt's
+//! Minimization over a box: NLopt's derivative-free local and global methods, pagmo2's
+//! population methods (pagmo_cmaes, pagmo_xnes, pagmo_sade, pagmo_pso_gen), NLopt's
 //! gradient-based ones and Ipopt (on the exact gradient the objective supplies). The engine of
 //! a robot file's tuning (src/pipeline/chain_job.hpp). Compiled once, here, so that the code
 //! instantiated per joint count neither includes NLopt or Ipopt nor depends on whether they
@@ -43,12 +44,24 @@ using BoxGradientObjective = std::function<double(const Eigen::VectorXd& x, Eige
 //! coordinate in order): the random starts of `robotune bench`, the same on both robot kinds.
 Eigen::VectorXd random_point_in_box(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, unsigned seed);
 
-//! The algorithms minimize_in_box takes (empty when built without NLopt).
+//! The derivative-free algorithms minimize_in_box takes: NLopt's, then pagmo2's (each when
+//! built in).
 std::vector<std::string> derivative_free_algorithms();
 
 //! Throws robotune::Error "<where>tuning.optimizer = NAME: …" naming the choices when `name` is
 //! not one of derivative_free_algorithms(), or saying so when robotune was built without NLopt.
 void check_derivative_free_algorithm(const std::string& name, const std::string& where);
+
+//! The pagmo2 algorithms minimize_in_box takes, by robotune's names: pagmo_cmaes,
+//! pagmo_xnes, pagmo_sade and pagmo_pso_gen (empty when built without pagmo2).
+std::vector<std::string> pagmo_algorithms();
+
+//! The population one run of `algorithm` evolves within `max_evaluations` calls of the
+//! objective over a box of `dimension` coordinates: 4 + ⌊3 ln n⌋ (CMA-ES's default λ), at
+//! least the algorithm's minimum (5, or 7 for sade), at most half the budget so that one
+//! generation follows the first population. Throws robotune::Error when the budget is below
+//! two such minimal populations.
+int pagmo_population_size(const std::string& algorithm, long dimension, int max_evaluations);
 
 //! The gradient-based algorithms minimize_in_box takes with a BoxGradientObjective: NLopt's
 //! LD_LBFGS, LD_MMA, LD_SLSQP and "ipopt" (L-BFGS Hessian), each when built in.

@@ -1,6 +1,6 @@
 #pragma once
-//! Optimizer backends behind one interface (NLopt's algorithms and Ipopt), each in its own
-//! leaf file. Every backend minimizes J / J(baseline) over the GainSpace's box and returns
+//! Optimizer backends behind one interface (NLopt's algorithms, Ipopt and pagmo2's population
+//! methods through the box minimizer), each in its own leaf file. Every backend minimizes J / J(baseline) over the GainSpace's box and returns
 //! a TuningResult.
 
 #include <memory>
@@ -47,7 +47,8 @@ class Optimizer {
   virtual TuningResult minimize(TuningObjective& objective, const TuningSettings& settings) = 0;
 };
 
-//! "ipopt" or an NLopt algorithm name (LN_BOBYQA, …); throws robotune::Error for others.
+//! "ipopt", an NLopt algorithm name (LN_BOBYQA, …) or a pagmo2 one (pagmo_cmaes, pagmo_xnes,
+//! pagmo_sade, pagmo_pso_gen); throws robotune::Error for others and for those not built in.
 std::unique_ptr<Optimizer> make_optimizer(const std::string& name);
 //! Every name make_optimizer accepts.
 std::vector<std::string> optimizer_names();
