@@ -352,10 +352,86 @@ TEST(ChainBench, MpiRanksWriteTheCsvOfOneProcess) {
     EXPECT_EQ(j["not_run"], one["not_run"]) << k;
     EXPECT_TRUE(j["complete"].get<bool>());
   }
+  const auto simulate = run_command(launcher + "2 " + cli() + " simulate --out " + d + "/simulate");
+  EXPECT_NE(simulate.status, 0);
+  EXPECT_NE(simulate.err.find("only `robotune bench` and `robotune tune` share their work"), std::string::npos)
+      << simulate.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/simulate"));
+  // The SCARA's tuning has no scenarios to share over ranks: refused, nothing written.
   const auto tune = run_command(launcher + "2 " + cli() + " tune --max-evals 2 --out " + d + "/tune");
   EXPECT_NE(tune.status, 0);
-  EXPECT_NE(tune.err.find("only `robotune bench` shares its work"), std::string::npos) << tune.err;
+  EXPECT_NE(tune.err.find("whose tuning runs in one process"), std::string::npos) << tune.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/tune"));
+}
+
+// Ctrl-C on mpirun (issue 16 item 7): Open MPI passes it on to every rank as SIGTERM; the
+// ranks stop their runs, rank 0 writes what finished to bench.md marked incomplete, prints
+// `complete: false` and exits 130 (mpirun itself exits 1 after a signal, whatever its
+// ranks return: Open MPI 4.1's choice).
+TEST(ChainBench, CtrlCOnMpirunWritesWhatFinishedMarkedIncomplete) {
+  const std::string mpiexec = ROBOTUNE_MPIEXEC;
+  if (mpiexec.empty()) GTEST_SKIP() << "built without MPI (ROBOTUNE_WITH_MPI off)";
+  const std::string d = fresh("bench_mpi_stop");
+  std::filesystem::create_directories(d + "/p");
+  for (const char* name : {"scara_seed.yaml", "tune_robust_noisy.yaml"})
+    std::filesystem::copy_file(kSource + "/problems/" + name, d + "/p/" + name);
+  testing::ChildProcess child({mpiexec, "--allow-run-as-root", "--oversubscribe", "--mca",
+                               "btl_vader_single_copy_mechanism", "none", "-n", "2", cli(), "bench", "--problems",
+                               d + "/p", "--optimizers", "LN_BOBYQA,GN_ISRES", "--max-evals", "100000", "--threads",
+                               "1", "--no-figure", "--json", "--out", d + "/o"},
+                              d + "/bench.json");
+  ::usleep(6000000);  // both ranks inside GN_ISRES's long runs by now
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int status = child.wait_exit(60);
+  ASSERT_TRUE(WIFEXITED(status)) << "died by signal " << WTERMSIG(status) << ": " << child.stderr_text();
+  EXPECT_NE(WEXITSTATUS(status), 0) << child.stderr_text();
+  EXPECT_NE(child.stderr_text().find("robotune bench: interrupted by SIGTERM after"), std::string::npos)
+      << child.stderr_text();
+  EXPECT_EQ(child.stderr_text().find("MPI_ABORT"), std::string::npos) << child.stderr_text();  // rank 0 ends cleanly
+  EXPECT_NE(read_text(d + "/o/bench.md").find("INCOMPLETE: interrupted by SIGTERM"), std::string::npos)
+      << read_text(d + "/o/bench.md");
+  const nlohmann::json j = nlohmann::json::parse(read_text(d + "/bench.json"));
+  EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_EQ(j["ranks"].get<int>(), 2);
+}
+
+// A robot file's tuning under mpirun -n K shares each evaluation's scenarios over the ranks
+// (issue 16 item 5): on the Panda with 12 sampled payloads, `tune --evaluate` prints the
+// cost and exact gradient of one process bit for bit (JSON doubles round-trip) for K = 1, 2
+// and 3, and a gradient-based tuning under -n 2 takes the same steps to the same gains.
+TEST(ChainTuneRanks, ScenarioCostAndGradientAreThoseOfOneProcessForAnyK) {
+  const std::string mpiexec = ROBOTUNE_MPIEXEC;
+  if (mpiexec.empty()) GTEST_SKIP() << "built without MPI (ROBOTUNE_WITH_MPI off)";
+  const std::string d = fresh("tune_mpi");
+  const std::string problem = d + "/panda_set.yaml";
+  write_text(problem, "extends: " + kSource + "/problems/panda_redundant.yaml\nsimulation: {duration: 0.4}\ntuning:\n  scenario_set: "
+                      "{sampling: random, samples: 12, seed: 5, payload: [0, 3]}\n");
+  const std::string evaluate = "tune --problem " + problem + " --evaluate --json";
+  const nlohmann::json one = run_json(evaluate);
+  ASSERT_FALSE(one.is_null());
+  EXPECT_EQ(one["scenarios"].get<int>(), 12);
+  EXPECT_EQ(one["ranks"].get<int>(), 1);
+  ASSERT_EQ(one["gradient"].size(), 4u);  // kp_shared, kd_shared, rho, eps
+  EXPECT_GT(std::abs(one["gradient"][0].get<double>()), 0.0);
+  const std::string launcher =
+      mpiexec + " --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none -n ";
+  for (const int k : {1, 2, 3}) {
+    const auto r = run_command(launcher + std::to_string(k) + " " + cli() + " " + evaluate);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);  // rank 0 alone prints
+    EXPECT_EQ(j["ranks"].get<int>(), k);
+    EXPECT_EQ(j["cost"], one["cost"]) << k;  // the same double, bit for bit
+    EXPECT_EQ(j["gradient"], one["gradient"]) << k;
+  }
+  const std::string tune = "tune --problem " + problem + " --optimizer LD_LBFGS --max-evals 4 --json --out ";
+  const nlohmann::json serial = run_json(tune + d + "/serial");
+  ASSERT_FALSE(serial.is_null());
+  const auto r = run_command(launcher + "2 " + cli() + " " + tune + d + "/ranks");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json ranks = nlohmann::json::parse(r.out);
+  for (const char* key : {"baseline_cost", "tuned_cost", "gains", "simulations", "gradient_evaluations", "status"})
+    EXPECT_EQ(ranks[key], serial[key]) << key;
+  EXPECT_EQ(read_text(d + "/ranks/history.csv"), read_text(d + "/serial/history.csv"));
 }
 
 TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {

@@ -139,6 +139,7 @@ ChainCommandResult run_chain_command(const std::string& command, const Problem& 
   io.identification_closed_loop = stages.identification_closed_loop;
   io.identification_log = stages.identification_log;
   io.validation_log = stages.validation_log;
+  io.scenario_distributor = stages.scenario_distributor;
   r.summary = run_chain_pipeline(problem, io);
   if (commit_if && !commit_if(r.summary)) {
     r.files.clear();

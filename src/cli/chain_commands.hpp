@@ -55,6 +55,8 @@ struct ChainCommandStages {
   bool plot = false;
   //! Identification from a recorded log (`identify --data`, ChainPipelineIo).
   std::shared_ptr<const JointLog> identification_log, validation_log;
+  //! Where the tuning cost's scenarios run (ChainPipelineIo; `tune` under mpirun).
+  ScenarioDistributor scenario_distributor;
 };
 
 //! Runs the main job on `problem` for `robotune <command>`, with the outputs in `out_dir`

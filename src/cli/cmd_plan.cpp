@@ -25,7 +25,8 @@ struct PlanOptions {
 // A robot file's problem: the main job's plan stage (plan.csv with the tool pose's
 // columns, or the joint path's).
 void run_chain_plan(const PlanOptions& o, const Problem& problem) {
-  ChainCommandStages stages{ChainStage::kPlan};
+  ChainCommandStages stages;
+  stages.last = ChainStage::kPlan;
   stages.plot = o.plot;
   const ChainCommandResult r = run_chain_command("plan", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
@@ -89,7 +90,8 @@ void run_chain_clik(const ClikOptions& o, Problem problem) {
   if (problem.trajectory.space == PathSpace::kJoint)
     throw Error("clik: " + problem.source + ": trajectory.space = joint: a joint-space path has no CLIK");
   if (o.order != 0) problem.clik.order = o.order;
-  ChainCommandStages stages{ChainStage::kClik};
+  ChainCommandStages stages;
+  stages.last = ChainStage::kClik;
   stages.plot = o.plot;
   const ChainCommandResult r = run_chain_command("clik", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;

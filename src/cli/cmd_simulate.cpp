@@ -171,7 +171,8 @@ int run_chain_simulate(const SimulateOptions& o, Problem problem) {
     if (o.eps == 0) throw Error("--eps must be > 0");
     problem.controller.eps = o.eps;
   }
-  ChainCommandStages stages{ChainStage::kSimulate};
+  ChainCommandStages stages;
+  stages.last = ChainStage::kSimulate;
   stages.plot = o.plot;
   const ChainCommandResult r = run_chain_command("simulate", problem, o.out, o.json, stages, all_cases_ok);
   const ChainPipelineSummary& s = r.summary;

@@ -1,16 +1,20 @@
 // robotune tune: gain tuning with NLopt or Ipopt; Ctrl-C stops cleanly with the best so far.
 
-#include <cmath>
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "chain_commands.hpp"
 #include "common.hpp"
+#include "mpi_session.hpp"
 #include "threads_option.hpp"
-#include "robotune/tuning/free_gain_list.hpp"
 #include "robotune/error.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
+#include "robotune/tuning/free_gain_list.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/interrupt.hpp"
@@ -28,7 +32,7 @@ struct TuneOptions {
   std::string optimizer, free, problem, out = "out";
   int max_evals = -1;  // -1: the problem's
   int seed = -1;
-  bool json = false, constraints = false, plot = false, progress = false;
+  bool json = false, constraints = false, plot = false, progress = false, evaluate = false;
   int sweep = 0;
 };
 
@@ -37,8 +41,36 @@ nlohmann::json gains_json(const ControllerGains<double, 4>& g) {
           {"p_scale", g.p_scale}};
 }
 
+// --evaluate: the tuning cost J and its exact gradient ∂J/∂x at the start (the controller
+// section's gains), in the optimizer's coordinates (log10 of the gains on a log scale);
+// nothing is optimized or written. Doubles print with 17 digits (exact round trip).
+int print_cost(const TuneOptions& o, double cost, const Eigen::VectorXd& gradient, const std::vector<std::string>& free,
+               int scenarios, double wall_time_s) {
+  nlohmann::json j;
+  j["cost"] = cost;
+  j["gradient"] = std::vector<double>(gradient.data(), gradient.data() + gradient.size());
+  j["free"] = free;
+  j["scenarios"] = scenarios;
+  j["ranks"] = mpi_world().size;
+  j["wall_time_s"] = wall_time_s;
+  if (o.json) {
+    print_json(j);
+  } else {
+    std::cout << std::setprecision(17) << "cost " << cost << " over " << scenarios << " scenario(s)\n";
+    for (std::size_t k = 0; k < free.size(); ++k)
+      std::cout << "  dJ/d" << free[k] << " = " << gradient(static_cast<Eigen::Index>(k)) << "\n";
+  }
+  return kExitOk;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // A robot file's problem: the main job's tuning (plan, CLIK, then NLopt on the tuning
-// section's cost; neither the three cases nor the identification run).
+// section's cost; neither the three cases nor the identification run). Under mpirun every
+// rank builds the same tuning cost; rank 0 runs the optimizer and each evaluation's
+// scenarios are shared over all ranks (mpi_session.hpp), the others serve until it ends.
 int run_chain_tune(const TuneOptions& o, Problem problem) {
   reject_options("tune", problem,
                  {{"--constraints", o.constraints, "a robot file's tuning takes the effort limits as a penalty"},
@@ -52,8 +84,30 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.optimizer.empty()) problem.tuning.optimizer = o.optimizer;
   if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
   if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
-  ChainCommandStages stages{ChainStage::kTune};
+  if (!o.evaluate) check_box_algorithm(problem.tuning.optimizer, problem.source + ": ");
+#if ROBOTUNE_WITH_MPI
+  if (mpi_world().launched && mpi_world().rank != 0) {
+    serve_scenarios(*make_chain_tuning_cost(problem));
+    return kExitOk;
+  }
+  std::optional<ScenarioRanks> ranks;
+  if (mpi_world().launched) ranks.emplace();
+  const ScenarioDistributor distributor = ranks ? ranks->distributor() : ScenarioDistributor{};
+#else
+  const ScenarioDistributor distributor;
+#endif
+  if (o.evaluate) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::unique_ptr<ChainTuningCost> cost = make_chain_tuning_cost(problem);
+    cost->set_scenario_distributor(distributor);
+    Eigen::VectorXd gradient;
+    const double j = cost->evaluate(cost->start(), &gradient);
+    return print_cost(o, j, gradient, cost->names(), cost->scenarios(), seconds_since(start));
+  }
+  ChainCommandStages stages;
+  stages.last = ChainStage::kTune;
   stages.plot = o.plot;
+  stages.scenario_distributor = distributor;
   const ChainCommandResult r = run_chain_command("tune", problem, o.out, o.json, stages);
   const ChainPipelineSummary& s = r.summary;
   const std::string history = r.file("history.csv");
@@ -78,10 +132,26 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
 }
 
 int run_tune(const TuneOptions& o) {
+  if (o.evaluate && (o.plot || o.sweep > 0 || o.constraints || o.progress))
+    throw Error("tune --evaluate: prints the cost at the start; --plot, --sweep, --constraints and --progress "
+                "belong to a tuning run");
   Problem problem = load_problem_option(o.problem, true);
   if (problem.robot.file) return run_chain_tune(o, problem);
+  if (mpi_world().size > 1)
+    throw Error("tune: under mpirun (" + std::to_string(mpi_world().size) + " ranks) the scenarios of a robot file's "
+                "problem are shared over the ranks; " + problem.source + " is the SCARA's, whose tuning runs in one "
+                "process on threads (--threads): run it without mpirun");
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
+  if (o.evaluate) {
+    const auto start = std::chrono::steady_clock::now();
+    TuningObjective objective(problem);
+    const GainSpace& space = objective.space();
+    const TuningEvaluationResult r = objective.evaluate_with_gradient(space.to_x(space.baseline()));
+    std::vector<std::string> free;
+    for (const FreeParameter& p : space.parameters()) free.push_back(p.name);
+    return print_cost(o, r.cost, r.gradient, free, objective.scenario_count(), seconds_since(start));
+  }
   TuningSettings settings;
   settings.max_evaluations = o.max_evals > 0 ? o.max_evals : problem.tuning.max_evaluations;
   settings.seed = o.seed >= 0 ? static_cast<unsigned>(o.seed) : problem.tuning.seed;
@@ -204,6 +274,10 @@ void register_tune(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file (default: the embedded seed)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
+  sub->add_flag("--evaluate", o->evaluate,
+                "print the tuning cost and its exact gradient at the controller section's gains (JSON: cost, "
+                "gradient, free, scenarios, ranks); optimize and write nothing. Under mpirun a robot file's "
+                "scenarios are shared over the ranks");
   add_threads_option(sub);
   sub->add_option("--sweep", o->sweep,
                   "write sweep.csv: N-point 1-D cost sweeps through the tuned gains")

@@ -129,8 +129,8 @@ bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 void add_threads_option(CLI::App* sub) {
   sub->add_option_function<int>(
          "--threads", [](const int& n) { set_evaluation_threads(n); },
-         "threads of one cost evaluation (its scenarios; a SCARA problem's: a robot file's\n"
-         "evaluates its scenarios on one thread); default one per core")
+         "threads of one cost evaluation (its scenarios, on the SCARA's problems and on robot\n"
+         "files'; the cost is the same for any N); default one per core")
       ->check(CLI::PositiveNumber);
 }
 

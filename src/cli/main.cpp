@@ -60,8 +60,9 @@ int check_stdout(int rc) {
 
 namespace {
 
-// Under mpirun or srun, only bench shares its work over the ranks: any other command would
-// run whole on every rank, into the same files. Refused on every rank (rank 0 says why).
+// Under mpirun or srun, only bench (its runs) and tune (a robot file's scenarios) share their
+// work over the ranks: any other command would run whole on every rank, into the same
+// files. Refused on every rank (rank 0 says why).
 int refuse_ranks(int argc, char** argv) {
   using namespace robotune::cli;
   const int without_mpi = processes_without_mpi(), ranks = std::max(mpi_world().size, without_mpi);
@@ -78,10 +79,12 @@ int refuse_ranks(int argc, char** argv) {
                 << "or rebuild with MPI (scripts/setup.sh installs it)" << std::endl;
     return kExitUsage;
   }
-  if (command == "bench" || command == "--help" || command == "-h" || command == "--version") return 0;
+  if (command == "bench" || command == "tune" || command == "--help" || command == "-h" || command == "--version")
+    return 0;
   if (first)
     std::cerr << "robotune " << command << ": runs in one process; under mpirun (" << ranks
-              << " ranks) only `robotune bench` shares its work over the ranks: run it without mpirun" << std::endl;
+              << " ranks) only `robotune bench` and `robotune tune` share their work over the ranks: run it without "
+              << "mpirun" << std::endl;
   return kExitUsage;
 }
 

@@ -31,6 +31,9 @@ namespace {
 
 MpiWorld g_world;
 bool g_started = false;
+// Rank 0 has released every other rank (the benchmark's hand-out or the scenario service
+// ended): none waits for it any more, so a failing status need not abort them.
+bool g_released = false;
 
 // The launcher's word on how many processes it started (0: no launcher): Open MPI's
 // mpirun, then PMI (MPICH's hydra, srun --mpi=pmi2); PMIx alone (srun --mpi=pmix) gives
@@ -50,6 +53,7 @@ MpiSession::MpiSession(int& argc, char**& argv) {
   // Only the main thread calls MPI (rank 0's own runs go on a thread of their own).
   PMPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   g_started = true;
+  g_world.launched = true;
   PMPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
   PMPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
 #else
@@ -62,7 +66,10 @@ void MpiSession::finish(int status) {
 #if ROBOTUNE_WITH_MPI
   if (!g_started) return;
   g_started = false;
-  if (status != 0 && g_world.size > 1) PMPI_Abort(MPI_COMM_WORLD, status);
+  // A rank that fails while others may still wait for it aborts them all; rank 0 after it
+  // has released the others (an interrupted benchmark that wrote what finished) ends with
+  // its status like any process, which mpirun passes on.
+  if (status != 0 && g_world.size > 1 && !(g_world.rank == 0 && g_released)) PMPI_Abort(MPI_COMM_WORLD, status);
   PMPI_Finalize();
 #else
   (void)status;
@@ -197,6 +204,7 @@ BenchReport run_bench_on_ranks(const BenchSettings& settings) {
     if (index < 0) --working;
   }
   own.join();
+  g_released = true;  // every worker was told there is no more
   if (failure) std::rethrow_exception(failure);
   if (!error.empty()) rethrow_text(error);
   runner.finish(report);
@@ -206,6 +214,144 @@ BenchReport run_bench_on_ranks(const BenchSettings& settings) {
   check_bench_ran(report, settings.problems.size(), "bench");
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+// ----------------------------------------------------------------- scenarios over the ranks
+namespace {
+
+constexpr int kStopServing = 0, kEvaluate = 1;
+// How a rank's share of an evaluation went.
+constexpr double kShareOk = 0, kShareInterrupted = 1, kShareError = 2, kShareNumerical = 3;
+
+// A rank's share of one evaluation as the gathers carry it: numbers [status, then per
+// term: cost, failed, the length of its note, its gradient], and text (the notes in
+// order, or the error's message).
+struct Share {
+  std::vector<double> numbers;
+  std::string text;
+};
+
+std::vector<int> share_of(int rank, int scenarios) {
+  std::vector<int> out;
+  for (int i = rank; i < scenarios; i += g_world.size) out.push_back(i);
+  return out;
+}
+
+Share run_share(const ScenarioRunner& here, int scenarios) {
+  Share s;
+  try {
+    s.numbers.push_back(kShareOk);
+    for (const ScenarioTerm& t : here(share_of(g_world.rank, scenarios))) {
+      s.numbers.insert(s.numbers.end(), {t.cost, t.failed ? 1.0 : 0.0, static_cast<double>(t.note.size())});
+      s.numbers.insert(s.numbers.end(), t.gradient.data(), t.gradient.data() + t.gradient.size());
+      s.text += t.note;
+    }
+  } catch (const Interrupted& e) {
+    s = {{kShareInterrupted}, e.what()};
+  } catch (const NumericalFailure& e) {
+    s = {{kShareNumerical}, e.what()};
+  } catch (const std::exception& e) {
+    s = {{kShareError}, e.what()};
+  }
+  return s;
+}
+
+// Every rank's share, at rank 0 (the others get an empty list).
+std::vector<Share> gather_shares(const Share& mine) {
+  const int size = g_world.size;
+  const int counts[2] = {static_cast<int>(mine.numbers.size()), static_cast<int>(mine.text.size())};
+  std::vector<int> all_counts(2 * static_cast<std::size_t>(size));
+  PMPI_Gather(counts, 2, MPI_INT, all_counts.data(), 2, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<int> numbers(size), texts(size), number_at(size), text_at(size);
+  int total_numbers = 0, total_text = 0;
+  for (int r = 0; r < size; ++r) {
+    numbers[r] = all_counts[2 * r];
+    texts[r] = all_counts[2 * r + 1];
+    number_at[r] = total_numbers;
+    text_at[r] = total_text;
+    total_numbers += numbers[r];
+    total_text += texts[r];
+  }
+  std::vector<double> number_buffer(static_cast<std::size_t>(std::max(1, total_numbers)));
+  std::string text_buffer(static_cast<std::size_t>(std::max(1, total_text)), '\0');
+  PMPI_Gatherv(mine.numbers.data(), counts[0], MPI_DOUBLE, number_buffer.data(), numbers.data(), number_at.data(),
+               MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  PMPI_Gatherv(mine.text.data(), counts[1], MPI_CHAR, text_buffer.data(), texts.data(), text_at.data(), MPI_CHAR, 0,
+               MPI_COMM_WORLD);
+  std::vector<Share> out;
+  if (g_world.rank != 0) return out;
+  for (int r = 0; r < size; ++r)
+    out.push_back({std::vector<double>(number_buffer.begin() + number_at[r],
+                                       number_buffer.begin() + number_at[r] + numbers[r]),
+                   text_buffer.substr(static_cast<std::size_t>(text_at[r]), static_cast<std::size_t>(texts[r]))});
+  return out;
+}
+
+}  // namespace
+
+ScenarioRanks::~ScenarioRanks() {
+  int header[4] = {kStopServing, 0, 0, 0};
+  PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
+  g_released = true;
+}
+
+ScenarioDistributor ScenarioRanks::distributor() {
+  return [](const Eigen::VectorXd& x, bool gradient, int scenarios, const ScenarioRunner& here) {
+    const int dim = static_cast<int>(x.size());
+    int header[4] = {kEvaluate, gradient ? 1 : 0, dim, scenarios};
+    PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
+    Eigen::VectorXd point = x;
+    PMPI_Bcast(point.data(), dim, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const std::vector<Share> shares = gather_shares(run_share(here, scenarios));
+    // A stop on any rank stops the evaluation; else the first rank's error, as its own.
+    for (const Share& s : shares)
+      if (s.numbers.front() == kShareInterrupted) throw Interrupted(s.text);
+    for (std::size_t r = 0; r < shares.size(); ++r) {
+      const Share& s = shares[r];
+      const std::string where = r == 0 ? std::string() : "rank " + std::to_string(r) + ": ";
+      if (s.numbers.front() == kShareNumerical) throw NumericalFailure(where + s.text);
+      if (s.numbers.front() == kShareError) throw Error(where + s.text);
+    }
+    std::vector<ScenarioTerm> terms(static_cast<std::size_t>(scenarios));
+    const std::size_t per_term = 3 + (gradient ? static_cast<std::size_t>(dim) : 0);
+    for (int r = 0; r < static_cast<int>(shares.size()); ++r) {
+      const std::vector<int> indices = share_of(r, scenarios);
+      const Share& s = shares[static_cast<std::size_t>(r)];
+      if (s.numbers.size() != 1 + per_term * indices.size())
+        throw Error("rank " + std::to_string(r) + " returned " + std::to_string(s.numbers.size()) +
+                    " numbers for " + std::to_string(indices.size()) + " scenarios");
+      std::size_t at = 1, text_at = 0;
+      for (int i : indices) {
+        ScenarioTerm& t = terms[static_cast<std::size_t>(i)];
+        t.cost = s.numbers[at];
+        t.failed = s.numbers[at + 1] != 0.0;
+        const auto note_length = static_cast<std::size_t>(s.numbers[at + 2]);
+        t.note = s.text.substr(text_at, note_length);
+        text_at += note_length;
+        if (gradient) t.gradient = Eigen::Map<const Eigen::VectorXd>(s.numbers.data() + at + 3, dim);
+        at += per_term;
+      }
+    }
+    return terms;
+  };
+}
+
+void serve_scenarios(const ChainTuningCost& cost) {
+  for (;;) {
+    int header[4] = {0, 0, 0, 0};
+    PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
+    if (header[0] == kStopServing) return;
+    const bool gradient = header[1] != 0;
+    Eigen::VectorXd x(header[2]);
+    PMPI_Bcast(x.data(), header[2], MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    Share share;
+    if (header[3] != cost.scenarios())
+      share = {{kShareError}, "its problem has " + std::to_string(cost.scenarios()) + " tuning scenarios, rank 0's " +
+                                  std::to_string(header[3])};
+    else
+      share = run_share([&](const std::vector<int>& indices) { return cost.scenario_terms(x, indices, gradient); },
+                        header[3]);
+    gather_shares(share);
+  }
 }
 #endif
 

@@ -4,6 +4,7 @@
 // command starts as fast and prints nothing more; in a build without MPI
 // (ROBOTUNE_WITH_MPI off) a launcher that started several processes is refused.
 
+#include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/tuning/benchmark.hpp"
 
 namespace robotune::cli {
@@ -11,6 +12,7 @@ namespace robotune::cli {
 //! This process's place among the processes the launcher started (rank 0 of 1 without one).
 struct MpiWorld {
   int rank = 0, size = 1;
+  bool launched = false;  //!< MPI was initialised: a launcher started this process (any size)
 };
 
 //! Initialises MPI in main when the process runs under a launcher; without a launcher it
@@ -19,7 +21,9 @@ class MpiSession {
  public:
   MpiSession(int& argc, char**& argv);
   //! Ends MPI with the command's exit status: finalised after a success, aborted (every rank
-  //! stops, mpirun exits with `status`) after a failure, so that no rank waits for one that left.
+  //! stops, mpirun exits with `status`) after a failure, so that no rank waits for one that
+  //! left; rank 0, once it has released the others (run_bench_on_ranks, ScenarioRanks),
+  //! finalises with any status (an interrupted benchmark exits 130 like one process).
   void finish(int status);
   ~MpiSession();  //!< finish(0) if finish was not called
   MpiSession(const MpiSession&) = delete;
@@ -41,6 +45,27 @@ int processes_without_mpi();
 //! report. A SCARA baseline that fails on any rank is rethrown on rank 0 as it would be in
 //! one process. `progress` (rank 0) gets a line per finished run.
 BenchReport run_bench_on_ranks(const BenchSettings& settings);
+
+//! Rank 0's side of a tuning cost over the ranks (`robotune tune` on a robot file under
+//! mpirun): each evaluation sends its point to every rank, runs the scenarios i with
+//! i mod K = 0 here and gathers the terms of the others (i mod K = rank), in scenario order;
+//! the cost is then reduced from them as in one process, so cost and gradient are
+//! bit-identical for any K. A rank that was stopped (Ctrl-C) makes the evaluation throw
+//! Interrupted, one whose scenarios failed to run rethrows its error. When the object ends,
+//! the other ranks are released (serve_scenarios returns).
+class ScenarioRanks {
+ public:
+  ScenarioRanks() = default;
+  ~ScenarioRanks();
+  ScenarioRanks(const ScenarioRanks&) = delete;
+  ScenarioRanks& operator=(const ScenarioRanks&) = delete;
+  //! The distributor for ChainPipelineIo or ChainTuningCost::set_scenario_distributor.
+  ScenarioDistributor distributor();
+};
+
+//! A rank other than 0: computes its share of every evaluation rank 0 sends, with `cost`
+//! (built from the same problem as rank 0's), until rank 0's ScenarioRanks ends.
+void serve_scenarios(const ChainTuningCost& cost);
 #endif
 
 }  // namespace robotune::cli

@@ -32,6 +32,7 @@
 #include "robotune/trajectory/via_point_path.hpp"
 #include "robotune/tuning/box_minimizer.hpp"
 #include "robotune/tuning/chain_gain_space.hpp"
+#include "robotune/tuning/evaluation_threads.hpp"
 
 namespace robotune {
 namespace pipeline_detail {
@@ -709,10 +710,79 @@ class ChainJob {
 
   // The tuning cost at optimizer coordinates x, and its exact gradient into *gradient when it
   // is not null: the same closed loops in ceres::Jet, in passes of four directions (jet_cost).
+  // With a scenario distributor (the pipeline's, the one ChainJobCost was given, or threads
+  // when there are several scenarios and evaluation_threads() > 1) the scenarios' terms come
+  // from it and are reduced in scenario order: the arithmetic of the loop, bit for bit.
   double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
+    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
+    if (!distribute && t.scenarios.size() > 1 && evaluation_threads() > 1)
+      distribute = scenario_threads(evaluation_threads());
+    if (distribute) {
+      const int count = static_cast<int>(t.scenarios.size());
+      std::vector<ScenarioTerm> terms = distribute(
+          x, gradient != nullptr, count,
+          [&](const std::vector<int>& indices) { return scenario_terms(t, x, indices, gradient != nullptr); });
+      if (static_cast<int>(terms.size()) != count)
+        throw Error("the scenario distributor returned " + std::to_string(terms.size()) + " terms for " +
+                    std::to_string(count) + " scenarios");
+      e = Evaluation{};
+      for (const ScenarioTerm& term : terms)
+        if (term.failed) {
+          ++e.failed;
+          if (e.note.empty()) e.note = term.note;
+        }
+      e.cost = reduce_scenario_terms(terms, worst_case(), gradient);
+      return e.cost;
+    }
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
     return jet_cost(t, x, *gradient, e);
   }
+
+  // The terms of the listed scenarios at x, each as evaluate_cost computes it (the gradient
+  // in passes of four directions, as jet_cost).
+  std::vector<ScenarioTerm> scenario_terms(const TuningSetup& t, const Eigen::VectorXd& x,
+                                           const std::vector<int>& indices, bool gradient) const {
+    std::vector<ScenarioTerm> out(indices.size());
+    for (int i : indices)
+      if (i < 0 || i >= static_cast<int>(t.scenarios.size()))
+        throw Error("scenario " + std::to_string(i) + " of a set of " + std::to_string(t.scenarios.size()));
+    const auto fill = [&](std::size_t k, double cost, const Evaluation& e) {
+      out[k].cost = cost;
+      out[k].failed = e.failed > 0;
+      out[k].note = e.note;
+    };
+    if (!gradient) {
+      const ControllerGains<double, N> gains = t.space.to_gains(x).template fixed<N>();
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        Evaluation e;
+        fill(k, scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, t.failure_cost, e), e);
+      }
+      return out;
+    }
+    const int dim = t.space.size();
+    for (ScenarioTerm& term : out) term.gradient = Eigen::VectorXd::Zero(dim);
+    std::vector<GradientJet> xj(dim);
+    const int passes = std::max(1, (dim + kGradientLanes - 1) / kGradientLanes);
+    for (int pass_index = 0; pass_index < passes; ++pass_index) {
+      const int first = pass_index * kGradientLanes, lanes = std::min(kGradientLanes, dim - first);
+      for (int j = 0; j < dim; ++j)
+        xj[j] = j >= first && j < first + kGradientLanes ? GradientJet(x(j), j - first) : GradientJet(x(j));
+      const ControllerGains<GradientJet, N> gains = t.space.template to_gains<GradientJet, N>(xj.data());
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        Evaluation e;
+        const GradientJet c =
+            scenario_cost<GradientJet>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, t.failure_cost, e);
+        if (lanes > 0) out[k].gradient.segment(first, lanes) = c.v.head(lanes);
+        if (pass_index == 0) fill(k, c.a, e);
+      }
+    }
+    return out;
+  }
+
+  bool worst_case() const { return p_.tuning.aggregate == ScenarioAggregate::kWorst; }
+
+  // Set by ChainJobCost::set_scenario_distributor; else the pipeline's io_.scenario_distributor.
+  ScenarioDistributor distributor_;
 
  private:
   // Pass k seeds the directions of coordinates 4k to 4k+3; every pass runs the same double
@@ -743,32 +813,42 @@ class ChainJob {
 
   // J over the scenarios (the mean or the worst), each with the peak-command penalty; a run
   // that fails costs failure_cost plus what it ran (no gradient).
+  // reduce_scenario_terms does the same arithmetic on the terms of scenario_terms.
   template <typename Scalar>
   Scalar evaluate_cost(const TuningSetup& t, const ControllerGains<Scalar, N>& gains, double failure_cost,
                        Evaluation& e) const {
-    const bool worst = p_.tuning.aggregate == ScenarioAggregate::kWorst;
+    const bool worst = worst_case();
     Scalar agg(worst ? -std::numeric_limits<double>::infinity() : 0.0);
-    const auto& effort = kinematics_.joint_limits().effort;
     for (const Scenario& sc : t.scenarios) {
-      const SimulationResult<Scalar, N> r = simulate_with<Scalar>(sc.plant, *t.model, t.type, gains, sc.settings, *t.table);
-      if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
-      Scalar j = r.metrics.cost;
-      for (int i = 0; i < kinematics_.dof(); ++i)
-        if (std::isfinite(effort[i])) {
-          const Scalar over = r.metrics.peak_command(i) / effort[i] - 1.0;
-          if (over > 0.0) j += p_.tuning.penalty_weight * over * over;
-        }
-      if (!r.ok() || !std::isfinite(value_of(j))) {
-        ++e.failed;
-        if (e.note.empty()) e.note = r.message;
-        const double ran = value_of(r.metrics.cost);
-        j = Scalar(failure_cost + (std::isfinite(ran) ? ran : 0.0));
-      }
+      const Scalar j = scenario_cost<Scalar>(t, sc, gains, failure_cost, e);
       if (!worst) agg += j / static_cast<double>(t.scenarios.size());
       else if (j > agg) agg = j;
     }
     e.cost = value_of(agg);
     return agg;
+  }
+
+  // One scenario's J with the penalty; failure_cost plus what it ran when its loop failed
+  // (counted in e, the first failure's message kept).
+  template <typename Scalar>
+  Scalar scenario_cost(const TuningSetup& t, const Scenario& sc, const ControllerGains<Scalar, N>& gains,
+                       double failure_cost, Evaluation& e) const {
+    const auto& effort = kinematics_.joint_limits().effort;
+    const SimulationResult<Scalar, N> r = simulate_with<Scalar>(sc.plant, *t.model, t.type, gains, sc.settings, *t.table);
+    if (r.status == SimulationStatus::kInterrupted) throw Interrupted(r.message);
+    Scalar j = r.metrics.cost;
+    for (int i = 0; i < kinematics_.dof(); ++i)
+      if (std::isfinite(effort[i])) {
+        const Scalar over = r.metrics.peak_command(i) / effort[i] - 1.0;
+        if (over > 0.0) j += p_.tuning.penalty_weight * over * over;
+      }
+    if (!r.ok() || !std::isfinite(value_of(j))) {
+      ++e.failed;
+      if (e.note.empty()) e.note = r.message;
+      const double ran = value_of(r.metrics.cost);
+      j = Scalar(failure_cost + (std::isfinite(ran) ? ran : 0.0));
+    }
+    return j;
   }
 
   void tune() {
@@ -925,6 +1005,15 @@ class ChainJobCost final : public ChainTuningCost {
     typename ChainJob<N>::Evaluation e;
     return job_.tuning_cost(*setup_, x, gradient, e);
   }
+  std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
+                                           bool gradient) const override {
+    if (x.size() != setup_->space.size())
+      throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
+                  " coordinates, got " + std::to_string(x.size()));
+    return job_.scenario_terms(*setup_, x, indices, gradient);
+  }
+  bool worst_case() const override { return job_.worst_case(); }
+  void set_scenario_distributor(ScenarioDistributor distributor) override { job_.distributor_ = std::move(distributor); }
 
  private:
   Problem problem_;

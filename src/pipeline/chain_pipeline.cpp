@@ -4,7 +4,10 @@
 #include "robotune/pipeline/chain_pipeline.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <limits>
 #include <sstream>
+#include <thread>
 #include <type_traits>
 
 #include "pipeline/chain_job.hpp"
@@ -146,6 +149,71 @@ ChainPipelineSummary run_chain_pipeline(const Problem& problem, const ChainPipel
   return with_joint_count<ChainPipelineSummary>(problem, [&](auto n) -> ChainPipelineSummary {
     return pipeline_detail::run_chain_job<decltype(n)::value>(problem, io);
   });
+}
+
+ScenarioDistributor scenario_threads(int threads) {
+  return [threads](const Eigen::VectorXd&, bool, int scenarios, const ScenarioRunner& here) {
+    const int workers = std::max(1, std::min(threads, scenarios));
+    const auto share = [&](int w) {
+      std::vector<int> mine;
+      for (int i = w; i < scenarios; i += workers) mine.push_back(i);
+      return mine;
+    };
+    if (workers == 1) return here(share(0));
+    std::vector<ScenarioTerm> all(static_cast<std::size_t>(scenarios));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w)
+      pool.emplace_back([&, w] {
+        try {
+          const std::vector<int> mine = share(w);
+          std::vector<ScenarioTerm> terms = here(mine);
+          for (std::size_t k = 0; k < mine.size(); ++k) all[static_cast<std::size_t>(mine[k])] = std::move(terms[k]);
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+        }
+      });
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+    return all;
+  };
+}
+
+double reduce_scenario_terms(const std::vector<ScenarioTerm>& terms, bool worst, Eigen::VectorXd* gradient) {
+  if (terms.empty()) throw Error("reduce_scenario_terms: no scenario terms");
+  const Eigen::Index dim = terms.front().gradient.size();
+  if (gradient)
+    for (const ScenarioTerm& t : terms)
+      if (t.gradient.size() != dim)
+        throw Error("reduce_scenario_terms: the terms' gradients differ in size or are missing");
+  if (worst) {  // the first largest, as `if (j > agg) agg = j` from -inf
+    std::size_t at = 0;
+    double cost = -std::numeric_limits<double>::infinity();
+    for (std::size_t s = 0; s < terms.size(); ++s)
+      if (terms[s].cost > cost) {
+        cost = terms[s].cost;
+        at = s;
+      }
+    if (gradient) *gradient = terms[at].gradient;
+    return cost;
+  }
+  // The mean as the serial loop sums it: agg += j / S, where a ceres::Jet divides value and
+  // derivatives by multiplying with 1/S and a double divides.
+  const double count = static_cast<double>(terms.size());
+  double cost = 0.0;
+  if (!gradient) {
+    for (const ScenarioTerm& t : terms) cost += t.cost / count;
+    return cost;
+  }
+  const double inverse = 1.0 / count;
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
+  for (const ScenarioTerm& t : terms) {
+    cost += t.cost * inverse;
+    for (Eigen::Index j = 0; j < dim; ++j) g(j) += t.gradient(j) * inverse;
+  }
+  *gradient = std::move(g);
+  return cost;
 }
 
 std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem) {

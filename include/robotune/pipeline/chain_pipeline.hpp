@@ -128,6 +128,44 @@ struct ChainPipelineSummary {
   std::string brief_report() const;
 };
 
+//! One scenario's part of an evaluation of the tuning cost: its J with the peak-command
+//! penalty (failure_cost plus what it ran when its closed loop failed) and, when the
+//! evaluation takes the gradient, ∂J_s/∂x.
+struct ScenarioTerm {
+  double cost = 0.0;
+  Eigen::VectorXd gradient;  //!< empty without the gradient
+  bool failed = false;
+  std::string note;          //!< why its closed loop failed
+};
+
+//! Runs the listed scenarios (indices into the scenario set) here, at the point and with or
+//! without the gradient of the evaluation it was made for; the terms in the indices' order.
+using ScenarioRunner = std::function<std::vector<ScenarioTerm>(const std::vector<int>& indices)>;
+
+//! Where the scenarios of one evaluation of the tuning cost run: given the point x, whether
+//! the gradient is asked for, the number of scenarios and a runner of scenarios here, it
+//! returns the terms of every scenario in scenario order, wherever it had them computed (the
+//! CLI's: the ranks of mpirun). The cost and its gradient are then reduced from the terms in
+//! scenario order (reduce_scenario_terms), so they are bit-identical wherever each term ran.
+//! It may throw Interrupted (a rank was stopped) or an Error.
+using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, bool gradient,
+                                                                    int scenarios, const ScenarioRunner& here)>;
+
+//! The scenarios of each evaluation on up to `threads` threads of this process (thread w
+//! runs the scenarios i with i mod threads = w); what a robot file's tuning cost uses when it
+//! has no other distributor, more than one scenario and evaluation_threads() > 1
+//! (`--threads N`; one per core by default). What a thread throws is rethrown (the first
+//! thread's first).
+ScenarioDistributor scenario_threads(int threads);
+
+//! J from the terms of every scenario, in scenario order: their mean (each term times 1/S,
+//! summed from the first; with the gradient, the value and each derivative alike) or the
+//! worst (the first largest), and its gradient into *gradient when it is not null (the terms
+//! must then carry theirs). The same arithmetic as one process's loop over the scenarios,
+//! so a distributed evaluation equals the serial one bit for bit. Throws Error on an empty
+//! list or on terms without the gradient asked for.
+double reduce_scenario_terms(const std::vector<ScenarioTerm>& terms, bool worst, Eigen::VectorXd* gradient);
+
 struct ChainPipelineIo {
   //! Where to write the output file `name` (plan.csv, clik.csv, log_<case>.csv,
   //! identified_base_parameters.csv, identified.yaml, history.csv); empty: write nothing.
@@ -149,6 +187,8 @@ struct ChainPipelineIo {
   //! The tuning's start: 0, the controller section's gains; else the point
   //! random_point_in_box(lower, upper, tune_start_seed) of the optimizer's box (`robotune bench`).
   unsigned tune_start_seed = 0;
+  //! Where the scenarios of each evaluation of the tuning cost run; empty: here, in order.
+  ScenarioDistributor scenario_distributor;
 };
 
 //! The largest joint count the main job can be compiled for (ROBOTUNE_CHAIN_JOINT_COUNTS).
@@ -183,7 +223,16 @@ class ChainTuningCost {
   virtual double baseline_cost() const = 0;
   virtual int scenarios() const = 0;                   //!< closed loops per evaluation
   //! J(x), and ∂J/∂x into *gradient when it is not null. Throws Interrupted on Ctrl-C.
+  //! With a scenario distributor, the scenarios run where it has them run.
   virtual double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient = nullptr) const = 0;
+  //! The terms of the listed scenarios at x (with their gradients when `gradient`), here:
+  //! what a rank computes of a distributed evaluation. Throws Error on an index out of range.
+  virtual std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
+                                                   bool gradient) const = 0;
+  //! True when the cost is the worst over the scenarios (tuning.aggregate: worst), else the mean.
+  virtual bool worst_case() const = 0;
+  //! Where evaluate runs the scenarios from now on (empty: here, in order).
+  virtual void set_scenario_distributor(ScenarioDistributor distributor) = 0;
 };
 
 //! Plans, runs the CLIK and the setpoints of `problem` (robot.file set) and returns its tuning
