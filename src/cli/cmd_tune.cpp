@@ -87,7 +87,7 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.evaluate) check_box_algorithm(problem.tuning.optimizer, problem.source + ": ");
 #if ROBOTUNE_WITH_MPI
   if (mpi_world().launched && mpi_world().rank != 0) {
-    serve_scenarios(*make_chain_tuning_cost(problem));
+    serve_scenarios([&problem] { return make_chain_tuning_cost(problem); });
     return kExitOk;
   }
   std::optional<ScenarioRanks> ranks;

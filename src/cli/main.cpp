@@ -12,6 +12,7 @@
 #include "io/yaml_reader.hpp"
 #include "robotune/error.hpp"
 #include "robotune/io/interrupt.hpp"
+#include "robotune/tuning/evaluation_threads.hpp"
 
 namespace {
 
@@ -91,6 +92,9 @@ int refuse_ranks(int argc, char** argv) {
 int run(int argc, char** argv) {
   using namespace robotune::cli;
   if (const int rc = refuse_ranks(argc, argv)) return rc;
+  // Under a launcher of several ranks the ranks are the parallelism: one evaluation thread
+  // each unless --threads says otherwise.
+  if (robotune::cli::mpi_world().size > 1) robotune::set_evaluation_threads(1);
   // Before anything else: a Ctrl-C or a SIGTERM from now on sets the stop flag that every
   // long loop polls (see robotune/io/interrupt.hpp).
   robotune::install_stop_handlers();

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <exception>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -13,6 +15,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/io/interrupt.hpp"
+#include "robotune/tuning/evaluation_threads.hpp"
 #include "robotune/tuning/objective.hpp"
 
 #if ROBOTUNE_WITH_MPI
@@ -236,11 +239,22 @@ std::vector<int> share_of(int rank, int scenarios) {
   return out;
 }
 
+// This rank's share, on evaluation_threads() threads (--threads; 1 by default under a
+// launcher): scenario_threads over the share's own positions, so the terms are the same.
+std::vector<ScenarioTerm> run_here(const ScenarioRunner& here, const std::vector<int>& mine) {
+  const ScenarioRunner positions = [&](const std::vector<int>& at) {
+    std::vector<int> indices;
+    for (int k : at) indices.push_back(mine[static_cast<std::size_t>(k)]);
+    return here(indices);
+  };
+  return scenario_threads(evaluation_threads())(Eigen::VectorXd(), false, static_cast<int>(mine.size()), positions);
+}
+
 Share run_share(const ScenarioRunner& here, int scenarios) {
   Share s;
   try {
     s.numbers.push_back(kShareOk);
-    for (const ScenarioTerm& t : here(share_of(g_world.rank, scenarios))) {
+    for (const ScenarioTerm& t : run_here(here, share_of(g_world.rank, scenarios))) {
       s.numbers.insert(s.numbers.end(), {t.cost, t.failed ? 1.0 : 0.0, static_cast<double>(t.note.size())});
       s.numbers.insert(s.numbers.end(), t.gradient.data(), t.gradient.data() + t.gradient.size());
       s.text += t.note;
@@ -335,7 +349,20 @@ ScenarioDistributor ScenarioRanks::distributor() {
   };
 }
 
-void serve_scenarios(const ChainTuningCost& cost) {
+void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& make_cost) {
+  // A cost this rank cannot build (a stop during the set-up, a file it cannot read) answers
+  // every evaluation with its error, which rank 0 reports, instead of leaving the world.
+  std::unique_ptr<ChainTuningCost> cost;
+  Share failed;
+  try {
+    cost = make_cost();
+  } catch (const Interrupted& e) {
+    failed = {{kShareInterrupted}, e.what()};
+  } catch (const NumericalFailure& e) {
+    failed = {{kShareNumerical}, e.what()};
+  } catch (const std::exception& e) {
+    failed = {{kShareError}, e.what()};
+  }
   for (;;) {
     int header[4] = {0, 0, 0, 0};
     PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
@@ -344,11 +371,13 @@ void serve_scenarios(const ChainTuningCost& cost) {
     Eigen::VectorXd x(header[2]);
     PMPI_Bcast(x.data(), header[2], MPI_DOUBLE, 0, MPI_COMM_WORLD);
     Share share;
-    if (header[3] != cost.scenarios())
-      share = {{kShareError}, "its problem has " + std::to_string(cost.scenarios()) + " tuning scenarios, rank 0's " +
+    if (!cost)
+      share = failed;
+    else if (header[3] != cost->scenarios())
+      share = {{kShareError}, "its problem has " + std::to_string(cost->scenarios()) + " tuning scenarios, rank 0's " +
                                   std::to_string(header[3])};
     else
-      share = run_share([&](const std::vector<int>& indices) { return cost.scenario_terms(x, indices, gradient); },
+      share = run_share([&](const std::vector<int>& indices) { return cost->scenario_terms(x, indices, gradient); },
                         header[3]);
     gather_shares(share);
   }

@@ -4,6 +4,9 @@
 // command starts as fast and prints nothing more; in a build without MPI
 // (ROBOTUNE_WITH_MPI off) a launcher that started several processes is refused.
 
+#include <functional>
+#include <memory>
+
 #include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/tuning/benchmark.hpp"
 
@@ -63,9 +66,12 @@ class ScenarioRanks {
   ScenarioDistributor distributor();
 };
 
-//! A rank other than 0: computes its share of every evaluation rank 0 sends, with `cost`
-//! (built from the same problem as rank 0's), until rank 0's ScenarioRanks ends.
-void serve_scenarios(const ChainTuningCost& cost);
+//! A rank other than 0: builds its cost with `make_cost` (from the same problem as rank 0's)
+//! and computes its share of every evaluation rank 0 sends, on evaluation_threads() threads,
+//! until rank 0's ScenarioRanks ends. A cost it cannot build answers every evaluation with
+//! that error (rank 0 reports it, as its own when rank 0 failed alike), so it never leaves
+//! rank 0 waiting.
+void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& make_cost);
 #endif
 
 }  // namespace robotune::cli

@@ -163,16 +163,22 @@ ScenarioDistributor scenario_threads(int threads) {
     std::vector<ScenarioTerm> all(static_cast<std::size_t>(scenarios));
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
     std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w)
-      pool.emplace_back([&, w] {
-        try {
-          const std::vector<int> mine = share(w);
-          std::vector<ScenarioTerm> terms = here(mine);
-          for (std::size_t k = 0; k < mine.size(); ++k) all[static_cast<std::size_t>(mine[k])] = std::move(terms[k]);
-        } catch (...) {
-          errors[static_cast<std::size_t>(w)] = std::current_exception();
-        }
-      });
+    pool.reserve(static_cast<std::size_t>(workers));
+    try {
+      for (int w = 0; w < workers; ++w)
+        pool.emplace_back([&, w] {
+          try {
+            const std::vector<int> mine = share(w);
+            std::vector<ScenarioTerm> terms = here(mine);
+            for (std::size_t k = 0; k < mine.size(); ++k) all[static_cast<std::size_t>(mine[k])] = std::move(terms[k]);
+          } catch (...) {
+            errors[static_cast<std::size_t>(w)] = std::current_exception();
+          }
+        });
+    } catch (...) {  // a thread that could not start: the started ones finish first
+      for (std::thread& t : pool) t.join();
+      throw;
+    }
     for (std::thread& t : pool) t.join();
     for (const std::exception_ptr& e : errors)
       if (e) std::rethrow_exception(e);
@@ -209,8 +215,14 @@ double reduce_scenario_terms(const std::vector<ScenarioTerm>& terms, bool worst,
   const double inverse = 1.0 / count;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
   for (const ScenarioTerm& t : terms) {
-    cost += t.cost * inverse;
-    for (Eigen::Index j = 0; j < dim; ++j) g(j) += t.gradient(j) * inverse;
+    // Products in statements of their own, as the Jet's operator/ makes them: a compiler that
+    // fuses a multiply-add within an expression (clang's default) cannot fuse these either.
+    const double share = t.cost * inverse;
+    cost += share;
+    for (Eigen::Index j = 0; j < dim; ++j) {
+      const double d = t.gradient(j) * inverse;
+      g(j) += d;
+    }
   }
   *gradient = std::move(g);
   return cost;

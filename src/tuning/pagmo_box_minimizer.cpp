@@ -115,17 +115,21 @@ BoxMinimizerResult minimize_in_box_pagmo(const BoxGradientObjective& f, const Ei
     // one generation more.
     for (unsigned round = 0;; ++round) {
       const int left = settings.max_evaluations - shared.calls;
-      if (left < 2 * population) break;
-      const unsigned generations = static_cast<unsigned>((left - population) / population);
+      const int first = round == 0 ? population : population - 1;  // evaluations of the first population
+      if (left < first + population) break;
+      const unsigned generations = static_cast<unsigned>((left - first) / population);
       const unsigned seed = settings.seed + 7919u * round;
-      // The start (the best point so far on a restart) first, then random points of the box
-      // (pagmo's generator, from the seed).
+      // The start (the best point so far on a restart, with its known cost) first, then
+      // random points of the box (pagmo's generator, from the seed).
       pagmo::population pop{problem, 0u, seed};
-      pop.push_back(round == 0 ? start : shared.best_x);
+      if (round == 0)
+        pop.push_back(start);
+      else
+        pop.push_back(shared.best_x, {shared.best});
       for (int i = 1; i < population; ++i) pop.push_back(pop.random_decision_vector());
       const int before = shared.calls;
       make_algorithm(settings.algorithm, generations, settings.relative_tolerance, seed + 1).evolve(pop);
-      if (shared.calls - before == population * (1 + static_cast<int>(generations))) break;  // the whole budget
+      if (shared.calls - before == first + population * static_cast<int>(generations)) break;  // the whole budget
       result.status = TuningStatus::kConverged;  // stopped at its tolerances: restart if the budget allows
     }
   } catch (const StopEvolution&) {
