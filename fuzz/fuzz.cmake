@@ -19,6 +19,7 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/trajectory/problem_path.cpp
   ${PROJECT_SOURCE_DIR}/src/trajectory/trapezoidal_profile.cpp
   ${PROJECT_SOURCE_DIR}/src/model/scara_inverse_kinematics.cpp
+  ${PROJECT_SOURCE_DIR}/src/model/rigid_body_inertia.cpp
   ${PROJECT_SOURCE_DIR}/src/identification/data_log.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/dh_loader.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/urdf_loader.cpp
