@@ -250,6 +250,20 @@ std::vector<ScenarioTerm> run_here(const ScenarioRunner& here, const std::vector
   return scenario_threads(evaluation_threads())(Eigen::VectorXd(), false, static_cast<int>(mine.size()), positions);
 }
 
+// The share of a rank whose work threw: a stop, a numerical failure or another error, with
+// its message. Called inside a catch block (it rethrows the exception being handled).
+Share failed_share() {
+  try {
+    throw;
+  } catch (const Interrupted& e) {
+    return {{kShareInterrupted}, e.what()};
+  } catch (const NumericalFailure& e) {
+    return {{kShareNumerical}, e.what()};
+  } catch (const std::exception& e) {
+    return {{kShareError}, e.what()};
+  }
+}
+
 Share run_share(const ScenarioRunner& here, int scenarios) {
   Share s;
   try {
@@ -259,12 +273,8 @@ Share run_share(const ScenarioRunner& here, int scenarios) {
       s.numbers.insert(s.numbers.end(), t.gradient.data(), t.gradient.data() + t.gradient.size());
       s.text += t.note;
     }
-  } catch (const Interrupted& e) {
-    s = {{kShareInterrupted}, e.what()};
-  } catch (const NumericalFailure& e) {
-    s = {{kShareNumerical}, e.what()};
-  } catch (const std::exception& e) {
-    s = {{kShareError}, e.what()};
+  } catch (const std::exception&) {
+    s = failed_share();
   }
   return s;
 }
@@ -356,12 +366,8 @@ void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& ma
   Share failed;
   try {
     cost = make_cost();
-  } catch (const Interrupted& e) {
-    failed = {{kShareInterrupted}, e.what()};
-  } catch (const NumericalFailure& e) {
-    failed = {{kShareNumerical}, e.what()};
-  } catch (const std::exception& e) {
-    failed = {{kShareError}, e.what()};
+  } catch (const std::exception&) {
+    failed = failed_share();
   }
   for (;;) {
     int header[4] = {0, 0, 0, 0};
