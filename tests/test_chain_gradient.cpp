@@ -182,6 +182,79 @@ TEST(ChainScenarioTerms, AnyGroupingGivesTheCostAndGradientOfOneLoopBitForBit) {
                Error);
 }
 
+// A batch of points (a pso_gen generation) gives each point's evaluate(x) bit for bit, through
+// "ranks" that see every (point, scenario) pair at once, on threads, and without a
+// distributor; on a set of 3 scenarios and on a single scenario (where only the batch has
+// anything to spread).
+TEST(ChainScenarioTerms, ABatchOfPointsGivesEachPointsCostBitForBit) {
+  set_evaluation_threads(1);
+  for (const std::size_t scenarios : {std::size_t{3}, std::size_t{0}}) {
+    Problem p = load_problem(kProblems + "ur5_ceiling.yaml");
+    p.simulation.duration = 0.5;
+    p.tuning.aggregate = ScenarioAggregate::kMean;  // the file's worst case would not see the terms' order
+    p.tuning.scenarios.resize(scenarios);
+    for (std::size_t s = 0; s < scenarios; ++s) {
+      p.tuning.scenarios[s].payload = 0.8 * static_cast<double>(s);
+      p.tuning.scenarios[s].noise_seed = 3 + static_cast<unsigned>(s);
+    }
+    const auto cost = make_chain_tuning_cost(p);
+    const int count = cost->scenarios();
+    ASSERT_EQ(count, scenarios ? 3 : 1);
+    std::vector<Eigen::VectorXd> points;
+    for (int b = 0; b < 4; ++b) {
+      Eigen::VectorXd x = cost->start();
+      x(0) += 0.15 * b;
+      x(x.size() - 1) -= 0.1 * b;
+      points.push_back(x);
+    }
+    std::vector<double> one_by_one;
+    for (const Eigen::VectorXd& x : points) one_by_one.push_back(cost->evaluate(x));
+    const auto same = [&](const std::vector<double>& batch, const std::string& how) {
+      ASSERT_EQ(batch.size(), points.size()) << how;
+      for (std::size_t b = 0; b < points.size(); ++b)
+        EXPECT_TRUE(same_bits(batch[b], one_by_one[b])) << how << ", point " << b << ": " << batch[b] << " vs "
+                                                        << one_by_one[b];
+    };
+    same(cost->evaluate_batch(points), "no distributor");
+    for (const int k : {2, 3, 5}) {
+      int calls = 0;
+      int pairs = 0;
+      cost->set_scenario_distributor([&](const Eigen::VectorXd& x, bool g, int n, const ScenarioRunner& here) {
+        pairs = n;
+        EXPECT_EQ(x.size(), static_cast<Eigen::Index>(points.size()) * cost->start().size());  // the points, stacked
+        EXPECT_FALSE(g);
+        return as_ranks(k, &calls)(x, g, n, here);
+      });
+      same(cost->evaluate_batch(points), std::to_string(k) + " ranks");
+      EXPECT_EQ(calls, 1);  // the whole batch in one distributed evaluation
+      EXPECT_EQ(pairs, 4 * count);
+      cost->set_scenario_distributor(scenario_threads(k));
+      same(cost->evaluate_batch(points), std::to_string(k) + " threads");
+      cost->set_scenario_distributor(nullptr);
+    }
+  }
+  set_evaluation_threads(0);
+  // Pairs outside the batch, and a batch that is no whole number of points.
+  const auto terms = [](const Eigen::VectorXd&, const std::vector<int>& indices) {
+    return std::vector<ScenarioTerm>(indices.size());
+  };
+  EXPECT_EQ(batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {0, 1, 2, 3}, terms).size(), 4u);
+  EXPECT_THROW(batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {4}, terms), Error);
+  EXPECT_THROW(batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {-1}, terms), Error);
+  EXPECT_THROW(batch_scenario_terms(Eigen::VectorXd::Zero(7), 3, 2, {0}, terms), Error);
+  // Consecutive pairs of one point reach its runner together, as scenario indices.
+  std::vector<std::vector<int>> seen;
+  const auto note = [&](const Eigen::VectorXd&, const std::vector<int>& i) {
+    seen.push_back(i);
+    return std::vector<ScenarioTerm>(i.size());
+  };
+  batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {0, 1, 3, 2}, note);
+  EXPECT_EQ(seen, (std::vector<std::vector<int>>{{0, 1}, {1, 0}}));
+  seen.clear();
+  batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {0, 2, 1}, note);
+  EXPECT_EQ(seen, (std::vector<std::vector<int>>{{0}, {0}, {1}}));
+}
+
 TEST(ChainScenarioTerms, AnIndexOutsideTheSetIsAnError) {
   const auto cost = make_chain_tuning_cost(load_problem(kProblems + "ur5_ceiling.yaml"));
   EXPECT_THROW(cost->scenario_terms(cost->start(), {8}, false), Error);

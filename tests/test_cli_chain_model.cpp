@@ -442,6 +442,37 @@ TEST(ChainTuneRanks, ScenarioCostAndGradientAreThoseOfOneProcessForAnyK) {
   EXPECT_FALSE(std::filesystem::exists(d + "/f/history.csv"));
 }
 
+// pagmo_pso_gen hands a whole generation to the batch evaluator: on a single-scenario Panda
+// the candidates of a generation run on two threads or two ranks at once, and the tuning is
+// that of one thread: the same costs, gains and history.csv.
+TEST(ChainTuneRanks, PsoGenGenerationsRunAsOneBatchOnThreadsAndRanks) {
+  const std::string d = fresh("tune_pso_batch");
+  const std::string problem = d + "/panda_short.yaml";
+  write_text(problem, "extends: " + kSource + "/problems/panda_redundant.yaml\nsimulation: {duration: 0.4}\n");
+  const std::string tune = "tune --problem " + problem + " --optimizer pagmo_pso_gen --max-evals 20 --json ";
+  const auto pagmo = run_command(cli() + " " + tune + "--threads 1 --out " + d + "/serial");
+  if (pagmo.status == 2 && pagmo.err.find("built without pagmo2") != std::string::npos)
+    GTEST_SKIP() << "built without pagmo2";
+  ASSERT_EQ(pagmo.status, 0) << pagmo.err;
+  const nlohmann::json serial = nlohmann::json::parse(pagmo.out);
+  EXPECT_EQ(serial["simulations"].get<int>(), 16 + 1);  // a population of 8, one generation, the baseline
+  const auto same = [&](const nlohmann::json& j, const std::string& dir, const std::string& how) {
+    for (const char* key : {"baseline_cost", "tuned_cost", "gains", "simulations", "status"})
+      EXPECT_EQ(j[key], serial[key]) << how << ": " << key;
+    EXPECT_EQ(read_text(dir + "/history.csv"), read_text(d + "/serial/history.csv")) << how;
+  };
+  const nlohmann::json threads = run_json(tune + "--threads 2 --out " + d + "/threads");
+  ASSERT_FALSE(threads.is_null());
+  same(threads, d + "/threads", "2 threads");
+  const std::string mpiexec = ROBOTUNE_MPIEXEC;
+  if (mpiexec.empty()) return;
+  const std::string launcher =
+      mpiexec + " --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none -n 2 ";
+  const auto r = run_command(launcher + cli() + " " + tune + "--threads 1 --out " + d + "/ranks");
+  ASSERT_EQ(r.status, 0) << r.err;
+  same(nlohmann::json::parse(r.out), d + "/ranks", "2 ranks");
+}
+
 TEST(ChainGradientTuning, IpoptAndTheLdMethodsTuneOnTheExactGradient) {
   const std::string d = fresh("gradient");
   for (const char* optimizer : {"ipopt", "LD_SLSQP"}) {

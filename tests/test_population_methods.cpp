@@ -100,6 +100,59 @@ TEST_P(PopulationMethod, PassesOnWhatTheObjectiveThrows) {
                std::runtime_error);
 }
 
+// pso_gen hands each generation (and its first population) to the batch objective when one
+// is given: the same candidates in the same order as one by one through the objective, in
+// batches of the population (the last one cut to the budget), never more than the budget;
+// the other methods go on through the objective. What the batch throws is passed on.
+TEST_P(PopulationMethod, HandsPsoGensGenerationsToTheBatchObjective) {
+  const bool pso = GetParam() == "pagmo_pso_gen";
+  Ellipsoid serial, batched;
+  std::vector<std::size_t> sizes;
+  int single_calls = 0;
+  for (const int budget : {40, 45}) {
+    serial.points.clear();
+    batched.points.clear();
+    sizes.clear();
+    single_calls = 0;
+    BoxMinimizerSettings s = settings_for(GetParam(), budget, 5);
+    s.relative_tolerance = 0.0;
+    const BoxObjective one = [&serial](const Eigen::VectorXd& x) { return serial(x); };
+    minimize_in_box(one, kLower, kUpper, Eigen::VectorXd::Constant(4, 1.9), s, "");
+    s.batch = [&](const std::vector<Eigen::VectorXd>& points) {
+      sizes.push_back(points.size());
+      std::vector<double> out;
+      for (const Eigen::VectorXd& x : points) out.push_back(batched(x));
+      return out;
+    };
+    const BoxObjective counted = [&](const Eigen::VectorXd& x) {
+      ++single_calls;
+      return batched(x);
+    };
+    minimize_in_box(counted, kLower, kUpper, Eigen::VectorXd::Constant(4, 1.9), s, "");
+    ASSERT_EQ(batched.points.size(), serial.points.size()) << budget;
+    for (std::size_t i = 0; i < serial.points.size(); ++i) EXPECT_EQ(batched.points[i], serial.points[i]) << i;
+    EXPECT_LE(batched.points.size(), static_cast<std::size_t>(budget));
+    if (pso) {
+      EXPECT_EQ(single_calls, 0) << budget;
+      // 8 a population: 5 batches of 8 for 40; for 45 the same (a generation the budget does not hold is not begun)
+      EXPECT_EQ(sizes, std::vector<std::size_t>(5, 8)) << budget;
+    } else {
+      EXPECT_TRUE(sizes.empty());
+      EXPECT_EQ(single_calls, static_cast<int>(serial.points.size()));
+    }
+  }
+  if (!pso) return;
+  BoxMinimizerSettings s = settings_for(GetParam(), 40, 5);
+  s.batch = [](const std::vector<Eigen::VectorXd>&) -> std::vector<double> { throw Interrupted("stopped in a batch"); };
+  EXPECT_THROW(minimize_in_box([](const Eigen::VectorXd& x) { return x.squaredNorm(); }, kLower, kUpper,
+                               Eigen::VectorXd::Zero(4), s, ""),
+               Interrupted);
+  s.batch = [](const std::vector<Eigen::VectorXd>& points) { return std::vector<double>(points.size() - 1, 0.0); };
+  EXPECT_THROW(minimize_in_box([](const Eigen::VectorXd& x) { return x.squaredNorm(); }, kLower, kUpper,
+                               Eigen::VectorXd::Zero(4), s, ""),
+               Error);
+}
+
 INSTANTIATE_TEST_SUITE_P(Pagmo, PopulationMethod, ::testing::ValuesIn(pagmo_algorithms()),
                          [](const auto& info) { return info.param; });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(PopulationMethod);

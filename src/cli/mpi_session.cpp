@@ -369,6 +369,7 @@ void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& ma
   } catch (const std::exception&) {
     failed = failed_share();
   }
+  const int dim = cost ? static_cast<int>(cost->start().size()) : 0, scenarios = cost ? cost->scenarios() : 0;
   for (;;) {
     int header[4] = {0, 0, 0, 0};
     PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
@@ -376,15 +377,24 @@ void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& ma
     const bool gradient = header[1] != 0;
     Eigen::VectorXd x(header[2]);
     PMPI_Bcast(x.data(), header[2], MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    // One point (its scenarios) or a batch of points one after the other (their (point,
+    // scenario) pairs, point-major: ScenarioDistributor).
+    const int points = dim > 0 ? header[2] / dim : 1;
     Share share;
     if (!cost)
       share = failed;
-    else if (header[3] != cost->scenarios())
-      share = {{kShareError}, "its problem has " + std::to_string(cost->scenarios()) + " tuning scenarios, rank 0's " +
-                                  std::to_string(header[3])};
+    else if ((dim > 0 && header[2] % dim != 0) || header[3] != points * scenarios)
+      share = {{kShareError}, "its problem has " + std::to_string(scenarios) + " tuning scenarios and " +
+                                  std::to_string(dim) + " coordinates; rank 0 asked for " + std::to_string(header[3]) +
+                                  " (point, scenario) pairs of " + std::to_string(header[2]) + " coordinates"};
     else
-      share = run_share([&](const std::vector<int>& indices) { return cost->scenario_terms(x, indices, gradient); },
-                        header[3]);
+      share = run_share(
+          [&](const std::vector<int>& pairs) {
+            return batch_scenario_terms(x, dim, scenarios, pairs, [&](const Eigen::VectorXd& at, const std::vector<int>& indices) {
+              return cost->scenario_terms(at, indices, gradient);
+            });
+          },
+          header[3]);
     gather_shares(share);
   }
 }

@@ -698,8 +698,27 @@ class ChainJob {
     // tuning.evaluation.setpoints, when it differs from the controller section's
     if (ev.setpoints && *ev.setpoints != p_.controller.setpoints)
       out.table = make_table(*ev.setpoints, "tuning.evaluation.setpoints");
+    // The baseline's scenarios on evaluation_threads() threads when it has several (under
+    // mpirun every rank computes it whole, on its own threads: each needs its failure cost);
+    // the reduction in scenario order gives the loop's cost bit for bit.
     Evaluation baseline;
-    evaluate_cost<double>(out, out.space.baseline().template fixed<N>(), 0.0, baseline);
+    const ControllerGains<double, N> base_gains = out.space.baseline().template fixed<N>();
+    if (out.scenarios.size() > 1 && evaluation_threads() > 1) {
+      const std::vector<ScenarioTerm> terms = scenario_threads(evaluation_threads())(
+          Eigen::VectorXd(), false, static_cast<int>(out.scenarios.size()), [&](const std::vector<int>& indices) {
+            std::vector<ScenarioTerm> mine(indices.size());
+            for (std::size_t k = 0; k < indices.size(); ++k) {
+              Evaluation e;
+              mine[k].cost = scenario_cost<double>(out, out.scenarios[static_cast<std::size_t>(indices[k])], base_gains, 0.0, e);
+              mine[k].failed = e.failed > 0;
+              mine[k].note = e.note;
+            }
+            return mine;
+          });
+      baseline = evaluation_of(terms, nullptr);
+    } else {
+      evaluate_cost<double>(out, base_gains, 0.0, baseline);
+    }
     if (baseline.failed > 0)
       throw NumericalFailure(p_.source + ": the tuning baseline (the controller section's gains) fails: " + baseline.note);
     out.baseline_cost = baseline.cost;
@@ -725,17 +744,59 @@ class ChainJob {
       if (static_cast<int>(terms.size()) != count)
         throw Error("the scenario distributor returned " + std::to_string(terms.size()) + " terms for " +
                     std::to_string(count) + " scenarios");
-      e = Evaluation{};
-      for (const ScenarioTerm& term : terms)
-        if (term.failed) {
-          ++e.failed;
-          if (e.note.empty()) e.note = term.note;
-        }
-      e.cost = reduce_scenario_terms(terms, worst_case(), gradient);
+      e = evaluation_of(terms, gradient);
       return e.cost;
     }
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
     return jet_cost(t, x, *gradient, e);
+  }
+
+  // The tuning cost at each of the points (a population's generation), the values tuning_cost
+  // gives without the gradient: with a scenario distributor (or threads when the batch has
+  // more than one (point, scenario) pair and evaluation_threads() > 1) every pair goes through
+  // it at once and each point's terms are reduced in scenario order; else one point after
+  // the other.
+  std::vector<Evaluation> tuning_costs(const TuningSetup& t, const std::vector<Eigen::VectorXd>& points) const {
+    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
+    const int count = static_cast<int>(t.scenarios.size()), batch = static_cast<int>(points.size());
+    if (!distribute && batch * count > 1 && evaluation_threads() > 1)
+      distribute = scenario_threads(evaluation_threads());
+    std::vector<Evaluation> out(points.size());
+    if (!distribute) {
+      for (std::size_t b = 0; b < points.size(); ++b) tuning_cost(t, points[b], nullptr, out[b]);
+      return out;
+    }
+    const int dim = t.space.size();
+    Eigen::VectorXd stacked(static_cast<Eigen::Index>(batch) * dim);
+    for (int b = 0; b < batch; ++b) stacked.segment(static_cast<Eigen::Index>(b) * dim, dim) = points[static_cast<std::size_t>(b)];
+    const std::vector<ScenarioTerm> terms =
+        distribute(stacked, false, batch * count, [&](const std::vector<int>& pairs) {
+          return batch_scenario_terms(stacked, dim, count, pairs, [&](const Eigen::VectorXd& x, const std::vector<int>& indices) {
+            return scenario_terms(t, x, indices, false);
+          });
+        });
+    if (static_cast<int>(terms.size()) != batch * count)
+      throw Error("the scenario distributor returned " + std::to_string(terms.size()) + " terms for " +
+                  std::to_string(batch * count) + " (point, scenario) pairs");
+    for (int b = 0; b < batch; ++b) {
+      out[static_cast<std::size_t>(b)] = evaluation_of(
+          std::vector<ScenarioTerm>(terms.begin() + static_cast<long>(b) * count, terms.begin() + static_cast<long>(b + 1) * count),
+          nullptr);
+    }
+    return out;
+  }
+
+  // One evaluation from its scenarios' terms: the failures counted (the first one's note
+  // kept) and the cost (and gradient) reduced in scenario order.
+  Evaluation evaluation_of(const std::vector<ScenarioTerm>& terms, Eigen::VectorXd* gradient) const {
+    Evaluation e;
+    for (const ScenarioTerm& term : terms)
+      if (term.failed) {
+        ++e.failed;
+        if (e.note.empty()) e.note = term.note;
+      }
+    e.cost = reduce_scenario_terms(terms, worst_case(), gradient);
+    return e;
   }
 
   // The terms of the listed scenarios at x, each as evaluate_cost computes it (the gradient
@@ -864,11 +925,12 @@ class ChainJob {
     double best = std::numeric_limits<double>::infinity();
     Eigen::VectorXd best_x;
     std::vector<std::vector<double>> history;
-    const BoxGradientObjective objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    const auto finite = [&](const Eigen::VectorXd& x) {
       if (!x.allFinite())
         throw NumericalFailure("tuning.optimizer = " + t.optimizer + " asked for the cost at a non-finite point");
-      Evaluation e;
-      tuning_cost(setup, x, g, e);
+    };
+    // Every evaluation, in the optimizer's order: counts, the best point, history.csv.
+    const auto record = [&](const Eigen::VectorXd& x, const Evaluation& e, Eigen::VectorXd* g) {
       ++evaluations;
       if (g) {
         ++gradient_evaluations;
@@ -892,10 +954,24 @@ class ChainJob {
                                "derivative-free optimizer (LN_BOBYQA) does without it");
       return e.cost * setup.scale;
     };
+    const BoxGradientObjective objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+      finite(x);
+      Evaluation e;
+      tuning_cost(setup, x, g, e);
+      return record(x, e, g);
+    };
     BoxMinimizerSettings ms;
     ms.algorithm = t.optimizer;
     ms.max_evaluations = t.max_evaluations;
     ms.seed = t.seed;
+    // A generation of pagmo_pso_gen: its points' scenarios spread at once, recorded in order.
+    ms.batch = [&](const std::vector<Eigen::VectorXd>& points) {
+      for (const Eigen::VectorXd& x : points) finite(x);
+      const std::vector<Evaluation> es = tuning_costs(setup, points);
+      std::vector<double> values;
+      for (std::size_t b = 0; b < points.size(); ++b) values.push_back(record(points[b], es[b], nullptr));
+      return values;
+    };
     const Eigen::VectorXd bx = space.to_x(base);
     const Eigen::VectorXd x0 =
         io_.tune_start_seed == 0 ? bx : random_point_in_box(space.lower(), space.upper(), io_.tune_start_seed);
@@ -1004,6 +1080,15 @@ class ChainJobCost final : public ChainTuningCost {
                   " coordinates, got " + std::to_string(x.size()));
     typename ChainJob<N>::Evaluation e;
     return job_.tuning_cost(*setup_, x, gradient, e);
+  }
+  std::vector<double> evaluate_batch(const std::vector<Eigen::VectorXd>& points) const override {
+    for (const Eigen::VectorXd& x : points)
+      if (x.size() != setup_->space.size())
+        throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
+                    " coordinates, got " + std::to_string(x.size()));
+    std::vector<double> out;
+    for (const auto& e : job_.tuning_costs(*setup_, points)) out.push_back(e.cost);
+    return out;
   }
   std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
                                            bool gradient) const override {

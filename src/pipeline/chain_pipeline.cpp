@@ -186,6 +186,48 @@ ScenarioDistributor scenario_threads(int threads) {
   };
 }
 
+std::vector<ScenarioTerm> batch_scenario_terms(
+    const Eigen::VectorXd& points, int dimension, int scenarios, const std::vector<int>& pairs,
+    const std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, const std::vector<int>& indices)>&
+        terms_at) {
+  if (dimension < 0 || scenarios < 1 || points.size() % std::max(1, dimension) != 0)
+    throw Error("batch_scenario_terms: " + std::to_string(points.size()) + " coordinates are no batch of points of " +
+                std::to_string(dimension) + " with " + std::to_string(scenarios) + " scenarios");
+  const long count = dimension > 0 ? static_cast<long>(points.size() / dimension) : 1;
+  std::vector<ScenarioTerm> out;
+  out.reserve(pairs.size());
+  for (std::size_t k = 0; k < pairs.size();) {
+    const int pair = pairs[k];
+    if (pair < 0 || pair >= count * scenarios)
+      throw Error("batch_scenario_terms: pair " + std::to_string(pair) + " of a batch of " + std::to_string(count) +
+                  " points with " + std::to_string(scenarios) + " scenarios");
+    const int point = pair / scenarios;
+    std::vector<int> indices;
+    for (; k < pairs.size() && pairs[k] >= 0 && pairs[k] / scenarios == point; ++k) indices.push_back(pairs[k] % scenarios);
+    std::vector<ScenarioTerm> terms = terms_at(points.segment(static_cast<Eigen::Index>(point) * dimension, dimension), indices);
+    if (terms.size() != indices.size())
+      throw Error("batch_scenario_terms: " + std::to_string(terms.size()) + " terms for " + std::to_string(indices.size()) +
+                  " scenarios");
+    for (ScenarioTerm& t : terms) out.push_back(std::move(t));
+  }
+  return out;
+}
+
+std::vector<double> ChainTuningCost::evaluate_batch(const std::vector<Eigen::VectorXd>& points) const {
+  std::vector<double> out;
+  out.reserve(points.size());
+  for (const Eigen::VectorXd& x : points) out.push_back(evaluate(x));
+  return out;
+}
+
+std::vector<ScenarioTerm> ChainTuningCost::scenario_terms(const Eigen::VectorXd&, const std::vector<int>&, bool) const {
+  throw Error("this tuning cost does not split into scenario terms (ChainTuningCost::scenario_terms)");
+}
+
+void ChainTuningCost::set_scenario_distributor(ScenarioDistributor) {
+  throw Error("this tuning cost does not distribute its scenarios (ChainTuningCost::set_scenario_distributor)");
+}
+
 double reduce_scenario_terms(const std::vector<ScenarioTerm>& terms, bool worst, Eigen::VectorXd* gradient) {
   if (terms.empty()) throw Error("reduce_scenario_terms: no scenario terms");
   const Eigen::Index dim = terms.front().gradient.size();

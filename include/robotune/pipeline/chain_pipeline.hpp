@@ -147,6 +147,9 @@ using ScenarioRunner = std::function<std::vector<ScenarioTerm>(const std::vector
 //! returns the terms of every scenario in scenario order, wherever it had them computed (the
 //! CLI's: the ranks of mpirun). The cost and its gradient are then reduced from the terms in
 //! scenario order (reduce_scenario_terms), so they are bit-identical wherever each term ran.
+//! A batch of B points (ChainTuningCost::evaluate_batch, a population's generation) goes
+//! through the same distributor as one evaluation of B × S (point, scenario) pairs: x holds
+//! the B points one after the other and pair p is scenario p mod S of point p / S.
 //! It may throw Interrupted (a rank was stopped) or an Error.
 using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, bool gradient,
                                                                     int scenarios, const ScenarioRunner& here)>;
@@ -157,6 +160,16 @@ using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen:
 //! (`--threads N`; one per core by default). What a thread throws is rethrown (the first
 //! thread's first).
 ScenarioDistributor scenario_threads(int threads);
+
+//! The terms of the listed (point, scenario) pairs of a batch (see ScenarioDistributor):
+//! `points` holds the batch's points of `dimension` coordinates one after the other, each
+//! with `scenarios` scenarios; `terms_at(x, indices)` computes the terms of the listed
+//! scenarios at one point. Consecutive pairs of one point go to it together; the terms come
+//! back in the pairs' order. Throws Error on a pair out of range.
+std::vector<ScenarioTerm> batch_scenario_terms(
+    const Eigen::VectorXd& points, int dimension, int scenarios, const std::vector<int>& pairs,
+    const std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, const std::vector<int>& indices)>&
+        terms_at);
 
 //! J from the terms of every scenario, in scenario order: their mean (each term times 1/S,
 //! summed from the first; with the gradient, the value and each derivative alike) or the
@@ -225,14 +238,23 @@ class ChainTuningCost {
   //! J(x), and ∂J/∂x into *gradient when it is not null. Throws Interrupted on Ctrl-C.
   //! With a scenario distributor, the scenarios run where it has them run.
   virtual double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient = nullptr) const = 0;
+  //! J at each of the points, the values evaluate(x) gives bit for bit, computed as one
+  //! batch: with a scenario distributor (or on evaluation_threads() threads when it is more
+  //! than 1) all (point, scenario) pairs are spread at once, so a batch of single-scenario
+  //! points runs in parallel too. What pagmo_pso_gen's generations go through. This default
+  //! evaluates the points one after the other.
+  virtual std::vector<double> evaluate_batch(const std::vector<Eigen::VectorXd>& points) const;
   //! The terms of the listed scenarios at x (with their gradients when `gradient`), here:
   //! what a rank computes of a distributed evaluation. Throws Error on an index out of range.
+  //! This default throws Error: a cost that does not split into scenario terms.
   virtual std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
-                                                   bool gradient) const = 0;
-  //! True when the cost is the worst over the scenarios (tuning.aggregate: worst), else the mean.
-  virtual bool worst_case() const = 0;
-  //! Where evaluate runs the scenarios from now on (empty: here, in order).
-  virtual void set_scenario_distributor(ScenarioDistributor distributor) = 0;
+                                                   bool gradient) const;
+  //! True when the cost is the worst over the scenarios (tuning.aggregate: worst), else the
+  //! mean (this default).
+  virtual bool worst_case() const { return false; }
+  //! Where evaluate runs the scenarios from now on (empty: here, in order). This default
+  //! throws Error: a cost that does not distribute its scenarios.
+  virtual void set_scenario_distributor(ScenarioDistributor distributor);
 };
 
 //! Plans, runs the CLIK and the setpoints of `problem` (robot.file set) and returns its tuning

@@ -16,11 +16,20 @@
 
 namespace robotune {
 
+//! A batch of points → the objective's values at them, in order: where a method that
+//! evaluates a whole generation at once (pagmo_pso_gen) has them computed (threads, ranks).
+//! Its values must be the objective's; every point counts as one call of the budget. It may
+//! throw what the objective throws.
+using BoxBatchObjective = std::function<std::vector<double>(const std::vector<Eigen::VectorXd>& points)>;
+
 struct BoxMinimizerSettings {
   std::string algorithm = "LN_BOBYQA";  //!< one of derivative_free_algorithms() or gradient_algorithms()
   int max_evaluations = 100;            //!< calls of the objective (with or without a gradient)
   unsigned seed = 1;                    //!< randomness of the global methods
   double relative_tolerance = 1e-6;     //!< on the objective
+  //! Optional: the generations of pagmo_pso_gen go through it (the other methods evaluate one
+  //! point at a time, through the objective); empty: one point after the other.
+  BoxBatchObjective batch;
 };
 
 struct BoxMinimizerResult {
