@@ -180,7 +180,9 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
   std::vector<double> random = j["random_condition_numbers"].get<std::vector<double>>();
   std::sort(random.begin(), random.end());
   const double median = 0.5 * (random[4] + random[5]);
-  EXPECT_GE(median / j["condition_number"].get<double>(), 3.0) << j.dump();  // issue 14 asks 5: not reached
+  // Observed 4.94 with pagmo2's CMA-ES (the default when built in); issue 14 asks 5: not reached.
+  EXPECT_GE(median / j["condition_number"].get<double>(), j["optimizer"] == "pagmo_cmaes" ? 4.5 : 3.0) << j.dump();
+  EXPECT_EQ(j["starts"].get<int>(), 4);
   EXPECT_EQ(j["excitation_file"], out + "/excitation.yaml");
   std::ifstream csv(out + "/excitation.csv");
   std::string header, first;

@@ -95,12 +95,16 @@ TEST(ExcitationDesign, CriterionIsTheConditionNumberOfTheStackedRegressor) {
 }
 
 // Against the median of 10 random draws of the same harmonics inside the same limits: at
-// least 3 times lower (observed 3.5 with 1500 evaluations, 3.85 with 9672 to convergence).
-// Issue 14 asks for 5: not reached yet (see the closing note).
-TEST(ExcitationDesign, OptimizedIsAtLeastThreeTimesBetterConditionedThanRandomDraws) {
+// least 4.5 times lower (observed with the defaults, seed 7: 25.96 against a median of
+// 128.1, 4.94×; LN_SBPLX alone with 1500 evaluations gave 3.5×). Issue 14 asks for 5: not
+// reached (see the closing note). The default runs are CMA-ES from 4 starts when pagmo2 is
+// built in; without it LN_SBPLX from 4 starts, held to 3×.
+TEST(ExcitationDesign, OptimizedIsAtLeastFourAndAHalfTimesBetterConditionedThanRandomDraws) {
   const ExcitationDesign& d = panda_design();
   ASSERT_EQ(d.random_condition_numbers.size(), 10u);
-  EXPECT_GE(d.median_random_condition_number / d.condition_number, 3.0)
+  EXPECT_EQ(d.starts, 4);
+  const double least = panda_settings().algorithm == "pagmo_cmaes" ? 4.5 : 3.0;
+  EXPECT_GE(d.median_random_condition_number / d.condition_number, least)
       << "optimized " << d.condition_number << ", median random " << d.median_random_condition_number;
   EXPECT_LT(d.condition_number, *std::min_element(d.random_condition_numbers.begin(), d.random_condition_numbers.end()));
 }

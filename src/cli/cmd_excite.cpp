@@ -14,7 +14,7 @@ namespace {
 
 struct ExciteOptions {
   std::string problem, criterion = "cond", out = "out", optimizer;
-  int max_evals = 0;
+  int max_evals = 0, starts = 0;
   bool json = false;
 };
 
@@ -31,6 +31,7 @@ int run_excite(const ExciteOptions& o) {
   s.acceleration_limit = problem.chain.id_acceleration_limit;
   s.criterion = parse_choice<ExcitationCriterion>(o.criterion, "--criterion");
   s.max_evaluations = o.max_evals > 0 ? o.max_evals : sec.excite_evaluations;
+  s.starts = o.starts > 0 ? o.starts : sec.excite_starts;
   if (!o.optimizer.empty()) s.algorithm = o.optimizer;
   const SerialChain<double> nominal = SerialChain<double>(problem.robot.file->chain)
                                           .with_payload(problem.controller_model_payload, problem.chain.model_payload_com,
@@ -58,6 +59,8 @@ int run_excite(const ExciteOptions& o) {
                    {"period", s.period},
                    {"harmonics", s.harmonics},
                    {"evaluations", d.evaluations},
+                   {"optimizer", s.algorithm},
+                   {"starts", d.starts},
                    {"status", d.status},
                    {"wall_time_s", d.wall_time_s},
                    {"position_share", share(d.position_share)},
@@ -73,7 +76,8 @@ int run_excite(const ExciteOptions& o) {
   std::cout << "excitation: condition number " << d.condition_number << " (" << choice_name(s.criterion)
             << "), the median of " << d.random_condition_numbers.size() << " random draws "
             << d.median_random_condition_number << " (" << d.median_random_condition_number / d.condition_number
-            << "x); " << d.evaluations << " evaluations, " << d.status << ", " << d.wall_time_s << " s\n"
+            << "x); " << s.algorithm << " from " << d.starts << (d.starts == 1 ? " start, " : " starts, ")
+            << d.evaluations << " evaluations, " << d.status << ", " << d.wall_time_s << " s\n"
             << "wrote " << out.final_path("excitation.yaml") << " (identification.excitation_file) and "
             << out.final_path("excitation.csv") << " (t, q, qd, qdd of one period)\n";
   return kExitOk;
@@ -88,15 +92,19 @@ void register_excite(CLI::App& app) {
       "Design an identification excitation for a robot file's problem: Fourier-series joint\n"
       "trajectories that start and end at rest, inside the joint position, velocity,\n"
       "acceleration (identification.acceleration_limit) and effort limits, whose coefficients\n"
-      "NLopt chooses to minimize the condition number of the base regressor (or maximize its\n"
-      "log-determinant). Writes excitation.yaml (identification.excitation_file) and\n"
+      "an optimizer chooses to minimize the condition number of the base regressor (or maximize\n"
+      "its log-determinant): pagmo2's CMA-ES (when built in; else NLopt's LN_SBPLX) from the best\n"
+      "random draws, then an LN_SBPLX polish. Writes excitation.yaml (identification.excitation_file) and\n"
       "excitation.csv (t, q, qd, qdd), and compares with 10 random draws.");
   sub->add_option("--problem", o->problem, "problem file with robot.file");
   sub->add_option("--criterion", o->criterion, "cond (default) or logdet")
       ->check(CLI::IsMember(choice_names<ExcitationCriterion>()));
-  sub->add_option("--max-evals", o->max_evals, "the optimizer's budget (default identification.excite_evaluations, 1500)")
+  sub->add_option("--max-evals", o->max_evals, "the budget of all runs and the polish (default identification.excite_evaluations, 10000)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--optimizer", o->optimizer, "an NLopt derivative-free algorithm (default LN_SBPLX)");
+  sub->add_option("--starts", o->starts, "runs from the best random draws (default identification.excite_starts, 4)")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--optimizer", o->optimizer,
+                  "a derivative-free algorithm: NLopt's or pagmo2's (default pagmo_cmaes when built in, else LN_SBPLX)");
   sub->add_option("--out", o->out, "output folder (created if missing)")->capture_default_str();
   sub->add_flag("--json", o->json, "print a JSON summary");
   sub->callback([o] {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
@@ -28,6 +30,10 @@ constexpr int kFineGrid = 1000;
 //! the coarse grid (between its points the torque can rise a little; the final design is
 //! checked on the fine grid).
 constexpr double kEffortMargin = 0.97;
+//! The share of the budget for the final LN_SBPLX polish of the best point, and the least
+//! budget a run gets (fewer starts when the budget holds fewer).
+constexpr double kPolishShare = 0.1;
+constexpr int kLeastRunBudget = 200;
 
 std::string number(double v) {
   std::ostringstream s;
@@ -82,8 +88,8 @@ void check(const Chain& nominal, const ExcitationDesignSettings& s) {
       throw Error("identification.acceleration_limit[" + std::to_string(i) + "] = " + number(s.acceleration_limit(i)) +
                   ": must be > 0");
   if (s.grid < 10) throw Error("excitation design: a grid of " + std::to_string(s.grid) + " points is too coarse");
-  if (s.max_evaluations < 1 || s.random_draws < 1)
-    throw Error("excitation design: at least one evaluation and one random draw");
+  if (s.max_evaluations < 1 || s.random_draws < 1 || s.starts < 1)
+    throw Error("excitation design: at least one evaluation, one random draw and one start");
 }
 
 // The coefficients of the free variables x (per joint i, harmonics l = 2..H: a_il then b_il,
@@ -230,6 +236,11 @@ double log_det_of(const Eigen::VectorXd& lambda) {
 
 }  // namespace
 
+std::string default_excitation_algorithm() {
+  const std::vector<std::string> pagmo = pagmo_algorithms();
+  return std::find(pagmo.begin(), pagmo.end(), "pagmo_cmaes") != pagmo.end() ? "pagmo_cmaes" : "LN_SBPLX";
+}
+
 void FourierExcitationCoefficients::evaluate(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                                              Eigen::VectorXd& qdd) const {
   const double w = 2.0 * kPi / period;
@@ -259,7 +270,6 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   const Limits L = limits_of(nominal, s);
   const BaseParameterSet base = compute_base_parameters(nominal);
   const Eigen::Index free = static_cast<Eigen::Index>(2 * (H - 1) * n);
-  const double inf = std::numeric_limits<double>::infinity();
   // The value the optimizer minimizes: log10 of the condition number (its range spans
   // decades), or −log det; +inf-like for a candidate that excites a base parameter not at all.
   auto value_of = [&](const FourierExcitationCoefficients& c) {
@@ -278,23 +288,22 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   ExcitationDesign d;
   std::mt19937 rng(s.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd best_x(free);
-  double best = inf;
+  std::vector<std::pair<double, Eigen::VectorXd>> draws;  // value, point
   for (int r = 0; r < s.random_draws; ++r) {
     Eigen::VectorXd x(free);
     for (Eigen::Index k = 0; k < free; ++k) x(k) = u(rng);
     const FourierExcitationCoefficients c = project(x);
     d.random_condition_numbers.push_back(condition_of(information_eigenvalues(nominal, base, c, s.grid)));
-    const double v = value_of(c);
-    if (v < best) {
-      best = v;
-      best_x = x;
-    }
+    draws.emplace_back(value_of(c), x);
   }
   std::vector<double> sorted = d.random_condition_numbers;
   std::sort(sorted.begin(), sorted.end());
   const std::size_t m = sorted.size();
   d.median_random_condition_number = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+  // The starts: the best draws first (ties in draw order), then new random points.
+  std::stable_sort(draws.begin(), draws.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  Eigen::VectorXd best_x = draws.front().second;
+  double best = draws.front().first;
 
   int evaluations = 0;
   const BoxObjective f = [&](const Eigen::VectorXd& x) {
@@ -307,16 +316,38 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
     if (progress) progress(evaluations, best);
     return v;
   };
-  BoxMinimizerSettings bs;
-  bs.algorithm = s.algorithm;
-  bs.max_evaluations = s.max_evaluations;
-  bs.seed = s.seed;
-  bs.relative_tolerance = 1e-8;
-  const BoxMinimizerResult result = minimize_in_box(f, Eigen::VectorXd::Constant(free, -1.0),
-                                                    Eigen::VectorXd::Constant(free, 1.0), best_x, bs, "excite: ");
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(free, -1.0), upper = Eigen::VectorXd::Constant(free, 1.0);
+  const bool polish = s.algorithm != "LN_SBPLX" && s.max_evaluations >= 2 * kLeastRunBudget;
+  const int polish_budget = polish ? static_cast<int>(kPolishShare * s.max_evaluations) : 0;
+  const int run_budget_total = s.max_evaluations - polish_budget;
+  d.starts = std::max(1, std::min(s.starts, run_budget_total / kLeastRunBudget));
+  BoxMinimizerResult result;
+  for (int run = 0; run < d.starts; ++run) {
+    Eigen::VectorXd x0(free);
+    if (run < static_cast<int>(draws.size())) x0 = draws[static_cast<std::size_t>(run)].second;
+    else
+      for (Eigen::Index k = 0; k < free; ++k) x0(k) = u(rng);
+    BoxMinimizerSettings bs;
+    bs.algorithm = s.algorithm;
+    // The runs share what the polish leaves: run r gets its part of what the earlier ones left.
+    bs.max_evaluations = (run_budget_total - evaluations) / (d.starts - run);
+    bs.seed = s.seed + static_cast<unsigned>(run);
+    bs.relative_tolerance = 1e-8;
+    result = minimize_in_box(f, lower, upper, x0, bs, "excite: ");
+    if (result.failed) throw NumericalFailure("excite: the optimizer failed: " + result.message);
+  }
+  if (polish_budget > 0) {
+    BoxMinimizerSettings bs;
+    bs.algorithm = "LN_SBPLX";
+    bs.max_evaluations = s.max_evaluations - evaluations;
+    bs.seed = s.seed;
+    bs.relative_tolerance = 1e-10;
+    const Eigen::VectorXd from = best_x;
+    result = minimize_in_box(f, lower, upper, from, bs, "excite (polish): ");
+    if (result.failed) throw NumericalFailure("excite: the polish failed: " + result.message);
+  }
   d.evaluations = evaluations;
   d.status = choice_name(result.status);
-  if (result.failed) throw NumericalFailure("excite: the optimizer failed: " + result.message);
 
   // The best point, checked for the torque on the fine grid (shrunk further if needed).
   FourierExcitationCoefficients c = project(best_x);

@@ -392,8 +392,8 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   r.check_keys({"excitation", "period", "harmonics", "duration", "validation_duration",
                 "noise_q", "noise_tau", "seed", "loss", "loss_scale", "filter_cutoff",
                 "physically_consistent", "consistent", "prior_weight", "derivatives", "validation_fraction",
-                "torque_constants", "acceleration_limit", "excitation_file", "excite_evaluations", "friction",
-                "torque_offset"});
+                "torque_constants", "acceleration_limit", "excitation_file", "excite_evaluations", "excite_starts",
+                "friction", "torque_offset"});
   s.excitation = r.choice_or("excitation", s.excitation);
   s.period = r.number_or("period", s.period);
   r.require_min("period", s.period, 0.0, true);
@@ -433,9 +433,12 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   s.excitation_file = r.string_or("excitation_file", s.excitation_file);
   s.excite_evaluations = r.integer_or("excite_evaluations", s.excite_evaluations);
   if (s.excite_evaluations < 1 || s.excite_evaluations > 1000000) r.fail("excite_evaluations", "must be in [1, 1000000]");
+  s.excite_starts = r.integer_or("excite_starts", s.excite_starts);
+  if (s.excite_starts < 1 || s.excite_starts > 100) r.fail("excite_starts", "must be in [1, 100]");
   s.friction = r.choice_or("friction", s.friction);
   for (const char* key : {"consistent", "prior_weight", "derivatives", "validation_fraction", "torque_constants",
-                          "acceleration_limit", "excitation_file", "excite_evaluations", "friction", "torque_offset"})
+                          "acceleration_limit", "excitation_file", "excite_evaluations", "excite_starts", "friction",
+                          "torque_offset"})
     if (!chain && r.has(key))
       r.fail(key, "is for robot files (robot.file); the SCARA's fit is bounded by physically_consistent and its "
                   "logs have their own format (README, identify)");

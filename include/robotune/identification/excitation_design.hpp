@@ -7,10 +7,16 @@
 //! that starts and ends at rest: q̇(0) = Σ_l l ω a_il = 0 and q̈(0) = −Σ_l (l ω)² b_il = 0,
 //! which fix a_i1 and b_i1 from the others (so H ≥ 2); the series is periodic, so it is at
 //! rest at every multiple of the period too, about the centre c_i of each joint's range.
-//! Its coefficients are chosen by NLopt
-//! (minimize_in_box, derivative-free) to minimize the condition number of the base
-//! regressor stacked over the period (2-norm, unit-norm columns), or to maximize the
-//! log-determinant of its normalized information matrix.
+//! Its coefficients are chosen (minimize_in_box, derivative-free) to minimize the condition
+//! number of the base regressor stacked over the period (2-norm, unit-norm columns), or to
+//! maximize the log-determinant of its normalized information matrix: `starts` runs of the
+//! algorithm (pagmo2's CMA-ES when built in, else NLopt's LN_SBPLX), one from each of the
+//! best random draws, share the budget with a final LN_SBPLX polish of the best point (a
+//! tenth of it). The criterion has many local minima: on the Panda problem (period 4 s,
+//! 3 harmonics) one run of CMA-ES from the best draw with 10000 evaluations ends at condition
+//! numbers 33.6 to 36.5 for seeds 1 to 4; the default (four runs and the polish, 10000 in
+//! all) at 25.5 to 32.7 for seeds 1, 2, 3, 7 (LN_SBPLX alone, 1500 evaluations: 36.3 for
+//! seed 7); eight runs with 20000 evaluations reach 25.3 for three seeds of four.
 //!
 //! Every candidate is first put inside the limits, so the optimizer's box needs no
 //! constraints: each joint's amplitude is scaled so that q stays within range_fraction of
@@ -53,6 +59,10 @@ struct FourierExcitationCoefficients {
   void evaluate(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const;
 };
 
+//! The excitation design's default algorithm: pagmo_cmaes when robotune is built with pagmo2,
+//! else LN_SBPLX.
+std::string default_excitation_algorithm();
+
 struct ExcitationDesignSettings {
   double period = 4.0;               //!< identification.period [s]
   int harmonics = 3;                 //!< identification.harmonics, at least 2
@@ -64,9 +74,10 @@ struct ExcitationDesignSettings {
   Eigen::VectorXd acceleration_limit;
   ExcitationCriterion criterion = ExcitationCriterion::kCond;
   int grid = 100;                    //!< points per period where the regressor is stacked
-  int max_evaluations = 1500;        //!< NLopt's budget (identification.excite_evaluations)
+  int max_evaluations = 10000;       //!< the budget of all runs and the polish (identification.excite_evaluations)
+  int starts = 4;                    //!< runs from the best random draws (identification.excite_starts)
   int random_draws = 10;             //!< random excitations of the same harmonics to compare with
-  std::string algorithm = "LN_SBPLX";
+  std::string algorithm = default_excitation_algorithm();  //!< a derivative-free minimize_in_box algorithm
 };
 
 struct ExcitationDesign {
@@ -83,7 +94,8 @@ struct ExcitationDesign {
   //! · effort) (0 where a limit is infinite).
   Eigen::VectorXd position_share, velocity_share, acceleration_share, effort_share;
   int evaluations = 0;
-  std::string status;   //!< NLopt's, in the tuning's words (converged, max_evaluations, …)
+  int starts = 0;       //!< runs of the algorithm (fewer than asked when the budget holds fewer)
+  std::string status;   //!< the polish's, in the tuning's words (converged, max_evaluations, …)
   double wall_time_s = 0.0;
 };
 
@@ -94,7 +106,8 @@ double excitation_criterion(const SerialChain<double>& nominal, const BaseParame
 
 //! Designs the excitation (see the header's comment). Errors name the key: fewer than 2
 //! harmonics, a non-positive period, fractions outside (0, 1], an acceleration limit of
-//! another length or ≤ 0, a torque at rest at the range centres above the effort share.
+//! another length or ≤ 0, a torque at rest at the range centres above the effort share, a
+//! budget too small for one run of the algorithm.
 //! `progress` (optional) is called after each evaluation with the count and the best value.
 ExcitationDesign design_optimal_excitation(const SerialChain<double>& nominal, const ExcitationDesignSettings& s,
                                            const std::function<void(int, double)>& progress = {});

@@ -186,7 +186,8 @@ struct IdentificationSection {
   //! An excitation file (robotune excite) the generated identification follows instead of its
   //! random Fourier design; relative to the problem file that writes it. Empty: none.
   std::string excitation_file;
-  int excite_evaluations = 1500;  //!< robotune excite's optimizer budget
+  int excite_evaluations = 10000;  //!< robotune excite's optimizer budget (all starts and the polish)
+  int excite_starts = 4;           //!< robotune excite's optimizer runs from the best random draws
   FrictionFit friction = FrictionFit::kModel;  //!< the friction a robot file's fit takes
 };
 
