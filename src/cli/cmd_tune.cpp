@@ -140,7 +140,8 @@ int run_tune(const TuneOptions& o) {
   if (mpi_world().size > 1)
     throw Error("tune: under mpirun (" + std::to_string(mpi_world().size) + " ranks) the scenarios of a robot file's "
                 "problem are shared over the ranks; " + problem.source + " is the SCARA's, whose tuning runs in one "
-                "process on threads (--threads): run it without mpirun");
+                "process on threads (--threads): run it without mpirun, or tune the same SCARA as a robot file "
+                "over the ranks (problems/scara_seed_chain.yaml: robot.file robots/scara_seed.urdf)");
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
   if (o.evaluate) {
