@@ -8,12 +8,15 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "robotune/error.hpp"
 #include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/problem/load_problem.hpp"
+#include "robotune/tuning/box_minimizer.hpp"
 #include "robotune/tuning/evaluation_threads.hpp"
 
 namespace robotune {
@@ -188,10 +191,12 @@ TEST(ChainScenarioTerms, AnyGroupingGivesTheCostAndGradientOfOneLoopBitForBit) {
 // anything to spread).
 TEST(ChainScenarioTerms, ABatchOfPointsGivesEachPointsCostBitForBit) {
   set_evaluation_threads(1);
-  for (const std::size_t scenarios : {std::size_t{3}, std::size_t{0}}) {
+  const std::vector<std::pair<std::size_t, ScenarioAggregate>> cases{
+      {3, ScenarioAggregate::kMean}, {3, ScenarioAggregate::kWorst}, {0, ScenarioAggregate::kMean}};
+  for (const auto& [scenarios, aggregate] : cases) {
     Problem p = load_problem(kProblems + "ur5_ceiling.yaml");
     p.simulation.duration = 0.5;
-    p.tuning.aggregate = ScenarioAggregate::kMean;  // the file's worst case would not see the terms' order
+    p.tuning.aggregate = aggregate;  // the mean sees the terms' order, the worst their choice
     p.tuning.scenarios.resize(scenarios);
     for (std::size_t s = 0; s < scenarios; ++s) {
       p.tuning.scenarios[s].payload = 0.8 * static_cast<double>(s);
@@ -253,6 +258,37 @@ TEST(ChainScenarioTerms, ABatchOfPointsGivesEachPointsCostBitForBit) {
   seen.clear();
   batch_scenario_terms(Eigen::VectorXd::Zero(6), 3, 2, {0, 2, 1}, note);
   EXPECT_EQ(seen, (std::vector<std::vector<int>>{{0}, {0}, {1}}));
+}
+
+// The tuning stage hands pagmo_pso_gen's first population and each generation to the
+// scenario distributor as one batch: 20 evaluations in 4 gains are a population of 8 and one
+// generation, two distributed calls of 8 (point, scenario) pairs (one scenario), not 16 of one.
+TEST(ChainScenarioTerms, TheTuningStageSendsPsoGenGenerationsAsOneBatch) {
+  const std::vector<std::string> pagmo = pagmo_algorithms();
+  if (std::find(pagmo.begin(), pagmo.end(), "pagmo_pso_gen") == pagmo.end()) GTEST_SKIP() << "built without pagmo2";
+  Problem p = load_problem(kProblems + "ur5_ceiling.yaml");
+  p.simulation.duration = 0.3;
+  p.tuning.scenarios.clear();
+  p.tuning.optimizer = "pagmo_pso_gen";
+  p.tuning.max_evaluations = 20;
+  std::vector<int> pairs;
+  ChainPipelineIo io;
+  io.last_stage = ChainStage::kTune;
+  io.all_stages = false;
+  io.scenario_distributor = [&](const Eigen::VectorXd& x, bool gradient, int n, const ScenarioRunner& here) {
+    EXPECT_FALSE(gradient);
+    EXPECT_EQ(x.size(), 4 * n);  // the points of 4 gains, stacked
+    pairs.push_back(n);
+    return here([n] {
+      std::vector<int> all(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+      return all;
+    }());
+  };
+  const ChainPipelineSummary s = run_chain_pipeline(p, io);
+  EXPECT_EQ(s.tune_scenarios, 1);
+  EXPECT_EQ(s.tune_history.size(), 16u);
+  EXPECT_EQ(pairs, (std::vector<int>{8, 8}));
 }
 
 TEST(ChainScenarioTerms, AnIndexOutsideTheSetIsAnError) {

@@ -102,7 +102,8 @@ TEST_P(PopulationMethod, PassesOnWhatTheObjectiveThrows) {
 
 // pso_gen hands each generation (and its first population) to the batch objective when one
 // is given: the same candidates in the same order as one by one through the objective, in
-// batches of the population (the last one cut to the budget), never more than the budget;
+// batches of the population (only whole generations: 45 gives what 40 does), never more
+// than the budget;
 // the other methods go on through the objective. What the batch throws is passed on.
 TEST_P(PopulationMethod, HandsPsoGensGenerationsToTheBatchObjective) {
   const bool pso = GetParam() == "pagmo_pso_gen";

@@ -317,10 +317,22 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
     return v;
   };
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(free, -1.0), upper = Eigen::VectorXd::Constant(free, 1.0);
-  const bool polish = s.algorithm != "LN_SBPLX" && s.max_evaluations >= 2 * kLeastRunBudget;
+  const std::vector<std::string> local = derivative_free_algorithms();
+  const bool polish = s.algorithm != "LN_SBPLX" && s.max_evaluations >= 2 * kLeastRunBudget &&
+                      std::find(local.begin(), local.end(), "LN_SBPLX") != local.end();
   const int polish_budget = polish ? static_cast<int>(kPolishShare * s.max_evaluations) : 0;
   const int run_budget_total = s.max_evaluations - polish_budget;
   d.starts = std::max(1, std::min(s.starts, run_budget_total / kLeastRunBudget));
+  // A population method's least budget, checked here so that the error names excite's keys.
+  if (s.algorithm.rfind("pagmo_", 0) == 0) {
+    try {
+      pagmo_population_size(s.algorithm, free, run_budget_total / d.starts);
+    } catch (const Error& e) {
+      throw Error("excite: identification.excite_evaluations (--max-evals) = " + std::to_string(s.max_evaluations) +
+                  " is too small for " + s.algorithm + " from " + std::to_string(d.starts) + " start(s) (" + e.what() +
+                  "); raise it, or choose --optimizer LN_SBPLX");
+    }
+  }
   BoxMinimizerResult result;
   for (int run = 0; run < d.starts; ++run) {
     Eigen::VectorXd x0(free);

@@ -224,7 +224,8 @@ std::vector<ScenarioTerm> ChainTuningCost::scenario_terms(const Eigen::VectorXd&
   throw Error("this tuning cost does not split into scenario terms (ChainTuningCost::scenario_terms)");
 }
 
-void ChainTuningCost::set_scenario_distributor(ScenarioDistributor) {
+void ChainTuningCost::set_scenario_distributor(ScenarioDistributor distributor) {
+  if (!distributor) return;
   throw Error("this tuning cost does not distribute its scenarios (ChainTuningCost::set_scenario_distributor)");
 }
 

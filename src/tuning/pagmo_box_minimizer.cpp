@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -174,7 +175,7 @@ BoxMinimizerResult minimize_in_box_pagmo(const BoxGradientObjective& f, const Ei
       // order (pagmo draws an individual's ID on each push), then evaluated as one batch.
       const bool batched = settings.algorithm == "pagmo_pso_gen" && settings.batch;
       const auto add = [&](const pagmo::vector_double& x) {
-        if (batched) pop.push_back(x, {0.0});
+        if (batched) pop.push_back(x, {std::numeric_limits<double>::infinity()});  // never the champion
         else pop.push_back(x);
       };
       if (round == 0) add(start);

@@ -12,8 +12,8 @@ namespace robotune {
 #if ROBOTUNE_WITH_PAGMO
 //! Evolutions of a population of pagmo_population_size: the start x0 and random points of
 //! the box, then as many whole generations as the budget holds (each evaluates the
-//! population once; pso_gen hands each generation to a batch evaluator, which evaluates it
-//! in order). An evolution that stops early at the algorithm's own tolerances is restarted
+//! population once; pso_gen hands its first population and each generation to
+//! settings.batch when it is set, else evaluates them in order through f). An evolution that stops early at the algorithm's own tolerances is restarted
 //! from the best point so far with new random points while the budget holds a population
 //! and a generation (status converged when the last one stopped so with budget left, else
 //! max_evaluations). Deterministic for a seed. What f throws (Interrupted, an Error) stops

@@ -12,7 +12,8 @@
 //! maximize the log-determinant of its normalized information matrix: `starts` runs of the
 //! algorithm (pagmo2's CMA-ES when built in, else NLopt's LN_SBPLX), one from each of the
 //! best random draws, share the budget with a final LN_SBPLX polish of the best point (a
-//! tenth of it). The criterion has many local minima: on the Panda problem (period 4 s,
+//! tenth of it; none when the algorithm is LN_SBPLX itself, NLopt is not built in or the
+//! budget is below 400). The criterion has many local minima: on the Panda problem (period 4 s,
 //! 3 harmonics) one run of CMA-ES from the best draw with 10000 evaluations ends at condition
 //! numbers 33.6 to 36.5 for seeds 1 to 4; the default (four runs and the polish, 10000 in
 //! all) at 25.5 to 32.7 for seeds 1, 2, 3, 7 (LN_SBPLX alone, 1500 evaluations: 36.3 for
@@ -66,7 +67,7 @@ std::string default_excitation_algorithm();
 struct ExcitationDesignSettings {
   double period = 4.0;               //!< identification.period [s]
   int harmonics = 3;                 //!< identification.harmonics, at least 2
-  unsigned seed = 7;                 //!< identification.seed: the random draws and NLopt
+  unsigned seed = 7;                 //!< identification.seed: the random draws and the optimizer's randomness
   double range_fraction = 0.7;       //!< share of the half range and velocity limit
   double effort_fraction = 0.6;      //!< share of the effort limit for the nominal torque
   //! Per joint |q̈| limit [rad/s² or m/s²] (identification.acceleration_limit); empty or
@@ -95,7 +96,7 @@ struct ExcitationDesign {
   Eigen::VectorXd position_share, velocity_share, acceleration_share, effort_share;
   int evaluations = 0;
   int starts = 0;       //!< runs of the algorithm (fewer than asked when the budget holds fewer)
-  std::string status;   //!< the polish's, in the tuning's words (converged, max_evaluations, …)
+  std::string status;   //!< the polish's (else the last run's), in the tuning's words (converged, max_evaluations, …)
   double wall_time_s = 0.0;
 };
 

@@ -149,7 +149,8 @@ using ScenarioRunner = std::function<std::vector<ScenarioTerm>(const std::vector
 //! scenario order (reduce_scenario_terms), so they are bit-identical wherever each term ran.
 //! A batch of B points (ChainTuningCost::evaluate_batch, a population's generation) goes
 //! through the same distributor as one evaluation of B × S (point, scenario) pairs: x holds
-//! the B points one after the other and pair p is scenario p mod S of point p / S.
+//! the B points one after the other and pair p is scenario p mod S of point p / S. A batch
+//! never asks for the gradient (its derivative-free method has no use for it).
 //! It may throw Interrupted (a rank was stopped) or an Error.
 using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, bool gradient,
                                                                     int scenarios, const ScenarioRunner& here)>;
@@ -241,8 +242,8 @@ class ChainTuningCost {
   //! J at each of the points, the values evaluate(x) gives bit for bit, computed as one
   //! batch: with a scenario distributor (or on evaluation_threads() threads when it is more
   //! than 1) all (point, scenario) pairs are spread at once, so a batch of single-scenario
-  //! points runs in parallel too. What pagmo_pso_gen's generations go through. This default
-  //! evaluates the points one after the other.
+  //! points runs in parallel too: the tuning stage evaluates pagmo_pso_gen's generations the
+  //! same way. This default evaluates the points one after the other.
   virtual std::vector<double> evaluate_batch(const std::vector<Eigen::VectorXd>& points) const;
   //! The terms of the listed scenarios at x (with their gradients when `gradient`), here:
   //! what a rank computes of a distributed evaluation. Throws Error on an index out of range.
@@ -250,10 +251,12 @@ class ChainTuningCost {
   virtual std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
                                                    bool gradient) const;
   //! True when the cost is the worst over the scenarios (tuning.aggregate: worst), else the
-  //! mean (this default).
+  //! mean. This default says the mean: a worst-case cost must override it, or terms reduced
+  //! with reduce_scenario_terms(…, worst_case(), …) come out as their mean.
   virtual bool worst_case() const { return false; }
   //! Where evaluate runs the scenarios from now on (empty: here, in order). This default
-  //! throws Error: a cost that does not distribute its scenarios.
+  //! takes an empty distributor and throws Error on any other: a cost that does not
+  //! distribute its scenarios.
   virtual void set_scenario_distributor(ScenarioDistributor distributor);
 };
 

@@ -27,8 +27,9 @@ struct BoxMinimizerSettings {
   int max_evaluations = 100;            //!< calls of the objective (with or without a gradient)
   unsigned seed = 1;                    //!< randomness of the global methods
   double relative_tolerance = 1e-6;     //!< on the objective
-  //! Optional: the generations of pagmo_pso_gen go through it (the other methods evaluate one
-  //! point at a time, through the objective); empty: one point after the other.
+  //! Optional: pagmo_pso_gen's first population and generations go through it (the other
+  //! methods evaluate one point at a time, through the objective); empty: one point after
+  //! the other.
   BoxBatchObjective batch;
 };
 
