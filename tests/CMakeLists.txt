@@ -84,7 +84,7 @@ endif()
 robotune_test(test_simulation test_simulation.cpp)
 robotune_test(test_identification test_identification.cpp test_chain_identification.cpp
               test_consistent_identification.cpp test_joint_log.cpp test_excitation_design.cpp)
-robotune_test(test_tuning test_tuning.cpp test_chain_gradient.cpp test_population_methods.cpp)
+robotune_test(test_tuning test_tuning.cpp test_tuning_ranks.cpp test_chain_gradient.cpp test_population_methods.cpp)
 
 # Report captions computed from each run's data (writes figures through gnuplot).
 robotune_test(test_report test_report_captions.cpp)

@@ -357,11 +357,10 @@ TEST(ChainBench, MpiRanksWriteTheCsvOfOneProcess) {
   EXPECT_NE(simulate.err.find("only `robotune bench` and `robotune tune` share their work"), std::string::npos)
       << simulate.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/simulate"));
-  // The SCARA's tuning has no scenarios to share over ranks: refused, nothing written.
+  // tune shares its scenarios over the ranks, the SCARA's too (ScaraTuneRanks below).
   const auto tune = run_command(launcher + "2 " + cli() + " tune --max-evals 2 --out " + d + "/tune");
-  EXPECT_NE(tune.status, 0);
-  EXPECT_NE(tune.err.find("whose tuning runs in one process"), std::string::npos) << tune.err;
-  EXPECT_FALSE(std::filesystem::exists(d + "/tune"));
+  EXPECT_EQ(tune.status, 0) << tune.err;
+  EXPECT_TRUE(std::filesystem::exists(d + "/tune/gains.yaml"));
 }
 
 // Ctrl-C on mpirun (issue 16 item 7): Open MPI passes it on to every rank as SIGTERM; the
@@ -440,6 +439,50 @@ TEST(ChainTuneRanks, ScenarioCostAndGradientAreThoseOfOneProcessForAnyK) {
   EXPECT_NE(fails.err.find("the tuning baseline"), std::string::npos) << fails.err;
   EXPECT_EQ(fails.err.find("MPI_ABORT"), std::string::npos) << fails.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/f/history.csv"));
+}
+
+// The SCARA's tuning under mpirun -n K (issue 16 item 5): rank 0 runs the optimizer and every
+// evaluation's scenarios are shared over the ranks (the others hold objectives that only
+// compute scenario terms). `tune --evaluate` on the payload sets prints the cost and exact
+// gradient of one process bit for bit for K = 1, 2, 3; Ipopt with the peak commands as
+// constraints (their gradients cross the ranks too) and pso_gen (whole generations) under
+// -n 2 write the gains and history.csv of one process.
+TEST(ScaraTuneRanks, CostGradientAndTuningAreThoseOfOneProcess) {
+  const std::string mpiexec = ROBOTUNE_MPIEXEC;
+  if (mpiexec.empty()) GTEST_SKIP() << "built without MPI (ROBOTUNE_WITH_MPI off)";
+  const std::string d = fresh("scara_tune_mpi");
+  const std::string launcher =
+      mpiexec + " --allow-run-as-root --oversubscribe --mca btl_vader_single_copy_mechanism none -n ";
+  for (const char* name : {"tune_robust_payloads_mean.yaml", "tune_robust_payloads_worst.yaml"}) {
+    const std::string evaluate = "tune --problem " + kSource + "/problems/" + name + " --evaluate --json";
+    const nlohmann::json one = run_json(evaluate + " --threads 1");
+    ASSERT_FALSE(one.is_null()) << name;
+    EXPECT_GE(one["scenarios"].get<int>(), 3) << name;
+    EXPECT_GT(std::abs(one["gradient"][0].get<double>()), 0.0) << name;
+    for (const int k : {1, 2, 3}) {
+      const auto r = run_command(launcher + std::to_string(k) + " " + cli() + " " + evaluate);
+      ASSERT_EQ(r.status, 0) << r.err;
+      const nlohmann::json j = nlohmann::json::parse(r.out);  // rank 0 alone prints
+      EXPECT_EQ(j["ranks"].get<int>(), k);
+      EXPECT_EQ(j["cost"], one["cost"]) << name << ", K = " << k;  // the same double, bit for bit
+      EXPECT_EQ(j["gradient"], one["gradient"]) << name << ", K = " << k;
+    }
+  }
+  const std::string problem = kSource + "/problems/tune_robust_payloads_worst.yaml";
+  for (const std::string how : {"--optimizer ipopt --constraints", "--optimizer pagmo_pso_gen"}) {
+    const std::string tune = "tune --problem " + problem + " " + how + " --max-evals 30 --json --threads 1 --out ";
+    const std::string tag = how.substr(12, 5);
+    const auto serial = run_command(cli() + " " + tune + d + "/serial_" + tag);
+    if (serial.status == 2 && serial.err.find("built without") != std::string::npos) continue;
+    ASSERT_EQ(serial.status, 0) << serial.err;
+    const auto r = run_command(launcher + "2 " + cli() + " " + tune + d + "/ranks_" + tag);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json one = nlohmann::json::parse(serial.out), two = nlohmann::json::parse(r.out);
+    for (const char* key : {"baseline_cost", "tuned_cost", "gains", "simulations", "gradient_evaluations", "status"})
+      EXPECT_EQ(two[key], one[key]) << how << ": " << key;
+    EXPECT_GT(one["simulations"].get<int>(), 5) << how;
+    EXPECT_EQ(read_text(d + "/ranks_" + tag + "/history.csv"), read_text(d + "/serial_" + tag + "/history.csv")) << how;
+  }
 }
 
 // pagmo_pso_gen hands a whole generation to the batch evaluator: on a single-scenario Panda

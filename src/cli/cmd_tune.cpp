@@ -87,7 +87,7 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.evaluate) check_box_algorithm(problem.tuning.optimizer, problem.source + ": ");
 #if ROBOTUNE_WITH_MPI
   if (mpi_world().launched && mpi_world().rank != 0) {
-    serve_scenarios([&problem] { return make_chain_tuning_cost(problem); });
+    serve_scenarios([&problem] { return scenario_service(make_chain_tuning_cost(problem)); });
     return kExitOk;
   }
   std::optional<ScenarioRanks> ranks;
@@ -137,16 +137,30 @@ int run_tune(const TuneOptions& o) {
                 "belong to a tuning run");
   Problem problem = load_problem_option(o.problem, true);
   if (problem.robot.file) return run_chain_tune(o, problem);
-  if (mpi_world().size > 1)
-    throw Error("tune: under mpirun (" + std::to_string(mpi_world().size) + " ranks) the scenarios of a robot file's "
-                "problem are shared over the ranks; " + problem.source + " is the SCARA's, whose tuning runs in one "
-                "process on threads (--threads): run it without mpirun, or tune the same SCARA as a robot file "
-                "over the ranks (problems/scara_seed_chain.yaml: robot.file robots/scara_seed.urdf)");
   if (!o.free.empty())
     problem.tuning.free = parse_free_list(o.free, problem.tuning.free, problem.tuning.controller);
+  // Under mpirun rank 0 runs the optimizer (and the cost sweeps) and every evaluation's
+  // scenarios are shared over all ranks; the others only compute scenario terms until it ends.
+  const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
+  std::unique_ptr<Optimizer> optimizer;
+  if (!o.evaluate) optimizer = make_optimizer(name);  // an unknown name fails on every rank alike
+#if ROBOTUNE_WITH_MPI
+  if (mpi_world().launched && mpi_world().rank != 0) {
+    serve_scenarios([&problem] {
+      return scenario_service(std::shared_ptr<const TuningObjective>(TuningObjective::terms_only(problem)));
+    });
+    return kExitOk;
+  }
+  std::optional<ScenarioRanks> ranks;
+  if (mpi_world().launched) ranks.emplace();
+  const ScenarioDistributor distributor = ranks ? ranks->distributor() : ScenarioDistributor{};
+#else
+  const ScenarioDistributor distributor;
+#endif
   if (o.evaluate) {
     const auto start = std::chrono::steady_clock::now();
     TuningObjective objective(problem);
+    objective.set_scenario_distributor(distributor);
     const GainSpace& space = objective.space();
     const TuningEvaluationResult r = objective.evaluate_with_gradient(space.to_x(space.baseline()));
     std::vector<std::string> free;
@@ -157,13 +171,12 @@ int run_tune(const TuneOptions& o) {
   settings.max_evaluations = o.max_evals > 0 ? o.max_evals : problem.tuning.max_evaluations;
   settings.seed = o.seed >= 0 ? static_cast<unsigned>(o.seed) : problem.tuning.seed;
   settings.constraints = o.constraints || problem.tuning.constraint == TuningConstraint::kInequality;
-  const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
-  std::unique_ptr<Optimizer> optimizer = make_optimizer(name);
   OutputFolder out(o.out, "tune");  // writable and locked before any simulation
 
   // The stop handlers are installed in main(), before this point: a signal during the
   // baseline simulations below ends the run with status 130 and writes nothing.
   TuningObjective objective(problem);
+  objective.set_scenario_distributor(distributor);
   // --progress: one line per evaluation, also when stderr is not a terminal; on a
   // terminal the line is rewritten in place.
   const bool terminal = stderr_is_terminal();
@@ -277,7 +290,7 @@ void register_tune(CLI::App& app) {
   sub->add_flag("--json", o->json, "print a JSON summary");
   sub->add_flag("--evaluate", o->evaluate,
                 "print the tuning cost and its exact gradient at the controller section's gains (JSON: cost, "
-                "gradient, free, scenarios, ranks); optimize and write nothing. Under mpirun a robot file's "
+                "gradient, free, scenarios, ranks); optimize and write nothing. Under mpirun the "
                 "scenarios are shared over the ranks");
   add_threads_option(sub);
   sub->add_option("--sweep", o->sweep,

@@ -61,7 +61,7 @@ int check_stdout(int rc) {
 
 namespace {
 
-// Under mpirun or srun, only bench (its runs) and tune (a robot file's scenarios) share their
+// Under mpirun or srun, only bench (its runs) and tune (its scenarios) share their
 // work over the ranks: any other command would run whole on every rank, into the same
 // files. Refused on every rank (rank 0 says why).
 int refuse_ranks(int argc, char** argv) {

@@ -226,8 +226,9 @@ constexpr int kStopServing = 0, kEvaluate = 1;
 constexpr double kShareOk = 0, kShareInterrupted = 1, kShareError = 2, kShareNumerical = 3;
 
 // A rank's share of one evaluation as the gathers carry it: numbers [status, then per
-// term: cost, failed, the length of its note, its gradient], and text (the notes in
-// order, or the error's message).
+// term: cost, failed, the length of its note, the number m of its extras, its gradient (with
+// the gradient), its m extras, their gradients row after row (with the gradient)], and text
+// (the notes in order, or the error's message).
 struct Share {
   std::vector<double> numbers;
   std::string text;
@@ -269,8 +270,12 @@ Share run_share(const ScenarioRunner& here, int scenarios) {
   try {
     s.numbers.push_back(kShareOk);
     for (const ScenarioTerm& t : run_here(here, share_of(g_world.rank, scenarios))) {
-      s.numbers.insert(s.numbers.end(), {t.cost, t.failed ? 1.0 : 0.0, static_cast<double>(t.note.size())});
+      s.numbers.insert(s.numbers.end(), {t.cost, t.failed ? 1.0 : 0.0, static_cast<double>(t.note.size()),
+                                         static_cast<double>(t.extras.size())});
       s.numbers.insert(s.numbers.end(), t.gradient.data(), t.gradient.data() + t.gradient.size());
+      s.numbers.insert(s.numbers.end(), t.extras.data(), t.extras.data() + t.extras.size());
+      for (Eigen::Index i = 0; i < t.extras_gradient.rows(); ++i)
+        for (Eigen::Index j = 0; j < t.extras_gradient.cols(); ++j) s.numbers.push_back(t.extras_gradient(i, j));
       s.text += t.note;
     }
   } catch (const std::exception&) {
@@ -336,40 +341,70 @@ ScenarioDistributor ScenarioRanks::distributor() {
       if (s.numbers.front() == kShareError) throw Error(where + s.text);
     }
     std::vector<ScenarioTerm> terms(static_cast<std::size_t>(scenarios));
-    const std::size_t per_term = 3 + (gradient ? static_cast<std::size_t>(dim) : 0);
     for (int r = 0; r < static_cast<int>(shares.size()); ++r) {
-      const std::vector<int> indices = share_of(r, scenarios);
       const Share& s = shares[static_cast<std::size_t>(r)];
-      if (s.numbers.size() != 1 + per_term * indices.size())
-        throw Error("rank " + std::to_string(r) + " returned " + std::to_string(s.numbers.size()) +
-                    " numbers for " + std::to_string(indices.size()) + " scenarios");
       std::size_t at = 1, text_at = 0;
-      for (int i : indices) {
+      // The next k numbers of rank r's share; a share too short is the rank's error.
+      auto take = [&](std::size_t k) {
+        if (s.numbers.size() - at < k)
+          throw Error("rank " + std::to_string(r) + " returned " + std::to_string(s.numbers.size()) +
+                      " numbers, too few for its " + std::to_string(share_of(r, scenarios).size()) + " scenarios");
+        const double* p = s.numbers.data() + at;
+        at += k;
+        return p;
+      };
+      for (int i : share_of(r, scenarios)) {
         ScenarioTerm& t = terms[static_cast<std::size_t>(i)];
-        t.cost = s.numbers[at];
-        t.failed = s.numbers[at + 1] != 0.0;
-        const auto note_length = static_cast<std::size_t>(s.numbers[at + 2]);
+        const double* head = take(4);
+        t.cost = head[0];
+        t.failed = head[1] != 0.0;
+        const auto note_length = static_cast<std::size_t>(head[2]);
+        const auto extras = static_cast<Eigen::Index>(head[3]);
+        if (note_length > s.text.size() - text_at || head[3] < 0 || head[3] > static_cast<double>(s.numbers.size()))
+          throw Error("rank " + std::to_string(r) + " returned a malformed term for scenario " + std::to_string(i));
         t.note = s.text.substr(text_at, note_length);
         text_at += note_length;
-        if (gradient) t.gradient = Eigen::Map<const Eigen::VectorXd>(s.numbers.data() + at + 3, dim);
-        at += per_term;
+        if (gradient) t.gradient = Eigen::Map<const Eigen::VectorXd>(take(static_cast<std::size_t>(dim)), dim);
+        t.extras = Eigen::Map<const Eigen::VectorXd>(take(static_cast<std::size_t>(extras)), extras);
+        if (gradient)
+          t.extras_gradient = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+              take(static_cast<std::size_t>(extras * dim)), extras, dim);
       }
+      if (at != s.numbers.size())
+        throw Error("rank " + std::to_string(r) + " returned " + std::to_string(s.numbers.size()) + " numbers for " +
+                    std::to_string(share_of(r, scenarios).size()) + " scenarios, " +
+                    std::to_string(s.numbers.size() - at) + " more than their terms");
     }
     return terms;
   };
 }
 
-void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& make_cost) {
+ScenarioService scenario_service(std::shared_ptr<const ChainTuningCost> cost) {
+  const int dimension = static_cast<int>(cost->start().size()), scenarios = cost->scenarios();
+  return {dimension, scenarios, [cost](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
+            return cost->scenario_terms(x, indices, gradient);
+          }};
+}
+
+ScenarioService scenario_service(std::shared_ptr<const TuningObjective> objective) {
+  const int dimension = objective->space().size(), scenarios = objective->scenario_count();
+  return {dimension, scenarios, [objective](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
+            return objective->scenario_terms(x, indices, gradient);
+          }};
+}
+
+void serve_scenarios(const std::function<ScenarioService()>& make_service) {
   // A cost this rank cannot build (a stop during the set-up, a file it cannot read) answers
   // every evaluation with its error, which rank 0 reports, instead of leaving the world.
-  std::unique_ptr<ChainTuningCost> cost;
+  ScenarioService service;
   Share failed;
   try {
-    cost = make_cost();
+    service = make_service();
   } catch (const std::exception&) {
     failed = failed_share();
   }
-  const int dim = cost ? static_cast<int>(cost->start().size()) : 0, scenarios = cost ? cost->scenarios() : 0;
+  const bool ready = static_cast<bool>(service.terms);
+  const int dim = ready ? service.dimension : 0, scenarios = ready ? service.scenarios : 0;
   for (;;) {
     int header[4] = {0, 0, 0, 0};
     PMPI_Bcast(header, 4, MPI_INT, 0, MPI_COMM_WORLD);
@@ -381,7 +416,7 @@ void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& ma
     // scenario) pairs, point-major: ScenarioDistributor).
     const int points = dim > 0 ? header[2] / dim : 1;
     Share share;
-    if (!cost)
+    if (!ready)
       share = failed;
     else if ((dim > 0 && header[2] % dim != 0) || header[3] != points * scenarios)
       share = {{kShareError}, "its problem has " + std::to_string(scenarios) + " tuning scenarios and " +
@@ -391,7 +426,7 @@ void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& ma
       share = run_share(
           [&](const std::vector<int>& pairs) {
             return batch_scenario_terms(x, dim, scenarios, pairs, [&](const Eigen::VectorXd& at, const std::vector<int>& indices) {
-              return cost->scenario_terms(at, indices, gradient);
+              return service.terms(at, indices, gradient);
             });
           },
           header[3]);

@@ -9,6 +9,7 @@
 
 #include "robotune/pipeline/chain_pipeline.hpp"
 #include "robotune/tuning/benchmark.hpp"
+#include "robotune/tuning/objective.hpp"
 
 namespace robotune::cli {
 
@@ -49,8 +50,7 @@ int processes_without_mpi();
 //! one process. `progress` (rank 0) gets a line per finished run.
 BenchReport run_bench_on_ranks(const BenchSettings& settings);
 
-//! Rank 0's side of a tuning cost over the ranks (`robotune tune` on a robot file under
-//! mpirun): each evaluation sends its point to every rank, runs the scenarios i with
+//! Rank 0's side of a tuning cost over the ranks (`robotune tune` under mpirun): each evaluation sends its point to every rank, runs the scenarios i with
 //! i mod K = 0 here and gathers the terms of the others (i mod K = rank), in scenario order;
 //! the cost is then reduced from them as in one process, so cost and gradient are
 //! bit-identical for any K. A rank that was stopped (Ctrl-C) makes the evaluation throw
@@ -66,12 +66,27 @@ class ScenarioRanks {
   ScenarioDistributor distributor();
 };
 
-//! A rank other than 0: builds its cost with `make_cost` (from the same problem as rank 0's)
-//! and computes its share of every evaluation rank 0 sends, on evaluation_threads() threads,
-//! until rank 0's ScenarioRanks ends. A cost it cannot build answers every evaluation with
-//! that error (rank 0 reports it, as its own when rank 0 failed alike), so it never leaves
-//! rank 0 waiting.
-void serve_scenarios(const std::function<std::unique_ptr<ChainTuningCost>()>& make_cost);
+//! What a rank other than 0 computes of a tuning cost's evaluations: the terms of listed
+//! scenarios at a point, with or without the gradient, of a cost of `scenarios` scenarios on
+//! points of `dimension` coordinates (the same cost as rank 0's: built from the same problem).
+struct ScenarioService {
+  int dimension = 0;
+  int scenarios = 0;
+  std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient)>
+      terms;
+};
+
+//! The service of a robot file's tuning cost, and of the SCARA's (an objective made with
+//! TuningObjective::terms_only: no baseline of its own).
+ScenarioService scenario_service(std::shared_ptr<const ChainTuningCost> cost);
+ScenarioService scenario_service(std::shared_ptr<const TuningObjective> objective);
+
+//! A rank other than 0: builds its service with `make_service` and computes its share of
+//! every evaluation rank 0 sends, on evaluation_threads() threads, until rank 0's
+//! ScenarioRanks ends. A service it cannot build answers every evaluation with that error
+//! (rank 0 reports it, as its own when rank 0 failed alike), so it never leaves rank 0
+//! waiting.
+void serve_scenarios(const std::function<ScenarioService()>& make_service);
 #endif
 
 }  // namespace robotune::cli

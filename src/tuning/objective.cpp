@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
 #include <thread>
+#include <type_traits>
 #include <variant>
 
 #include <ceres/jet.h>
@@ -51,7 +51,7 @@ Problem tuning_problem(const Problem& problem) {
   return p;
 }
 
-TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_problem(problem)) {
+TuningObjective::TuningObjective(const Problem& problem, TermsOnly) : problem_(tuning_problem(problem)) {
   threads_ = evaluation_threads();
   const SimulationSetup base = make_simulation_setup(problem_);
   controller_ = base.controller;
@@ -76,29 +76,34 @@ TuningObjective::TuningObjective(const Problem& problem) : problem_(tuning_probl
     sc.settings.seed = s.noise_seed;
     scenarios_.push_back(sc);
   }
-  // The failure penalty is 100 times the mean cost of the baseline's scenarios that run
-  // to the end; the baseline must have at least one.
-  std::vector<double> costs;
-  std::vector<Vector<double, 4>> peaks;
-  std::vector<int> failed;
-  std::vector<std::string> notes;
-  run_scenarios<double>(space_->baseline(), costs, peaks, failed, notes);
+  reset();
+}
+
+TuningObjective::TuningObjective(const Problem& problem) : TuningObjective(problem, TermsOnly{}) {
+  // The baseline's scenarios, run once: the failure penalty is 100 times the mean cost of
+  // those that run to the end (there must be at least one), and the baseline's J counts the
+  // others at that penalty.
+  const ControllerGains<double, 4> gains = space_->baseline();
+  const std::vector<ScenarioTerm> terms = scenario_threads(threads_)(
+      Eigen::VectorXd(), false, scenario_count(), [&](const std::vector<int>& at) { return terms_at<double>(gains, at); });
   throw_if_stop_requested("tuning (during the baseline simulations)");
   double sum = 0.0;
   int ok = 0;
-  for (std::size_t s = 0; s < costs.size(); ++s)
-    if (!failed[s]) {
-      sum += costs[s];
+  for (const ScenarioTerm& term : terms)
+    if (!term.failed) {
+      sum += term.cost;
       ++ok;
     }
   if (ok == 0)
     throw NumericalFailure("tuning: no scenario runs to the end with the baseline gains (" +
-                           notes.front() + "); start from gains that do");
+                           terms.front().note + "); start from gains that do");
   failure_cost_ = 100.0 * std::max(sum / ok, 1e-12);
-  const TuningEvaluationResult b = evaluate_gains(space_->baseline());
-  throw_if_stop_requested("tuning (during the baseline simulations)");
+  const TuningEvaluationResult b = reduce(terms.data(), false);
   baseline_cost_ = b.cost > 0 ? b.cost : 1.0;
-  reset();
+}
+
+std::unique_ptr<TuningObjective> TuningObjective::terms_only(const Problem& problem) {
+  return std::unique_ptr<TuningObjective>(new TuningObjective(problem, TermsOnly{}));
 }
 
 void TuningObjective::reset() {
@@ -110,64 +115,87 @@ void TuningObjective::reset() {
 }
 
 template <typename Scalar>
-void TuningObjective::run_scenarios(const ControllerGains<Scalar, 4>& gains,
-                                    std::vector<Scalar>& costs,
-                                    std::vector<Vector<Scalar, 4>>& peaks,
-                                    std::vector<int>& failed,
-                                    std::vector<std::string>& notes) const {
-  const std::size_t n = scenarios_.size();
-  costs.assign(n, Scalar(0));
-  peaks.assign(n, Vector<Scalar, 4>::Zero());
-  failed.assign(n, 0);
-  notes.assign(n, "");
+std::vector<ScenarioTerm> TuningObjective::terms_at(const ControllerGains<Scalar, 4>& gains,
+                                                    const std::vector<int>& indices) const {
+  const int n = space_->size();
   const auto controller =
       make_controller<ScaraModel<double>, Scalar>(controller_, controller_model_, gains);
   const Vector<Scalar, 4> q0 = q0_.cast<Scalar>(), qd0 = qd0_.cast<Scalar>();
-  // Scenario s runs on worker s mod T; each writes only its own slots, so the result is
-  // the same for any number of threads.
-  auto run_one = [&](std::size_t s) {
-    const ScenarioSetup& sc = scenarios_[s];
+  std::vector<ScenarioTerm> out;
+  out.reserve(indices.size());
+  for (const int s : indices) {
+    if (s < 0 || s >= scenario_count())
+      throw Error("tuning: scenario " + std::to_string(s) + " asked for; the problem has " +
+                  std::to_string(scenario_count()));
+    const ScenarioSetup& sc = scenarios_[static_cast<std::size_t>(s)];
     const SimulationResult<Scalar, 4> r = std::visit(
         [&](const auto& ctrl) {
           return simulate_rk4<ScaraModel<double>, std::decay_t<decltype(ctrl)>, Scalar>(
               sc.plant, ctrl, *setpoints_, sc.settings, q0, qd0);
         },
         controller);
-    costs[s] = r.metrics.cost;
-    peaks[s] = r.metrics.peak_command;
-    if (!r.ok() || !std::isfinite(value_of(r.metrics.cost))) {
-      failed[s] = 1;
-      notes[s] = r.message.empty() ? "non-finite cost" : r.message;
-      const double so_far = std::isfinite(value_of(r.metrics.cost)) ? value_of(r.metrics.cost) : 0.0;
-      costs[s] = Scalar(failure_cost_ + so_far);
-      peaks[s] = Vector<Scalar, 4>::Zero();
+    ScenarioTerm term;
+    const double cost = value_of(r.metrics.cost);
+    term.failed = !r.ok() || !std::isfinite(cost);
+    term.extras = Eigen::VectorXd::Zero(4);
+    if (term.failed) {
+      term.note = r.message.empty() ? "non-finite cost" : r.message;
+      term.cost = std::isfinite(cost) ? cost : 0.0;  // the reduction adds the failure cost
+    } else {
+      term.cost = cost;
+      for (int i = 0; i < 4; ++i) term.extras(i) = value_of(r.metrics.peak_command(i));
     }
-  };
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads_), n);
-  if (workers <= 1) {
-    for (std::size_t s = 0; s < n; ++s) run_one(s);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  for (std::size_t w = 1; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      try {
-        for (std::size_t s = w; s < n; s += workers) run_one(s);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        error = std::current_exception();
+    if constexpr (!std::is_same_v<Scalar, double>) {
+      term.gradient = Eigen::VectorXd::Zero(n);
+      term.extras_gradient = Eigen::MatrixXd::Zero(4, n);
+      if (!term.failed) {
+        term.gradient = r.metrics.cost.v.head(n);
+        for (int i = 0; i < 4; ++i) term.extras_gradient.row(i) = r.metrics.peak_command(i).v.head(n).transpose();
       }
-    });
-  try {
-    for (std::size_t s = 0; s < n; s += workers) run_one(s);
-  } catch (...) {
-    std::lock_guard<std::mutex> lock(error_mutex);
-    error = std::current_exception();
+    }
+    out.push_back(std::move(term));
   }
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+std::vector<ScenarioTerm> TuningObjective::scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
+                                                          bool gradient) const {
+  const int n = space_->size();
+  if (x.size() != n)
+    throw Error("tuning: a point of " + std::to_string(x.size()) + " coordinates for " + std::to_string(n) +
+                " free gains");
+  std::vector<ScenarioTerm> out;
+  if (gradient) {
+    std::vector<TuningJet> xj(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) xj[static_cast<std::size_t>(j)] = TuningJet(x(j), j);
+    out = terms_at<TuningJet>(space_->to_gains(xj.data()), indices);
+  } else {
+    out = terms_at<double>(space_->to_gains(x.data()), indices);
+  }
+  // A stopped simulation ends early as a failure: not a term to reduce.
+  throw_if_stop_requested("tuning");
+  return out;
+}
+
+std::vector<ScenarioTerm> TuningObjective::batch_terms(const Eigen::VectorXd& points, bool gradient) const {
+  const int n = space_->size(), scenarios = scenario_count();
+  const int pairs = static_cast<int>(points.size() / n) * scenarios;
+  const ScenarioRunner here = [&](const std::vector<int>& at) {
+    return batch_scenario_terms(points, n, scenarios, at, [&](const Eigen::VectorXd& x, const std::vector<int>& indices) {
+      return scenario_terms(x, indices, gradient);
+    });
+  };
+  std::vector<ScenarioTerm> terms;
+  try {
+    terms = distributor_ ? distributor_(points, gradient, pairs, here)
+                         : scenario_threads(threads_)(points, gradient, pairs, here);
+  } catch (const Interrupted&) {  // here or on another rank
+    throw TuningStopped();
+  }
+  if (static_cast<int>(terms.size()) != pairs)
+    throw Error("tuning: " + std::to_string(terms.size()) + " scenario terms came back for " + std::to_string(pairs) +
+                " (point, scenario) pairs");
+  return terms;
 }
 
 namespace {
@@ -208,24 +236,69 @@ Aggregate<Scalar> aggregate(const std::vector<Scalar>& costs,
 
 }  // namespace
 
-TuningEvaluationResult TuningObjective::evaluate_gains(const ControllerGains<double, 4>& gains) const {
-  std::vector<double> costs;
-  std::vector<Vector<double, 4>> peaks;
-  std::vector<int> failed;
-  std::vector<std::string> notes;
-  run_scenarios<double>(gains, costs, peaks, failed, notes);
+TuningEvaluationResult TuningObjective::reduce(const ScenarioTerm* terms, bool gradient) const {
+  const std::size_t count = scenarios_.size();
+  const int n = space_->size();
+  for (std::size_t s = 0; s < count; ++s) {
+    const ScenarioTerm& t = terms[s];
+    if (t.extras.size() != 4 ||
+        (gradient && (t.gradient.size() != n || t.extras_gradient.rows() != 4 || t.extras_gradient.cols() != n)))
+      throw Error("tuning: scenario " + std::to_string(s) + "'s term has " + std::to_string(t.extras.size()) +
+                  " peak commands and a gradient of " + std::to_string(t.gradient.size()) + "; expected 4" +
+                  (gradient ? " and " + std::to_string(n) : std::string()));
+  }
+  // A failed scenario costs the failure penalty plus what it ran, its peak commands zero.
+  auto cost_of = [&](const ScenarioTerm& t) { return t.failed ? failure_cost_ + t.cost : t.cost; };
   TuningEvaluationResult r;
-  const Aggregate<double> a =
-      aggregate(costs, peaks, problem_.robot.limits, worst_case_, penalty_weight_);
-  r.cost = a.penalized;
-  r.value = penalty_ ? a.penalized : a.plain;
-  r.scenario_costs = a.per_scenario;
-  r.peak_command_ratio = a.ratio;
-  for (std::size_t s = 0; s < failed.size(); ++s) {
-    r.failed += failed[s];
-    if (failed[s] && r.note.empty()) r.note = notes[s];
+  if (!gradient) {
+    std::vector<double> costs(count);
+    std::vector<Vector<double, 4>> peaks(count);
+    for (std::size_t s = 0; s < count; ++s) {
+      costs[s] = cost_of(terms[s]);
+      peaks[s] = terms[s].extras;
+    }
+    const Aggregate<double> a = aggregate(costs, peaks, problem_.robot.limits, worst_case_, penalty_weight_);
+    r.cost = a.penalized;
+    r.value = penalty_ ? a.penalized : a.plain;
+    r.scenario_costs = a.per_scenario;
+    r.peak_command_ratio = a.ratio;
+  } else {
+    // The Jets the simulation had (their derivatives beyond the free gains are zero), so the
+    // reduction is the one-process Jet arithmetic.
+    std::vector<TuningJet> costs(count);
+    std::vector<Vector<TuningJet, 4>> peaks(count);
+    for (std::size_t s = 0; s < count; ++s) {
+      const ScenarioTerm& t = terms[s];
+      costs[s] = TuningJet(cost_of(t));
+      costs[s].v.head(n) = t.gradient;
+      for (int i = 0; i < 4; ++i) {
+        peaks[s](i) = TuningJet(t.extras(i));
+        peaks[s](i).v.head(n) = t.extras_gradient.row(i).transpose();
+      }
+    }
+    const Aggregate<TuningJet> a = aggregate(costs, peaks, problem_.robot.limits, worst_case_, penalty_weight_);
+    const TuningJet& value = penalty_ ? a.penalized : a.plain;
+    r.cost = a.penalized.a;
+    r.value = value.a;
+    r.gradient = value.v.head(n);
+    r.peak_command_gradient.resize(4, n);
+    for (int i = 0; i < 4; ++i) {
+      r.peak_command_ratio(i) = a.ratio(i).a;
+      r.peak_command_gradient.row(i) = a.ratio(i).v.head(n).transpose();
+    }
+    for (const TuningJet& c : a.per_scenario) r.scenario_costs.push_back(c.a);
+  }
+  for (std::size_t s = 0; s < count; ++s) {
+    r.failed += terms[s].failed ? 1 : 0;
+    if (terms[s].failed && r.note.empty()) r.note = terms[s].note;
   }
   return r;
+}
+
+TuningEvaluationResult TuningObjective::evaluate_gains(const ControllerGains<double, 4>& gains) const {
+  const std::vector<ScenarioTerm> terms = scenario_threads(threads_)(
+      Eigen::VectorXd(), false, scenario_count(), [&](const std::vector<int>& at) { return terms_at<double>(gains, at); });
+  return reduce(terms.data(), false);
 }
 
 void TuningObjective::record(const Eigen::VectorXd& x, const TuningEvaluationResult& r,
@@ -246,10 +319,29 @@ void TuningObjective::record(const Eigen::VectorXd& x, const TuningEvaluationRes
 
 TuningEvaluationResult TuningObjective::evaluate(const Eigen::VectorXd& x) {
   if (tuning_stop_requested()) throw TuningStopped();
-  const TuningEvaluationResult r = evaluate_gains(space_->to_gains(x.data()));
+  const TuningEvaluationResult r = reduce(batch_terms(x, false).data(), false);
   if (tuning_stop_requested()) throw TuningStopped();  // cut short: not a cost to keep
   record(x, r, false);
   return r;
+}
+
+std::vector<TuningEvaluationResult> TuningObjective::evaluate_batch(const std::vector<Eigen::VectorXd>& points) {
+  if (tuning_stop_requested()) throw TuningStopped();
+  const Eigen::Index n = space_->size();
+  Eigen::VectorXd stacked(n * static_cast<Eigen::Index>(points.size()));
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (points[k].size() != n)
+      throw Error("tuning: point " + std::to_string(k) + " of a batch has " + std::to_string(points[k].size()) +
+                  " coordinates for " + std::to_string(n) + " free gains");
+    stacked.segment(static_cast<Eigen::Index>(k) * n, n) = points[k];
+  }
+  std::vector<TuningEvaluationResult> out;
+  if (points.empty()) return out;
+  const std::vector<ScenarioTerm> terms = batch_terms(stacked, false);
+  for (std::size_t k = 0; k < points.size(); ++k) out.push_back(reduce(&terms[k * scenarios_.size()], false));
+  if (tuning_stop_requested()) throw TuningStopped();  // cut short: none of it is kept
+  for (std::size_t k = 0; k < points.size(); ++k) record(points[k], out[k], false);
+  return out;
 }
 
 TuningEvaluationResult TuningObjective::evaluate_with_gradient(const Eigen::VectorXd& x) {
@@ -257,41 +349,31 @@ TuningEvaluationResult TuningObjective::evaluate_with_gradient(const Eigen::Vect
   const int n = space_->size();
   TuningEvaluationResult r;
   if (exact_gradient_) {
-    std::vector<TuningJet> xj(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) xj[j] = TuningJet(x(j), j);
-    std::vector<TuningJet> costs;
-    std::vector<Vector<TuningJet, 4>> peaks;
-    std::vector<int> failed;
-    std::vector<std::string> notes;
-    run_scenarios<TuningJet>(space_->to_gains(xj.data()), costs, peaks, failed, notes);
-    const Aggregate<TuningJet> a =
-        aggregate(costs, peaks, problem_.robot.limits, worst_case_, penalty_weight_);
-    const TuningJet& value = penalty_ ? a.penalized : a.plain;
-    r.cost = a.penalized.a;
-    r.value = value.a;
-    r.gradient = value.v.head(n);
-    r.peak_command_gradient.resize(4, n);
-    for (int i = 0; i < 4; ++i) {
-      r.peak_command_ratio(i) = a.ratio(i).a;
-      r.peak_command_gradient.row(i) = a.ratio(i).v.head(n).transpose();
-    }
-    for (const TuningJet& c : a.per_scenario) r.scenario_costs.push_back(c.a);
-    for (std::size_t s = 0; s < failed.size(); ++s) {
-      r.failed += failed[s];
-      if (failed[s] && r.note.empty()) r.note = notes[s];
-    }
+    r = reduce(batch_terms(x, true).data(), true);
   } else {
-    // Central differences, step 1e-6 in the optimizer's coordinates.
-    r = evaluate_gains(space_->to_gains(x.data()));
-    r.gradient.resize(n);
-    r.peak_command_gradient.resize(4, n);
+    // Central differences, step 1e-6 in the optimizer's coordinates: x and the 2n points
+    // around it as one batch.
+    Eigen::VectorXd points(static_cast<Eigen::Index>(2 * n + 1) * n);
+    std::vector<double> step(static_cast<std::size_t>(n));
+    points.head(n) = x;
     for (int j = 0; j < n; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(x(j)));
+      step[static_cast<std::size_t>(j)] = h;
       Eigen::VectorXd xp = x, xm = x;
       xp(j) += h;
       xm(j) -= h;
-      const TuningEvaluationResult a = evaluate_gains(space_->to_gains(xp.data()));
-      const TuningEvaluationResult b = evaluate_gains(space_->to_gains(xm.data()));
+      points.segment(static_cast<Eigen::Index>(1 + 2 * j) * n, n) = xp;
+      points.segment(static_cast<Eigen::Index>(2 + 2 * j) * n, n) = xm;
+    }
+    const std::vector<ScenarioTerm> terms = batch_terms(points, false);
+    const std::size_t s = scenarios_.size();
+    r = reduce(terms.data(), false);
+    r.gradient.resize(n);
+    r.peak_command_gradient.resize(4, n);
+    for (int j = 0; j < n; ++j) {
+      const TuningEvaluationResult a = reduce(&terms[static_cast<std::size_t>(1 + 2 * j) * s], false);
+      const TuningEvaluationResult b = reduce(&terms[static_cast<std::size_t>(2 + 2 * j) * s], false);
+      const double h = step[static_cast<std::size_t>(j)];
       r.gradient(j) = (a.value - b.value) / (2 * h);
       r.peak_command_gradient.col(j) = (a.peak_command_ratio - b.peak_command_ratio) / (2 * h);
     }

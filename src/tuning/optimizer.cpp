@@ -37,6 +37,12 @@ class BoxOptimizer final : public Optimizer {
     box.max_evaluations = settings.max_evaluations;
     box.seed = settings.seed;
     box.relative_tolerance = settings.relative_tolerance;
+    // A method that evaluates a whole generation (pso_gen) has all its scenarios spread at once.
+    box.batch = [&](const std::vector<Eigen::VectorXd>& points) {
+      std::vector<double> values;
+      for (const TuningEvaluationResult& r : objective.evaluate_batch(points)) values.push_back(r.value * scale);
+      return values;
+    };
     TuningResult result;
     result.optimizer = name_;
     try {

@@ -23,6 +23,7 @@
 #include "robotune/problem/problem.hpp"
 #include "robotune/simulation/setpoint_source.hpp"
 #include "robotune/trajectory/path_space.hpp"
+#include "robotune/tuning/scenario_terms.hpp"
 #include "robotune/tuning/tuning_status.hpp"
 
 namespace robotune {
@@ -128,57 +129,9 @@ struct ChainPipelineSummary {
   std::string brief_report() const;
 };
 
-//! One scenario's part of an evaluation of the tuning cost: its J with the peak-command
-//! penalty (failure_cost plus what it ran when its closed loop failed) and, when the
-//! evaluation takes the gradient, ∂J_s/∂x.
-struct ScenarioTerm {
-  double cost = 0.0;
-  Eigen::VectorXd gradient;  //!< empty without the gradient
-  bool failed = false;
-  std::string note;          //!< why its closed loop failed
-};
+// ScenarioTerm, ScenarioDistributor, scenario_threads, batch_scenario_terms and
+// reduce_scenario_terms: robotune/tuning/scenario_terms.hpp.
 
-//! Runs the listed scenarios (indices into the scenario set) here, at the point and with or
-//! without the gradient of the evaluation it was made for; the terms in the indices' order.
-using ScenarioRunner = std::function<std::vector<ScenarioTerm>(const std::vector<int>& indices)>;
-
-//! Where the scenarios of one evaluation of the tuning cost run: given the point x, whether
-//! the gradient is asked for, the number of scenarios and a runner of scenarios here, it
-//! returns the terms of every scenario in scenario order, wherever it had them computed (the
-//! CLI's: the ranks of mpirun). The cost and its gradient are then reduced from the terms in
-//! scenario order (reduce_scenario_terms), so they are bit-identical wherever each term ran.
-//! A batch of B points (ChainTuningCost::evaluate_batch, a population's generation) goes
-//! through the same distributor as one evaluation of B × S (point, scenario) pairs: x holds
-//! the B points one after the other and pair p is scenario p mod S of point p / S. A batch
-//! never asks for the gradient (its derivative-free method has no use for it).
-//! It may throw Interrupted (a rank was stopped) or an Error.
-using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, bool gradient,
-                                                                    int scenarios, const ScenarioRunner& here)>;
-
-//! The scenarios of each evaluation on up to `threads` threads of this process (thread w
-//! runs the scenarios i with i mod threads = w); what a robot file's tuning cost uses when it
-//! has no other distributor, more than one scenario and evaluation_threads() > 1
-//! (`--threads N`; one per core by default). What a thread throws is rethrown (the first
-//! thread's first).
-ScenarioDistributor scenario_threads(int threads);
-
-//! The terms of the listed (point, scenario) pairs of a batch (see ScenarioDistributor):
-//! `points` holds the batch's points of `dimension` coordinates one after the other, each
-//! with `scenarios` scenarios; `terms_at(x, indices)` computes the terms of the listed
-//! scenarios at one point. Consecutive pairs of one point go to it together; the terms come
-//! back in the pairs' order. Throws Error on a pair out of range.
-std::vector<ScenarioTerm> batch_scenario_terms(
-    const Eigen::VectorXd& points, int dimension, int scenarios, const std::vector<int>& pairs,
-    const std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, const std::vector<int>& indices)>&
-        terms_at);
-
-//! J from the terms of every scenario, in scenario order: their mean (each term times 1/S,
-//! summed from the first; with the gradient, the value and each derivative alike) or the
-//! worst (the first largest), and its gradient into *gradient when it is not null (the terms
-//! must then carry theirs). The same arithmetic as one process's loop over the scenarios,
-//! so a distributed evaluation equals the serial one bit for bit. Throws Error on an empty
-//! list or on terms without the gradient asked for.
-double reduce_scenario_terms(const std::vector<ScenarioTerm>& terms, bool worst, Eigen::VectorXd* gradient);
 
 struct ChainPipelineIo {
   //! Where to write the output file `name` (plan.csv, clik.csv, log_<case>.csv,

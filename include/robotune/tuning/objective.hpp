@@ -11,7 +11,10 @@
 //! automatic differentiation through the whole simulation). A scenario whose simulation
 //! fails (diverges, leaves the joint limits when asked to stop) costs a finite penalty,
 //! 100 times the baseline's mean scenario cost plus its cost so far, and is noted; the
-//! other scenarios of the evaluation run as usual.
+//! other scenarios of the evaluation run as usual. Each evaluation splits into one term per
+//! scenario (tuning/scenario_terms.hpp), computed on threads here or wherever a scenario
+//! distributor has them computed (the ranks of mpirun), and reduced here in scenario order:
+//! the cost and its gradient are the same bit for bit wherever each term ran.
 
 #include <atomic>
 #include <functional>
@@ -24,6 +27,7 @@
 #include "robotune/problem/problem.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
 #include "robotune/tuning/gain_space.hpp"
+#include "robotune/tuning/scenario_terms.hpp"
 
 namespace robotune {
 
@@ -64,6 +68,10 @@ class TuningObjective {
   //! includes the peak-command penalty unless set_penalty(false) (solvers that take the
   //! limits as inequalities); the reported cost always does.
   explicit TuningObjective(const Problem& problem);
+  //! An objective that only computes scenario terms for another process's objective of the
+  //! same problem (a rank of mpirun serving rank 0): its set-up runs no baseline, so its
+  //! baseline_cost() is 1 and only space(), scenario_count() and scenario_terms() are of use.
+  static std::unique_ptr<TuningObjective> terms_only(const Problem& problem);
 
   const GainSpace& space() const { return *space_; }
   const Problem& problem() const { return problem_; }
@@ -76,12 +84,32 @@ class TuningObjective {
   int threads() const { return threads_; }
   bool penalty() const { return penalty_; }
 
-  //! J at gains (no counting, no history): what `simulate --gains` prints.
+  //! J at gains (no counting, no history): what `simulate --gains` prints. Always runs its
+  //! scenarios here, on threads() threads.
   TuningEvaluationResult evaluate_gains(const ControllerGains<double, 4>& gains) const;
   //! J at x, counted and recorded in the history.
   TuningEvaluationResult evaluate(const Eigen::VectorXd& x);
-  //! J and dJ/dx at x (exact by ceres::Jet, or central differences per the problem).
+  //! J and dJ/dx at x (exact by ceres::Jet, or central differences per the problem; their
+  //! 2n + 1 points go to the distributor as one batch).
   TuningEvaluationResult evaluate_with_gradient(const Eigen::VectorXd& x);
+  //! J at each point, what evaluate gives bit for bit, counted and recorded in the points'
+  //! order; the batch's (point, scenario) pairs are spread as one evaluation (see
+  //! ScenarioDistributor), so a population's generation of single-scenario points runs in
+  //! parallel too. A stop during the batch records none of it.
+  std::vector<TuningEvaluationResult> evaluate_batch(const std::vector<Eigen::VectorXd>& points);
+
+  //! The terms of the listed scenarios (indices into the scenario set) at x, here, each on
+  //! the calling thread: the scenario's simulation cost (its cost so far when it failed, which
+  //! the reduction turns into the failure cost plus it), its peak command per joint as the 4
+  //! extras (zero when it failed), and with `gradient` their exact derivatives by ceres::Jet.
+  //! What a rank computes of a distributed evaluation. Throws Error on an index out of range
+  //! and Interrupted when a stop was requested (SIGINT, SIGTERM).
+  std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
+                                           bool gradient) const;
+  //! Where evaluate, evaluate_with_gradient and evaluate_batch have the scenario terms
+  //! computed from now on (empty: here, on threads() threads). A stop it reports
+  //! (Interrupted) ends the evaluation as TuningStopped.
+  void set_scenario_distributor(ScenarioDistributor distributor) { distributor_ = std::move(distributor); }
 
   int simulations() const { return simulations_; }
   int gradient_evaluations() const { return gradient_evaluations_; }
@@ -100,10 +128,14 @@ class TuningObjective {
     ScaraModel<double> plant;
     SimulationSettings<4> settings;
   };
+  struct TermsOnly {};
+  TuningObjective(const Problem& problem, TermsOnly);
   template <typename Scalar>
-  void run_scenarios(const ControllerGains<Scalar, 4>& gains, std::vector<Scalar>& costs,
-                     std::vector<Vector<Scalar, 4>>& peaks, std::vector<int>& failed,
-                     std::vector<std::string>& notes) const;
+  std::vector<ScenarioTerm> terms_at(const ControllerGains<Scalar, 4>& gains, const std::vector<int>& indices) const;
+  //! The terms of a batch of points (one after the other in `points`), all scenarios each.
+  std::vector<ScenarioTerm> batch_terms(const Eigen::VectorXd& points, bool gradient) const;
+  //! The evaluation reduced from one point's terms (with the gradient when they carry it).
+  TuningEvaluationResult reduce(const ScenarioTerm* terms, bool gradient) const;
   void record(const Eigen::VectorXd& x, const TuningEvaluationResult& r, bool gradient);
 
   Problem problem_;
@@ -119,7 +151,8 @@ class TuningObjective {
   bool exact_gradient_ = true;
   int threads_ = 1;
   double baseline_cost_ = 1.0;
-  double failure_cost_ = 1.0;  //!< cost of a scenario whose simulation fails
+  double failure_cost_ = 1.0;  //!< cost of a scenario whose simulation fails, less its cost so far
+  ScenarioDistributor distributor_;
 
   int simulations_ = 0, gradient_evaluations_ = 0, failed_evaluations_ = 0;
   std::string first_failure_;
