@@ -185,6 +185,78 @@ TEST(ChainScenarioTerms, AnyGroupingGivesTheCostAndGradientOfOneLoopBitForBit) {
                Error);
 }
 
+// The baseline's scenarios go through the distributor the cost is made with (an empty point:
+// the controller section's gains), and costs made without a baseline (terms only, as the
+// other ranks of mpirun make them; their terms leave the failure penalty to the reduction)
+// serve every evaluation: the baseline cost, each cost and gradient, a batch's costs and a
+// failed scenario's penalty are those of one process, bit for bit. "Rank 0" computes the
+// even pairs, the terms-only cost the odd ones.
+TEST(ChainScenarioTerms, TheBaselineIsSpreadAndTermsOnlyCostsServeEveryEvaluation) {
+  set_evaluation_threads(1);
+  Problem p = load_problem(kProblems + "ur5_ceiling.yaml");
+  p.simulation.duration = 0.6;
+  p.tuning.scenarios.resize(4);
+  for (std::size_t s = 0; s < p.tuning.scenarios.size(); ++s) {
+    p.tuning.scenarios[s].payload = 0.5 * static_cast<double>(s);
+    p.tuning.scenarios[s].noise_seed = 1 + static_cast<unsigned>(s);
+  }
+  // A runaway is a state norm above 2.5: the baseline's loops stay below it (observed: above
+  // 2.0 at 0.44 s), while at the box's smallest gains the two heaviest payloads sag beyond.
+  p.simulation.divergence_threshold = 2.5;
+  const auto one = make_chain_tuning_cost(p);
+  ChainTuningCostOptions terms_only;
+  terms_only.baseline = false;
+  const auto other = make_chain_tuning_cost(p, terms_only);
+  EXPECT_EQ(other->baseline_cost(), 0.0);
+  std::vector<int> seen;  // each call's pair count, negative for the baseline
+  ChainTuningCostOptions spread_options;
+  spread_options.distributor = [&](const Eigen::VectorXd& x, bool gradient, int count, const ScenarioRunner& here) {
+    seen.push_back(x.size() == 0 ? -count : count);
+    std::vector<int> even, odd;
+    for (int i = 0; i < count; ++i) (i % 2 ? odd : even).push_back(i);
+    const std::vector<ScenarioTerm> mine = here(even);
+    const std::vector<ScenarioTerm> theirs =
+        x.size() == 0 ? other->scenario_terms(x, odd, gradient)
+                      : batch_scenario_terms(x, static_cast<int>(other->start().size()), other->scenarios(), odd,
+                                             [&](const Eigen::VectorXd& at, const std::vector<int>& indices) {
+                                               return other->scenario_terms(at, indices, gradient);
+                                             });
+    std::vector<ScenarioTerm> all(static_cast<std::size_t>(count));
+    for (std::size_t k = 0; k < even.size(); ++k) all[static_cast<std::size_t>(even[k])] = mine[k];
+    for (std::size_t k = 0; k < odd.size(); ++k) all[static_cast<std::size_t>(odd[k])] = theirs[k];
+    return all;
+  };
+  const auto spread = make_chain_tuning_cost(p, spread_options);
+  EXPECT_TRUE(same_bits(spread->baseline_cost(), one->baseline_cost()))
+      << spread->baseline_cost() << " vs " << one->baseline_cost();
+  EXPECT_EQ(seen, std::vector<int>{-4});
+  Eigen::VectorXd x = one->start();
+  x(0) += 0.3;
+  x(3) -= 0.4;
+  const Eigen::VectorXd low = one->lower();
+  for (const Eigen::VectorXd& at : {x, low}) {
+    Eigen::VectorXd g_one, g_spread;
+    EXPECT_TRUE(same_bits(spread->evaluate(at, &g_spread), one->evaluate(at, &g_one)));
+    EXPECT_TRUE(g_spread == g_one);
+    EXPECT_TRUE(same_bits(spread->evaluate(at), one->evaluate(at)));
+  }
+  const std::vector<double> batch = spread->evaluate_batch({x, low, one->start()});
+  ASSERT_EQ(batch.size(), 3u);
+  EXPECT_TRUE(same_bits(batch[0], one->evaluate(x)));
+  EXPECT_TRUE(same_bits(batch[1], one->evaluate(low)));
+  EXPECT_TRUE(same_bits(batch[2], one->evaluate(one->start())));
+  EXPECT_EQ(seen, (std::vector<int>{-4, 4, 4, 4, 4, 12}));
+  // At the smallest gains the heaviest payload's loop fails: its term is what it ran,
+  // flagged (scenario 3, odd: computed by the terms-only cost), and the cost carries the
+  // failure penalty (100 times the baseline's cost) that the reduction adds.
+  const std::vector<ScenarioTerm> failing = other->scenario_terms(low, {3}, false);
+  ASSERT_TRUE(failing[0].failed) << "the heaviest payload's loop no longer fails at the smallest gains";
+  EXPECT_LT(failing[0].cost, 100.0 * one->baseline_cost());
+  EXPECT_GT(one->evaluate(low), 100.0 * one->baseline_cost() / 4);
+  EXPECT_THROW(other->scenario_terms(Eigen::VectorXd(), {0}, true), Error);  // the baseline: no gradient
+  set_evaluation_threads(0);
+}
+
 // A batch of points (a pso_gen generation) gives each point's evaluate(x) bit for bit, through
 // "ranks" that see every (point, scenario) pair at once, on threads, and without a
 // distributor; on a set of 3 scenarios and on a single scenario (where only the batch has
@@ -262,7 +334,8 @@ TEST(ChainScenarioTerms, ABatchOfPointsGivesEachPointsCostBitForBit) {
 
 // The tuning stage hands pagmo_pso_gen's first population and each generation to the
 // scenario distributor as one batch: 20 evaluations in 4 gains are a population of 8 and one
-// generation, two distributed calls of 8 (point, scenario) pairs (one scenario), not 16 of one.
+// generation, two distributed calls of 8 (point, scenario) pairs (one scenario), not 16 of one;
+// before them the baseline's one scenario (an empty point).
 TEST(ChainScenarioTerms, TheTuningStageSendsPsoGenGenerationsAsOneBatch) {
   const std::vector<std::string> pagmo = pagmo_algorithms();
   if (std::find(pagmo.begin(), pagmo.end(), "pagmo_pso_gen") == pagmo.end()) GTEST_SKIP() << "built without pagmo2";
@@ -277,8 +350,8 @@ TEST(ChainScenarioTerms, TheTuningStageSendsPsoGenGenerationsAsOneBatch) {
   io.all_stages = false;
   io.scenario_distributor = [&](const Eigen::VectorXd& x, bool gradient, int n, const ScenarioRunner& here) {
     EXPECT_FALSE(gradient);
-    EXPECT_EQ(x.size(), 4 * n);  // the points of 4 gains, stacked
-    pairs.push_back(n);
+    if (x.size() > 0) EXPECT_EQ(x.size(), 4 * n);  // the points of 4 gains, stacked
+    pairs.push_back(x.size() == 0 ? -n : n);
     return here([n] {
       std::vector<int> all(static_cast<std::size_t>(n));
       for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
@@ -288,7 +361,7 @@ TEST(ChainScenarioTerms, TheTuningStageSendsPsoGenGenerationsAsOneBatch) {
   const ChainPipelineSummary s = run_chain_pipeline(p, io);
   EXPECT_EQ(s.tune_scenarios, 1);
   EXPECT_EQ(s.tune_history.size(), 16u);
-  EXPECT_EQ(pairs, (std::vector<int>{8, 8}));
+  EXPECT_EQ(pairs, (std::vector<int>{-1, 8, 8}));
 }
 
 TEST(ChainScenarioTerms, AnIndexOutsideTheSetIsAnError) {

@@ -57,7 +57,7 @@ Problem five_scenarios(ScenarioAggregate aggregate, GradientMethod gradient) {
 
 // K "ranks": rank r computes the pairs r, r + K, …; rank 0 with the runner it is given (the
 // objective under test), the others with their own terms-only objectives, taken last first.
-// Each call's pair count is kept.
+// Each call's pair count is kept, negative for the baseline (an empty point).
 ScenarioDistributor as_ranks(const std::vector<std::unique_ptr<TuningObjective>>& others, std::vector<int>* pairs) {
   return [&others, pairs](const Eigen::VectorXd& points, bool gradient, int count, const ScenarioRunner& here) {
     const int k = static_cast<int>(others.size()) + 1;
@@ -67,15 +67,19 @@ ScenarioDistributor as_ranks(const std::vector<std::unique_ptr<TuningObjective>>
       for (int i = r; i < count; i += k) mine.push_back(i);
       if (mine.empty()) continue;
       const TuningObjective* other = r > 0 ? others[static_cast<std::size_t>(r - 1)].get() : nullptr;
-      const std::vector<ScenarioTerm> terms =
-          other ? batch_scenario_terms(points, other->space().size(), other->scenario_count(), mine,
-                                       [&](const Eigen::VectorXd& x, const std::vector<int>& indices) {
-                                         return other->scenario_terms(x, indices, gradient);
-                                       })
-                : here(mine);
+      std::vector<ScenarioTerm> terms;
+      if (!other)
+        terms = here(mine);
+      else if (points.size() == 0)
+        terms = other->scenario_terms(points, mine, gradient);
+      else
+        terms = batch_scenario_terms(points, other->space().size(), other->scenario_count(), mine,
+                                     [&](const Eigen::VectorXd& x, const std::vector<int>& indices) {
+                                       return other->scenario_terms(x, indices, gradient);
+                                     });
       for (std::size_t m = 0; m < mine.size(); ++m) all[static_cast<std::size_t>(mine[m])] = terms[m];
     }
-    pairs->push_back(count);
+    pairs->push_back(points.size() == 0 ? -count : count);
     return all;
   };
 }
@@ -97,14 +101,16 @@ TEST(TuningObjectiveRanks, TermsFromOtherObjectivesGiveTheCostOfOneProcessBitFor
         std::vector<std::unique_ptr<TuningObjective>> others;
         for (int r = 1; r < k; ++r) others.push_back(TuningObjective::terms_only(p));
         std::vector<int> pairs;
-        TuningObjective spread(p);
-        spread.set_scenario_distributor(as_ranks(others, &pairs));
+        // The baseline's scenarios go through the distributor too: the same baseline cost and
+        // failure penalty (the terms-only objectives have neither).
+        TuningObjective spread(p, as_ranks(others, &pairs));
         const std::string at = how + ", K = " + std::to_string(k);
+        EXPECT_TRUE(same_bits(spread.baseline_cost(), serial.baseline_cost())) << at;
         expect_same(spread.evaluate(x), value, at);
         expect_same(spread.evaluate_with_gradient(x), slope, at + " with the gradient");
         // Central differences send x and the 2n points around it as one batch.
         const int n = serial.space().size();
-        EXPECT_EQ(pairs, (std::vector<int>{5, method == GradientMethod::kExact ? 5 : (2 * n + 1) * 5})) << at;
+        EXPECT_EQ(pairs, (std::vector<int>{-5, 5, method == GradientMethod::kExact ? 5 : (2 * n + 1) * 5})) << at;
         EXPECT_EQ(spread.simulations(), 2) << at;
       }
     }
@@ -121,8 +127,7 @@ TEST(TuningObjectiveRanks, ABatchIsThePointsOneByOneAndIsRecordedInOrder) {
   std::vector<std::unique_ptr<TuningObjective>> others;
   for (int r = 1; r < 3; ++r) others.push_back(TuningObjective::terms_only(p));
   std::vector<int> pairs;
-  TuningObjective spread(p);
-  spread.set_scenario_distributor(as_ranks(others, &pairs));
+  TuningObjective spread(p, as_ranks(others, &pairs));
   for (int threads : {0, 1, 3}) {  // 0: through the three "ranks"; else on threads here
     if (threads > 0) {
       spread.set_scenario_distributor(nullptr);
@@ -141,7 +146,7 @@ TEST(TuningObjectiveRanks, ABatchIsThePointsOneByOneAndIsRecordedInOrder) {
     }
     EXPECT_EQ(spread.best_x(), serial.best_x());
   }
-  EXPECT_EQ(pairs, std::vector<int>{4 * 5});  // one call for the whole batch
+  EXPECT_EQ(pairs, (std::vector<int>{-5, 4 * 5}));  // the baseline, then one call for the whole batch
   EXPECT_TRUE(spread.evaluate_batch({}).empty());
   EXPECT_THROW(spread.evaluate_batch({x0, Eigen::VectorXd::Zero(x0.size() + 1)}), Error);
 }
@@ -180,6 +185,15 @@ TEST(TuningObjectiveRanks, AStopAnywhereEndsTheEvaluationAndMalformedTermsAreErr
   EXPECT_THROW(objective.scenario_terms(x, {5}, false), Error);   // five scenarios: 0 to 4
   EXPECT_THROW(objective.scenario_terms(x, {-1}, false), Error);
   EXPECT_THROW(objective.scenario_terms(x.head(1), {0}, false), Error);
+  EXPECT_THROW(objective.scenario_terms(Eigen::VectorXd(), {0}, true), Error);  // the baseline: no gradient
+  // The baseline's terms (an empty point) are those of its gains.
+  const std::vector<ScenarioTerm> base = objective.scenario_terms(Eigen::VectorXd(), {0, 4}, false);
+  ASSERT_EQ(base.size(), 2u);
+  EXPECT_FALSE(base[0].failed);
+  EXPECT_TRUE(base[1].failed);  // the light plant diverges
+  const TuningEvaluationResult at_gains = objective.evaluate_gains(objective.space().baseline());
+  ASSERT_LE(at_gains.peak_command_ratio.maxCoeff(), 1.0);  // no peak-command penalty in its scenario costs
+  EXPECT_TRUE(same_bits(base[0].cost, at_gains.scenario_costs[0]));
   // A stop requested here: the terms are not computed to the end, the evaluation stops.
   request_stop();
   EXPECT_THROW(objective.scenario_terms(x, {0}, false), Interrupted);
@@ -204,10 +218,9 @@ TEST(TuningObjectiveRanks, PsoGenGenerationsReachTheDistributorAsOneBatch) {
   std::vector<std::unique_ptr<TuningObjective>> others;
   others.push_back(TuningObjective::terms_only(p));
   std::vector<int> pairs;
-  TuningObjective spread(p);
-  spread.set_scenario_distributor(as_ranks(others, &pairs));
+  TuningObjective spread(p, as_ranks(others, &pairs));
   const TuningResult two = make_optimizer("pagmo_pso_gen")->minimize(spread, s);
-  EXPECT_EQ(pairs, (std::vector<int>{6, 6, 6}));
+  EXPECT_EQ(pairs, (std::vector<int>{-1, 6, 6, 6}));
   EXPECT_EQ(two.simulations, one.simulations);
   EXPECT_TRUE(same_bits(two.best_cost, one.best_cost));
   ASSERT_EQ(two.history.size(), one.history.size());

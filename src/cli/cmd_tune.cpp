@@ -69,8 +69,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // A robot file's problem: the main job's tuning (plan, CLIK, then NLopt on the tuning
 // section's cost; neither the three cases nor the identification run). Under mpirun every
-// rank builds the same tuning cost; rank 0 runs the optimizer and each evaluation's
-// scenarios are shared over all ranks (mpi_session.hpp), the others serve until it ends.
+// rank builds the same tuning cost, the others without a baseline; rank 0 runs the optimizer
+// and each evaluation's scenarios, the baseline's included, are shared over all ranks
+// (mpi_session.hpp), the others serve until it ends.
 int run_chain_tune(const TuneOptions& o, Problem problem) {
   reject_options("tune", problem,
                  {{"--constraints", o.constraints, "a robot file's tuning takes the effort limits as a penalty"},
@@ -87,7 +88,11 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (!o.evaluate) check_box_algorithm(problem.tuning.optimizer, problem.source + ": ");
 #if ROBOTUNE_WITH_MPI
   if (mpi_world().launched && mpi_world().rank != 0) {
-    serve_scenarios([&problem] { return scenario_service(make_chain_tuning_cost(problem)); });
+    serve_scenarios([&problem] {
+      ChainTuningCostOptions terms_only;
+      terms_only.baseline = false;  // rank 0 spreads the baseline's scenarios too
+      return scenario_service(make_chain_tuning_cost(problem, terms_only));
+    });
     return kExitOk;
   }
   std::optional<ScenarioRanks> ranks;
@@ -98,8 +103,9 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
 #endif
   if (o.evaluate) {
     const auto start = std::chrono::steady_clock::now();
-    const std::unique_ptr<ChainTuningCost> cost = make_chain_tuning_cost(problem);
-    cost->set_scenario_distributor(distributor);
+    ChainTuningCostOptions options;
+    options.distributor = distributor;
+    const std::unique_ptr<ChainTuningCost> cost = make_chain_tuning_cost(problem, options);
     Eigen::VectorXd gradient;
     const double j = cost->evaluate(cost->start(), &gradient);
     return print_cost(o, j, gradient, cost->names(), cost->scenarios(), seconds_since(start));
@@ -159,8 +165,7 @@ int run_tune(const TuneOptions& o) {
 #endif
   if (o.evaluate) {
     const auto start = std::chrono::steady_clock::now();
-    TuningObjective objective(problem);
-    objective.set_scenario_distributor(distributor);
+    TuningObjective objective(problem, distributor);
     const GainSpace& space = objective.space();
     const TuningEvaluationResult r = objective.evaluate_with_gradient(space.to_x(space.baseline()));
     std::vector<std::string> free;
@@ -175,8 +180,7 @@ int run_tune(const TuneOptions& o) {
 
   // The stop handlers are installed in main(), before this point: a signal during the
   // baseline simulations below ends the run with status 130 and writes nothing.
-  TuningObjective objective(problem);
-  objective.set_scenario_distributor(distributor);
+  TuningObjective objective(problem, distributor);
   // --progress: one line per evaluation, also when stderr is not a terminal; on a
   // terminal the line is rewritten in place.
   const bool terminal = stderr_is_terminal();

@@ -418,6 +418,8 @@ void serve_scenarios(const std::function<ScenarioService()>& make_service) {
     Share share;
     if (!ready)
       share = failed;
+    else if (header[2] == 0 && header[3] == scenarios && !gradient)  // the baseline
+      share = run_share([&](const std::vector<int>& indices) { return service.terms(x, indices, false); }, scenarios);
     else if ((dim > 0 && header[2] % dim != 0) || header[3] != points * scenarios)
       share = {{kShareError}, "its problem has " + std::to_string(scenarios) + " tuning scenarios and " +
                                   std::to_string(dim) + " coordinates; rank 0 asked for " + std::to_string(header[3]) +

@@ -76,8 +76,9 @@ struct ScenarioService {
       terms;
 };
 
-//! The service of a robot file's tuning cost, and of the SCARA's (an objective made with
-//! TuningObjective::terms_only: no baseline of its own).
+//! The service of a robot file's tuning cost and of the SCARA's, each made without a baseline
+//! of its own (ChainTuningCostOptions::baseline false, TuningObjective::terms_only): rank 0
+//! sends the baseline's scenarios too (an empty point) and adds the failure penalty itself.
 ScenarioService scenario_service(std::shared_ptr<const ChainTuningCost> cost);
 ScenarioService scenario_service(std::shared_ptr<const TuningObjective> objective);
 

@@ -664,7 +664,8 @@ class ChainJob {
     setpoints();
   }
 
-  TuningSetup tuning_setup() const {
+  // The tuning's set-up; with `baseline` false none runs (a terms-only cost: failure_cost 0).
+  TuningSetup tuning_setup(bool baseline_run = true) const {
     const TuningSection& t = p_.tuning;
     const TuningEvaluation& ev = t.evaluation;
     ChainGains base;
@@ -698,26 +699,25 @@ class ChainJob {
     // tuning.evaluation.setpoints, when it differs from the controller section's
     if (ev.setpoints && *ev.setpoints != p_.controller.setpoints)
       out.table = make_table(*ev.setpoints, "tuning.evaluation.setpoints");
-    // The baseline's scenarios on evaluation_threads() threads when it has several (under
-    // mpirun every rank computes it whole, on its own threads: each needs its failure cost);
-    // the reduction in scenario order gives the loop's cost bit for bit.
+    if (!baseline_run) return out;
+    // The baseline's scenarios through the scenario distributor (under mpirun: over the
+    // ranks, whose terms-only costs need no baseline of their own), or on
+    // evaluation_threads() threads when it has several; the reduction in scenario order gives
+    // the loop's cost bit for bit.
     Evaluation baseline;
-    const ControllerGains<double, N> base_gains = out.space.baseline().template fixed<N>();
-    if (out.scenarios.size() > 1 && evaluation_threads() > 1) {
-      const std::vector<ScenarioTerm> terms = scenario_threads(evaluation_threads())(
-          Eigen::VectorXd(), false, static_cast<int>(out.scenarios.size()), [&](const std::vector<int>& indices) {
-            std::vector<ScenarioTerm> mine(indices.size());
-            for (std::size_t k = 0; k < indices.size(); ++k) {
-              Evaluation e;
-              mine[k].cost = scenario_cost<double>(out, out.scenarios[static_cast<std::size_t>(indices[k])], base_gains, 0.0, e);
-              mine[k].failed = e.failed > 0;
-              mine[k].note = e.note;
-            }
-            return mine;
-          });
-      baseline = evaluation_of(terms, nullptr);
+    const int count = static_cast<int>(out.scenarios.size());
+    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
+    if (!distribute && count > 1 && evaluation_threads() > 1) distribute = scenario_threads(evaluation_threads());
+    if (distribute) {
+      const std::vector<ScenarioTerm> terms =
+          distribute(Eigen::VectorXd(), false, count,
+                     [&](const std::vector<int>& indices) { return scenario_terms(out, Eigen::VectorXd(), indices, false); });
+      if (static_cast<int>(terms.size()) != count)
+        throw Error("the scenario distributor returned " + std::to_string(terms.size()) + " terms for the baseline's " +
+                    std::to_string(count) + " scenarios");
+      baseline = evaluation_of(out, terms, nullptr);  // out.failure_cost is 0 so far
     } else {
-      evaluate_cost<double>(out, base_gains, 0.0, baseline);
+      evaluate_cost<double>(out, out.space.baseline().template fixed<N>(), 0.0, baseline);
     }
     if (baseline.failed > 0)
       throw NumericalFailure(p_.source + ": the tuning baseline (the controller section's gains) fails: " + baseline.note);
@@ -744,7 +744,7 @@ class ChainJob {
       if (static_cast<int>(terms.size()) != count)
         throw Error("the scenario distributor returned " + std::to_string(terms.size()) + " terms for " +
                     std::to_string(count) + " scenarios");
-      e = evaluation_of(terms, gradient);
+      e = evaluation_of(t, std::move(terms), gradient);
       return e.cost;
     }
     if (!gradient) return evaluate_cost<double>(t, t.space.to_gains(x).template fixed<N>(), t.failure_cost, e);
@@ -780,33 +780,47 @@ class ChainJob {
                   std::to_string(batch * count) + " (point, scenario) pairs");
     for (int b = 0; b < batch; ++b) {
       out[static_cast<std::size_t>(b)] = evaluation_of(
-          std::vector<ScenarioTerm>(terms.begin() + static_cast<long>(b) * count, terms.begin() + static_cast<long>(b + 1) * count),
+          t, std::vector<ScenarioTerm>(terms.begin() + static_cast<long>(b) * count, terms.begin() + static_cast<long>(b + 1) * count),
           nullptr);
     }
     return out;
   }
 
   // One evaluation from its scenarios' terms: the failures counted (the first one's note
-  // kept) and the cost (and gradient) reduced in scenario order.
-  Evaluation evaluation_of(const std::vector<ScenarioTerm>& terms, Eigen::VectorXd* gradient) const {
+  // kept), each failed term's cost raised by the failure penalty (failure_cost + what it
+  // ran, as scenario_cost makes it) and the cost (and gradient) reduced in scenario order.
+  Evaluation evaluation_of(const TuningSetup& t, std::vector<ScenarioTerm> terms, Eigen::VectorXd* gradient) const {
     Evaluation e;
-    for (const ScenarioTerm& term : terms)
+    for (ScenarioTerm& term : terms)
       if (term.failed) {
         ++e.failed;
         if (e.note.empty()) e.note = term.note;
+        term.cost = t.failure_cost + term.cost;
       }
     e.cost = reduce_scenario_terms(terms, worst_case(), gradient);
     return e;
   }
 
-  // The terms of the listed scenarios at x, each as evaluate_cost computes it (the gradient
-  // in passes of four directions, as jet_cost).
+  // The terms of the listed scenarios at x (empty: the baseline's gains), each as
+  // evaluate_cost computes it without the failure penalty (the gradient in passes of four
+  // directions, as jet_cost).
   std::vector<ScenarioTerm> scenario_terms(const TuningSetup& t, const Eigen::VectorXd& x,
                                            const std::vector<int>& indices, bool gradient) const {
     std::vector<ScenarioTerm> out(indices.size());
     for (int i : indices)
       if (i < 0 || i >= static_cast<int>(t.scenarios.size()))
         throw Error("scenario " + std::to_string(i) + " of a set of " + std::to_string(t.scenarios.size()));
+    if (x.size() == 0) {  // the baseline (ScenarioDistributor)
+      if (gradient) throw Error("the baseline's scenario terms come without the gradient");
+      const ControllerGains<double, N> gains = t.space.baseline().template fixed<N>();
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        Evaluation e;
+        out[k].cost = scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, 0.0, e);
+        out[k].failed = e.failed > 0;
+        out[k].note = e.note;
+      }
+      return out;
+    }
     const auto fill = [&](std::size_t k, double cost, const Evaluation& e) {
       out[k].cost = cost;
       out[k].failed = e.failed > 0;
@@ -816,7 +830,7 @@ class ChainJob {
       const ControllerGains<double, N> gains = t.space.to_gains(x).template fixed<N>();
       for (std::size_t k = 0; k < indices.size(); ++k) {
         Evaluation e;
-        fill(k, scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, t.failure_cost, e), e);
+        fill(k, scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, 0.0, e), e);
       }
       return out;
     }
@@ -832,7 +846,7 @@ class ChainJob {
       for (std::size_t k = 0; k < indices.size(); ++k) {
         Evaluation e;
         const GradientJet c =
-            scenario_cost<GradientJet>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, t.failure_cost, e);
+            scenario_cost<GradientJet>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, 0.0, e);
         if (lanes > 0) out[k].gradient.segment(first, lanes) = c.v.head(lanes);
         if (pass_index == 0) fill(k, c.a, e);
       }
@@ -1060,9 +1074,10 @@ ChainPipelineSummary run_chain_job(const Problem& p, const ChainPipelineIo& io) 
 template <int N>
 class ChainJobCost final : public ChainTuningCost {
  public:
-  explicit ChainJobCost(const Problem& problem) : problem_(problem), job_(problem_, io_) {
+  ChainJobCost(const Problem& problem, const ChainTuningCostOptions& options) : problem_(problem), job_(problem_, io_) {
+    job_.distributor_ = options.distributor;
     job_.prepare_tuning();
-    setup_ = std::make_unique<typename ChainJob<N>::TuningSetup>(job_.tuning_setup());
+    setup_ = std::make_unique<typename ChainJob<N>::TuningSetup>(job_.tuning_setup(options.baseline));
   }
   std::vector<std::string> names() const override {
     std::vector<std::string> out;
@@ -1075,32 +1090,31 @@ class ChainJobCost final : public ChainTuningCost {
   double baseline_cost() const override { return setup_->baseline_cost; }
   int scenarios() const override { return static_cast<int>(setup_->scenarios.size()); }
   double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const override {
-    if (x.size() != setup_->space.size())
-      throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
-                  " coordinates, got " + std::to_string(x.size()));
+    check_size(x);
     typename ChainJob<N>::Evaluation e;
     return job_.tuning_cost(*setup_, x, gradient, e);
   }
   std::vector<double> evaluate_batch(const std::vector<Eigen::VectorXd>& points) const override {
-    for (const Eigen::VectorXd& x : points)
-      if (x.size() != setup_->space.size())
-        throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
-                    " coordinates, got " + std::to_string(x.size()));
+    for (const Eigen::VectorXd& x : points) check_size(x);
     std::vector<double> out;
     for (const auto& e : job_.tuning_costs(*setup_, points)) out.push_back(e.cost);
     return out;
   }
   std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
                                            bool gradient) const override {
-    if (x.size() != setup_->space.size())
-      throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
-                  " coordinates, got " + std::to_string(x.size()));
+    if (x.size() != 0) check_size(x);  // empty: the baseline
     return job_.scenario_terms(*setup_, x, indices, gradient);
   }
   bool worst_case() const override { return job_.worst_case(); }
   void set_scenario_distributor(ScenarioDistributor distributor) override { job_.distributor_ = std::move(distributor); }
 
  private:
+  void check_size(const Eigen::VectorXd& x) const {
+    if (x.size() != setup_->space.size())
+      throw Error(problem_.source + ": the tuning cost takes " + std::to_string(setup_->space.size()) +
+                  " coordinates, got " + std::to_string(x.size()));
+  }
+
   Problem problem_;
   ChainPipelineIo io_;
   ChainJob<N> job_;
@@ -1108,14 +1122,14 @@ class ChainJobCost final : public ChainTuningCost {
 };
 
 template <int N>
-std::unique_ptr<ChainTuningCost> make_chain_job_cost(const Problem& p) {
-  return std::make_unique<ChainJobCost<N>>(p);
+std::unique_ptr<ChainTuningCost> make_chain_job_cost(const Problem& p, const ChainTuningCostOptions& options) {
+  return std::make_unique<ChainJobCost<N>>(p, options);
 }
 
 // Instantiated in chain_job_*.cpp for the counts this build lists (chain_job_counts.hpp).
 #define ROBOTUNE_CHAIN_JOB_EXTERN(N)                                                          \
   extern template ChainPipelineSummary run_chain_job<N>(const Problem&, const ChainPipelineIo&); \
-  extern template std::unique_ptr<ChainTuningCost> make_chain_job_cost<N>(const Problem&);
+  extern template std::unique_ptr<ChainTuningCost> make_chain_job_cost<N>(const Problem&, const ChainTuningCostOptions&);
 ROBOTUNE_CHAIN_JOB_EXTERN(1)
 ROBOTUNE_CHAIN_JOB_EXTERN(2)
 ROBOTUNE_CHAIN_JOB_EXTERN(3)

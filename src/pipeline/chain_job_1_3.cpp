@@ -7,15 +7,15 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(1)
 template ChainPipelineSummary run_chain_job<1>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<1>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<1>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(2)
 template ChainPipelineSummary run_chain_job<2>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<2>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<2>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(3)
 template ChainPipelineSummary run_chain_job<3>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<3>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<3>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

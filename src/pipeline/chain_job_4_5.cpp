@@ -7,11 +7,11 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(4)
 template ChainPipelineSummary run_chain_job<4>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<4>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<4>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(5)
 template ChainPipelineSummary run_chain_job<5>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<5>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<5>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

@@ -7,7 +7,7 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(6)
 template ChainPipelineSummary run_chain_job<6>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<6>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<6>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

@@ -7,7 +7,7 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(7)
 template ChainPipelineSummary run_chain_job<7>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<7>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<7>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

@@ -8,7 +8,7 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(8)
 template ChainPipelineSummary run_chain_job<8>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<8>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<8>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

@@ -9,19 +9,19 @@ namespace robotune::pipeline_detail {
 
 #if ROBOTUNE_CHAIN_JOB(9)
 template ChainPipelineSummary run_chain_job<9>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<9>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<9>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(10)
 template ChainPipelineSummary run_chain_job<10>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<10>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<10>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(11)
 template ChainPipelineSummary run_chain_job<11>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<11>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<11>(const Problem&, const ChainTuningCostOptions&);
 #endif
 #if ROBOTUNE_CHAIN_JOB(12)
 template ChainPipelineSummary run_chain_job<12>(const Problem&, const ChainPipelineIo&);
-template std::unique_ptr<ChainTuningCost> make_chain_job_cost<12>(const Problem&);
+template std::unique_ptr<ChainTuningCost> make_chain_job_cost<12>(const Problem&, const ChainTuningCostOptions&);
 #endif
 
 }  // namespace robotune::pipeline_detail

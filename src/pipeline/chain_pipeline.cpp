@@ -164,10 +164,10 @@ void ChainTuningCost::set_scenario_distributor(ScenarioDistributor distributor) 
   throw Error("this tuning cost does not distribute its scenarios (ChainTuningCost::set_scenario_distributor)");
 }
 
-std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem) {
+std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem, const ChainTuningCostOptions& options) {
   check_chain_problem(problem, "make_chain_tuning_cost");
   return with_joint_count<std::unique_ptr<ChainTuningCost>>(problem, [&](auto n) -> std::unique_ptr<ChainTuningCost> {
-    return pipeline_detail::make_chain_job_cost<decltype(n)::value>(problem);
+    return pipeline_detail::make_chain_job_cost<decltype(n)::value>(problem, options);
   });
 }
 

@@ -79,14 +79,21 @@ TuningObjective::TuningObjective(const Problem& problem, TermsOnly) : problem_(t
   reset();
 }
 
-TuningObjective::TuningObjective(const Problem& problem) : TuningObjective(problem, TermsOnly{}) {
-  // The baseline's scenarios, run once: the failure penalty is 100 times the mean cost of
-  // those that run to the end (there must be at least one), and the baseline's J counts the
-  // others at that penalty.
+TuningObjective::TuningObjective(const Problem& problem, ScenarioDistributor distributor)
+    : TuningObjective(problem, TermsOnly{}) {
+  distributor_ = std::move(distributor);
+  // The baseline's scenarios, run once (through the distributor: an empty point): the failure
+  // penalty is 100 times the mean cost of those that run to the end (there must be at least
+  // one), and the baseline's J counts the others at that penalty.
   const ControllerGains<double, 4> gains = space_->baseline();
-  const std::vector<ScenarioTerm> terms = scenario_threads(threads_)(
-      Eigen::VectorXd(), false, scenario_count(), [&](const std::vector<int>& at) { return terms_at<double>(gains, at); });
+  const ScenarioRunner here = [&](const std::vector<int>& at) { return terms_at<double>(gains, at); };
+  const std::vector<ScenarioTerm> terms =
+      distributor_ ? distributor_(Eigen::VectorXd(), false, scenario_count(), here)
+                   : scenario_threads(threads_)(Eigen::VectorXd(), false, scenario_count(), here);
   throw_if_stop_requested("tuning (during the baseline simulations)");
+  if (static_cast<int>(terms.size()) != scenario_count())
+    throw Error("tuning: " + std::to_string(terms.size()) + " scenario terms came back for the baseline's " +
+                std::to_string(scenario_count()) + " scenarios");
   double sum = 0.0;
   int ok = 0;
   for (const ScenarioTerm& term : terms)
@@ -161,11 +168,14 @@ std::vector<ScenarioTerm> TuningObjective::terms_at(const ControllerGains<Scalar
 std::vector<ScenarioTerm> TuningObjective::scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
                                                           bool gradient) const {
   const int n = space_->size();
-  if (x.size() != n)
+  if (x.size() != n && x.size() != 0)
     throw Error("tuning: a point of " + std::to_string(x.size()) + " coordinates for " + std::to_string(n) +
                 " free gains");
+  if (x.size() == 0 && gradient) throw Error("tuning: the baseline's scenario terms come without the gradient");
   std::vector<ScenarioTerm> out;
-  if (gradient) {
+  if (x.size() == 0) {  // the baseline (ScenarioDistributor)
+    out = terms_at<double>(space_->baseline(), indices);
+  } else if (gradient) {
     std::vector<TuningJet> xj(static_cast<std::size_t>(n));
     for (int j = 0; j < n; ++j) xj[static_cast<std::size_t>(j)] = TuningJet(x(j), j);
     out = terms_at<TuningJet>(space_->to_gains(xj.data()), indices);

@@ -199,7 +199,9 @@ class ChainTuningCost {
   //! same way. This default evaluates the points one after the other.
   virtual std::vector<double> evaluate_batch(const std::vector<Eigen::VectorXd>& points) const;
   //! The terms of the listed scenarios at x (with their gradients when `gradient`), here:
-  //! what a rank computes of a distributed evaluation. Throws Error on an index out of range.
+  //! what a rank computes of a distributed evaluation; an empty x is the baseline (see
+  //! ScenarioDistributor). A failed scenario's term is what it ran, flagged failed: the
+  //! reduction adds the failure penalty. Throws Error on an index out of range.
   //! This default throws Error: a cost that does not split into scenario terms.
   virtual std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
                                                    bool gradient) const;
@@ -213,8 +215,21 @@ class ChainTuningCost {
   virtual void set_scenario_distributor(ScenarioDistributor distributor);
 };
 
+//! How make_chain_tuning_cost builds the cost.
+struct ChainTuningCostOptions {
+  //! Where its scenarios run from the start, the baseline's included (as
+  //! set_scenario_distributor sets it later; empty: here, on evaluation_threads() threads).
+  ScenarioDistributor distributor;
+  //! false: a cost that only computes scenario terms for another process's cost of the same
+  //! problem (a rank of mpirun serving rank 0): no baseline runs (baseline_cost() is 0), and
+  //! its terms leave the failure penalty to the reduction (rank 0 adds it), so only start(),
+  //! scenarios() and scenario_terms() are of use.
+  bool baseline = true;
+};
+
 //! Plans, runs the CLIK and the setpoints of `problem` (robot.file set) and returns its tuning
 //! cost; throws NumericalFailure when the baseline's closed loop fails.
-std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem);
+std::unique_ptr<ChainTuningCost> make_chain_tuning_cost(const Problem& problem,
+                                                        const ChainTuningCostOptions& options = {});
 
 }  // namespace robotune

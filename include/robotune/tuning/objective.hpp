@@ -67,7 +67,9 @@ class TuningObjective {
   //! The objective of `problem`'s tuning section (see tuning_problem). The solver's value
   //! includes the peak-command penalty unless set_penalty(false) (solvers that take the
   //! limits as inequalities); the reported cost always does.
-  explicit TuningObjective(const Problem& problem);
+  //! With a distributor, the baseline's scenarios already run through it (see
+  //! set_scenario_distributor).
+  explicit TuningObjective(const Problem& problem, ScenarioDistributor distributor = {});
   //! An objective that only computes scenario terms for another process's objective of the
   //! same problem (a rank of mpirun serving rank 0): its set-up runs no baseline, so its
   //! baseline_cost() is 1 and only space(), scenario_count() and scenario_terms() are of use.
@@ -98,8 +100,8 @@ class TuningObjective {
   //! parallel too. A stop during the batch records none of it.
   std::vector<TuningEvaluationResult> evaluate_batch(const std::vector<Eigen::VectorXd>& points);
 
-  //! The terms of the listed scenarios (indices into the scenario set) at x, here, each on
-  //! the calling thread: the scenario's simulation cost (its cost so far when it failed, which
+  //! The terms of the listed scenarios (indices into the scenario set) at x (empty: the
+  //! baseline's gains, without the gradient), here, each on the calling thread: the scenario's simulation cost (its cost so far when it failed, which
   //! the reduction turns into the failure cost plus it), its peak command per joint as the 4
   //! extras (zero when it failed), and with `gradient` their exact derivatives by ceres::Jet.
   //! What a rank computes of a distributed evaluation. Throws Error on an index out of range

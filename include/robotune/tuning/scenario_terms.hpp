@@ -43,7 +43,10 @@ using ScenarioRunner = std::function<std::vector<ScenarioTerm>(const std::vector
 //! population's generation) goes
 //! through the same distributor as one evaluation of B × S (point, scenario) pairs: x holds
 //! the B points one after the other and pair p is scenario p mod S of point p / S. A batch
-//! never asks for the gradient (its derivative-free method has no use for it).
+//! never asks for the gradient (its derivative-free method has no use for it). An empty x is
+//! the cost's baseline, the controller section's gains (which need not be a point of the
+//! box: a log-scale gain's round trip through the coordinates can move its last bit), never
+//! with the gradient: the tuning's set-up spreads its baseline scenarios so.
 //! It may throw Interrupted (a rank was stopped) or an Error.
 using ScenarioDistributor = std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, bool gradient,
                                                                     int scenarios, const ScenarioRunner& here)>;
