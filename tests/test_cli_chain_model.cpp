@@ -431,8 +431,9 @@ TEST(ChainTuneRanks, ScenarioCostAndGradientAreThoseOfOneProcessForAnyK) {
   for (const char* key : {"baseline_cost", "tuned_cost", "gains", "simulations", "gradient_evaluations", "status"})
     EXPECT_EQ(ranks[key], serial[key]) << key;
   EXPECT_EQ(read_text(d + "/ranks/history.csv"), read_text(d + "/serial/history.csv"));
-  // A baseline that fails on every rank: rank 0 says so once and exits 1, the other ranks
-  // answer its evaluations with their own failure and are released; nothing aborts.
+  // A baseline that fails: its scenarios run over the ranks (the others build no baseline of
+  // their own), rank 0 finds the failure in the terms, says so once and exits 1, and the other
+  // ranks are released; nothing aborts.
   write_text(d + "/fails.yaml", "extends: " + problem + "\nsimulation: {divergence_threshold: 1.0e-6}\n");
   const auto fails = run_command(launcher + "2 " + cli() + " tune --problem " + d + "/fails.yaml --out " + d + "/f");
   EXPECT_EQ(fails.status, 1) << fails.err;

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -43,13 +45,15 @@ void expect_same(const TuningEvaluationResult& a, const TuningEvaluationResult& 
   EXPECT_EQ(a.note, b.note) << what;
 }
 
-// The seed over 1 s with five scenarios, the last one a plant 50 times lighter than the model
-// whose unsaturated loop diverges (a failed term: the reduction adds the failure cost).
-Problem five_scenarios(ScenarioAggregate aggregate, GradientMethod gradient) {
+// The seed over 1 s with five scenarios; with `failing`, the last one a plant 50 times lighter
+// than the model whose unsaturated loop diverges (a failed term: the reduction adds the
+// failure cost), else a plain one.
+Problem five_scenarios(ScenarioAggregate aggregate, GradientMethod gradient, bool failing = true) {
   Problem p = seed_problem();
   p.simulation.duration = 1.0;
   p.simulation.saturate = false;
   p.tuning.scenarios = {{5.0, 1.0, 1}, {2.0, 1.0, 2}, {0.0, 1.1, 3}, {4.0, 0.9, 4}, {0.1, 0.02, 5}};
+  if (!failing) p.tuning.scenarios.back() = {1.0, 1.0, 5};
   p.tuning.aggregate = aggregate;
   p.tuning.gradient = gradient;
   return p;
@@ -85,18 +89,23 @@ ScenarioDistributor as_ranks(const std::vector<std::unique_ptr<TuningObjective>>
 }
 
 TEST(TuningObjectiveRanks, TermsFromOtherObjectivesGiveTheCostOfOneProcessBitForBit) {
+  for (const bool failing : {true, false})
   for (const ScenarioAggregate aggregate : {ScenarioAggregate::kMean, ScenarioAggregate::kWorst})
     for (const GradientMethod method : {GradientMethod::kExact, GradientMethod::kFiniteDifference}) {
-      const Problem p = five_scenarios(aggregate, method);
+      const Problem p = five_scenarios(aggregate, method, failing);
       const std::string how = std::string(aggregate == ScenarioAggregate::kMean ? "mean" : "worst") +
-                              (method == GradientMethod::kExact ? ", exact" : ", finite differences");
+                              (method == GradientMethod::kExact ? ", exact" : ", finite differences") +
+                              (failing ? ", one failing" : "");
       TuningObjective serial(p);
       serial.set_threads(1);
       const Eigen::VectorXd x = serial.space().to_x(serial.space().baseline()).array() + 0.05;
       const TuningEvaluationResult value = serial.evaluate(x);
       const TuningEvaluationResult slope = serial.evaluate_with_gradient(x);
-      ASSERT_EQ(value.failed, 1) << how;  // the light plant's term is a failure
+      ASSERT_EQ(value.failed, failing ? 1 : 0) << how;  // the light plant's term is a failure
       ASSERT_EQ(slope.gradient.size(), serial.space().size());
+      // Without the failure the worst case is a scenario's own slope (with it, the failed
+      // term's zero).
+      if (!failing) EXPECT_GT(slope.gradient.norm(), 0.0) << how;
       for (const int k : {1, 2, 3, 6}) {
         std::vector<std::unique_ptr<TuningObjective>> others;
         for (int r = 1; r < k; ++r) others.push_back(TuningObjective::terms_only(p));
@@ -205,7 +214,8 @@ TEST(TuningObjectiveRanks, AStopAnywhereEndsTheEvaluationAndMalformedTermsAreErr
 // pso_gen hands its first population and each generation to the objective's batch: on the
 // single-scenario seed, 20 evaluations are three calls of the distributor with 6 pairs each
 // (a population of 6 for two gains, pagmo_population_size: the first population and two
-// generations), and the tuning is that of one point at a time.
+// generations), and the tuning is that of one process (that a batch gives the candidates of
+// one point at a time: PopulationMethod.HandsPsoGensGenerationsToTheBatchObjective).
 TEST(TuningObjectiveRanks, PsoGenGenerationsReachTheDistributorAsOneBatch) {
   if (!ROBOTUNE_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
   Problem p = seed_problem();
@@ -254,6 +264,52 @@ TEST(TuningObjectiveRanks, ThePeakCommandGradientMatchesFiniteDifferences) {
       // same: 1e-4 relative plus 1e-6 of the ratio bounds truncation and round-off.
       EXPECT_NEAR(r.peak_command_gradient(i, j), fd(i), 1e-4 * std::abs(fd(i)) + 1e-6 * r.peak_command_ratio(i))
           << space.parameters()[static_cast<std::size_t>(j)].name << ", joint " << i + 1;
+  }
+}
+
+// The split objective keeps the numbers of the loop it replaced: `robotune tune --evaluate
+// --json` at fb0f0b8 (before the split; its objective ran every scenario in one loop and
+// added the failure penalty inside it) printed these costs and gradients at the baseline for
+// the five scenarios above, written as a problem file, with the mean (one failing scenario:
+// the cost is the penalty's) and for problems/tune_robust_payloads_worst.yaml (three payloads,
+// the worst). Relative 1e-12: the same arithmetic to the last bits on this CPU, with room for
+// another libm.
+TEST(TuningObjectiveRanks, TheSplitKeepsTheNumbersOfTheLoopItReplaced) {
+  const std::string dir = ::testing::TempDir() + "robotune_tuning_ranks/";
+  std::filesystem::create_directories(dir);
+  const std::string source = ROBOTUNE_SOURCE_DIR;
+  {
+    std::ofstream f(dir + "five.yaml");
+    f << "extends: " << source << "/problems/scara_seed.yaml\n"
+      << "simulation: {duration: 1.0, saturate: false}\n"
+      << "tuning:\n  aggregate: mean\n  scenarios:\n"
+      << "    - {payload: 5.0, mass_scale: 1.0, noise_seed: 1}\n    - {payload: 2.0, mass_scale: 1.0, noise_seed: 2}\n"
+      << "    - {payload: 0.0, mass_scale: 1.1, noise_seed: 3}\n    - {payload: 4.0, mass_scale: 0.9, noise_seed: 4}\n"
+      << "    - {payload: 0.1, mass_scale: 0.02, noise_seed: 5}\n";
+  }
+  struct Golden {
+    std::string file;
+    double cost;
+    std::vector<double> gradient;
+  };
+  const std::vector<Golden> golden = {
+      {dir + "five.yaml", 13522.757481546045,
+       {6.674706652496323e-06, 2.8773035068984413e-06, -4.977356750033267e-05, 4.834895884972969e-06,
+        -3.444812216043824e-06, -1.4492846261403197e-06, 8.284190559954649e-06, -2.3550605771811305e-06,
+        -5.417720724815503e-06, 5.417720724815503e-06}},
+      {source + "/problems/tune_robust_payloads_worst.yaml", 0.0002837351534786486,
+       {7.248009281501205e-06, -6.65880277967648e-06, -0.0007454899733744195, 5.128814260861562e-06,
+        -3.841777222496055e-06, -1.282281903160412e-06, 2.0857385424987628e-05, -2.4820543838645404e-06,
+        -8.712347704270621e-05, 8.712347704270621e-05}}};
+  for (const Golden& g : golden) {
+    TuningObjective objective(load_problem(g.file));
+    const GainSpace& space = objective.space();
+    const TuningEvaluationResult r = objective.evaluate_with_gradient(space.to_x(space.baseline()));
+    EXPECT_NEAR(r.cost, g.cost, 1e-12 * g.cost) << g.file;
+    ASSERT_EQ(r.gradient.size(), static_cast<Eigen::Index>(g.gradient.size())) << g.file;
+    for (std::size_t j = 0; j < g.gradient.size(); ++j)
+      EXPECT_NEAR(r.gradient(static_cast<Eigen::Index>(j)), g.gradient[j], 1e-12 * std::abs(g.gradient[j]) + 1e-300)
+          << g.file << ", " << space.parameters()[j].name;
   }
 }
 

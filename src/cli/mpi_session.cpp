@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <functional>
@@ -358,10 +359,14 @@ ScenarioDistributor ScenarioRanks::distributor() {
         const double* head = take(4);
         t.cost = head[0];
         t.failed = head[1] != 0.0;
+        // Counts checked before they are cast: a note inside the text, extras inside the numbers.
+        const auto count_within = [](double v, std::size_t room) {
+          return std::isfinite(v) && v >= 0.0 && v <= static_cast<double>(room) && v == std::floor(v);
+        };
+        if (!count_within(head[2], s.text.size() - text_at) || !count_within(head[3], s.numbers.size() - at))
+          throw Error("rank " + std::to_string(r) + " returned a malformed term for scenario " + std::to_string(i));
         const auto note_length = static_cast<std::size_t>(head[2]);
         const auto extras = static_cast<Eigen::Index>(head[3]);
-        if (note_length > s.text.size() - text_at || head[3] < 0 || head[3] > static_cast<double>(s.numbers.size()))
-          throw Error("rank " + std::to_string(r) + " returned a malformed term for scenario " + std::to_string(i));
         t.note = s.text.substr(text_at, note_length);
         text_at += note_length;
         if (gradient) t.gradient = Eigen::Map<const Eigen::VectorXd>(take(static_cast<std::size_t>(dim)), dim);
@@ -380,15 +385,15 @@ ScenarioDistributor ScenarioRanks::distributor() {
 }
 
 ScenarioService scenario_service(std::shared_ptr<const ChainTuningCost> cost) {
-  const int dimension = static_cast<int>(cost->start().size()), scenarios = cost->scenarios();
-  return {dimension, scenarios, [cost](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
+  return {static_cast<int>(cost->start().size()), cost->scenarios(),
+          [cost](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
             return cost->scenario_terms(x, indices, gradient);
           }};
 }
 
 ScenarioService scenario_service(std::shared_ptr<const TuningObjective> objective) {
-  const int dimension = objective->space().size(), scenarios = objective->scenario_count();
-  return {dimension, scenarios, [objective](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
+  return {objective->space().size(), objective->scenario_count(),
+          [objective](const Eigen::VectorXd& x, const std::vector<int>& indices, bool gradient) {
             return objective->scenario_terms(x, indices, gradient);
           }};
 }

@@ -50,19 +50,22 @@ int processes_without_mpi();
 //! one process. `progress` (rank 0) gets a line per finished run.
 BenchReport run_bench_on_ranks(const BenchSettings& settings);
 
-//! Rank 0's side of a tuning cost over the ranks (`robotune tune` under mpirun): each evaluation sends its point to every rank, runs the scenarios i with
-//! i mod K = 0 here and gathers the terms of the others (i mod K = rank), in scenario order;
-//! the cost is then reduced from them as in one process, so cost and gradient are
-//! bit-identical for any K. A rank that was stopped (Ctrl-C) makes the evaluation throw
-//! Interrupted, one whose scenarios failed to run rethrows its error. When the object ends,
-//! the other ranks are released (serve_scenarios returns).
+//! Rank 0's side of a tuning cost over the ranks (`robotune tune` under mpirun): each
+//! evaluation sends its point (or batch of points, or the empty point of the baseline) to
+//! every rank, runs the scenarios (or pairs) i with i mod K = 0 here and gathers the terms of
+//! the others (i mod K = rank), in order; the cost is then reduced from them as in one
+//! process, so cost and gradient are bit-identical for any K. A rank that was stopped
+//! (Ctrl-C) makes the evaluation throw Interrupted, one whose scenarios failed to run
+//! rethrows its error. When the object ends, the other ranks are released (serve_scenarios
+//! returns).
 class ScenarioRanks {
  public:
   ScenarioRanks() = default;
   ~ScenarioRanks();
   ScenarioRanks(const ScenarioRanks&) = delete;
   ScenarioRanks& operator=(const ScenarioRanks&) = delete;
-  //! The distributor for ChainPipelineIo or ChainTuningCost::set_scenario_distributor.
+  //! The distributor for ChainPipelineIo, ChainTuningCostOptions (make_chain_tuning_cost) or
+  //! the SCARA's TuningObjective.
   ScenarioDistributor distributor();
 };
 

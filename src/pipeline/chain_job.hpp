@@ -706,8 +706,7 @@ class ChainJob {
     // the loop's cost bit for bit.
     Evaluation baseline;
     const int count = static_cast<int>(out.scenarios.size());
-    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
-    if (!distribute && count > 1 && evaluation_threads() > 1) distribute = scenario_threads(evaluation_threads());
+    const ScenarioDistributor distribute = distributor_for(count);
     if (distribute) {
       const std::vector<ScenarioTerm> terms =
           distribute(Eigen::VectorXd(), false, count,
@@ -727,15 +726,23 @@ class ChainJob {
     return out;
   }
 
+  // Where an evaluation of `pairs` (point, scenario) pairs runs: the distributor ChainJobCost
+  // was given, else the pipeline's, else threads when there are several pairs and
+  // evaluation_threads() > 1; empty: here, in order.
+  ScenarioDistributor distributor_for(int pairs) const {
+    if (distributor_) return distributor_;
+    if (io_.scenario_distributor) return io_.scenario_distributor;
+    if (pairs > 1 && evaluation_threads() > 1) return scenario_threads(evaluation_threads());
+    return {};
+  }
+
   // The tuning cost at optimizer coordinates x, and its exact gradient into *gradient when it
   // is not null: the same closed loops in ceres::Jet, in passes of four directions (jet_cost).
   // With a scenario distributor (the pipeline's, the one ChainJobCost was given, or threads
   // when there are several scenarios and evaluation_threads() > 1) the scenarios' terms come
   // from it and are reduced in scenario order: the arithmetic of the loop, bit for bit.
   double tuning_cost(const TuningSetup& t, const Eigen::VectorXd& x, Eigen::VectorXd* gradient, Evaluation& e) const {
-    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
-    if (!distribute && t.scenarios.size() > 1 && evaluation_threads() > 1)
-      distribute = scenario_threads(evaluation_threads());
+    const ScenarioDistributor distribute = distributor_for(static_cast<int>(t.scenarios.size()));
     if (distribute) {
       const int count = static_cast<int>(t.scenarios.size());
       std::vector<ScenarioTerm> terms = distribute(
@@ -757,10 +764,8 @@ class ChainJob {
   // it at once and each point's terms are reduced in scenario order; else one point after
   // the other.
   std::vector<Evaluation> tuning_costs(const TuningSetup& t, const std::vector<Eigen::VectorXd>& points) const {
-    ScenarioDistributor distribute = distributor_ ? distributor_ : io_.scenario_distributor;
     const int count = static_cast<int>(t.scenarios.size()), batch = static_cast<int>(points.size());
-    if (!distribute && batch * count > 1 && evaluation_threads() > 1)
-      distribute = scenario_threads(evaluation_threads());
+    const ScenarioDistributor distribute = distributor_for(batch * count);
     std::vector<Evaluation> out(points.size());
     if (!distribute) {
       for (std::size_t b = 0; b < points.size(); ++b) tuning_cost(t, points[b], nullptr, out[b]);
@@ -810,24 +815,15 @@ class ChainJob {
     for (int i : indices)
       if (i < 0 || i >= static_cast<int>(t.scenarios.size()))
         throw Error("scenario " + std::to_string(i) + " of a set of " + std::to_string(t.scenarios.size()));
-    if (x.size() == 0) {  // the baseline (ScenarioDistributor)
-      if (gradient) throw Error("the baseline's scenario terms come without the gradient");
-      const ControllerGains<double, N> gains = t.space.baseline().template fixed<N>();
-      for (std::size_t k = 0; k < indices.size(); ++k) {
-        Evaluation e;
-        out[k].cost = scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, 0.0, e);
-        out[k].failed = e.failed > 0;
-        out[k].note = e.note;
-      }
-      return out;
-    }
+    if (x.size() == 0 && gradient) throw Error("the baseline's scenario terms come without the gradient");
     const auto fill = [&](std::size_t k, double cost, const Evaluation& e) {
       out[k].cost = cost;
       out[k].failed = e.failed > 0;
       out[k].note = e.note;
     };
-    if (!gradient) {
-      const ControllerGains<double, N> gains = t.space.to_gains(x).template fixed<N>();
+    if (!gradient) {  // an empty x: the baseline (ScenarioDistributor)
+      const ControllerGains<double, N> gains =
+          (x.size() == 0 ? t.space.baseline() : t.space.to_gains(x)).template fixed<N>();
       for (std::size_t k = 0; k < indices.size(); ++k) {
         Evaluation e;
         fill(k, scenario_cost<double>(t, t.scenarios[static_cast<std::size_t>(indices[k])], gains, 0.0, e), e);

@@ -87,9 +87,7 @@ TuningObjective::TuningObjective(const Problem& problem, ScenarioDistributor dis
   // one), and the baseline's J counts the others at that penalty.
   const ControllerGains<double, 4> gains = space_->baseline();
   const ScenarioRunner here = [&](const std::vector<int>& at) { return terms_at<double>(gains, at); };
-  const std::vector<ScenarioTerm> terms =
-      distributor_ ? distributor_(Eigen::VectorXd(), false, scenario_count(), here)
-                   : scenario_threads(threads_)(Eigen::VectorXd(), false, scenario_count(), here);
+  const std::vector<ScenarioTerm> terms = distribute(Eigen::VectorXd(), false, scenario_count(), here);
   throw_if_stop_requested("tuning (during the baseline simulations)");
   if (static_cast<int>(terms.size()) != scenario_count())
     throw Error("tuning: " + std::to_string(terms.size()) + " scenario terms came back for the baseline's " +
@@ -187,6 +185,12 @@ std::vector<ScenarioTerm> TuningObjective::scenario_terms(const Eigen::VectorXd&
   return out;
 }
 
+std::vector<ScenarioTerm> TuningObjective::distribute(const Eigen::VectorXd& points, bool gradient, int count,
+                                                      const ScenarioRunner& here) const {
+  return distributor_ ? distributor_(points, gradient, count, here)
+                      : scenario_threads(threads_)(points, gradient, count, here);
+}
+
 std::vector<ScenarioTerm> TuningObjective::batch_terms(const Eigen::VectorXd& points, bool gradient) const {
   const int n = space_->size(), scenarios = scenario_count();
   const int pairs = static_cast<int>(points.size() / n) * scenarios;
@@ -197,8 +201,7 @@ std::vector<ScenarioTerm> TuningObjective::batch_terms(const Eigen::VectorXd& po
   };
   std::vector<ScenarioTerm> terms;
   try {
-    terms = distributor_ ? distributor_(points, gradient, pairs, here)
-                         : scenario_threads(threads_)(points, gradient, pairs, here);
+    terms = distribute(points, gradient, pairs, here);
   } catch (const Interrupted&) {  // here or on another rank
     throw TuningStopped();
   }

@@ -1,9 +1,10 @@
 #pragma once
-//! How many threads one evaluation of a tuning cost uses for its scenarios (the SCARA's
-//! TuningObjective runs scenario s on thread s mod T; each writes only its own slot, so the
-//! cost is the same for any T; a robot file's cost does the same through scenario_threads,
-//! pipeline/chain_pipeline.hpp). Process-wide: the SCARA's objective reads it when it is
-//! made, a robot file's cost at each evaluation; the CLI's --threads sets it.
+//! How many threads one evaluation of a tuning cost uses for its scenarios: both the SCARA's
+//! TuningObjective and a robot file's cost run them through scenario_threads
+//! (tuning/scenario_terms.hpp: thread w computes the scenarios, or a batch's (point,
+//! scenario) pairs, i with i mod T = w, each into its own slot), so the cost is the same for
+//! any T. Process-wide: the SCARA's objective reads it when it is made, a robot file's cost
+//! at each evaluation; the CLI's --threads sets it.
 
 namespace robotune {
 

@@ -134,6 +134,9 @@ class TuningObjective {
   TuningObjective(const Problem& problem, TermsOnly);
   template <typename Scalar>
   std::vector<ScenarioTerm> terms_at(const ControllerGains<Scalar, 4>& gains, const std::vector<int>& indices) const;
+  //! The distributor's terms, or on threads() threads here without one.
+  std::vector<ScenarioTerm> distribute(const Eigen::VectorXd& points, bool gradient, int count,
+                                       const ScenarioRunner& here) const;
   //! The terms of a batch of points (one after the other in `points`), all scenarios each.
   std::vector<ScenarioTerm> batch_terms(const Eigen::VectorXd& points, bool gradient) const;
   //! The evaluation reduced from one point's terms (with the gradient when they carry it).

@@ -15,9 +15,9 @@
 namespace robotune {
 
 //! One scenario's part of an evaluation of a tuning cost: its cost (a robot file's: J_s with
-//! the peak-command penalty, the failure cost plus what it ran when its closed loop failed;
-//! the SCARA's: see TuningObjective::scenario_terms) and, when the evaluation takes the
-//! gradient, its derivatives with respect to the point's coordinates.
+//! the peak-command penalty, or what it ran when its closed loop failed, the failure penalty
+//! left to the reduction; the SCARA's: see TuningObjective::scenario_terms) and, when the
+//! evaluation takes the gradient, its derivatives with respect to the point's coordinates.
 struct ScenarioTerm {
   double cost = 0.0;
   Eigen::VectorXd gradient;  //!< ∂cost/∂x; empty without the gradient
@@ -67,7 +67,8 @@ std::vector<ScenarioTerm> batch_scenario_terms(
     const std::function<std::vector<ScenarioTerm>(const Eigen::VectorXd& x, const std::vector<int>& indices)>&
         terms_at);
 
-//! A robot file's J from the terms of every scenario, in scenario order: their mean (each term times 1/S,
+//! A robot file's J from the terms of every scenario, in scenario order (a failed term's
+//! cost must already carry its failure penalty: ChainTuningCost adds it first): their mean (each term times 1/S,
 //! summed from the first; with the gradient, the value and each derivative alike) or the
 //! worst (the first largest), and its gradient into *gradient when it is not null (the terms
 //! must then carry theirs). The same arithmetic as one process's loop over the scenarios,
