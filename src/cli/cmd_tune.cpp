@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -67,6 +68,24 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+#if ROBOTUNE_WITH_MPI
+// Under a launcher: a rank other than 0 serves the scenario terms of the service `make` builds
+// until rank 0 is done (true: the command is over); rank 0 gets the distributor of its
+// evaluations, over the ranks that `ranks` keeps until the tuning ends. Without a launcher:
+// nothing (false).
+bool serve_or_distribute(const std::function<ScenarioService()>& make, std::optional<ScenarioRanks>& ranks,
+                         ScenarioDistributor& distributor) {
+  if (!mpi_world().launched) return false;
+  if (mpi_world().rank != 0) {
+    serve_scenarios(make);
+    return true;
+  }
+  ranks.emplace();
+  distributor = ranks->distributor();
+  return false;
+}
+#endif
+
 // A robot file's problem: the main job's tuning (plan, CLIK, then NLopt on the tuning
 // section's cost; neither the three cases nor the identification run). Under mpirun every
 // rank builds the same tuning cost, the others without a baseline; rank 0 runs the optimizer
@@ -86,20 +105,15 @@ int run_chain_tune(const TuneOptions& o, Problem problem) {
   if (o.max_evals > 0) problem.tuning.max_evaluations = o.max_evals;
   if (o.seed >= 0) problem.tuning.seed = static_cast<unsigned>(o.seed);
   if (!o.evaluate) check_box_algorithm(problem.tuning.optimizer, problem.source + ": ");
+  ScenarioDistributor distributor;
 #if ROBOTUNE_WITH_MPI
-  if (mpi_world().launched && mpi_world().rank != 0) {
-    serve_scenarios([&problem] {
-      ChainTuningCostOptions terms_only;
-      terms_only.baseline = false;  // rank 0 spreads the baseline's scenarios too
-      return scenario_service(make_chain_tuning_cost(problem, terms_only));
-    });
-    return kExitOk;
-  }
   std::optional<ScenarioRanks> ranks;
-  if (mpi_world().launched) ranks.emplace();
-  const ScenarioDistributor distributor = ranks ? ranks->distributor() : ScenarioDistributor{};
-#else
-  const ScenarioDistributor distributor;
+  const auto terms_only = [&problem] {
+    ChainTuningCostOptions options;
+    options.baseline = false;  // rank 0 spreads the baseline's scenarios too
+    return scenario_service(make_chain_tuning_cost(problem, options));
+  };
+  if (serve_or_distribute(terms_only, ranks, distributor)) return kExitOk;
 #endif
   if (o.evaluate) {
     const auto start = std::chrono::steady_clock::now();
@@ -150,18 +164,13 @@ int run_tune(const TuneOptions& o) {
   const std::string name = o.optimizer.empty() ? problem.tuning.optimizer : o.optimizer;
   std::unique_ptr<Optimizer> optimizer;
   if (!o.evaluate) optimizer = make_optimizer(name);  // an unknown name fails on every rank alike
+  ScenarioDistributor distributor;
 #if ROBOTUNE_WITH_MPI
-  if (mpi_world().launched && mpi_world().rank != 0) {
-    serve_scenarios([&problem] {
-      return scenario_service(std::shared_ptr<const TuningObjective>(TuningObjective::terms_only(problem)));
-    });
-    return kExitOk;
-  }
   std::optional<ScenarioRanks> ranks;
-  if (mpi_world().launched) ranks.emplace();
-  const ScenarioDistributor distributor = ranks ? ranks->distributor() : ScenarioDistributor{};
-#else
-  const ScenarioDistributor distributor;
+  const auto terms_only = [&problem] {
+    return scenario_service(std::shared_ptr<const TuningObjective>(TuningObjective::terms_only(problem)));
+  };
+  if (serve_or_distribute(terms_only, ranks, distributor)) return kExitOk;
 #endif
   if (o.evaluate) {
     const auto start = std::chrono::steady_clock::now();
