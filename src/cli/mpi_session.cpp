@@ -235,6 +235,11 @@ struct Share {
   std::string text;
 };
 
+// A count that a share carries as a double: a whole number from 0 to `room`.
+bool count_within(double v, std::size_t room) {
+  return std::isfinite(v) && v >= 0.0 && v <= static_cast<double>(room) && v == std::floor(v);
+}
+
 std::vector<int> share_of(int rank, int scenarios) {
   std::vector<int> out;
   for (int i = rank; i < scenarios; i += g_world.size) out.push_back(i);
@@ -360,9 +365,6 @@ ScenarioDistributor ScenarioRanks::distributor() {
         t.cost = head[0];
         t.failed = head[1] != 0.0;
         // Counts checked before they are cast: a note inside the text, extras inside the numbers.
-        const auto count_within = [](double v, std::size_t room) {
-          return std::isfinite(v) && v >= 0.0 && v <= static_cast<double>(room) && v == std::floor(v);
-        };
         if (!count_within(head[2], s.text.size() - text_at) || !count_within(head[3], s.numbers.size() - at))
           throw Error("rank " + std::to_string(r) + " returned a malformed term for scenario " + std::to_string(i));
         const auto note_length = static_cast<std::size_t>(head[2]);

@@ -150,13 +150,11 @@ std::vector<ScenarioTerm> TuningObjective::terms_at(const ControllerGains<Scalar
       term.cost = cost;
       for (int i = 0; i < 4; ++i) term.extras(i) = value_of(r.metrics.peak_command(i));
     }
-    if constexpr (!std::is_same_v<Scalar, double>) {
-      term.gradient = Eigen::VectorXd::Zero(n);
+    if constexpr (!std::is_same_v<Scalar, double>) {  // a failed term's derivatives are zero
+      term.gradient = term.failed ? Eigen::VectorXd::Zero(n) : Eigen::VectorXd(r.metrics.cost.v.head(n));
       term.extras_gradient = Eigen::MatrixXd::Zero(4, n);
-      if (!term.failed) {
-        term.gradient = r.metrics.cost.v.head(n);
+      if (!term.failed)
         for (int i = 0; i < 4; ++i) term.extras_gradient.row(i) = r.metrics.peak_command(i).v.head(n).transpose();
-      }
     }
     out.push_back(std::move(term));
   }

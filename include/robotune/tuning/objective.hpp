@@ -101,9 +101,10 @@ class TuningObjective {
   std::vector<TuningEvaluationResult> evaluate_batch(const std::vector<Eigen::VectorXd>& points);
 
   //! The terms of the listed scenarios (indices into the scenario set) at x (empty: the
-  //! baseline's gains, without the gradient), here, each on the calling thread: the scenario's simulation cost (its cost so far when it failed, which
-  //! the reduction turns into the failure cost plus it), its peak command per joint as the 4
-  //! extras (zero when it failed), and with `gradient` their exact derivatives by ceres::Jet.
+  //! baseline's gains, without the gradient), here, each on the calling thread: the
+  //! scenario's simulation cost (its cost so far when it failed, which the reduction turns
+  //! into the failure cost plus it), its peak command per joint as the 4 extras (zero when it
+  //! failed), and with `gradient` their exact derivatives by ceres::Jet.
   //! What a rank computes of a distributed evaluation. Throws Error on an index out of range
   //! and Interrupted when a stop was requested (SIGINT, SIGTERM).
   std::vector<ScenarioTerm> scenario_terms(const Eigen::VectorXd& x, const std::vector<int>& indices,
