@@ -211,5 +211,33 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
   EXPECT_EQ(criterion.status, 2);
 }
 
+// The criterion's columns follow the friction the identification fits: identification.friction
+// in the problem, or --friction (the Panda's 69 base parameters with the chain's own friction;
+// 55 without the 14 Coulomb ones; 55 + 7 symmetric Coulomb + 7 offsets with coulomb).
+TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
+  const std::string panda = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/panda_redundant.yaml";
+  const std::string quick = " --max-evals 400 --starts 1";
+  const nlohmann::json model = testing::run_cli_json("excite --problem " + panda + quick + " --out " + temp("fx_model"));
+  ASSERT_FALSE(model.is_null());
+  EXPECT_EQ(model["friction"], "model");
+  EXPECT_EQ(model["parameters"].get<int>(), 69);
+  const nlohmann::json viscous =
+      testing::run_cli_json("excite --problem " + panda + quick + " --friction viscous --out " + temp("fx_viscous"));
+  ASSERT_FALSE(viscous.is_null());
+  EXPECT_EQ(viscous["friction"], "viscous");
+  EXPECT_EQ(viscous["parameters"].get<int>(), 55);
+  const std::string problem = temp("fx_coulomb.yaml");
+  std::ofstream(problem) << "extends: " << panda << "\nidentification:\n  friction: coulomb\n";
+  const nlohmann::json coulomb = testing::run_cli_json("excite --problem " + problem + quick + " --out " + temp("fx_coulomb"));
+  ASSERT_FALSE(coulomb.is_null());
+  EXPECT_EQ(coulomb["friction"], "coulomb");
+  EXPECT_EQ(coulomb["parameters"].get<int>(), 69);
+  EXPECT_NE(coulomb["condition_number"].get<double>(), model["condition_number"].get<double>());
+  const auto bad = run_command(cli() + " excite --problem " + panda + " --friction sigmoid --out " + temp("fx_bad"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("fx_bad")));
+}
+
 }  // namespace
 }  // namespace robotune

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
@@ -92,6 +94,57 @@ TEST(ExcitationDesign, CriterionIsTheConditionNumberOfTheStackedRegressor) {
   const double cond = sv(0) / sv(sv.size() - 1);
   EXPECT_NEAR(excitation_criterion(robot, base, x, grid, ExcitationCriterion::kCond), cond, 1e-6 * cond);
   EXPECT_NEAR(panda_design().condition_number, cond, 1e-6 * cond);
+}
+
+// With identification.friction viscous or coulomb the criterion takes the columns that fit
+// takes: here built from the full regressor by hand (π's Coulomb entries F_c+ᵢ at 12 n + i,
+// F_c−ᵢ at 13 n + i): viscous drops them, coulomb puts their sum (one symmetric coefficient)
+// and a unit torque offset per joint in their place. A short design reports as many
+// parameters and the criterion of its own excitation.
+TEST(ExcitationDesign, TheCriterionsColumnsAreThoseTheFrictionChoiceFits) {
+  const SerialChain<double> robot = panda();
+  const int n = 7;
+  const BaseParameterSet base = compute_base_parameters(robot);
+  const FourierExcitationCoefficients& x = panda_design().excitation;
+  std::vector<int> kept;
+  for (int c : base.columns)
+    if (c < 12 * n) kept.push_back(c);
+  ASSERT_EQ(base.rank - static_cast<int>(kept.size()), 2 * n);  // every F_c± is a base parameter here
+  const int grid = 100, viscous = static_cast<int>(kept.size()), coulomb = viscous + 2 * n;
+  Eigen::MatrixXd Wv(grid * n, viscous), Wc = Eigen::MatrixXd::Zero(grid * n, coulomb);
+  Eigen::VectorXd q, qd, qdd;
+  for (int k = 0; k < grid; ++k) {
+    x.evaluate(x.period * k / grid, q, qd, qdd);
+    const auto Y = robot.regressor<double>(q, qd, qdd);
+    for (int c = 0; c < viscous; ++c) Wv.block(n * k, c, n, 1) = Y.col(kept[static_cast<std::size_t>(c)]);
+    Wc.block(n * k, 0, n, viscous) = Wv.middleRows(n * k, n);
+    for (int i = 0; i < n; ++i) {
+      Wc.block(n * k, viscous + i, n, 1) = Y.col(12 * n + i) + Y.col(13 * n + i);
+      Wc(n * k + i, viscous + n + i) = 1.0;
+    }
+  }
+  auto cond = [](Eigen::MatrixXd W) {
+    for (Eigen::Index c = 0; c < W.cols(); ++c) W.col(c).normalize();
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(W).singularValues();
+    return sv(0) / sv(sv.size() - 1);
+  };
+  const double kv = cond(Wv), kc = cond(Wc);
+  EXPECT_NEAR(excitation_criterion(robot, base, x, grid, ExcitationCriterion::kCond, FrictionFit::kViscous), kv, 1e-6 * kv);
+  EXPECT_NEAR(excitation_criterion(robot, base, x, grid, ExcitationCriterion::kCond, FrictionFit::kCoulomb), kc, 1e-6 * kc);
+  EXPECT_GT(std::abs(kv - kc), 0.01 * kv);  // the choices are not the same numbers
+
+  ExcitationDesignSettings s = panda_settings();
+  s.max_evaluations = 400;
+  s.starts = 1;
+  for (const auto& [fit, columns] : {std::pair{FrictionFit::kViscous, viscous}, std::pair{FrictionFit::kCoulomb, coulomb},
+                                     std::pair{FrictionFit::kModel, base.rank}}) {
+    s.friction = fit;
+    const ExcitationDesign d = design_optimal_excitation(robot, s);
+    EXPECT_EQ(d.parameters, columns) << choice_name(fit);
+    EXPECT_NEAR(excitation_criterion(robot, base, d.excitation, grid, ExcitationCriterion::kCond, fit), d.condition_number,
+                1e-9 * d.condition_number)
+        << choice_name(fit);
+  }
 }
 
 // Against the median of 10 random draws of the same harmonics inside the same limits: at

@@ -13,7 +13,7 @@ namespace robotune::cli {
 namespace {
 
 struct ExciteOptions {
-  std::string problem, criterion = "cond", out = "out", optimizer;
+  std::string problem, criterion = "cond", out = "out", optimizer, friction;
   int max_evals = 0, starts = 0;
   bool json = false;
 };
@@ -30,6 +30,7 @@ int run_excite(const ExciteOptions& o) {
   s.seed = sec.seed;
   s.acceleration_limit = problem.chain.id_acceleration_limit;
   s.criterion = parse_choice<ExcitationCriterion>(o.criterion, "--criterion");
+  s.friction = o.friction.empty() ? sec.friction : parse_choice<FrictionFit>(o.friction, "--friction");
   s.max_evaluations = o.max_evals > 0 ? o.max_evals : sec.excite_evaluations;
   s.starts = o.starts > 0 ? o.starts : sec.excite_starts;
   if (!o.optimizer.empty()) s.algorithm = o.optimizer;
@@ -51,6 +52,8 @@ int run_excite(const ExciteOptions& o) {
   out.commit();
   auto share = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   nlohmann::json j{{"criterion", choice_name(s.criterion)},
+                   {"friction", choice_name(s.friction)},
+                   {"parameters", d.parameters},
                    {"condition_number", d.condition_number},
                    {"log_det", d.log_det},
                    {"random_condition_numbers", d.random_condition_numbers},
@@ -73,8 +76,8 @@ int run_excite(const ExciteOptions& o) {
     print_json(j);
     return kExitOk;
   }
-  std::cout << "excitation: condition number " << d.condition_number << " (" << choice_name(s.criterion)
-            << "), the median of " << d.random_condition_numbers.size() << " random draws "
+  std::cout << "excitation: condition number " << d.condition_number << " (" << choice_name(s.criterion) << ", "
+            << d.parameters << " parameters, friction " << choice_name(s.friction) << "), the median of " << d.random_condition_numbers.size() << " random draws "
             << d.median_random_condition_number << " (" << d.median_random_condition_number / d.condition_number
             << "x); " << s.algorithm << " from " << d.starts << (d.starts == 1 ? " start, " : " starts, ")
             << d.evaluations << " evaluations, " << d.status << ", " << d.wall_time_s << " s\n"
@@ -99,6 +102,10 @@ void register_excite(CLI::App& app) {
   sub->add_option("--problem", o->problem, "problem file with robot.file");
   sub->add_option("--criterion", o->criterion, "cond (default) or logdet")
       ->check(CLI::IsMember(choice_names<ExcitationCriterion>()));
+  sub->add_option("--friction", o->friction,
+                  "the friction the identification fits, whose columns the criterion takes: model, viscous or "
+                  "coulomb, as identify --friction (default identification.friction, model)")
+      ->check(CLI::IsMember(choice_names<FrictionFit>()));
   sub->add_option("--max-evals", o->max_evals, "the budget of all runs and the polish (default identification.excite_evaluations, 10000)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--starts", o->starts, "runs from the best random draws (default identification.excite_starts, 4)")

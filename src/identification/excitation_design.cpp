@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "robotune/error.hpp"
+#include "robotune/identification/chain_identification.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
@@ -203,22 +204,38 @@ FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitat
   return scaled(c, lo);
 }
 
-// G = Σ Y_bᵀ Y_b over the grid, normalized to unit diagonal: its eigenvalues.
-Eigen::VectorXd information_eigenvalues(const Chain& nominal, const BaseParameterSet& base,
+// The columns of the criterion: the fit's unknowns for a friction choice, W = [Y_b T, 1]
+// (the identity block, the N offsets, with kCoulomb only), as the identification builds them.
+struct CriterionColumns {
+  const BaseParameterSet& base;
+  chain_identification_detail::FrictionColumns friction;
+  bool all = true;  // T = 1 (kModel): W's left block is Y_b itself
+  CriterionColumns(const BaseParameterSet& b, int joints, FrictionFit fit)
+      : base(b), friction(chain_identification_detail::friction_columns(b, joints, fit)), all(fit == FrictionFit::kModel) {}
+  int count(int joints) const { return static_cast<int>(friction.T.cols()) + (friction.offsets ? joints : 0); }
+};
+
+// G = Σ Wᵀ W over the grid, normalized to unit diagonal: its eigenvalues.
+Eigen::VectorXd information_eigenvalues(const Chain& nominal, const CriterionColumns& columns,
                                         const FourierExcitationCoefficients& x, int grid) {
-  const int n = x.joints(), P = base.rank;
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(P, P), Yb(n, P);
+  const BaseParameterSet& base = columns.base;
+  const Eigen::MatrixXd& T = columns.friction.T;
+  const int n = x.joints(), P = base.rank, Q = static_cast<int>(T.cols()), K = columns.count(n);
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(K, K), Yb(n, P), W = Eigen::MatrixXd::Zero(n, K);
+  if (columns.friction.offsets) W.rightCols(n).setIdentity();
   Eigen::VectorXd q(n), qd(n), qdd(n);
   for (int k = 0; k < grid; ++k) {
     x.evaluate(x.period * k / grid, q, qd, qdd);
     const auto Y = nominal.regressor<double>(q, qd, qdd);
     for (int c = 0; c < P; ++c) Yb.col(c) = Y.col(base.columns[static_cast<std::size_t>(c)]);
-    G.selfadjointView<Eigen::Lower>().rankUpdate(Yb.transpose());
+    if (columns.all) W.leftCols(Q) = Yb;
+    else W.leftCols(Q).noalias() = Yb * T;
+    G.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
   }
   G = G.selfadjointView<Eigen::Lower>();
   const Eigen::VectorXd d = G.diagonal();
-  for (int c = 0; c < P; ++c)
-    if (!(d(c) > 0.0)) return Eigen::VectorXd::Zero(P);  // a column the motion does not excite
+  for (int c = 0; c < K; ++c)
+    if (!(d(c) > 0.0)) return Eigen::VectorXd::Zero(K);  // a column the motion does not excite
   const Eigen::VectorXd s = d.cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd Gn = s.asDiagonal() * G * s.asDiagonal();
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Gn, Eigen::EigenvaluesOnly).eigenvalues();
@@ -257,8 +274,8 @@ void FourierExcitationCoefficients::evaluate(double t, Eigen::VectorXd& q, Eigen
 }
 
 double excitation_criterion(const Chain& nominal, const BaseParameterSet& base, const FourierExcitationCoefficients& x,
-                            int grid, ExcitationCriterion criterion) {
-  const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, x, grid);
+                            int grid, ExcitationCriterion criterion, FrictionFit friction) {
+  const Eigen::VectorXd lambda = information_eigenvalues(nominal, CriterionColumns(base, x.joints(), friction), x, grid);
   return criterion == ExcitationCriterion::kCond ? condition_of(lambda) : -log_det_of(lambda);
 }
 
@@ -269,11 +286,12 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   const int n = nominal.dof(), H = s.harmonics;
   const Limits L = limits_of(nominal, s);
   const BaseParameterSet base = compute_base_parameters(nominal);
+  const CriterionColumns columns(base, n, s.friction);
   const Eigen::Index free = static_cast<Eigen::Index>(2 * (H - 1) * n);
   // The value the optimizer minimizes: log10 of the condition number (its range spans
   // decades), or −log det; +inf-like for a candidate that excites a base parameter not at all.
   auto value_of = [&](const FourierExcitationCoefficients& c) {
-    const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, c, s.grid);
+    const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, c, s.grid);
     if (s.criterion == ExcitationCriterion::kCond) {
       const double k = condition_of(lambda);
       return std::isfinite(k) ? std::log10(k) : 300.0;
@@ -293,7 +311,7 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
     Eigen::VectorXd x(free);
     for (Eigen::Index k = 0; k < free; ++k) x(k) = u(rng);
     const FourierExcitationCoefficients c = project(x);
-    d.random_condition_numbers.push_back(condition_of(information_eigenvalues(nominal, base, c, s.grid)));
+    d.random_condition_numbers.push_back(condition_of(information_eigenvalues(nominal, columns, c, s.grid)));
     draws.emplace_back(value_of(c), x);
   }
   std::vector<double> sorted = d.random_condition_numbers;
@@ -365,7 +383,8 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   FourierExcitationCoefficients c = project(best_x);
   if (effort_ratio(nominal, c, L, kFineGrid) > 1.0) c = inside_limits(nominal, c, L, kFineGrid, 1.0);
   d.excitation = c;
-  const Eigen::VectorXd lambda = information_eigenvalues(nominal, base, c, s.grid);
+  const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, c, s.grid);
+  d.parameters = columns.count(n);
   d.condition_number = condition_of(lambda);
   d.log_det = log_det_of(lambda);
   kinematic_shares(c, L, d.position_share, d.velocity_share, d.acceleration_share);

@@ -17,7 +17,20 @@
 //! 3 harmonics) one run of CMA-ES from the best draw with 10000 evaluations ends at condition
 //! numbers 33.6 to 36.5 for seeds 1 to 4; the default (four runs and the polish, 10000 in
 //! all) at 25.5 to 32.7 for seeds 1, 2, 3, 7 (LN_SBPLX alone, 1500 evaluations: 36.3 for
-//! seed 7); eight runs with 20000 evaluations reach 25.3 for three seeds of four.
+//! seed 7); eight runs with 20000 evaluations reach 25.3 for three seeds of four. Ten times
+//! the budget (100000 evaluations, four runs) ends at 25.52, one run of 50000 at 25.55; with
+//! 20000 evaluations pagmo_sade and GN_CRS2_LM end at 28.1, pagmo_pso_gen at 29.8,
+//! pagmo_xnes at 34.7. Two larger design spaces did no better with the default budget: free
+//! centres (up to half the allowance off) 25.7, a free amplitude factor per joint in
+//! [0.1, 1] 31.6. The velocity limit binds on every joint (at 4 s a fundamental of 0.97 rad
+//! already reaches 0.7 of 2.175 rad/s), so much of the range stays unused: periods of 6, 8
+//! and 10 s reach about 15, 13.6 and 12.6 (seeds 7, 11, 23), but their random draws gain
+//! more (4.3–4.5×, 3.2–3.6×, 2.9–3.8× against 3.7–5.3× at 4 s).
+//!
+//! The regressor's columns are those the identification fits (`friction`, as
+//! identification.friction): the chain's base parameters (kModel), without the Coulomb
+//! ones (kViscous), or with each joint's F_c+ and F_c− made one symmetric coefficient and a
+//! torque offset per joint added (kCoulomb).
 //!
 //! Every candidate is first put inside the limits, so the optimizer's box needs no
 //! constraints: each joint's amplitude is scaled so that q stays within range_fraction of
@@ -35,6 +48,7 @@
 #include <Eigen/Core>
 
 #include "robotune/choice.hpp"
+#include "robotune/identification/friction_fit.hpp"
 #include "robotune/model/base_parameters.hpp"
 #include "robotune/model/serial_chain.hpp"
 
@@ -74,6 +88,8 @@ struct ExcitationDesignSettings {
   //! infinite: none.
   Eigen::VectorXd acceleration_limit;
   ExcitationCriterion criterion = ExcitationCriterion::kCond;
+  //! The friction the identification fits (identification.friction): the criterion's columns.
+  FrictionFit friction = FrictionFit::kModel;
   int grid = 100;                    //!< points per period where the regressor is stacked
   int max_evaluations = 10000;       //!< the budget of all runs and the polish (identification.excite_evaluations)
   int starts = 4;                    //!< runs from the best random draws (identification.excite_starts)
@@ -85,6 +101,7 @@ struct ExcitationDesign {
   FourierExcitationCoefficients excitation;
   double condition_number = 0.0;  //!< of the optimized excitation (the 2-norm, unit-norm columns)
   double log_det = 0.0;           //!< log det of its normalized information matrix
+  int parameters = 0;             //!< the criterion's columns: the fit's unknowns for `friction`
   //! The random draws (coefficients uniform in [−1, 1] / l, then put inside the same limits),
   //! in draw order; the optimizer starts from the best of them.
   std::vector<double> random_condition_numbers;
@@ -101,14 +118,17 @@ struct ExcitationDesign {
 };
 
 //! The condition number (criterion kCond) or −log det (kLogdet) of `base`'s regressor of
-//! `nominal` stacked on `grid` points of one period of `x`, columns scaled to unit norm.
+//! `nominal` stacked on `grid` points of one period of `x`, columns scaled to unit norm; its
+//! columns those the identification fits with `friction` (see the header's comment).
 double excitation_criterion(const SerialChain<double>& nominal, const BaseParameterSet& base,
-                            const FourierExcitationCoefficients& x, int grid, ExcitationCriterion criterion);
+                            const FourierExcitationCoefficients& x, int grid, ExcitationCriterion criterion,
+                            FrictionFit friction = FrictionFit::kModel);
 
 //! Designs the excitation (see the header's comment). Errors name the key: fewer than 2
 //! harmonics, a non-positive period, fractions outside (0, 1], an acceleration limit of
 //! another length or ≤ 0, a torque at rest at the range centres above the effort share, a
-//! budget too small for one run of the algorithm.
+//! budget too small for one run of the algorithm, a friction choice the chain's base
+//! parameters do not allow (a Coulomb coefficient combined with others).
 //! `progress` (optional) is called after each evaluation with the count and the best value.
 ExcitationDesign design_optimal_excitation(const SerialChain<double>& nominal, const ExcitationDesignSettings& s,
                                            const std::function<void(int, double)>& progress = {});
