@@ -8,11 +8,13 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "robotune/error.hpp"
 #include "robotune/identification/chain_identification.hpp"
+#include "robotune/identification/data_log.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "support/dh_drives.hpp"
@@ -267,6 +269,60 @@ void expect_excitation_inside_the_limits(const Chain& nominal, double range_frac
   EXPECT_GT(binding, 0.98);
 }
 
+// The q̈ noise that white encoder noise leaves after the filter and the second difference:
+// the frequency-response integral against the filter itself run on 2¹⁷ samples of Gaussian
+// noise (about 1300 to 13000 independent stretches: the RMS within 5 %), at 1 kHz and 500 Hz.
+TEST(ChainIdentification, TheFiltersAccelerationNoiseGainIsThatOfTheFilterItself) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> noise(1u << 17);
+  for (double& v : noise) v = normal(rng);
+  for (double h : {1e-3, 2e-3})
+    for (double cutoff : {5.0, 10.0, 20.0, 50.0}) {
+      const std::vector<double> f = zero_phase_lowpass(noise, cutoff, 1.0 / h);
+      double sum = 0.0;
+      int count = 0;
+      for (std::size_t k = 2000; k + 2000 < f.size(); ++k, ++count) {
+        const double qdd = (f[k + 1] - 2.0 * f[k] + f[k - 1]) / (h * h);
+        sum += qdd * qdd;
+      }
+      const double measured = std::sqrt(sum / count), gain = chain_identification_detail::acceleration_noise_gain(cutoff, h);
+      EXPECT_NEAR(gain, measured, 0.05 * measured) << "h " << h << ", cutoff " << cutoff;
+    }
+}
+
+// Generated data's cutoff: the highest one whose encoder noise adds kFilterNoiseShare of the
+// torque noise on the worst joint (there the bound holds with equality), never below ten times
+// the bandwidth nor above 0.2 / h; more encoder noise never raises it; a joint without torque
+// noise sets no bound.
+TEST(ChainIdentification, GeneratedDataChooseTheHighestCutoffTheEncoderNoiseAllows) {
+  namespace d = chain_identification_detail;
+  const double h = 1e-3, bandwidth = 0.75, share = d::kFilterNoiseShare;
+  Eigen::MatrixXd B(2, 2);
+  B << 3.0, 0.5, 0.5, 0.2;
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(2, 0.05);
+  double previous = 1e9;
+  for (double sq : {1e-8, 1e-7, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4}) {
+    const Eigen::VectorXd q = Eigen::VectorXd::Constant(2, sq);
+    const double f = d::generated_data_cutoff(bandwidth, h, q, tau, B);
+    EXPECT_GE(f, 7.5) << sq;
+    EXPECT_LE(f, 200.0) << sq;
+    EXPECT_LE(f, previous) << sq;
+    previous = f;
+    const double worst = std::max(B.row(0).cwiseProduct(q.transpose()).norm(), B.row(1).cwiseProduct(q.transpose()).norm());
+    const double added = worst * d::acceleration_noise_gain(f, h);
+    if (f > 7.5 && f < 200.0) EXPECT_NEAR(added, share * 0.05, 5e-3 * share * 0.05) << sq;
+    if (f == 7.5) EXPECT_GE(added, share * 0.05 * 0.999) << sq;
+  }
+  EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, Eigen::VectorXd::Constant(2, 1e-9), tau, B), 200.0);
+  EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, Eigen::VectorXd::Constant(2, 1e-3), tau, B), 7.5);
+  // Joint 1 (the heavy one) has no torque noise: only joint 2's row bounds the cutoff.
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(2, 1e-5);
+  Eigen::VectorXd only2 = tau;
+  only2(0) = 0.0;
+  EXPECT_GT(d::generated_data_cutoff(bandwidth, h, q, only2, B), d::generated_data_cutoff(bandwidth, h, q, tau, B));
+}
+
 TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) {
   expect_excitation_inside_the_limits(nominal_chain<Ur5>("ur5.yaml"), 0.7, 0.6, true);
   expect_excitation_inside_the_limits(nominal_chain<Panda>("panda.yaml"), 0.7, 0.6, true);
@@ -314,9 +370,11 @@ TEST(ChainIdentification, TooShortLogIsAnErrorWithTheCountsAndKeys) {
                            "42 equations for 58 base parameters", "at least 20 samples (116 equations)"})
     EXPECT_NE(exact.find(part), std::string::npos) << exact;
   ChainIdentificationSettings noisy;
-  noisy.duration = 0.15;
+  noisy.duration = 0.1;
   const std::string filtered = message(noisy);
-  for (const char* part : {"identification.duration = 0.15 s", "gives 0 usable samples", "identification.filter_cutoff = 20 Hz"})
+  // The cutoff not given: chosen, and the message says so.
+  for (const char* part : {"identification.duration = 0.1 s", "gives 0 usable samples", "identification.filter_cutoff = ",
+                           " Hz, chosen from the excitation and the noise"})
     EXPECT_NE(filtered.find(part), std::string::npos) << filtered;
   ChainIdentificationSettings short_validation = noise_free<6>();
   short_validation.duration = 1.0;

@@ -122,6 +122,17 @@ TEST(IdentifyLog, TheGeneratedLogIdentifiesWithOffsetsOnAHeldOutBlock) {
                             "  torque_offset: [0.8, -0.5, 0.3, 0.2, -0.1, 0.05]\n";
   const nlohmann::json gen = testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --out " + temp("gen"));
   ASSERT_FALSE(gen.is_null());
+  // The generated data's own fit, with σ = 1e-5 rad encoders: the filter's cutoff chosen from
+  // the excitation and the noise (9.1 Hz) keeps its second trajectory's RMS within 1.2 σ
+  // (observed 1.07 σ at most); the former fixed 20 Hz gave 1.85 σ, 2.28 σ and 1.33 σ on
+  // joints 1 to 3.
+  const double cutoff = gen["filter_cutoff"].get<double>();
+  EXPECT_GT(cutoff, 7.5);
+  EXPECT_LT(cutoff, 20.0);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_GT(gen["validation_rms_torque"][k].get<double>(), 0.9 * 0.05) << k;
+    EXPECT_LT(gen["validation_rms_torque"][k].get<double>(), 1.2 * 0.05) << k;
+  }
   const std::string log = temp("gen") + "/identification_log.csv";
   ASSERT_TRUE(std::filesystem::exists(log));
   const nlohmann::json j = testing::run_cli_json("identify --no-closed-loop --consistent --friction coulomb --problem " +

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -182,13 +183,51 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { parse_log_columns("q3=x", 2); }).find("'q3' is not a log key"), std::string::npos);
   EXPECT_NE(error_of([&] { parse_log_columns("q1=x,q2=x", 2); }).find("column 'x' is given for both"), std::string::npos);
   JointLogFormat g;
-  EXPECT_NE(error_of([&] { parse_log_units("q=deg,qd=rad/s", g); }).find("velocities are in the positions' unit"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { parse_log_units("qd=deg", g); }).find("qd takes rad/s or deg/s"), std::string::npos);
   EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s or ms"), std::string::npos);
   JointLogFormat amps;
   amps.columns = f.columns;
   parse_log_units("t=ms,tau=A", amps);
   EXPECT_NE(error_of([&] { load_joint_log(path, {false, true}, amps); }).find("torque constant"), std::string::npos);
+}
+
+// Velocities in their own unit (`--units q=deg,qd=rad/s`), by default q's unit per second; a
+// velocity column in another unit than --units says (deg/s read as rad/s, or rad/s read as
+// deg/s) is an Error naming both columns and the ratio, also for a joint that moves slowly.
+TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
+  // Joint 1 swings 1 rad at 1 rad/s (q = sin t), joint 2 stays still, 1 kHz for 2 s.
+  auto write = [](const std::string& name, double q_per_rad, double qd_per_rad) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "t,pos_a,pos_b,vel_a,vel_b,tau1,tau2\n";
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = 1e-3 * k;
+      s << t << "," << std::sin(t) * q_per_rad << ",0.1," << std::cos(t) * qd_per_rad << ",0,0,0\n";
+    }
+    return temp_file(name, s.str());
+  };
+  const double deg = 180.0 / kPi;
+  JointLogFormat f;
+  f.columns = parse_log_columns("q1=pos_a,q2=pos_b,qd1=vel_a,qd2=vel_b", 2);
+  JointLogFormat mixed = f, follows = f, wrong = f;
+  parse_log_units("q=deg,qd=rad/s", mixed);
+  EXPECT_DOUBLE_EQ(mixed.angle_scale, kPi / 180.0);
+  EXPECT_DOUBLE_EQ(mixed.angular_velocity_scale, 1.0);
+  const JointLog a = load_joint_log(write("mixed.csv", deg, 1.0), {false, false}, mixed);
+  EXPECT_NEAR(a.q(1000, 0), std::sin(1.0), 1e-12);
+  EXPECT_NEAR(a.qd(1000, 0), std::cos(1.0), 1e-12);
+  parse_log_units("q=deg", follows);  // qd follows q: deg/s
+  const JointLog b = load_joint_log(write("follows.csv", deg, deg), {false, false}, follows);
+  EXPECT_NEAR(b.qd(1000, 0), std::cos(1.0), 1e-12);
+  // rad/s velocities read as deg/s (q=deg alone), and deg/s read as rad/s.
+  const std::string slow = error_of([&] { load_joint_log(write("slow.csv", deg, 1.0), {false, false}, follows); });
+  EXPECT_NE(slow.find("column 'vel_a' (qd1) is on average 0.0175 times the rate of change of column 'pos_a' (q1)"),
+            std::string::npos)
+      << slow;
+  EXPECT_NE(slow.find("--units qd=rad/s"), std::string::npos) << slow;
+  parse_log_units("qd=rad/s", wrong);
+  const std::string fast = error_of([&] { load_joint_log(write("fast.csv", 1.0, deg), {false, false}, wrong); });
+  EXPECT_NE(fast.find("on average 57.3 times"), std::string::npos) << fast;
 }
 
 // A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on

@@ -45,6 +45,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
                      {"poorly_excited", s.id_poorly_excited},
                      {"validation_rms_torque", s.id_validation_rms_torque},
                      {"condition_number", s.id_condition_number},
+                     {"filter_cutoff", s.id_filter_cutoff},
                      {"physically_consistent", s.id_physically_consistent},
                      {"consistent", s.id_consistent},
                      {"linear_nonphysical_links", s.id_linear_nonphysical_links}};

@@ -1,7 +1,10 @@
 #include "robotune/identification/chain_identification.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <memory>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <ceres/jet.h>
@@ -329,12 +332,49 @@ Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, 
   return given;
 }
 
+double acceleration_noise_gain(double cutoff, double h) {
+  // White noise of unit variance through the bilinear Butterworth run forward and backward,
+  // |H(ω)|⁴ = 1 / (1 + (tan(ω/2) / tan(ω₀/2))⁴)², and the second difference, |D(ω)|² =
+  // (4 sin²(ω/2) / h²)²: var = (1/π) ∫₀^π |H|⁴ |D|² dω (midpoint rule; the trimmed ends
+  // leave the stationary part).
+  const double w0 = 2.0 * kPi * std::min(cutoff, 0.45 / h) * h, t0 = std::tan(0.5 * w0);
+  constexpr int kPoints = 20000;
+  double sum = 0.0;
+  for (int k = 0; k < kPoints; ++k) {
+    const double w = kPi * (k + 0.5) / kPoints, r = std::pow(std::tan(0.5 * w) / t0, 4);
+    const double s2 = std::sin(0.5 * w) * std::sin(0.5 * w), d = 4.0 * s2 / (h * h);
+    sum += d * d / ((1.0 + r) * (1.0 + r));
+  }
+  return std::sqrt(sum / kPoints);
+}
+
+double generated_data_cutoff(double bandwidth, double h, const Eigen::VectorXd& sigma_q, const Eigen::VectorXd& sigma_tau,
+                             const Eigen::MatrixXd& inertia) {
+  const double lo = cutoff_for_bandwidth(bandwidth, h), hi = 0.2 / h;
+  auto fits = [&](double cutoff) {
+    const double gain = acceleration_noise_gain(cutoff, h);
+    for (Eigen::Index j = 0; j < inertia.rows(); ++j)
+      if (sigma_tau(j) > 0.0 && inertia.row(j).cwiseProduct(sigma_q.transpose()).norm() * gain > kFilterNoiseShare * sigma_tau(j))
+        return false;
+    return true;
+  };
+  if (lo >= hi || !fits(lo)) return lo;
+  if (fits(hi)) return hi;
+  double a = lo, b = hi;  // fits(a), !fits(b)
+  for (int it = 0; it < 30 && b - a > 1e-3 * a; ++it) {
+    const double mid = std::sqrt(a * b);
+    (fits(mid) ? a : b) = mid;
+  }
+  return a;
+}
+
 void check_settings(const ChainIdentificationSettings& s) {
   require_positive(s.step, "simulation.step", " s");
   require_positive(s.period, "identification.period", " s");
   require_positive(s.duration, "identification.duration", " s");
   require_positive(s.validation_duration, "identification.validation_duration", " s");
-  require_positive(s.filter_cutoff, "identification.filter_cutoff", " Hz");
+  if (!(s.filter_cutoff >= 0.0) || !std::isfinite(s.filter_cutoff))  // 0: chosen (identify_chain)
+    throw Error("identification.filter_cutoff = " + number(s.filter_cutoff) + " Hz: must be finite and > 0");
   if (!(s.prior_weight >= 0.0) || !std::isfinite(s.prior_weight))
     throw Error("identification.prior_weight = " + number(s.prior_weight) + ": must be finite and >= 0");
   require_positive(s.loss_scale, "identification.loss_scale", "");

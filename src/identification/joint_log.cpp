@@ -85,7 +85,6 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
 }
 
 void parse_log_units(const std::string& text, JointLogFormat& f) {
-  std::string q_unit, qd_unit;
   for (const std::string& item : split_csv_line(text)) {
     if (item.empty()) continue;
     const auto eq = item.find('=');
@@ -102,10 +101,10 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
       if (unit == "rad") f.angle_scale = 1.0;
       else if (unit == "deg") f.angle_scale = kPi / 180.0;
       else bad("rad or deg (prismatic joints: d=m or d=mm)");
-      q_unit = unit;
     } else if (key == "qd") {
-      if (unit != "rad/s" && unit != "deg/s") bad("rad/s or deg/s");
-      qd_unit = unit;
+      if (unit == "rad/s") f.angular_velocity_scale = 1.0;
+      else if (unit == "deg/s") f.angular_velocity_scale = kPi / 180.0;
+      else bad("rad/s or deg/s (prismatic joints: d=m or d=mm, for m/s or mm/s)");
     } else if (key == "d") {
       if (unit == "m") f.length_scale = 1.0;
       else if (unit == "mm") f.length_scale = 1e-3;
@@ -118,10 +117,43 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
       throw Error("--units: '" + key + "' is not a quantity; the quantities are t, q, qd, d and tau");
     }
   }
-  const std::string q_given = q_unit.empty() ? "rad" : q_unit;
-  if (!qd_unit.empty() && qd_unit != q_given + "/s")
-    throw Error("--units: qd=" + qd_unit + " with q=" + q_given + ": velocities are in the positions' unit per second");
 }
+
+namespace {
+
+// A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×) is
+// caught here: per joint that moves, the mean |q̇| of the log against the mean |Δq / Δt| over
+// a baseline of kBaseline rows (which averages the encoder noise down; a gap inside it only
+// lowers the rate a little). Joints whose position spans less than kLeastSpan [rad or m]
+// are skipped (their rate is mostly noise).
+void check_velocity_units(const JointLog& log, const std::vector<std::string>& q_names,
+                          const std::vector<std::string>& qd_names) {
+  constexpr std::size_t kBaseline = 10;
+  constexpr double kLeastSpan = 0.05, kLeastRatio = 0.5;
+  if (log.size() <= 2 * kBaseline) return;
+  for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
+    if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kLeastSpan) continue;
+    double rate = 0.0, logged = 0.0;
+    for (std::size_t k = kBaseline; k + kBaseline < log.size(); ++k) {
+      const Eigen::Index a = static_cast<Eigen::Index>(k - kBaseline), b = static_cast<Eigen::Index>(k + kBaseline);
+      rate += std::abs(log.q(b, i) - log.q(a, i)) / (log.t[k + kBaseline] - log.t[k - kBaseline]);
+      logged += std::abs(log.qd(static_cast<Eigen::Index>(k), i));
+    }
+    const double ratio = logged / rate;
+    if (!(ratio >= kLeastRatio && ratio <= 1.0 / kLeastRatio)) {
+      std::ostringstream s;
+      s.precision(3);
+      const std::size_t c = static_cast<std::size_t>(i);
+      s << log.source << ": column '" << qd_names[c] << "' (qd" << i + 1 << ") is on average " << ratio
+        << " times the rate of change of column '" << q_names[c] << "' (q" << i + 1
+        << "): the velocities are in another unit than the positions' per second; give it with --units qd=rad/s "
+           "or qd=deg/s (d=m or d=mm for a prismatic joint), or leave the velocity columns out";
+      throw Error(s.str());
+    }
+  }
+}
+
+}  // namespace
 
 JointLog load_joint_log(const std::string& path, const std::vector<bool>& prismatic, const JointLogFormat& f) {
   const int n = static_cast<int>(prismatic.size());
@@ -178,6 +210,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   std::vector<std::size_t> rows;
   std::size_t row = 1;
   std::vector<double> vq(n), vqd(n), vtau(n);
+  const double velocity_scale = f.angular_velocity_scale > 0.0 ? f.angular_velocity_scale : f.angle_scale;
   while (std::getline(in, line)) {
     ++row;
     if (trim(line).empty()) continue;
@@ -210,9 +243,9 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       throw Error(s.str());
     }
     for (int i = 0; i < n; ++i) {
-      const double scale = prismatic[static_cast<std::size_t>(i)] ? f.length_scale : f.angle_scale;
-      vq[i] = value(cq[i]) * scale;
-      if (has_qd) vqd[i] = value(cqd[i]) * scale;
+      const bool linear = prismatic[static_cast<std::size_t>(i)];
+      vq[i] = value(cq[i]) * (linear ? f.length_scale : f.angle_scale);
+      if (has_qd) vqd[i] = value(cqd[i]) * (linear ? f.length_scale : velocity_scale);
       vtau[i] = value(ctau[i]);
       if (f.currents) vtau[i] *= f.torque_constants[static_cast<std::size_t>(i)] * f.gear_ratios[static_cast<std::size_t>(i)];
     }
@@ -235,12 +268,20 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   };
   fill(log.q, q);
   fill(log.tau, tau);
-  if (has_qd) fill(log.qd, qd);
+  if (has_qd) {
+    fill(log.qd, qd);
+    std::vector<std::string> q_names, qd_names;
+    for (int i = 0; i < n; ++i) {
+      q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
+      qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
+    }
+    check_velocity_units(log, q_names, qd_names);
+  }
   return log;
 }
 
 std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begin, double t_end,
-                                              JointLogLayout* layout) {
+                                              JointLogLayout* layout, double bridge) {
   JointLogLayout info;
   std::vector<double> steps(log.size() - 1);
   for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
@@ -254,7 +295,9 @@ std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begi
   while (k < log.size() && log.t[k] < t_begin) ++k;
   while (k < log.size() && log.t[k] < t_end) {
     std::size_t e = k + 1;  // one past the segment's last sample
-    while (e < log.size() && log.t[e] < t_end && log.t[e] - log.t[e - 1] <= kGapFactor * h) ++e;
+    while (e < log.size() && log.t[e] < t_end &&
+           (log.t[e] - log.t[e - 1] <= kGapFactor * h || log.t[e] - log.t[e - 1] <= bridge))
+      ++e;
     if (e < log.size() && log.t[e] < t_end) {
       ++info.gaps;
       info.longest_gap = std::max(info.longest_gap, log.t[e] - log.t[e - 1]);
@@ -367,6 +410,8 @@ DifferentiatedSegment differentiate(const JointLogSegment& seg, DerivativeMethod
   return out;
 }
 
+double cutoff_for_bandwidth(double bandwidth, double step) { return std::clamp(10.0 * bandwidth, 1.0, 0.2 / step); }
+
 double cutoff_from_spectrum(const JointLogSegment& seg) {
   const std::size_t n = seg.size();
   const double h = seg.step;
@@ -395,7 +440,7 @@ double cutoff_from_spectrum(const JointLogSegment& seg) {
     }
   }
   const double f99 = static_cast<double>(k99) / (static_cast<double>(n) * h);
-  return std::clamp(10.0 * f99, 1.0, 0.2 / h);
+  return cutoff_for_bandwidth(f99, h);
 }
 
 }  // namespace robotune

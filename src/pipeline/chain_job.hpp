@@ -495,7 +495,7 @@ class ChainJob {
     s.seed = sec.seed;
     s.loss = sec.loss;
     s.loss_scale = sec.loss_scale;
-    s.filter_cutoff = sec.filter_cutoff;
+    s.filter_cutoff = sec.filter_cutoff_given ? sec.filter_cutoff : 0.0;  // 0: from the excitation
     s.consistent = sec.consistent;
     s.prior_weight = sec.prior_weight;
     s.friction = sec.friction;
@@ -536,6 +536,7 @@ class ChainJob {
     s_.id_samples = id.samples;
     s_.id_base_parameters = id.base.rank;
     s_.id_condition_number = id.condition_number;
+    s_.id_filter_cutoff = id.filter_cutoff;
     s_.id_validation_rms_torque.assign(id.validation_rms_torque.data(),
                                        id.validation_rms_torque.data() + id.validation_rms_torque.size());
     for (int k = 0; k < id.base.rank; ++k) {

@@ -15,7 +15,11 @@
 //!    saturation, joint-limit excursions recorded). The log holds what sensors give: q
 //!    (+ noise_q), the logged q̇ and τ (+ noise_tau); q̈ is estimated from the log, no model
 //!    fills it: with noisy q, q, q̇, q̈ come from the zero-phase low-pass of q and central
-//!    differences (the path of `estimate_derivatives`); with exact q, q̈ is the five-point
+//!    differences (the path of `estimate_derivatives`), at filter_cutoff or, when it is 0,
+//!    at generated_data_cutoff: as high as the encoder noise allows (through q̈ and the
+//!    nominal inertia it may add 0.2 of the torque noise), never below ten times the
+//!    excitations' highest harmonic (at 20 Hz, encoders with σ = 1e-5 rad put the UR5's
+//!    validation RMS at 1.8 σ and 2.3 σ on joints 1 and 2); with exact q, q̈ is the five-point
 //!    central difference of the logged q̇,
 //!      q̈_k = (q̇_{k−2} − 8 q̇_{k−1} + 8 q̇_{k+1} − q̇_{k+2}) / 12h,   error h⁴ q⁽⁶⁾ / 30
 //!    (the SCARA's three-point difference, error h² q⁽⁴⁾/6, leaves relative errors up to
@@ -102,7 +106,11 @@ struct ChainIdentificationSettings {
   double effort_fraction = 0.6;      //!< share of the effort limit the nominal torque may use
   RobustLoss loss = RobustLoss::kNone;  //!< Ceres loss
   double loss_scale = 1.0;           //!< robust-loss scale, in weighted residual units
-  double filter_cutoff = 20.0;       //!< zero-phase low-pass cutoff when q is noisy [Hz]
+  //! Zero-phase low-pass cutoff when q is noisy [Hz] (identification.filter_cutoff); 0:
+  //! chosen (generated_data_cutoff): the highest cutoff whose encoder noise, through q̈ and the
+  //! nominal inertia, adds at most kFilterNoiseShare of the torque noise, but never below ten
+  //! times the excitations' highest harmonic (7.5 Hz with 3 harmonics over 4 s).
+  double filter_cutoff = 0.0;
   double kp = 400.0, kd = 40.0;      //!< K_P [1/s²], K_D [1/s] of the controller that follows the excitation
   //! Also the physically consistent fit (log-Cholesky per link, drives ≥ 0), whose model
   //! becomes the identified one (identification.consistent, robotune identify --consistent).
@@ -209,6 +217,24 @@ Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, 
 //! Settings that cannot describe a run (non-positive step, period, durations, gains,
 //! cutoff, loss scale, fractions outside (0, 1]): an Error naming the key and value.
 void check_settings(const ChainIdentificationSettings& s);
+
+//! The share of a joint's torque noise σ_τ that encoder noise may add through the filtered
+//! q̈ when generated data choose their cutoff (0.2: the torque residual's RMS grows by
+//! √(1 + 0.2²) − 1 = 2 % on the nominal model's inertia; the plant's payload and the q̇
+//! noise add a little more: 0.3 gave 6 % to 9 % on the UR5's joints 1 and 2, and a fit's
+//! final cost 5.1 % above ½ rows).
+inline constexpr double kFilterNoiseShare = 0.2;
+//! The RMS of the q̈ that unit white encoder noise leaves after filter_chain_log's path (the
+//! zero-phase low-pass at `cutoff`, the central second difference) at step h, from the two
+//! filters' frequency responses (away from the trimmed ends).
+double acceleration_noise_gain(double cutoff, double h);
+//! The cutoff of generated data (ChainIdentificationSettings::filter_cutoff = 0): the largest
+//! f in [cutoff_for_bandwidth(bandwidth, h), 0.2 / h] (bisection on acceleration_noise_gain)
+//! with ‖(|B_j1| σ_q1, …, |B_jN| σ_qN)‖ · gain(f) ≤ kFilterNoiseShare · σ_τj on every joint j
+//! whose σ_τj > 0, `inertia` the largest |B_ji| of the nominal model along the excitation; the
+//! lower end when even that adds more.
+double generated_data_cutoff(double bandwidth, double h, const Eigen::VectorXd& sigma_q,
+                             const Eigen::VectorXd& sigma_tau, const Eigen::MatrixXd& inertia);
 
 //! The weighted least-squares fit of `identify_chain` on W (rows · P, row-major: one sample
 //! is `rows_per_sample` consecutive rows) and y.
@@ -545,6 +571,9 @@ ChainIdentificationLog<N> estimate_chain_log(ChainIdentificationLog<N> log, cons
   const Eigen::VectorXd sq = chain_identification_detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
   const bool noisy_q = (sq.array() > 0.0).any();
   if (noisy_q) {
+    if (!(settings.filter_cutoff > 0.0))
+      throw Error("estimate_chain_log: filter_cutoff = " + std::to_string(settings.filter_cutoff) +
+                  " Hz; set it (identify_chain chooses it from the excitation when it is 0)");
     filter_chain_log(log, settings.step, settings.filter_cutoff);
   } else if (log.size() >= 5) {
     differentiate_chain_velocity(log, settings.step);
@@ -589,6 +618,7 @@ struct ChainIdentification {
   Eigen::VectorXd validation_rms_torque;  //!< per joint [N m or N], second trajectory (seed + 1000)
   int samples = 0;                 //!< fitted samples (N equations each)
   double condition_number = 0;     //!< 2-norm, unit-norm columns of the weighted base regressor
+  double filter_cutoff = 0;        //!< the derivative filter's cutoff [Hz] (settings.filter_cutoff, or chosen)
   std::vector<int> poorly_excited;  //!< indices in β with std_dev > 10 % of |β̂|
   Chain model;                     //!< nominal.with_parameters(π̂), F π̂ = β̂
   ChainFourierExcitation<N> excitation, validation_excitation;
@@ -786,12 +816,13 @@ void validate(const Chain& nominal, ChainIdentification<Chain>& r) {
 //! data or a Ceres failure are NumericalFailure.
 template <class Chain>
 ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nominal,
-                                          const ChainIdentificationSettings& settings) {
+                                          const ChainIdentificationSettings& given) {
   constexpr int N = Chain::kDof;
   static_assert(N > 0, "identify_chain: a fixed-size chain (SerialChain<double, N>)");
   using V = Vector<double, N>;
   namespace detail = chain_identification_detail;
   const auto start = std::chrono::steady_clock::now();
+  ChainIdentificationSettings settings = given;  // filter_cutoff chosen below when it is 0
   detail::check_settings(settings);
   const Eigen::VectorXd sigma_q = detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
   const Eigen::VectorXd sigma_tau = detail::per_joint(settings.noise_tau, N, 0.05, "identification.noise_tau");
@@ -837,6 +868,20 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
     r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
                                            settings.range_fraction, settings.effort_fraction);
   }
+  if (!(settings.filter_cutoff > 0.0)) {
+    // The highest harmonic of the fitted and the validation excitations; the largest |B_ji|
+    // along the fitted one (every 10 ms of a period).
+    const double bandwidth = std::max(r.excitation.harmonics() / r.excitation.period(),
+                                      settings.harmonics / settings.period);
+    Eigen::MatrixXd inertia = Eigen::MatrixXd::Zero(N, N);
+    const int points = std::max(10, static_cast<int>(std::ceil(r.excitation.period() / 0.01)));
+    for (int k = 0; k < points; ++k) {
+      const PathSample<N> p = r.excitation.evaluate(r.excitation.period() * k / points);
+      inertia = inertia.cwiseMax(Eigen::MatrixXd(nominal.template inertia_matrix<double>(p.position).cwiseAbs()));
+    }
+    settings.filter_cutoff = detail::generated_data_cutoff(bandwidth, settings.step, sigma_q, sigma_tau, inertia);
+  }
+  r.filter_cutoff = (sigma_q.array() > 0.0).any() ? settings.filter_cutoff : 0.0;
   r.raw_data = simulate_chain_raw_log(plant, nominal, r.excitation, settings.duration, settings, settings.seed);
   r.data = estimate_chain_log(r.raw_data, settings);
   const std::size_t need = static_cast<std::size_t>((2 * P + N - 1) / N);  // twice as many equations as unknowns
@@ -845,7 +890,8 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
     std::ostringstream s;
     if (noisy_q)
       s << "the derivative filter drops 2 / cutoff = " << 2.0 / settings.filter_cutoff
-        << " s at each end (identification.filter_cutoff = " << settings.filter_cutoff << " Hz)";
+        << " s at each end (identification.filter_cutoff = " << settings.filter_cutoff << " Hz"
+        << (given.filter_cutoff > 0.0 ? "" : ", chosen from the excitation and the noise") << ")";
     else
       s << "the five-point difference of the logged velocity drops 2 samples at each end";
     return s.str();
@@ -961,11 +1007,13 @@ ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const J
   if (ls.cutoff > 0.0) {
     info.cutoff = ls.cutoff;
   } else {
-    const auto longest = std::max_element(fit_segments.begin(), fit_segments.end(),
+    const std::vector<JointLogSegment> bridged = uniform_segments(log, -inf, split, nullptr, kSpectrumBridge);
+    const auto longest = std::max_element(bridged.begin(), bridged.end(),
                                           [](const auto& a, const auto& b) { return a.size() < b.size(); });
     info.cutoff = cutoff_from_spectrum(*longest);
     info.cutoff_from_spectrum = true;
   }
+  r.filter_cutoff = info.cutoff;
   for (double h : {fit_layout.step, val_layout.step})
     if (info.cutoff >= 0.45 / h)
       throw Error("identification.filter_cutoff = " + number(info.cutoff) + " Hz: at or above 0.45 of the log's rate " +

@@ -7,8 +7,12 @@
 //!   a header name of the file, by default the key itself (`--columns t=time,q1=pos_0,…`, or
 //!   a YAML file of the same map).
 //! - **Units** (`--units t=ms,q=deg,…`): t in s or ms; revolute positions q in rad or deg
-//!   and their velocities qd in rad/s or deg/s; prismatic positions and velocities d in m or
-//!   mm (mm/s); torques tau in Nm (N for a prismatic joint) or A, motor currents, which
+//!   and their velocities qd in rad/s or deg/s (by default q's unit per second: q=deg reads
+//!   deg/s; `q=deg,qd=rad/s` another); prismatic positions and velocities d in m or mm (mm/s);
+//!   a velocity column whose magnitude is not that of its position's rate of change (off by
+//!   more than 2× either way on a joint that moves) is an Error that names both columns and
+//!   the ratio (57.3: deg/s read as rad/s); torques tau in Nm (N for a prismatic joint) or A,
+//!   motor currents, which
 //!   become joint torques k_t,i · k_r,i · i with the torque constants of the problem
 //!   (identification.torque_constants) and the gear ratios of the robot.
 //! - **Gaps**: a step longer than kGapFactor times the median step starts a new segment;
@@ -40,7 +44,9 @@ inline constexpr double kGapFactor = 2.5;
 struct JointLogFormat {
   std::map<std::string, std::string> columns;  //!< key (t, q1, qd1, tau1, …) → header name; unset keys: the key
   double time_scale = 1.0;       //!< s per unit of t (ms: 1e-3)
-  double angle_scale = 1.0;      //!< rad per unit of revolute q and qd (deg: π/180)
+  double angle_scale = 1.0;      //!< rad per unit of revolute q (deg: π/180)
+  //! rad/s per unit of revolute qd (deg/s: π/180); negative: angle_scale (q's unit per second).
+  double angular_velocity_scale = -1.0;
   double length_scale = 1.0;     //!< m per unit of prismatic q and qd (mm: 1e-3)
   bool currents = false;         //!< tau columns are motor currents [A]
   std::vector<double> torque_constants;  //!< k_t per joint [N m/A or N/A at the motor], with currents
@@ -52,7 +58,7 @@ struct JointLogFormat {
 //! twice or two keys on one column are errors naming the option.
 std::map<std::string, std::string> parse_log_columns(const std::string& text, int joints);
 //! `--units`: "t=s|ms,q=rad|deg,qd=rad/s|deg/s,d=m|mm,tau=Nm|A" into `format` (what is not
-//! given stays SI). qd must agree with q (deg with deg/s).
+//! given stays SI; qd not given follows q: q=deg reads deg/s).
 void parse_log_units(const std::string& text, JointLogFormat& format);
 
 //! A log read into SI units, in file order.
@@ -89,9 +95,14 @@ struct JointLogLayout {
 };
 
 //! The samples of `log` in [t_begin, t_end) split at gaps and put on the uniform grid of
-//! the whole log's median step (linear interpolation where the times are off it).
+//! the whole log's median step (linear interpolation where the times are off it). Gaps no
+//! longer than `bridge` [s] are not split but interpolated across (for the spectrum that
+//! chooses a cutoff: a few missing samples do not change a motion's bandwidth).
 std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begin, double t_end,
-                                              JointLogLayout* layout = nullptr);
+                                              JointLogLayout* layout = nullptr, double bridge = 0.0);
+
+//! The longest gap the spectrum of a log bridges when it chooses the cutoff [s].
+inline constexpr double kSpectrumBridge = 0.05;
 
 //! A differentiated segment: q (smoothed), q̇, q̈ and the measured τ, end samples dropped.
 struct DifferentiatedSegment {
@@ -115,9 +126,16 @@ int savitzky_golay_half_window(double step, double cutoff);
 //! longer than twice the trim gives no sample.
 DifferentiatedSegment differentiate(const JointLogSegment& segment, DerivativeMethod method, double cutoff);
 
-//! A low-pass cutoff [Hz] for a log whose setting is not given: 10 times the frequency
-//! below which 99.9 % of the power of the detrended joint positions lies (summed over the
-//! joints, on the longest segment), within [1 Hz, 0.2 / step].
+//! The cutoff [Hz] of a motion whose highest frequency is `bandwidth` [Hz]: 10 times it,
+//! within [1 Hz, 0.2 / step] (the rule of cutoff_from_spectrum, and of generated data whose
+//! identification.filter_cutoff is not given: their excitation's highest harmonic).
+double cutoff_for_bandwidth(double bandwidth, double step);
+
+//! A low-pass cutoff [Hz] for a log whose setting is not given: cutoff_for_bandwidth of the
+//! frequency below which 99.9 % of the power of the detrended joint positions lies (summed
+//! over the joints, on the longest segment with gaps up to kSpectrumBridge bridged: a 5 ms
+//! gap in a 16 s log moved the cutoff from 7.5 to 10 Hz when the spectrum was that of
+//! the longer part alone).
 double cutoff_from_spectrum(const JointLogSegment& segment);
 
 }  // namespace robotune

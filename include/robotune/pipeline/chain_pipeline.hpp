@@ -91,6 +91,7 @@ struct ChainPipelineSummary {
   std::vector<ChainBaseParameter> id_parameters;
   std::vector<double> id_validation_rms_torque;
   double id_condition_number = 0.0;
+  double id_filter_cutoff = 0.0;  //!< the derivative filter's cutoff [Hz]; 0: none (noise-free encoders)
   //! From a recorded log: the files, how they were read (identification/chain_identification.hpp).
   bool id_from_log = false;
   std::string id_log, id_validation_log, id_derivatives;
