@@ -293,8 +293,7 @@ TEST(ChainIdentification, TheFiltersAccelerationNoiseGainIsThatOfTheFilterItself
 
 // Generated data's cutoff: the highest one whose encoder noise adds kFilterNoiseShare of the
 // torque noise on the worst joint (there the bound holds with equality), never below ten times
-// the bandwidth nor above 0.2 / h; more encoder noise never raises it; a joint without torque
-// noise sets no bound.
+// the bandwidth nor above 0.2 / h; more encoder noise never raises it.
 TEST(ChainIdentification, GeneratedDataChooseTheHighestCutoffTheEncoderNoiseAllows) {
   namespace d = chain_identification_detail;
   const double h = 1e-3, bandwidth = 0.75, share = d::kFilterNoiseShare;
@@ -316,11 +315,14 @@ TEST(ChainIdentification, GeneratedDataChooseTheHighestCutoffTheEncoderNoiseAllo
   }
   EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, Eigen::VectorXd::Constant(2, 1e-9), tau, B), 200.0);
   EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, Eigen::VectorXd::Constant(2, 1e-3), tau, B), 7.5);
-  // Joint 1 (the heavy one) has no torque noise: only joint 2's row bounds the cutoff.
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(2, 1e-5);
-  Eigen::VectorXd only2 = tau;
-  only2(0) = 0.0;
-  EXPECT_GT(d::generated_data_cutoff(bandwidth, h, q, only2, B), d::generated_data_cutoff(bandwidth, h, q, tau, B));
+  // A joint without torque noise allows no added noise: the lower end; without encoder noise
+  // on the joints it couples to, no bound.
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(2, 1e-8);
+  Eigen::VectorXd none = tau;
+  none(0) = 0.0;
+  EXPECT_GT(d::generated_data_cutoff(bandwidth, h, q, tau, B), 7.5);
+  EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, q, none, B), 7.5);
+  EXPECT_DOUBLE_EQ(d::generated_data_cutoff(bandwidth, h, Eigen::VectorXd::Zero(2), none, B), 200.0);
 }
 
 TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) {
@@ -350,8 +352,8 @@ TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) 
 
 // A log too short for the base parameters: the counts and the keys. Exact q: 0.01 s at
 // 1 ms is 11 nodes, the five-point difference drops 2 at each end, 7 samples give 42
-// equations; 58 base parameters need 116 (20 samples). Noisy q: the filter drops
-// 2 / 20 Hz = 0.1 s at each end of a 0.15 s log, leaving nothing.
+// equations; 58 base parameters need 116 (20 samples). Noisy q: the filter drops 2 / cutoff
+// at each end (2 / 23 Hz = 0.087 s with the chosen cutoff) of a 0.1 s log, leaving nothing.
 TEST(ChainIdentification, TooShortLogIsAnErrorWithTheCountsAndKeys) {
   const Ur5 nominal = nominal_chain<Ur5>("ur5.yaml");
   const Ur5 plant = plant_of(nominal);

@@ -92,6 +92,9 @@ TEST(IdentifyLog, AUserLogWithColumnsUnitsAndAGapIdentifiesTheCleanLogsModel) {
   }
   EXPECT_EQ(clean["log"]["gaps"], 0);
   EXPECT_EQ(user["log"]["gaps"], 1);
+  // The spectrum bridges the 5 ms gap: the same cutoff as the clean log's (7.5 Hz).
+  EXPECT_TRUE(user["log"]["cutoff_from_spectrum"].get<bool>());
+  EXPECT_DOUBLE_EQ(user["log"]["filter_cutoff"].get<double>(), clean["log"]["filter_cutoff"].get<double>());
   EXPECT_EQ(user["log"]["file"], user_log);
   int checked = 0;
   for (std::size_t k = 0; k < clean["parameters"].size(); ++k) {
@@ -148,6 +151,25 @@ TEST(IdentifyLog, TheGeneratedLogIdentifiesWithOffsetsOnAHeldOutBlock) {
     EXPECT_LT(j["validation_rms_torque"][k].get<double>(), 1.2 * 0.05) << k;
   }
   EXPECT_TRUE(std::filesystem::exists(temp("fit") + "/validation_torque.csv"));
+
+  // The same log with 4 rows cut out at 5 s (a 5 ms gap): its spectrum bridges the gap, so the
+  // cutoff is the whole log's (7.5 Hz; the 5 s before the gap alone gave 10.0 Hz).
+  const std::string gapped = temp("gapped.csv");
+  {
+    std::ifstream in(log);
+    std::ofstream out(gapped);
+    std::string line;
+    for (int row = 0; std::getline(in, line); ++row)
+      if (row < 5001 || row > 5004) out << line << "\n";
+  }
+  const nlohmann::json whole = testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --data " + log +
+                                                     " --out " + temp("whole"));
+  const nlohmann::json cut = testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --data " + gapped +
+                                                   " --out " + temp("cut"));
+  ASSERT_FALSE(whole.is_null());
+  ASSERT_FALSE(cut.is_null());
+  EXPECT_EQ(cut["log"]["gaps"], 1);
+  EXPECT_DOUBLE_EQ(cut["log"]["filter_cutoff"].get<double>(), whole["log"]["filter_cutoff"].get<double>());
 }
 
 TEST(IdentifyLog, BadLogsAreUsageErrorsNamingFileRowAndColumn) {

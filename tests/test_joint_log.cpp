@@ -192,8 +192,9 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
 }
 
 // Velocities in their own unit (`--units q=deg,qd=rad/s`), by default q's unit per second; a
-// velocity column in another unit than --units says (deg/s read as rad/s, or rad/s read as
-// deg/s) is an Error naming both columns and the ratio, also for a joint that moves slowly.
+// velocity column in another unit than --units says (deg/s read as rad/s, rad/s read as
+// deg/s, mm/s next to positions in m on a prismatic joint) is an Error naming both columns
+// and the ratio; a joint that does not move (joint 2) is not checked.
 TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
   // Joint 1 swings 1 rad at 1 rad/s (q = sin t), joint 2 stays still, 1 kHz for 2 s.
   auto write = [](const std::string& name, double q_per_rad, double qd_per_rad) {
@@ -228,6 +229,9 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
   parse_log_units("qd=rad/s", wrong);
   const std::string fast = error_of([&] { load_joint_log(write("fast.csv", 1.0, deg), {false, false}, wrong); });
   EXPECT_NE(fast.find("on average 57.3 times"), std::string::npos) << fast;
+  const std::string linear = error_of([&] { load_joint_log(write("linear.csv", 1.0, 1000.0), {true, false}, f); });
+  EXPECT_NE(linear.find("on average 1e+03 times"), std::string::npos) << linear;
+  EXPECT_NE(linear.find("prismatic joint's velocities are in the unit of d"), std::string::npos) << linear;
 }
 
 // A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on

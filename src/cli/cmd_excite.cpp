@@ -77,7 +77,8 @@ int run_excite(const ExciteOptions& o) {
     return kExitOk;
   }
   std::cout << "excitation: condition number " << d.condition_number << " (" << choice_name(s.criterion) << ", "
-            << d.parameters << " parameters, friction " << choice_name(s.friction) << "), the median of " << d.random_condition_numbers.size() << " random draws "
+            << d.parameters << " parameters, friction " << choice_name(s.friction) << "), the median of "
+            << d.random_condition_numbers.size() << " random draws "
             << d.median_random_condition_number << " (" << d.median_random_condition_number / d.condition_number
             << "x); " << s.algorithm << " from " << d.starts << (d.starts == 1 ? " start, " : " starts, ")
             << d.evaluations << " evaluations, " << d.status << ", " << d.wall_time_s << " s\n"

@@ -280,45 +280,6 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R_in, const Eigen::VectorXd&
   return fit;
 }
 
-FrictionColumns friction_columns(const BaseParameterSet& base, int n, FrictionFit friction) {
-  const int P = base.rank;
-  FrictionColumns out;
-  if (friction == FrictionFit::kModel) {
-    out.T = Eigen::MatrixXd::Identity(P, P);
-    return out;
-  }
-  // The base parameter of each Coulomb entry of π (12 n + i: F_c+ of joint i, 13 n + i: F_c−).
-  std::vector<int> plus(static_cast<std::size_t>(n), -1), minus(static_cast<std::size_t>(n), -1);
-  for (int c = 0; c < P; ++c) {
-    const int col = base.columns[static_cast<std::size_t>(c)];
-    if (col < 12 * n) continue;
-    const Eigen::RowVectorXd row = base.full_to_base.row(c);
-    if (std::abs(row(col) - 1.0) > 1e-9 || (row.array().abs() > 1e-9).count() != 1)
-      throw Error("identification.friction = " + std::string(choice_name(friction)) + ": base parameter " +
-                  base.names[static_cast<std::size_t>(c)] + " combines a Coulomb coefficient with others");
-    (col < 13 * n ? plus : minus)[static_cast<std::size_t>(col % n)] = c;
-  }
-  std::vector<int> theta_of(static_cast<std::size_t>(P), -1);
-  int q = 0;
-  for (int c = 0; c < P; ++c) {
-    const bool coulomb = base.columns[static_cast<std::size_t>(c)] >= 12 * n;
-    if (!coulomb) theta_of[static_cast<std::size_t>(c)] = q++;
-  }
-  if (friction == FrictionFit::kCoulomb) {
-    out.offsets = true;
-    for (int i = 0; i < n; ++i) {
-      const int a = plus[static_cast<std::size_t>(i)], b = minus[static_cast<std::size_t>(i)];
-      if (a < 0 && b < 0) continue;
-      if (a >= 0) theta_of[static_cast<std::size_t>(a)] = q;
-      if (b >= 0) theta_of[static_cast<std::size_t>(b)] = q;
-      ++q;
-    }
-  }
-  out.T = Eigen::MatrixXd::Zero(P, q);
-  for (int c = 0; c < P; ++c)
-    if (theta_of[static_cast<std::size_t>(c)] >= 0) out.T(c, theta_of[static_cast<std::size_t>(c)]) = 1.0;
-  return out;
-}
 
 Eigen::VectorXd per_joint(const Eigen::VectorXd& given, int n, double fallback, const char* key) {
   if (given.size() == 0) return Eigen::VectorXd::Constant(n, fallback);
@@ -353,9 +314,11 @@ double generated_data_cutoff(double bandwidth, double h, const Eigen::VectorXd& 
   const double lo = cutoff_for_bandwidth(bandwidth, h), hi = 0.2 / h;
   auto fits = [&](double cutoff) {
     const double gain = acceleration_noise_gain(cutoff, h);
-    for (Eigen::Index j = 0; j < inertia.rows(); ++j)
-      if (sigma_tau(j) > 0.0 && inertia.row(j).cwiseProduct(sigma_q.transpose()).norm() * gain > kFilterNoiseShare * sigma_tau(j))
-        return false;
+    for (Eigen::Index j = 0; j < inertia.rows(); ++j) {
+      // Without torque noise any added noise is too much: such a joint takes the lower end.
+      const double added = inertia.row(j).cwiseProduct(sigma_q.transpose()).norm() * gain;
+      if (added > kFilterNoiseShare * sigma_tau(j)) return false;
+    }
     return true;
   };
   if (lo >= hi || !fits(lo)) return lo;
@@ -374,7 +337,11 @@ void check_settings(const ChainIdentificationSettings& s) {
   require_positive(s.duration, "identification.duration", " s");
   require_positive(s.validation_duration, "identification.validation_duration", " s");
   if (!(s.filter_cutoff >= 0.0) || !std::isfinite(s.filter_cutoff))  // 0: chosen (identify_chain)
-    throw Error("identification.filter_cutoff = " + number(s.filter_cutoff) + " Hz: must be finite and > 0");
+    throw Error("identification.filter_cutoff = " + number(s.filter_cutoff) +
+                " Hz: must be finite and >= 0 (0 or not given: chosen from the excitation and the noise)");
+  if (s.filter_cutoff >= 0.45 / s.step)
+    throw Error("identification.filter_cutoff = " + number(s.filter_cutoff) + " Hz: at or above 0.45 of the log's rate " +
+                number(1.0 / s.step) + " Hz (simulation.step = " + number(s.step) + " s)");
   if (!(s.prior_weight >= 0.0) || !std::isfinite(s.prior_weight))
     throw Error("identification.prior_weight = " + number(s.prior_weight) + ": must be finite and >= 0");
   require_positive(s.loss_scale, "identification.loss_scale", "");
@@ -474,4 +441,45 @@ Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_p
 }
 
 }  // namespace chain_identification_detail
+
+FrictionColumns friction_columns(const BaseParameterSet& base, int n, FrictionFit friction) {
+  const int P = base.rank;
+  FrictionColumns out;
+  if (friction == FrictionFit::kModel) {
+    out.T = Eigen::MatrixXd::Identity(P, P);
+    return out;
+  }
+  // The base parameter of each Coulomb entry of π (12 n + i: F_c+ of joint i, 13 n + i: F_c−).
+  std::vector<int> plus(static_cast<std::size_t>(n), -1), minus(static_cast<std::size_t>(n), -1);
+  for (int c = 0; c < P; ++c) {
+    const int col = base.columns[static_cast<std::size_t>(c)];
+    if (col < 12 * n) continue;
+    const Eigen::RowVectorXd row = base.full_to_base.row(c);
+    if (std::abs(row(col) - 1.0) > 1e-9 || (row.array().abs() > 1e-9).count() != 1)
+      throw Error("identification.friction = " + std::string(choice_name(friction)) + ": base parameter " +
+                  base.names[static_cast<std::size_t>(c)] + " combines a Coulomb coefficient with others");
+    (col < 13 * n ? plus : minus)[static_cast<std::size_t>(col % n)] = c;
+  }
+  std::vector<int> theta_of(static_cast<std::size_t>(P), -1);
+  int q = 0;
+  for (int c = 0; c < P; ++c) {
+    const bool coulomb = base.columns[static_cast<std::size_t>(c)] >= 12 * n;
+    if (!coulomb) theta_of[static_cast<std::size_t>(c)] = q++;
+  }
+  if (friction == FrictionFit::kCoulomb) {
+    out.offsets = true;
+    for (int i = 0; i < n; ++i) {
+      const int a = plus[static_cast<std::size_t>(i)], b = minus[static_cast<std::size_t>(i)];
+      if (a < 0 && b < 0) continue;
+      if (a >= 0) theta_of[static_cast<std::size_t>(a)] = q;
+      if (b >= 0) theta_of[static_cast<std::size_t>(b)] = q;
+      ++q;
+    }
+  }
+  out.T = Eigen::MatrixXd::Zero(P, q);
+  for (int c = 0; c < P; ++c)
+    if (theta_of[static_cast<std::size_t>(c)] >= 0) out.T(c, theta_of[static_cast<std::size_t>(c)]) = 1.0;
+  return out;
+}
+
 }  // namespace robotune

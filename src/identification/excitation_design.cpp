@@ -13,7 +13,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include "robotune/error.hpp"
-#include "robotune/identification/chain_identification.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
@@ -208,10 +207,10 @@ FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitat
 // (the identity block, the N offsets, with kCoulomb only), as the identification builds them.
 struct CriterionColumns {
   const BaseParameterSet& base;
-  chain_identification_detail::FrictionColumns friction;
+  FrictionColumns friction;
   bool all = true;  // T = 1 (kModel): W's left block is Y_b itself
   CriterionColumns(const BaseParameterSet& b, int joints, FrictionFit fit)
-      : base(b), friction(chain_identification_detail::friction_columns(b, joints, fit)), all(fit == FrictionFit::kModel) {}
+      : base(b), friction(friction_columns(b, joints, fit)), all(fit == FrictionFit::kModel) {}
   int count(int joints) const { return static_cast<int>(friction.T.cols()) + (friction.offsets ? joints : 0); }
 };
 

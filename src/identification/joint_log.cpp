@@ -121,33 +121,41 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
 
 namespace {
 
-// A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×) is
-// caught here: per joint that moves, the mean |q̇| of the log against the mean |Δq / Δt| over
-// a baseline of kBaseline rows (which averages the encoder noise down; a gap inside it only
-// lowers the rate a little). Joints whose position spans less than kLeastSpan [rad or m]
-// are skipped (their rate is mostly noise).
-void check_velocity_units(const JointLog& log, const std::vector<std::string>& q_names,
-                          const std::vector<std::string>& qd_names) {
-  constexpr std::size_t kBaseline = 10;
-  constexpr double kLeastSpan = 0.05, kLeastRatio = 0.5;
-  if (log.size() <= 2 * kBaseline) return;
+// A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×; mm/s
+// as m/s: 1000×) is caught here: per joint that moves, the mean |q̇| of the log against the
+// mean |Δq / Δt| over ±kHalfWindow seconds (at least one row; it averages the encoder noise
+// down, and a short gap inside it only lowers the rate a little). A ratio outside
+// [1/kBand, kBand] is an error: wide enough for noise, filtering and coarse sampling, far
+// narrower than the confusions. Joints whose position spans less than kLeastSpan [rad or m],
+// or whose rate is 0, are skipped.
+void check_velocity_units(const JointLog& log, const std::vector<bool>& prismatic,
+                          const std::vector<std::string>& q_names, const std::vector<std::string>& qd_names) {
+  constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kBand = 8.0;
+  const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);  // mean step
+  const std::size_t m = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kHalfWindow / h)));
+  if (log.size() <= 2 * m) return;
   for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
     if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kLeastSpan) continue;
     double rate = 0.0, logged = 0.0;
-    for (std::size_t k = kBaseline; k + kBaseline < log.size(); ++k) {
-      const Eigen::Index a = static_cast<Eigen::Index>(k - kBaseline), b = static_cast<Eigen::Index>(k + kBaseline);
-      rate += std::abs(log.q(b, i) - log.q(a, i)) / (log.t[k + kBaseline] - log.t[k - kBaseline]);
+    for (std::size_t k = m; k + m < log.size(); ++k) {
+      const Eigen::Index a = static_cast<Eigen::Index>(k - m), b = static_cast<Eigen::Index>(k + m);
+      rate += std::abs(log.q(b, i) - log.q(a, i)) / (log.t[k + m] - log.t[k - m]);
       logged += std::abs(log.qd(static_cast<Eigen::Index>(k), i));
     }
+    if (!(rate > 0.0) || !std::isfinite(rate)) continue;
     const double ratio = logged / rate;
-    if (!(ratio >= kLeastRatio && ratio <= 1.0 / kLeastRatio)) {
+    if (!(ratio >= 1.0 / kBand && ratio <= kBand)) {
+      const std::size_t c = static_cast<std::size_t>(i);
       std::ostringstream s;
       s.precision(3);
-      const std::size_t c = static_cast<std::size_t>(i);
       s << log.source << ": column '" << qd_names[c] << "' (qd" << i + 1 << ") is on average " << ratio
-        << " times the rate of change of column '" << q_names[c] << "' (q" << i + 1
-        << "): the velocities are in another unit than the positions' per second; give it with --units qd=rad/s "
-           "or qd=deg/s (d=m or d=mm for a prismatic joint), or leave the velocity columns out";
+        << " times the rate of change of column '" << q_names[c] << "' (q" << i + 1 << "): ";
+      if (prismatic[c])
+        s << "a prismatic joint's velocities are in the unit of d per second (--units d=m or d=mm scales "
+             "both); leave the velocity columns out if they are in another unit";
+      else
+        s << "the velocities are in another unit than --units says (qd is q's unit per second unless "
+             "given); give it with --units qd=rad/s or qd=deg/s, or leave the velocity columns out";
       throw Error(s.str());
     }
   }
@@ -275,7 +283,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
       qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
     }
-    check_velocity_units(log, q_names, qd_names);
+    check_velocity_units(log, prismatic, q_names, qd_names);
   }
   return log;
 }
@@ -410,7 +418,9 @@ DifferentiatedSegment differentiate(const JointLogSegment& seg, DerivativeMethod
   return out;
 }
 
-double cutoff_for_bandwidth(double bandwidth, double step) { return std::clamp(10.0 * bandwidth, 1.0, 0.2 / step); }
+double cutoff_for_bandwidth(double bandwidth, double step) {
+  return std::clamp(10.0 * bandwidth, 1.0, std::max(1.0, 0.2 / step));
+}
 
 double cutoff_from_spectrum(const JointLogSegment& seg) {
   const std::size_t n = seg.size();

@@ -18,8 +18,9 @@
 //!    differences (the path of `estimate_derivatives`), at filter_cutoff or, when it is 0,
 //!    at generated_data_cutoff: as high as the encoder noise allows (through q̈ and the
 //!    nominal inertia it may add 0.2 of the torque noise), never below ten times the
-//!    excitations' highest harmonic (at 20 Hz, encoders with σ = 1e-5 rad put the UR5's
-//!    validation RMS at 1.8 σ and 2.3 σ on joints 1 and 2); with exact q, q̈ is the five-point
+//!    excitations' highest harmonic (within [1 Hz, 0.2 / step]; at a fixed 20 Hz, encoders
+//!    with σ = 1e-5 rad put the UR5's validation RMS at 1.85 σ and 2.28 σ on joints 1 and
+//!    2); with exact q, q̈ is the five-point
 //!    central difference of the logged q̇,
 //!      q̈_k = (q̇_{k−2} − 8 q̇_{k−1} + 8 q̇_{k+1} − q̇_{k+2}) / 12h,   error h⁴ q⁽⁶⁾ / 30
 //!    (the SCARA's three-point difference, error h² q⁽⁴⁾/6, leaves relative errors up to
@@ -37,8 +38,9 @@
 //!    up to 6.5 σ; and filtered residuals are coloured, so (WᵀW)⁻¹ σ̂² would understate the
 //!    spread by √(1/ν) ≈ 5.5, ν ≈ 0.033 the filter's noise-variance ratio at 20 Hz and
 //!    1 kHz. The excitation's harmonics, ≤ H / period = 0.75 Hz, lie far below the cutoff,
-//!    where the zero-phase filter's gain 1/(1 + (f/f_c)⁴) is 1 − 2e-6, so Y(q̂, q̂̇, q̂̈) fits
-//!    the raw τ without a matching filter.)
+//!    where the zero-phase filter's gain 1/(1 + (f/f_c)⁴) is 1 − 2e-6 at 20 Hz and 1 − 1e-4
+//!    at the 7.5 Hz floor of a chosen cutoff, so Y(q̂, q̂̇, q̂̈) fits the raw τ without a
+//!    matching filter.)
 //! 4. **Identified model**: π̂ = π_nom + F⁺ (β̂ − F π_nom), the minimum-norm change of the
 //!    nominal parameters with F π̂ = β̂ (F⁺ by CompleteOrthogonalDecomposition); it may be
 //!    non-physical and is meant for a controller's inverse dynamics, Y π̂ = Y_b β̂.
@@ -109,7 +111,9 @@ struct ChainIdentificationSettings {
   //! Zero-phase low-pass cutoff when q is noisy [Hz] (identification.filter_cutoff); 0:
   //! chosen (generated_data_cutoff): the highest cutoff whose encoder noise, through q̈ and the
   //! nominal inertia, adds at most kFilterNoiseShare of the torque noise, but never below ten
-  //! times the excitations' highest harmonic (7.5 Hz with 3 harmonics over 4 s).
+  //! times the excitations' highest harmonic (7.5 Hz with 3 harmonics over 4 s; within
+  //! [1 Hz, 0.2 / step]). estimate_chain_log and simulate_chain_identification_log take the
+  //! cutoff as given: with noisy encoders they need it > 0.
   double filter_cutoff = 0.0;
   double kp = 400.0, kd = 40.0;      //!< K_P [1/s²], K_D [1/s] of the controller that follows the excitation
   //! Also the physically consistent fit (log-Cholesky per link, drives ≥ 0), whose model
@@ -231,8 +235,8 @@ double acceleration_noise_gain(double cutoff, double h);
 //! The cutoff of generated data (ChainIdentificationSettings::filter_cutoff = 0): the largest
 //! f in [cutoff_for_bandwidth(bandwidth, h), 0.2 / h] (bisection on acceleration_noise_gain)
 //! with ‖(|B_j1| σ_q1, …, |B_jN| σ_qN)‖ · gain(f) ≤ kFilterNoiseShare · σ_τj on every joint j
-//! whose σ_τj > 0, `inertia` the largest |B_ji| of the nominal model along the excitation; the
-//! lower end when even that adds more.
+//! (a joint without torque noise allows none: the lower end), `inertia` the largest |B_ji| of
+//! the nominal model along the excitations; the lower end when even that adds more.
 double generated_data_cutoff(double bandwidth, double h, const Eigen::VectorXd& sigma_q,
                              const Eigen::VectorXd& sigma_tau, const Eigen::MatrixXd& inertia);
 
@@ -295,16 +299,6 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R, const Eigen::VectorXd& z,
                              int links, const Eigen::VectorXd& start, const Eigen::VectorXd& prior,
                              double prior_weight, const std::vector<bool>& zero_drives = {}, int extra = 0,
                              bool symmetric_coulomb = false);
-
-//! The fit's unknowns for a friction choice: β = T θ over the base parameters (kModel: T = 1;
-//! kViscous: the Coulomb base parameters Fc+ᵢ, Fc−ᵢ left out, so 0; kCoulomb: each joint's
-//! two made one, a symmetric Coulomb coefficient), and whether N offsets follow. An Error when
-//! a Coulomb parameter is not a base parameter by itself.
-struct FrictionColumns {
-  Eigen::MatrixXd T;
-  bool offsets = false;
-};
-FrictionColumns friction_columns(const BaseParameterSet& base, int joints, FrictionFit friction);
 
 //! The links (0-based) whose ten parameters in π (SerialChain order, 14 n entries) are not a
 //! physical body, and whether every drive parameter is ≥ 0.
@@ -571,9 +565,12 @@ ChainIdentificationLog<N> estimate_chain_log(ChainIdentificationLog<N> log, cons
   const Eigen::VectorXd sq = chain_identification_detail::per_joint(settings.noise_q, N, 1e-6, "identification.noise_q");
   const bool noisy_q = (sq.array() > 0.0).any();
   if (noisy_q) {
-    if (!(settings.filter_cutoff > 0.0))
-      throw Error("estimate_chain_log: filter_cutoff = " + std::to_string(settings.filter_cutoff) +
-                  " Hz; set it (identify_chain chooses it from the excitation when it is 0)");
+    if (!(settings.filter_cutoff > 0.0)) {
+      std::ostringstream s;
+      s << "estimate_chain_log: identification.filter_cutoff = " << settings.filter_cutoff
+        << " Hz with noisy encoders; set it (identify_chain chooses it when it is 0)";
+      throw Error(s.str());
+    }
     filter_chain_log(log, settings.step, settings.filter_cutoff);
   } else if (log.size() >= 5) {
     differentiate_chain_velocity(log, settings.step);
@@ -701,7 +698,7 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
   // FrictionFit::kViscous, each joint's Fc+ and Fc− made one with kCoulomb), then the N
   // offsets with kCoulomb.
   r.friction = settings.friction;
-  const detail::FrictionColumns fc = detail::friction_columns(r.base, N, settings.friction);
+  const FrictionColumns fc = friction_columns(r.base, N, settings.friction);
   const Eigen::MatrixXd& T = fc.T;
   const int Q = static_cast<int>(T.cols()), K = Q + (fc.offsets ? N : 0);
   detail::RowMatrix W(static_cast<Eigen::Index>(r.data.size()) * N, K);
@@ -868,16 +865,21 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
     r.excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed,
                                            settings.range_fraction, settings.effort_fraction);
   }
+  // The second trajectory, never fitted, validates (excitation and noise seed + 1000).
+  r.validation_excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed + 1000u,
+                                                    settings.range_fraction, settings.effort_fraction);
   if (!(settings.filter_cutoff > 0.0)) {
-    // The highest harmonic of the fitted and the validation excitations; the largest |B_ji|
-    // along the fitted one (every 10 ms of a period).
-    const double bandwidth = std::max(r.excitation.harmonics() / r.excitation.period(),
-                                      settings.harmonics / settings.period);
+    // The highest harmonic of the two excitations, the largest |B_ji| along them (every
+    // 10 ms of a period).
+    double bandwidth = 0.0;
     Eigen::MatrixXd inertia = Eigen::MatrixXd::Zero(N, N);
-    const int points = std::max(10, static_cast<int>(std::ceil(r.excitation.period() / 0.01)));
-    for (int k = 0; k < points; ++k) {
-      const PathSample<N> p = r.excitation.evaluate(r.excitation.period() * k / points);
-      inertia = inertia.cwiseMax(Eigen::MatrixXd(nominal.template inertia_matrix<double>(p.position).cwiseAbs()));
+    for (const ChainFourierExcitation<N>* x : {&r.excitation, &r.validation_excitation}) {
+      bandwidth = std::max(bandwidth, x->harmonics() / x->period());
+      const int points = std::max(10, static_cast<int>(std::ceil(x->period() / 0.01)));
+      for (int k = 0; k < points; ++k) {
+        const PathSample<N> p = x->evaluate(x->period() * k / points);
+        inertia = inertia.cwiseMax(Eigen::MatrixXd(nominal.template inertia_matrix<double>(p.position).cwiseAbs()));
+      }
     }
     settings.filter_cutoff = detail::generated_data_cutoff(bandwidth, settings.step, sigma_q, sigma_tau, inertia);
   }
@@ -910,9 +912,7 @@ ChainIdentification<Chain> identify_chain(const Chain& plant, const Chain& nomin
     r.relative_error(i) = r.truth(i) != 0.0 ? (r.estimate(i) - r.truth(i)) / std::abs(r.truth(i))
                                             : r.estimate(i) - r.truth(i);
 
-  // Validation on a second trajectory, never fitted: measured τ against Y_b β̂.
-  r.validation_excitation = design_chain_excitation(nominal, settings.period, settings.harmonics, settings.seed + 1000u,
-                                                    settings.range_fraction, settings.effort_fraction);
+  // Validation on the second trajectory: measured τ against Y_b β̂.
   r.validation = simulate_chain_identification_log(plant, nominal, r.validation_excitation,
                                                    settings.validation_duration, settings, settings.seed + 1000u);
   if (r.validation.size() == 0) {
@@ -977,7 +977,8 @@ ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const J
     throw Error("identification.validation_fraction = " + number(ls.validation_fraction) +
                 ": the held-out share of the log must lie in (0, 0.9]");
   if (!(ls.cutoff >= 0.0) || !std::isfinite(ls.cutoff))
-    throw Error("identification.filter_cutoff = " + number(ls.cutoff) + " Hz: must be finite and > 0");
+    throw Error("identification.filter_cutoff = " + number(ls.cutoff) +
+                " Hz: must be finite and >= 0 (0 or not given: chosen from the log's spectrum)");
   const Eigen::VectorXd sigma_tau = detail::per_joint(settings.noise_tau, N, 0.05, "identification.noise_tau");
   ChainIdentification<Chain> r;
   r.from_log = true;

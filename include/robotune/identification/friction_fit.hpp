@@ -3,7 +3,10 @@
 
 #include <array>
 
+#include <Eigen/Core>
+
 #include "robotune/choice.hpp"
+#include "robotune/model/base_parameters.hpp"
 
 namespace robotune {
 
@@ -18,5 +21,16 @@ struct ChoiceNames<FrictionFit> {
   static constexpr std::array<ChoiceName<FrictionFit>, 3> kNames{
       {{FrictionFit::kModel, "model"}, {FrictionFit::kViscous, "viscous"}, {FrictionFit::kCoulomb, "coulomb"}}};
 };
+
+//! The fit's unknowns for a friction choice: β = T θ over the base parameters (kModel: T = 1;
+//! kViscous: the Coulomb base parameters Fc+ᵢ, Fc−ᵢ left out, so 0; kCoulomb: each joint's
+//! two made one, a symmetric Coulomb coefficient), and whether N offsets follow (the
+//! identification's and the excitation design's columns). An Error when a Coulomb parameter
+//! is not a base parameter by itself.
+struct FrictionColumns {
+  Eigen::MatrixXd T;
+  bool offsets = false;
+};
+FrictionColumns friction_columns(const BaseParameterSet& base, int joints, FrictionFit friction);
 
 }  // namespace robotune

@@ -173,7 +173,9 @@ struct IdentificationSection {
   unsigned seed = 7;
   RobustLoss loss = RobustLoss::kNone;  //!< none, huber or cauchy
   double loss_scale = 1.0;             //!< loss scale [N m]
-  double filter_cutoff = 20.0;         //!< zero-phase low-pass cutoff [Hz]
+  //! Zero-phase low-pass cutoff [Hz]: the SCARA's; a robot file's generated data choose theirs
+  //! and a log's comes from its spectrum unless the file writes it (filter_cutoff_given).
+  double filter_cutoff = 20.0;
   bool physically_consistent = true;  //!< the SCARA's bounded fit (base parameters >= 0)
   //! Robot files: also the log-Cholesky fit, whose physical model becomes the identified one.
   bool consistent = false;
