@@ -173,9 +173,12 @@ void expect_validation_at_the_noise(const ChainIdentification<Chain>& r, const C
     nominal_sum += (r.validation.tau[k] - Yb * beta_nominal).cwiseAbs2();
   }
   const Eigen::VectorXd nominal_rms = (nominal_sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  ASSERT_EQ(r.nominal_validation_rms_torque.size(), Chain::kDof);
   for (int j = 0; j < Chain::kDof; ++j) {
     EXPECT_GE(r.validation_rms_torque(j), 0.8 * sigma) << "joint " << j + 1;
     EXPECT_LE(r.validation_rms_torque(j), 1.5 * sigma) << "joint " << j + 1;
+    // identify's own (the nominal model's inverse dynamics) against Y_b F π_nominal here
+    EXPECT_NEAR(r.nominal_validation_rms_torque(j), nominal_rms(j), 1e-9 * (1.0 + nominal_rms(j))) << "joint " << j + 1;
   }
   EXPECT_GT(nominal_rms.maxCoeff(), 10.0 * sigma);
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -150,7 +151,38 @@ TEST(IdentifyLog, TheGeneratedLogIdentifiesWithOffsetsOnAHeldOutBlock) {
     EXPECT_GT(j["validation_rms_torque"][k].get<double>(), 0.9 * 0.05) << k;
     EXPECT_LT(j["validation_rms_torque"][k].get<double>(), 1.2 * 0.05) << k;
   }
-  EXPECT_TRUE(std::filesystem::exists(temp("fit") + "/validation_torque.csv"));
+  // validation_torque.csv: measured, identified and nominal torque; its columns give the
+  // JSON's two RMS. The nominal model knows no offset (0.8 to 0.2 N m on joints 1 to 4).
+  {
+    std::ifstream csv(temp("fit") + "/validation_torque.csv");
+    std::string line;
+    std::getline(csv, line);
+    std::string expected = "t";
+    for (const char* prefix : {"tau", "tau_hat", "tau_nominal"})
+      for (int i = 1; i <= 6; ++i) expected += std::string(",") + prefix + std::to_string(i);
+    EXPECT_EQ(line, expected);
+    std::vector<double> fit(6, 0.0), nominal(6, 0.0);
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      std::vector<double> v;
+      std::stringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+      ASSERT_EQ(v.size(), 19u);
+      for (std::size_t k = 0; k < 6; ++k) {
+        fit[k] += (v[1 + k] - v[7 + k]) * (v[1 + k] - v[7 + k]);
+        nominal[k] += (v[1 + k] - v[13 + k]) * (v[1 + k] - v[13 + k]);
+      }
+      ++rows;
+    }
+    ASSERT_EQ(rows, j["log"]["validation_samples"].get<int>());
+    ASSERT_EQ(j["nominal_validation_rms_torque"].size(), 6u);
+    for (std::size_t k = 0; k < 6; ++k) {
+      const double a = j["validation_rms_torque"][k].get<double>(), b = j["nominal_validation_rms_torque"][k].get<double>();
+      EXPECT_NEAR(std::sqrt(fit[k] / rows), a, 1e-9 * a) << k;  // written at full precision
+      EXPECT_NEAR(std::sqrt(nominal[k] / rows), b, 1e-9 * b) << k;
+      if (k < 4) EXPECT_GT(b, std::abs(truth[k])) << k;
+    }
+  }
 
   // The same log with 4 rows cut out at 5 s (a 5 ms gap): its spectrum bridges the gap, so the
   // cutoff is the whole log's (7.5 Hz; the 5 s before the gap alone gave 10.0 Hz).

@@ -378,6 +378,28 @@ TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
     }
     for (double t : r.validation.t) ASSERT_GE(t, 12.0);  // no held-out sample was fitted
     for (double t : r.data.t) ASSERT_LT(t, 12.0);
+    // The nominal model does not know the 3 kg payload (about 20 N m on joints 2 and 3).
+    EXPECT_GT(r.nominal_validation_rms_torque.maxCoeff(), 20.0 * r.validation_rms_torque.maxCoeff());
+  }
+}
+
+// The nominal model's held-out RMS on a log of a plant that is the nominal model itself (its
+// drives with the asymmetric Coulomb friction, no payload, no offsets): without any fit its
+// prediction on the log's filtered derivatives is within [0.9, 1.2] σ on every joint, as the
+// identified model's is (observed 0.99–1.02 σ for both).
+TEST(LogIdentification, TheNominalModelIsValidatedOnTheSameSamples) {
+  const Ur5 nominal = ur5_with_drives();
+  ChainIdentificationSettings s;
+  s.noise_q = Eigen::VectorXd::Constant(6, 1e-5);
+  const auto ex = design_chain_excitation(nominal, s.period, s.harmonics, s.seed);
+  const JointLog log = joint_log_of(simulate_chain_raw_log(nominal, nominal, ex, 16.0, s, 11u), "nominal_raw");
+  const ChainIdentification<Ur5> r = identify_chain_from_log(nominal, log, nullptr, ChainLogSettings{}, s);
+  ASSERT_EQ(r.nominal_validation_rms_torque.size(), 6);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_GT(r.nominal_validation_rms_torque(j), 0.9 * 0.05) << "joint " << j;
+    EXPECT_LT(r.nominal_validation_rms_torque(j), 1.2 * 0.05) << "joint " << j;
+    EXPECT_GT(r.validation_rms_torque(j), 0.9 * 0.05) << "joint " << j;
+    EXPECT_LT(r.validation_rms_torque(j), 1.2 * 0.05) << "joint " << j;
   }
 }
 

@@ -44,6 +44,7 @@ nlohmann::json chain_summary_json(const ChainPipelineSummary& s) {
                      {"max_relative_error", s.id_max_relative_error},
                      {"poorly_excited", s.id_poorly_excited},
                      {"validation_rms_torque", s.id_validation_rms_torque},
+                     {"nominal_validation_rms_torque", s.id_nominal_validation_rms_torque},
                      {"condition_number", s.id_condition_number},
                      {"filter_cutoff", s.id_filter_cutoff},
                      {"physically_consistent", s.id_physically_consistent},

@@ -541,6 +541,9 @@ class ChainJob {
     s_.id_filter_cutoff = id.filter_cutoff;
     s_.id_validation_rms_torque.assign(id.validation_rms_torque.data(),
                                        id.validation_rms_torque.data() + id.validation_rms_torque.size());
+    s_.id_nominal_validation_rms_torque.assign(
+        id.nominal_validation_rms_torque.data(),
+        id.nominal_validation_rms_torque.data() + id.nominal_validation_rms_torque.size());
     for (int k = 0; k < id.base.rank; ++k) {
       const bool poor = std::find(id.poorly_excited.begin(), id.poorly_excited.end(), k) != id.poorly_excited.end();
       // A log has no truth: NaN, which JSON writes as null.
@@ -568,16 +571,17 @@ class ChainJob {
           w.end_row();
         }
       });
-      // The held-out (or second-trajectory) torque, measured and as the identified model
-      // predicts it: t, tau1..N, tau_hat1..N.
+      // The held-out (or second-trajectory) torque, measured, as the identified model
+      // predicts it and as the nominal model does: t, tau1..N, tau_hat1..N, tau_nominal1..N.
       std::vector<std::string> vh{"t"};
-      for (const char* prefix : {"tau", "tau_hat"})
+      for (const char* prefix : {"tau", "tau_hat", "tau_nominal"})
         for (const std::string& c : numbered_columns(prefix, N)) vh.push_back(c);
       write_csv(io_.stage("validation_torque.csv"), vh, [&](CsvWriter& w) {
         for (std::size_t k = 0; k < id.validation.size(); ++k) {
           V predicted = id.model.inverse_dynamics(id.validation.q[k], id.validation.qd[k], id.validation.qdd[k]);
           if (id.offset.size() == N) predicted += id.offset;
-          w << id.validation.t[k] << id.validation.tau[k] << predicted;
+          w << id.validation.t[k] << id.validation.tau[k] << predicted
+            << nominal_.inverse_dynamics(id.validation.q[k], id.validation.qd[k], id.validation.qdd[k]);
           w.end_row();
         }
       });

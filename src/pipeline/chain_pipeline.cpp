@@ -202,7 +202,8 @@ std::string ChainPipelineSummary::brief_report() const {
     if (id_from_log) s << "from a log";
     else s << "relative error <= " << id_max_relative_error << " on the well-excited ones";
     s << " (poorly excited: " << (id_poorly_excited.empty() ? std::string("none") : std::to_string(id_poorly_excited.size()))
-      << "), " << (id_from_log ? "held-out" : "validation") << " torque RMS [" << list(id_validation_rms_torque) << "]\n";
+      << "), " << (id_from_log ? "held-out" : "validation") << " torque RMS [" << list(id_validation_rms_torque)
+      << "] (the nominal model's [" << list(id_nominal_validation_rms_torque) << "])\n";
   }
   if (id_samples > 0 && id_consistent) {
     s << "  identify  consistent fit: every link a physical body " << (id_physically_consistent ? "yes" : "NO")

@@ -444,8 +444,9 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
                           "acceleration_limit", "excitation_file", "excite_evaluations", "excite_starts", "friction",
                           "torque_offset", "excitation_kp", "excitation_kd"})
     if (!chain && r.has(key))
-      r.fail(key, "is for robot files (robot.file); the SCARA's fit is bounded by physically_consistent and its "
-                  "logs have their own format (README, identify)");
+      r.fail(key, "is for robot files (robot.file); the SCARA's identification has its own excitation "
+                  "(identification.excitation: seed or fourier), a fit bounded by physically_consistent and "
+                  "logs of their own format (README, identify)");
   if (chain && r.has("torque_constants"))
     chain->out->id_torque_constants = joint_values(r, "torque_constants", *chain, 0.0, true);
   if (chain && r.has("torque_offset")) {

@@ -285,8 +285,8 @@ std::vector<Figure> plot_log_identification(const ChainPipelineSummary& s, const
   return {render_report_figure(dir, "identification_parameters", "Identified base parameters", caption, b.str(), 1100)};
 }
 
-// Measured torque against the identified model's prediction on the validation samples (the
-// held-out block of a log, or the second trajectory), one panel per joint.
+// Measured torque against the identified model's prediction and the nominal model's on the
+// validation samples (the held-out block of a log, or the second trajectory), one panel per joint.
 std::vector<Figure> plot_validation_torque(const Problem& p, const ChainPipelineSummary& s, const std::string& dir) {
   const std::string file = join_path(dir, "validation_torque.csv");
   if (!has_file(file)) return {};
@@ -295,17 +295,27 @@ std::vector<Figure> plot_validation_torque(const Problem& p, const ChainPipeline
   std::ostringstream b;
   b << "set datafile separator ','\nset multiplot layout " << n << ",1 title 'Validation torque: measured and predicted'\n"
     << "set xlabel 't [s]'\nset key outside right font ',8'\n";
-  std::string caption = std::string("Measured joint torque (raw) and the identified model's prediction on ") +
+  std::string caption = std::string("Measured joint torque (raw), the identified model's prediction and the nominal "
+                                    "model's (dashed: the controller's model before identification) on ") +
                         (s.id_from_log ? "the held-out samples of the log" : "the validation trajectory") +
-                        "; RMS of the difference per joint:";
+                        "; RMS of the difference per joint (the nominal model's in brackets):";
   for (int i = 0; i < n; ++i) {
     const std::string k = std::to_string(i + 1);
     b << "set ylabel " << q("tau" + k + " [" + unit(joints_of(p)[static_cast<std::size_t>(i)], "N m", "N") + "]")
       << "\nplot " << q(file) << " every ::1 using 1:" << c.at("tau" + k) << " with lines lw 1 lc rgb '#bbbbbb' title "
       << q("measured, joint " + joint_label(p, i)) << ", " << q(file) << " every ::1 using 1:" << c.at("tau_hat" + k)
-      << " with lines lw 1.5 lc rgb '#d62728' title 'predicted'\n";
-    if (static_cast<std::size_t>(i) < s.id_validation_rms_torque.size())
-      caption += " " + joint_label(p, i) + " " + num(s.id_validation_rms_torque[static_cast<std::size_t>(i)], 3) + ";";
+      << " with lines lw 1.5 lc rgb '#d62728' title 'predicted'";
+    if (c.count("tau_nominal" + k))
+      b << ", " << q(file) << " every ::1 using 1:" << c.at("tau_nominal" + k)
+        << " with lines lw 1 dt 2 lc rgb '#1f77b4' title 'nominal model'";
+    b << "\n";
+    const std::size_t j = static_cast<std::size_t>(i);
+    if (j < s.id_validation_rms_torque.size()) {
+      caption += " " + joint_label(p, i) + " " + num(s.id_validation_rms_torque[j], 3);
+      if (j < s.id_nominal_validation_rms_torque.size())
+        caption += " (" + num(s.id_nominal_validation_rms_torque[j], 3) + ")";
+      caption += ";";
+    }
   }
   b << "unset multiplot\n";
   caption.back() = '.';

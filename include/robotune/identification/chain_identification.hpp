@@ -614,6 +614,10 @@ struct ChainIdentification {
   Eigen::VectorXd std_dev;         //!< from (WᵀW)⁻¹ σ̂², the residuals' variance σ̂²
   Eigen::VectorXd relative_error;  //!< (β̂ − β) / |β|, or β̂ − β where β = 0
   Eigen::VectorXd validation_rms_torque;  //!< per joint [N m or N], second trajectory (seed + 1000)
+  //! The same RMS for the nominal model as given (its own parameters and drives, no offsets):
+  //! what identification gains over the model a controller has (for a robot file written from
+  //! a published identification, that publication's model less the friction the file omits).
+  Eigen::VectorXd nominal_validation_rms_torque;
   int samples = 0;                 //!< fitted samples (N equations each)
   double condition_number = 0;     //!< 2-norm, unit-norm columns of the weighted base regressor
   double filter_cutoff = 0;        //!< the derivative filter's cutoff [Hz] (settings.filter_cutoff, or chosen)
@@ -672,7 +676,10 @@ struct ChainIdentification {
     if (from_log) s << "from " << log.source << "; held-out torque RMS [";
     else s << "max relative error of the well-excited " << worst << "; validation torque RMS [";
     for (Eigen::Index i = 0; i < validation_rms_torque.size(); ++i) s << (i ? " " : "") << validation_rms_torque(i);
-    s << "]; " << wall_time_s << " s; Ceres: " << solver_report;
+    s << "] (the nominal model's [";
+    for (Eigen::Index i = 0; i < nominal_validation_rms_torque.size(); ++i)
+      s << (i ? " " : "") << nominal_validation_rms_torque(i);
+    s << "]); " << wall_time_s << " s; Ceres: " << solver_report;
     return s.str();
   }
 };
@@ -786,22 +793,26 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
 }
 
 //! r.validation_rms_torque: the RMS per joint of the measured τ of r.validation minus what
-//! the identified model's base parameters predict.
+//! the identified model's base parameters predict; r.nominal_validation_rms_torque: minus what
+//! `nominal` itself predicts (its inverse dynamics).
 template <class Chain>
 void validate(const Chain& nominal, ChainIdentification<Chain>& r) {
   constexpr int N = Chain::kDof;
   using V = Vector<double, N>;
   const int P = r.base.rank;
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(N), nominal_sum = Eigen::VectorXd::Zero(N);
   for (std::size_t k = 0; k < r.validation.size(); ++k) {
-    const auto Y = nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]);
+    const V &q = r.validation.q[k], &qd = r.validation.qd[k], &qdd = r.validation.qdd[k];
+    const auto Y = nominal.template regressor<double>(q, qd, qdd);
     V predicted = V::Zero();
     for (int c = 0; c < P; ++c)
       predicted += Y.col(r.base.columns[static_cast<std::size_t>(c)]) * r.model_base_parameters()(c);
     if (r.offset.size() == N) predicted += r.offset;
     sum += (r.validation.tau[k] - predicted).cwiseAbs2();
+    nominal_sum += (r.validation.tau[k] - nominal.inverse_dynamics(q, qd, qdd)).cwiseAbs2();
   }
   r.validation_rms_torque = (sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  r.nominal_validation_rms_torque = (nominal_sum / static_cast<double>(r.validation.size())).cwiseSqrt();
 }
 
 }  // namespace chain_identification_detail

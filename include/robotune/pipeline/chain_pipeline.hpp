@@ -90,6 +90,8 @@ struct ChainPipelineSummary {
   std::vector<std::string> id_poorly_excited;
   std::vector<ChainBaseParameter> id_parameters;
   std::vector<double> id_validation_rms_torque;
+  //! The nominal model's own RMS on the same samples (the problem's model, before identification).
+  std::vector<double> id_nominal_validation_rms_torque;
   double id_condition_number = 0.0;
   double id_filter_cutoff = 0.0;  //!< the derivative filter's cutoff [Hz]; 0: none (noise-free encoders)
   //! From a recorded log: the files, how they were read (identification/chain_identification.hpp).
