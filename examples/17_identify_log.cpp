@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     const robotune::ChainPipelineSummary s = robotune::run_chain_pipeline(problem, io);
     std::cout << s.brief_report() << "held-out torque RMS [N m]:";
     for (double v : s.id_validation_rms_torque) std::cout << " " << v;
-    std::cout << "\nthe nominal model's (no payload) on the same samples:";
+    std::cout << "\nthe nominal model's (the controller's, before identification) on the same samples:";
     for (double v : s.id_nominal_validation_rms_torque) std::cout << " " << v;
     std::cout << "\nphysically consistent: " << (s.id_physically_consistent ? "yes" : "no") << ", filter cutoff "
               << s.id_log_cutoff << " Hz (from the log's spectrum)\n";

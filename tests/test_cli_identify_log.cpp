@@ -182,6 +182,9 @@ TEST(IdentifyLog, TheGeneratedLogIdentifiesWithOffsetsOnAHeldOutBlock) {
       EXPECT_NEAR(std::sqrt(nominal[k] / rows), b, 1e-9 * b) << k;
       if (k < 4) EXPECT_GT(b, std::abs(truth[k])) << k;
     }
+    // Joint 6, where the payload adds little (0.059 N m without the offsets), shows that the
+    // nominal prediction has no offset (0.077 N m with its 0.05 N m).
+    EXPECT_GT(j["nominal_validation_rms_torque"][5].get<double>(), 0.068);
   }
 
   // The same log with 4 rows cut out at 5 s (a 5 ms gap): its spectrum bridges the gap, so the

@@ -378,7 +378,19 @@ TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
     }
     for (double t : r.validation.t) ASSERT_GE(t, 12.0);  // no held-out sample was fitted
     for (double t : r.data.t) ASSERT_LT(t, 12.0);
-    // The nominal model does not know the 3 kg payload (about 20 N m on joints 2 and 3).
+    // The nominal model's RMS on the held-out samples, recomputed as Y_b F π_nominal: it does
+    // not know the 3 kg payload (about 21 N m on joint 2 and 9 N m on joint 3).
+    const Eigen::VectorXd beta_nominal = r.base.full_to_base * Eigen::VectorXd(nominal.parameters());
+    Eigen::VectorXd nominal_sum = Eigen::VectorXd::Zero(6);
+    for (std::size_t k = 0; k < r.validation.size(); ++k) {
+      const Eigen::MatrixXd Yb = r.base.base_regressor(
+          nominal.regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]));
+      nominal_sum += (r.validation.tau[k] - Yb * beta_nominal).cwiseAbs2();
+    }
+    for (int j = 0; j < 6; ++j) {
+      const double rms = std::sqrt(nominal_sum(j) / static_cast<double>(r.validation.size()));
+      EXPECT_NEAR(r.nominal_validation_rms_torque(j), rms, 1e-9 * (1.0 + rms)) << "joint " << j;
+    }
     EXPECT_GT(r.nominal_validation_rms_torque.maxCoeff(), 20.0 * r.validation_rms_torque.maxCoeff());
   }
 }
@@ -387,7 +399,7 @@ TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
 // drives with the asymmetric Coulomb friction, no payload, no offsets): without any fit its
 // prediction on the log's filtered derivatives is within [0.9, 1.2] σ on every joint, as the
 // identified model's is (observed 0.99–1.02 σ for both).
-TEST(LogIdentification, TheNominalModelIsValidatedOnTheSameSamples) {
+TEST(LogIdentification, ANominalModelThatIsThePlantPredictsTheLogAtTheNoise) {
   const Ur5 nominal = ur5_with_drives();
   ChainIdentificationSettings s;
   s.noise_q = Eigen::VectorXd::Constant(6, 1e-5);

@@ -443,10 +443,14 @@ void read_identification(const YamlReader& r, IdentificationSection& s, const Ch
   for (const char* key : {"consistent", "prior_weight", "derivatives", "validation_fraction", "torque_constants",
                           "acceleration_limit", "excitation_file", "excite_evaluations", "excite_starts", "friction",
                           "torque_offset", "excitation_kp", "excitation_kd"})
-    if (!chain && r.has(key))
-      r.fail(key, "is for robot files (robot.file); the SCARA's identification has its own excitation "
-                  "(identification.excitation: seed or fourier), a fit bounded by physically_consistent and "
-                  "logs of their own format (README, identify)");
+    if (!chain && r.has(key)) {
+      const std::string k = key;
+      const bool excitation = k.rfind("excit", 0) == 0 || k == "acceleration_limit";
+      r.fail(key, std::string("is for robot files (robot.file); ") +
+                      (excitation ? "the SCARA's excitation is identification.excitation (seed or fourier)"
+                                  : "the SCARA's fit is bounded by physically_consistent and its logs have "
+                                    "their own format (README, identify)"));
+    }
   if (chain && r.has("torque_constants"))
     chain->out->id_torque_constants = joint_values(r, "torque_constants", *chain, 0.0, true);
   if (chain && r.has("torque_offset")) {

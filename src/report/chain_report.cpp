@@ -293,12 +293,12 @@ std::vector<Figure> plot_validation_torque(const Problem& p, const ChainPipeline
   const auto c = csv_columns(file);
   const int n = static_cast<int>(joints_of(p).size());
   std::ostringstream b;
-  b << "set datafile separator ','\nset multiplot layout " << n << ",1 title 'Validation torque: measured and predicted'\n"
+  b << "set datafile separator ','\nset multiplot layout " << n << ",1 title 'Validation torque: measured, identified and nominal model'\n"
     << "set xlabel 't [s]'\nset key outside right font ',8'\n";
   std::string caption = std::string("Measured joint torque (raw), the identified model's prediction and the nominal "
                                     "model's (dashed: the controller's model before identification) on ") +
                         (s.id_from_log ? "the held-out samples of the log" : "the validation trajectory") +
-                        "; RMS of the difference per joint (the nominal model's in brackets):";
+                        "; RMS of the difference per joint (the nominal model's in parentheses):";
   for (int i = 0; i < n; ++i) {
     const std::string k = std::to_string(i + 1);
     b << "set ylabel " << q("tau" + k + " [" + unit(joints_of(p)[static_cast<std::size_t>(i)], "N m", "N") + "]")
