@@ -18,6 +18,7 @@
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "support/dh_drives.hpp"
+#include "support/nominal_rms.hpp"
 
 namespace robotune {
 namespace {
@@ -165,14 +166,7 @@ TEST(ChainIdentification, NoiseFreeErrorIsFourthOrderInTheStep) {
 template <class Chain>
 void expect_validation_at_the_noise(const ChainIdentification<Chain>& r, const Chain& nominal) {
   const double sigma = 0.05;
-  const Eigen::VectorXd beta_nominal = r.base.full_to_base * Eigen::VectorXd(nominal.parameters());
-  Eigen::VectorXd nominal_sum = Eigen::VectorXd::Zero(Chain::kDof);
-  for (std::size_t k = 0; k < r.validation.size(); ++k) {
-    const Eigen::MatrixXd Yb = r.base.base_regressor(
-        nominal.template regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]));
-    nominal_sum += (r.validation.tau[k] - Yb * beta_nominal).cwiseAbs2();
-  }
-  const Eigen::VectorXd nominal_rms = (nominal_sum / static_cast<double>(r.validation.size())).cwiseSqrt();
+  const Eigen::VectorXd nominal_rms = testing::nominal_rms_by_base_regressor(r, nominal);
   ASSERT_EQ(r.nominal_validation_rms_torque.size(), Chain::kDof);
   for (int j = 0; j < Chain::kDof; ++j) {
     EXPECT_GE(r.validation_rms_torque(j), 0.8 * sigma) << "joint " << j + 1;

@@ -22,6 +22,7 @@
 #include "robotune/problem/load_problem.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "support/dh_drives.hpp"
+#include "support/nominal_rms.hpp"
 
 namespace robotune {
 namespace {
@@ -380,17 +381,9 @@ TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
     for (double t : r.data.t) ASSERT_LT(t, 12.0);
     // The nominal model's RMS on the held-out samples, recomputed as Y_b F π_nominal: it does
     // not know the 3 kg payload (about 21 N m on joint 2 and 9 N m on joint 3).
-    const Eigen::VectorXd beta_nominal = r.base.full_to_base * Eigen::VectorXd(nominal.parameters());
-    Eigen::VectorXd nominal_sum = Eigen::VectorXd::Zero(6);
-    for (std::size_t k = 0; k < r.validation.size(); ++k) {
-      const Eigen::MatrixXd Yb = r.base.base_regressor(
-          nominal.regressor<double>(r.validation.q[k], r.validation.qd[k], r.validation.qdd[k]));
-      nominal_sum += (r.validation.tau[k] - Yb * beta_nominal).cwiseAbs2();
-    }
-    for (int j = 0; j < 6; ++j) {
-      const double rms = std::sqrt(nominal_sum(j) / static_cast<double>(r.validation.size()));
-      EXPECT_NEAR(r.nominal_validation_rms_torque(j), rms, 1e-9 * (1.0 + rms)) << "joint " << j;
-    }
+    const Eigen::VectorXd rms = testing::nominal_rms_by_base_regressor(r, nominal);
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(r.nominal_validation_rms_torque(j), rms(j), 1e-9 * (1.0 + rms(j))) << "joint " << j;
     EXPECT_GT(r.nominal_validation_rms_torque.maxCoeff(), 20.0 * r.validation_rms_torque.maxCoeff());
   }
 }

@@ -668,6 +668,9 @@ struct ChainIdentification {
   std::string brief_report() const {
     std::ostringstream s;
     s.precision(4);
+    auto list = [&s](const Eigen::VectorXd& v) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) s << (i ? " " : "") << v(i);
+    };
     double worst = 0.0;
     for (Eigen::Index i = 0; i < relative_error.size(); ++i)
       if (well_excited(static_cast<int>(i))) worst = std::max(worst, std::abs(relative_error(i)));
@@ -675,10 +678,9 @@ struct ChainIdentification {
       << " joints; condition number " << condition_number << "; " << poorly_excited.size() << " poorly excited; ";
     if (from_log) s << "from " << log.source << "; held-out torque RMS [";
     else s << "max relative error of the well-excited " << worst << "; validation torque RMS [";
-    for (Eigen::Index i = 0; i < validation_rms_torque.size(); ++i) s << (i ? " " : "") << validation_rms_torque(i);
+    list(validation_rms_torque);
     s << "] (the nominal model's [";
-    for (Eigen::Index i = 0; i < nominal_validation_rms_torque.size(); ++i)
-      s << (i ? " " : "") << nominal_validation_rms_torque(i);
+    list(nominal_validation_rms_torque);
     s << "]); " << wall_time_s << " s; Ceres: " << solver_report;
     return s.str();
   }
