@@ -187,7 +187,11 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { parse_log_columns("q1=x,q2=x", 2); }).find("column 'x' is given for both"), std::string::npos);
   JointLogFormat g;
   EXPECT_NE(error_of([&] { parse_log_units("qd=deg", g); }).find("qd takes rad/s or deg/s"), std::string::npos);
-  EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s or ms"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s, ms, us or ns"), std::string::npos);
+  parse_log_units("t=us", g);
+  EXPECT_EQ(g.time_scale, 1e-6);
+  parse_log_units("t=ns", g);
+  EXPECT_EQ(g.time_scale, 1e-9);
   // A quantity given twice is ambiguous; d=mm on an arm without prismatic joints is a mistake.
   EXPECT_NE(error_of([&] { parse_log_units("q=deg, t=ms,q=rad", g); }).find("q is given twice ('q=deg' and 'q=rad')"),
             std::string::npos);
@@ -201,6 +205,61 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   amps.columns = f.columns;
   parse_log_units("t=ms,tau=A", amps);
   EXPECT_NE(error_of([&] { load_joint_log(path, {false, true}, amps); }).find("torque constant"), std::string::npos);
+}
+
+// Logs as other tools write them. R and spreadsheets quote the header's cells (a comma inside
+// quotes is text, "" one quote); ROS's `rostopic echo -p` names columns with dots and % and
+// stamps rows in nanoseconds since 1970 beside text columns that are not mapped. A file
+// separated by semicolons gets a hint, not only "no column".
+TEST(JointLogFile, QuotedCellsTextColumnsAndNanosecondsSince1970) {
+  const std::string quoted = temp_file("quoted.csv",
+                                       "\"time\",\"pos, a\",\"say \"\"hi\"\"\",\"tau1\"\n"
+                                       "0,\"0.5\",x,1\n"
+                                       " 0.001 , 0.25 ,\"a, b\",2\n");
+  JointLogFormat f;
+  f.columns = parse_log_columns("t=time,\"q1=pos, a\"", 1);  // a quoted item may hold a comma
+  EXPECT_EQ(f.columns.at("q1"), "pos, a");
+  const JointLog a = load_joint_log(quoted, {false}, f);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a.q(0, 0), 0.5);
+  EXPECT_EQ(a.q(1, 0), 0.25);
+  EXPECT_EQ(a.tau(1, 0), 2.0);
+  JointLogFormat say = f;
+  say.columns["q1"] = "say \"hi\"";  // the "" of the header is one quote; its cells are text
+  EXPECT_NE(error_of([&] { load_joint_log(quoted, {false}, say); }).find(":2: column 'say \"hi\"' = 'x'"),
+            std::string::npos);
+
+  // 1 kHz for 2 s, stamped from 2026-12-24 in ns: steps of 1 ms to well under a µs.
+  std::ostringstream ros;
+  ros << "%time,field.header.seq,field.header.frame_id,field.name0,field.position0,field.effort0\n";
+  const long long t0 = 1766580000000000000LL;
+  for (int k = 0; k <= 2000; ++k)
+    ros << t0 + 1000000LL * k << "," << k << ",,panda_joint1," << std::sin(1e-3 * k) << "," << -k << "\n";
+  const std::string ros_path = temp_file("ros.csv", ros.str());
+  JointLogFormat r;
+  r.columns = parse_log_columns("t=%time,q1=field.position0,tau1=field.effort0", 1);
+  parse_log_units("t=ns", r);
+  const JointLog b = load_joint_log(ros_path, {false}, r);
+  ASSERT_EQ(b.size(), 2001u);
+  EXPECT_EQ(b.time_scale, 1e-9);
+  EXPECT_NEAR(b.t.front(), 1766580000.0, 1e-6);
+  double worst = 0.0;
+  for (std::size_t k = 1; k < b.size(); ++k) worst = std::max(worst, std::abs(b.t[k] - b.t[k - 1] - 1e-3));
+  EXPECT_LT(worst, 1e-6);
+  // One segment (no gap), whose grid values are the positions at their times to the
+  // printed digits: the 1970 origin costs no accuracy a 1 kHz log can see.
+  const std::vector<JointLogSegment> one = uniform_segments(b, -1e300, 1e300);
+  ASSERT_EQ(one.size(), 1u);
+  ASSERT_GE(one[0].size(), 2000u);
+  worst = 0.0;
+  for (std::size_t g = 0; g < one[0].size(); ++g)
+    worst = std::max(worst, std::abs(one[0].q(static_cast<Eigen::Index>(g), 0) -
+                                     std::sin(one[0].t0 - 1766580000.0 + static_cast<double>(g) * one[0].step)));
+  EXPECT_LT(worst, 2e-6);
+
+  const std::string semi = temp_file("semi.csv", "t;q1;tau1\n0;0;0\n");
+  const std::string e = error_of([&] { load_joint_log(semi, {false}, JointLogFormat{}); });
+  EXPECT_NE(e.find("seem separated by semicolons"), std::string::npos) << e;
 }
 
 // Velocities in their own unit (`--units q=deg,qd=rad/s`), by default q's unit per second; a
@@ -256,6 +315,15 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
   JointLogFormat in_ms_format = f;
   parse_log_units("t=ms", in_ms_format);
   EXPECT_NO_THROW(load_joint_log(in_ms, {false, false}, in_ms_format));
+  // Microseconds read as milliseconds: every rate 1000 times too small again, and the hint
+  // names t=us, not the t=ms given.
+  std::ostringstream us;
+  us.precision(17);
+  us << "t,pos_a,pos_b,vel_a,vel_b,tau1,tau2\n";
+  for (int k = 0; k <= 2000; ++k) us << 1000 * k << "," << std::sin(1e-3 * k) << ",0.1," << std::cos(1e-3 * k) << ",0,0,0\n";
+  const std::string in_us = error_of([&] { load_joint_log(temp_file("in_us.csv", us.str()), {false, false}, in_ms_format); });
+  EXPECT_NE(in_us.find("if the time column is in microseconds, give --units t=us"), std::string::npos) << in_us;
+  EXPECT_EQ(in_us.find("t=ms"), std::string::npos) << in_us;
 }
 
 // A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
@@ -601,7 +669,15 @@ TEST(LogIdentification, ALogOfAnotherJointCountOrTooShortIsAnErrorNamingIt) {
   for (double& t : ms.t) t *= 1e3;
   const std::string slow = error_of([&] { identify_chain_from_log(nominal, ms, nullptr, {}, {}); });
   EXPECT_NE(slow.find("ms.csv: sampled every 1 s (1 Hz), too coarse to differentiate"), std::string::npos) << slow;
-  EXPECT_NE(slow.find("--units t=ms"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("if the time column is in milliseconds, give --units t=ms"), std::string::npos) << slow;
+  EXPECT_EQ(slow.find("t=us"), std::string::npos) << slow;  // a 1 MHz log: not plausible
+  // The same log in ns, read as ms (--units t=ms): the hint is t=ns.
+  JointLog ns = joint_log_of(ur5_raw_log(), "ns.csv");
+  for (double& t : ns.t) t *= 1e6;
+  ns.time_scale = 1e-3;
+  const std::string in_ns = error_of([&] { identify_chain_from_log(nominal, ns, nullptr, {}, {}); });
+  EXPECT_NE(in_ns.find("if the time column is in nanoseconds, give --units t=ns"), std::string::npos) << in_ns;
+  EXPECT_EQ(in_ns.find("t=ms"), std::string::npos) << in_ns;
   ChainLogSettings bad;
   bad.validation_fraction = 0.95;
   EXPECT_NE(error_of([&] { identify_chain_from_log(nominal, joint_log_of(ur5_raw_log(), "x"), nullptr, bad, {}); })

@@ -228,7 +228,7 @@ void register_identify(CLI::App& app) {
                   "robot files, with --data: the log's column of each quantity, key=column,... (keys t, q1..qn, "
                   "qd1..qdn optional, tau1..taun; unset keys are their own names), or a YAML file of that map");
   sub->add_option("--units", o->units,
-                  "robot files, with --data: t=s|ms, q=rad|deg, qd=rad/s|deg/s (default: q's unit per second), "
+                  "robot files, with --data: t=s|ms|us|ns, q=rad|deg, qd=rad/s|deg/s (default: q's unit per second), "
                   "d=m|mm (prismatic joints), tau=Nm|A (A: motor currents, with identification.torque_constants); "
                   "default SI");
   sub->add_option("--validation-data", o->validation_data,

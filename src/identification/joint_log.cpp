@@ -1,6 +1,7 @@
 #include "robotune/identification/joint_log.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -84,6 +85,36 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
   return out;
 }
 
+namespace {
+
+struct TimeUnit {
+  const char* name;
+  const char* words;
+  double scale;  // s per unit
+};
+constexpr std::array<TimeUnit, 4> kTimeUnits{{{"s", "seconds", 1.0},
+                                              {"ms", "milliseconds", 1e-3},
+                                              {"us", "microseconds", 1e-6},
+                                              {"ns", "nanoseconds", 1e-9}}};
+
+}  // namespace
+
+std::string time_unit_hint(double lowest, double highest, double given) {
+  const auto given_unit =
+      std::find_if(kTimeUnits.begin(), kTimeUnits.end(), [&](const TimeUnit& u) { return u.scale == given; });
+  std::string out;
+  for (const TimeUnit& u : kTimeUnits) {
+    if (u.scale == given || u.scale < lowest || u.scale > highest) continue;
+    out += out.empty() ? "" : "; or, ";
+    out += std::string("if the time column is in ") + u.words + ", ";
+    if (u.scale == 1.0 && given_unit != kTimeUnits.end())
+      out += std::string("leave t=") + given_unit->name + " out";
+    else
+      out += std::string("give --units t=") + u.name;
+  }
+  return out;
+}
+
 void parse_log_units(const std::string& text, JointLogFormat& f) {
   std::map<std::string, std::string> given;  // quantity → its item, to catch one given twice
   for (const std::string& item : split_csv_line(text)) {
@@ -98,9 +129,9 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
       throw Error("--units: " + key + " is given twice ('" + given[key] + "' and '" + trim(item) + "'); give it once");
     given[key] = trim(item);
     if (key == "t") {
-      if (unit == "s") f.time_scale = 1.0;
-      else if (unit == "ms") f.time_scale = 1e-3;
-      else bad("s or ms");
+      const auto it = std::find_if(kTimeUnits.begin(), kTimeUnits.end(), [&](const TimeUnit& u) { return unit == u.name; });
+      if (it == kTimeUnits.end()) bad("s, ms, us or ns");
+      f.time_scale = it->scale;
     } else if (key == "q") {
       if (unit == "rad") f.angle_scale = 1.0;
       else if (unit == "deg") f.angle_scale = kPi / 180.0;
@@ -160,11 +191,10 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
       else
         s << "the velocities are in another unit than --units says (qd is q's unit per second unless "
              "given); give it with --units qd=rad/s or qd=deg/s, or leave the velocity columns out";
-      // About 1000 either way: the time column's unit, more likely than the velocities'.
-      if (ratio > 500.0 && ratio < 2000.0 && time_scale == 1.0)
-        s << "; or, if the time column is in milliseconds, give --units t=ms";
-      else if (ratio > 1.0 / 2000.0 && ratio < 1.0 / 500.0 && time_scale != 1.0)
-        s << "; or, if the time column is in seconds, leave t=ms out";
+      // About 1000 (or 10^6, 10^9) either way: the time column's unit, more likely than the
+      // velocities'. The file's t in true units is time_scale / ratio seconds per unit.
+      const std::string hint = time_unit_hint(0.5 * time_scale / ratio, 2.0 * time_scale / ratio, time_scale);
+      if (!hint.empty()) s << "; or, " << hint;
       throw Error(s.str());
     }
   }
@@ -200,6 +230,10 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       s << path << ":1: no column '" << name << "' for " << key << " (the header has:";
       for (const std::string& h : header) s << " " << h;
       s << "); map it with --columns " << key << "=NAME";
+      if (header.size() == 1 && header[0].find_first_of(";\t") != std::string::npos)
+        s << ". The header is one column: its names seem separated by "
+          << (header[0].find(';') != std::string::npos ? "semicolons" : "tabs")
+          << ", and a log's columns are separated by commas (with a dot for the decimals)";
       throw Error(s.str());
     }
     return col[name];
@@ -278,6 +312,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   if (t.size() < 2) throw Error(path + ": " + std::to_string(t.size()) + " samples; a log needs at least 2 rows of data");
   JointLog log;
   log.source = path;
+  log.time_scale = f.time_scale;
   log.t = std::move(t);
   log.rows = std::move(rows);
   const Eigen::Index m = static_cast<Eigen::Index>(log.t.size());

@@ -11,13 +11,51 @@ namespace robotune {
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  const std::size_t n = line.size();
+  std::size_t i = 0;
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (true) {
+    while (i < n && blank(line[i])) ++i;
+    std::string cell;
+    if (i < n && line[i] == '"') {
+      // A quoted cell (RFC 4180): commas inside are text, "" is one quote. A cell without its
+      // closing quote keeps the rest of the line, quote and all.
+      std::size_t j = i + 1;
+      bool closed = false;
+      for (; j < n; ++j) {
+        if (line[j] != '"') {
+          cell += line[j];
+        } else if (j + 1 < n && line[j + 1] == '"') {
+          cell += '"';
+          ++j;
+        } else {
+          closed = true;
+          break;
+        }
+      }
+      if (closed) {
+        i = j + 1;
+        const std::size_t comma = line.find(',', i);
+        std::string rest = line.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
+        while (!rest.empty() && blank(rest.back())) rest.pop_back();
+        while (!rest.empty() && blank(rest.front())) rest.erase(rest.begin());
+        cell += rest;  // text after the closing quote (malformed) stays in the cell
+        i = comma == std::string::npos ? n : comma;
+      } else {
+        cell = line.substr(i);
+        while (!cell.empty() && blank(cell.back())) cell.pop_back();
+        i = n;
+      }
+    } else {
+      const std::size_t comma = line.find(',', i);
+      cell = line.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
+      while (!cell.empty() && blank(cell.back())) cell.pop_back();
+      i = comma == std::string::npos ? n : comma;
+    }
+    out.push_back(cell);
+    if (i >= n) break;
+    ++i;  // past the comma
   }
-  if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
 }
 

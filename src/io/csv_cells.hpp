@@ -8,7 +8,9 @@
 namespace robotune {
 
 //! The cells of one line split at commas, each trimmed of spaces, tabs and a carriage
-//! return; a trailing comma gives a last empty cell.
+//! return; a trailing comma gives a last empty cell. A cell in double quotes (RFC 4180, as
+//! spreadsheets and R write headers) is its text without them, commas included, "" standing
+//! for one quote; a cell cannot span lines.
 std::vector<std::string> split_csv_line(const std::string& line);
 //! The cell as a finite number; false for an empty cell, trailing text, NaN or Inf.
 bool parse_finite_cell(const std::string& text, double* value);

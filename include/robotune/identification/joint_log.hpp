@@ -43,7 +43,7 @@ inline constexpr double kGapFactor = 2.5;
 //! Where a log's quantities are and in which units.
 struct JointLogFormat {
   std::map<std::string, std::string> columns;  //!< key (t, q1, qd1, tau1, …) → header name; unset keys: the key
-  double time_scale = 1.0;       //!< s per unit of t (ms: 1e-3)
+  double time_scale = 1.0;       //!< s per unit of t (ms: 1e-3, us: 1e-6, ns: 1e-9)
   double angle_scale = 1.0;      //!< rad per unit of revolute q (deg: π/180)
   //! rad/s per unit of revolute qd (deg/s: π/180); negative: angle_scale (q's unit per second).
   double angular_velocity_scale = -1.0;
@@ -57,9 +57,16 @@ struct JointLogFormat {
 //! path of a YAML file (ending .yaml or .yml) holding that map. Unknown keys, a key given
 //! twice or two keys on one column are errors naming the option.
 std::map<std::string, std::string> parse_log_columns(const std::string& text, int joints);
-//! `--units`: "t=s|ms,q=rad|deg,qd=rad/s|deg/s,d=m|mm,tau=Nm|A" into `format` (what is not
-//! given stays SI; qd not given follows q: q=deg reads deg/s).
+//! `--units`: "t=s|ms|us|ns,q=rad|deg,qd=rad/s|deg/s,d=m|mm,tau=Nm|A" into `format` (what is
+//! not given stays SI; qd not given follows q: q=deg reads deg/s). Times as large as
+//! nanoseconds since 1970 are read as doubles: about 0.3 µs apart, well inside a 1 kHz step.
 void parse_log_units(const std::string& text, JointLogFormat& format);
+
+//! For a log whose time column seems to be in another unit than the one given (`given`, s per
+//! unit): "if the time column is in milliseconds, give --units t=ms" for each unit of t (s,
+//! ms, us, ns) other than `given` whose seconds per unit lie in [lowest, highest], joined by
+//! "; or, "; "" when none does.
+std::string time_unit_hint(double lowest, double highest, double given);
 
 //! A log read into SI units, in file order.
 struct JointLog {
@@ -67,6 +74,7 @@ struct JointLog {
   std::vector<double> t;            //!< [s], increasing
   Eigen::MatrixXd q, qd, tau;       //!< samples × joints (qd empty when the log has none)
   std::vector<std::size_t> rows;    //!< each sample's row in the file
+  double time_scale = 1.0;          //!< s per unit of the file's time column (--units t)
   std::size_t size() const { return t.size(); }
   bool has_velocity() const { return qd.size() > 0; }
 };
