@@ -190,6 +190,12 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s, ms, us or ns"), std::string::npos);
   parse_log_units("t=us", g);
   EXPECT_EQ(g.time_scale, 1e-6);
+  // The hint names each other unit that samples the log at 10 Hz to 20 kHz: a step of 10
+  // read in s is 100 Hz in ms (and 100 kHz in µs, too fast); 100 read in ms is 10 kHz in µs.
+  EXPECT_EQ(time_unit_hint(10.0, 1.0), "if the time column is in milliseconds (a log at 100 Hz), give --units t=ms");
+  EXPECT_EQ(time_unit_hint(100.0, 1e-3), "if the time column is in microseconds (a log at 10000 Hz), give --units t=us");
+  EXPECT_EQ(time_unit_hint(0.05, 1e-3), "if the time column is in seconds (a log at 20 Hz), leave t=ms out");
+  EXPECT_EQ(time_unit_hint(1e-3, 1.0), "");
   parse_log_units("t=ns", g);
   EXPECT_EQ(g.time_scale, 1e-9);
   // A quantity given twice is ambiguous; d=mm on an arm without prismatic joints is a mistake.
@@ -217,7 +223,8 @@ TEST(JointLogFile, QuotedCellsTextColumnsAndNanosecondsSince1970) {
                                        "0,\"0.5\",x,1\n"
                                        " 0.001 , 0.25 ,\"a, b\",2\n");
   JointLogFormat f;
-  f.columns = parse_log_columns("t=time,\"q1=pos, a\"", 1);  // a quoted item may hold a comma
+  f.columns = parse_log_columns("t=\"time\",\"q1=pos, a\"", 1);  // a quoted name; a quoted item may hold a comma
+  EXPECT_EQ(f.columns.at("t"), "time");
   EXPECT_EQ(f.columns.at("q1"), "pos, a");
   const JointLog a = load_joint_log(quoted, {false}, f);
   ASSERT_EQ(a.size(), 2u);
@@ -311,7 +318,8 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
   const std::string in_ms = temp_file("in_ms.csv", ms.str());
   const std::string seconds = error_of([&] { load_joint_log(in_ms, {false, false}, f); });
   EXPECT_NE(seconds.find("on average 1e+03 times"), std::string::npos) << seconds;
-  EXPECT_NE(seconds.find("if the time column is in milliseconds, give --units t=ms"), std::string::npos) << seconds;
+  EXPECT_NE(seconds.find("if the time column is in milliseconds (a log at 1000 Hz), give --units t=ms"), std::string::npos)
+      << seconds;
   JointLogFormat in_ms_format = f;
   parse_log_units("t=ms", in_ms_format);
   EXPECT_NO_THROW(load_joint_log(in_ms, {false, false}, in_ms_format));
@@ -322,8 +330,15 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
   us << "t,pos_a,pos_b,vel_a,vel_b,tau1,tau2\n";
   for (int k = 0; k <= 2000; ++k) us << 1000 * k << "," << std::sin(1e-3 * k) << ",0.1," << std::cos(1e-3 * k) << ",0,0,0\n";
   const std::string in_us = error_of([&] { load_joint_log(temp_file("in_us.csv", us.str()), {false, false}, in_ms_format); });
-  EXPECT_NE(in_us.find("if the time column is in microseconds, give --units t=us"), std::string::npos) << in_us;
+  EXPECT_NE(in_us.find("if the time column is in microseconds (a log at 1000 Hz), give --units t=us"), std::string::npos)
+      << in_us;
   EXPECT_EQ(in_us.find("t=ms"), std::string::npos) << in_us;
+  // Seconds read as ms: every rate 1000 times too large, over a window of rows still short
+  // in the log's own time; the hint is to leave t=ms out.
+  const std::string s_as_ms = error_of([&] { load_joint_log(write("in_s.csv", 1.0, 1.0), {false, false}, in_ms_format); });
+  EXPECT_NE(s_as_ms.find("on average 0.001 times"), std::string::npos) << s_as_ms;
+  EXPECT_NE(s_as_ms.find("if the time column is in seconds (a log at 1000 Hz), leave t=ms out"), std::string::npos)
+      << s_as_ms;
 }
 
 // A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
@@ -669,15 +684,27 @@ TEST(LogIdentification, ALogOfAnotherJointCountOrTooShortIsAnErrorNamingIt) {
   for (double& t : ms.t) t *= 1e3;
   const std::string slow = error_of([&] { identify_chain_from_log(nominal, ms, nullptr, {}, {}); });
   EXPECT_NE(slow.find("ms.csv: sampled every 1 s (1 Hz), too coarse to differentiate"), std::string::npos) << slow;
-  EXPECT_NE(slow.find("if the time column is in milliseconds, give --units t=ms"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("if the time column is in milliseconds (a log at 1000 Hz), give --units t=ms"), std::string::npos)
+      << slow;
   EXPECT_EQ(slow.find("t=us"), std::string::npos) << slow;  // a 1 MHz log: not plausible
   // The same log in ns, read as ms (--units t=ms): the hint is t=ns.
   JointLog ns = joint_log_of(ur5_raw_log(), "ns.csv");
   for (double& t : ns.t) t *= 1e6;
   ns.time_scale = 1e-3;
   const std::string in_ns = error_of([&] { identify_chain_from_log(nominal, ns, nullptr, {}, {}); });
-  EXPECT_NE(in_ns.find("if the time column is in nanoseconds, give --units t=ns"), std::string::npos) << in_ns;
+  EXPECT_NE(in_ns.find("if the time column is in nanoseconds (a log at 1000 Hz), give --units t=ns"), std::string::npos)
+      << in_ns;
   EXPECT_EQ(in_ns.find("t=ms"), std::string::npos) << in_ns;
+  // A log in s read as ms (--units t=ms): sampled at 1 MHz, an error too, whose hint is to
+  // leave t=ms out.
+  JointLog s_as_ms = joint_log_of(ur5_raw_log(), "s.csv");
+  for (double& t : s_as_ms.t) t *= 1e-3;
+  s_as_ms.time_scale = 1e-3;
+  const std::string fine = error_of([&] { identify_chain_from_log(nominal, s_as_ms, nullptr, {}, {}); });
+  EXPECT_NE(fine.find("s.csv: sampled every 1e-06 s (1e+06 Hz), faster than a robot's joint log is recorded"),
+            std::string::npos)
+      << fine;
+  EXPECT_NE(fine.find("if the time column is in seconds (a log at 1000 Hz), leave t=ms out"), std::string::npos) << fine;
   ChainLogSettings bad;
   bad.validation_fraction = 0.95;
   EXPECT_NE(error_of([&] { identify_chain_from_log(nominal, joint_log_of(ur5_raw_log(), "x"), nullptr, bad, {}); })

@@ -64,7 +64,9 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
       const auto eq = item.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
         throw Error("--columns '" + item + "': expected key=column (e.g. q1=pos_0)");
-      pairs.emplace_back(trim(item.substr(0, eq)), trim(item.substr(eq + 1)));
+      std::string column = trim(item.substr(eq + 1));
+      if (column.size() >= 2 && column.front() == '"' && column.back() == '"') column = column.substr(1, column.size() - 2);
+      pairs.emplace_back(trim(item.substr(0, eq)), column);  // t="time (s)": the name in quotes
     }
   }
   std::map<std::string, std::string> out;
@@ -99,18 +101,22 @@ constexpr std::array<TimeUnit, 4> kTimeUnits{{{"s", "seconds", 1.0},
 
 }  // namespace
 
-std::string time_unit_hint(double lowest, double highest, double given) {
+std::string time_unit_hint(double raw_step, double given, double lowest_rate, double highest_rate) {
   const auto given_unit =
       std::find_if(kTimeUnits.begin(), kTimeUnits.end(), [&](const TimeUnit& u) { return u.scale == given; });
   std::string out;
   for (const TimeUnit& u : kTimeUnits) {
-    if (u.scale == given || u.scale < lowest || u.scale > highest) continue;
-    out += out.empty() ? "" : "; or, ";
-    out += std::string("if the time column is in ") + u.words + ", ";
-    if (u.scale == 1.0 && given_unit != kTimeUnits.end())
-      out += std::string("leave t=") + given_unit->name + " out";
-    else
-      out += std::string("give --units t=") + u.name;
+    const double rate = 1.0 / (raw_step * u.scale);
+    if (u.scale == given || !(rate >= lowest_rate && rate <= highest_rate)) continue;
+    std::ostringstream s;
+    s.precision(3);
+    s << (out.empty() ? "" : "; or, ") << "if the time column is in " << u.words << " (a log at ";
+    if (rate >= 10.0) s << std::lround(rate);
+    else s << rate;
+    s << " Hz), ";
+    if (u.scale == 1.0 && given_unit != kTimeUnits.end()) s << "leave t=" << given_unit->name << " out";
+    else s << "give --units t=" << u.name;
+    out += s.str();
   }
   return out;
 }
@@ -163,11 +169,12 @@ namespace {
 // [1/kBand, kBand] is an error: wide enough for noise, filtering and coarse sampling, far
 // narrower than the confusions. Joints whose position spans less than kLeastSpan [rad or m],
 // or whose rate is 0, are skipped.
-void check_velocity_units(const JointLog& log, const std::vector<bool>& prismatic, double time_scale,
+void check_velocity_units(const JointLog& log, const std::vector<bool>& prismatic,
                           const std::vector<std::string>& q_names, const std::vector<std::string>& qd_names) {
   constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kBand = 8.0;
+  constexpr std::size_t kMostRows = 100;  // 10 ms at 10 kHz: a time read in a too small unit stays a short window
   const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);  // mean step
-  const std::size_t m = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kHalfWindow / h)));
+  const std::size_t m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(kHalfWindow / h)), 1, kMostRows);
   if (log.size() <= 2 * m) return;
   for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
     if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kLeastSpan) continue;
@@ -191,9 +198,10 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
       else
         s << "the velocities are in another unit than --units says (qd is q's unit per second unless "
              "given); give it with --units qd=rad/s or qd=deg/s, or leave the velocity columns out";
-      // About 1000 (or 10^6, 10^9) either way: the time column's unit, more likely than the
-      // velocities'. The file's t in true units is time_scale / ratio seconds per unit.
-      const std::string hint = time_unit_hint(0.5 * time_scale / ratio, 2.0 * time_scale / ratio, time_scale);
+      // About 10^3, 10^6 or 10^9 either way: the time column's unit, more likely than the
+      // velocities'. The file's t is then time_scale / ratio seconds per unit (within 2×).
+      const double raw_step = h / log.time_scale, rate = ratio / (raw_step * log.time_scale);
+      const std::string hint = time_unit_hint(raw_step, log.time_scale, 0.5 * rate, 2.0 * rate);
       if (!hint.empty()) s << "; or, " << hint;
       throw Error(s.str());
     }
@@ -330,7 +338,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
       qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
     }
-    check_velocity_units(log, prismatic, f.time_scale, q_names, qd_names);
+    check_velocity_units(log, prismatic, q_names, qd_names);
   }
   return log;
 }

@@ -3,6 +3,7 @@
 #include "robotune/io/atomic_file.hpp"
 #include "io/csv_cells.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -12,47 +13,42 @@ namespace robotune {
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out;
   const std::size_t n = line.size();
-  std::size_t i = 0;
+  if (n == 0) return out;
   auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  auto trim_end = [&](std::string s) {
+    while (!s.empty() && blank(s.back())) s.pop_back();
+    return s;
+  };
+  auto up_to_comma = [&](std::size_t& i) {  // the text from i to the next comma; i at the comma
+    const std::size_t comma = std::min(line.find(',', i), n);
+    std::string text = line.substr(i, comma - i);
+    i = comma;
+    return text;
+  };
+  std::size_t i = 0;
   while (true) {
     while (i < n && blank(line[i])) ++i;
     std::string cell;
     if (i < n && line[i] == '"') {
-      // A quoted cell (RFC 4180): commas inside are text, "" is one quote. A cell without its
-      // closing quote keeps the rest of the line, quote and all.
+      // A quoted cell (RFC 4180): commas inside are text, "" is one quote. Text after the
+      // closing quote (malformed) stays in the cell; a cell without its closing quote keeps
+      // the rest of the line, quote and all.
       std::size_t j = i + 1;
-      bool closed = false;
-      for (; j < n; ++j) {
-        if (line[j] != '"') {
-          cell += line[j];
-        } else if (j + 1 < n && line[j + 1] == '"') {
-          cell += '"';
-          ++j;
-        } else {
-          closed = true;
-          break;
-        }
+      for (; j < n && !(line[j] == '"' && (j + 1 >= n || line[j + 1] != '"')); ++j) {
+        cell += line[j];
+        if (line[j] == '"') ++j;  // "" is one quote
       }
-      if (closed) {
+      if (j < n) {
         i = j + 1;
-        const std::size_t comma = line.find(',', i);
-        std::string rest = line.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
-        while (!rest.empty() && blank(rest.back())) rest.pop_back();
-        while (!rest.empty() && blank(rest.front())) rest.erase(rest.begin());
-        cell += rest;  // text after the closing quote (malformed) stays in the cell
-        i = comma == std::string::npos ? n : comma;
+        cell += up_to_comma(i);
       } else {
         cell = line.substr(i);
-        while (!cell.empty() && blank(cell.back())) cell.pop_back();
         i = n;
       }
     } else {
-      const std::size_t comma = line.find(',', i);
-      cell = line.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
-      while (!cell.empty() && blank(cell.back())) cell.pop_back();
-      i = comma == std::string::npos ? n : comma;
+      cell = up_to_comma(i);
     }
-    out.push_back(cell);
+    out.push_back(trim_end(cell));
     if (i >= n) break;
     ++i;  // past the comma
   }

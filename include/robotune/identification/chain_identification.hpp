@@ -1031,21 +1031,27 @@ ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const J
   r.filter_cutoff = info.cutoff;
   const JointLog& val_log = validation_log ? *validation_log : log;
   for (const auto& [h, checked] : {std::pair<double, const JointLog*>{fit_layout.step, &log},
-                                    std::pair<double, const JointLog*>{val_layout.step, &val_log}})
+                                    std::pair<double, const JointLog*>{val_layout.step, &val_log}}) {
+    const double raw_step = h / checked->time_scale;
+    if (1.0 / h > 5.0 * kMostPlausibleRate) {  // 100 kHz: often a time in s read as ms (or ms as µs)
+      const std::string hint = time_unit_hint(raw_step, checked->time_scale);
+      throw Error(checked->source + ": sampled every " + number(h) + " s (" + number(1.0 / h) +
+                  " Hz), faster than a robot's joint log is recorded (" + number(5.0 * kMostPlausibleRate) +
+                  " Hz at most)" + (hint.empty() ? std::string() : "; " + hint));
+    }
     if (info.cutoff >= 0.45 / h) {
       if (ls.cutoff > 0.0)
         throw Error("identification.filter_cutoff = " + number(info.cutoff) + " Hz: at or above 0.45 of the log's rate " +
                     number(1.0 / h) + " Hz");
       // A chosen cutoff is at least 1 Hz: the log is sampled too coarsely, often a time in ms
-      // (or µs, ns) read as seconds. The hint names the units of t that would make the rate
-      // 10 Hz to 100 kHz.
-      const double scale = checked->time_scale, raw_step = h / scale;
-      const std::string hint = time_unit_hint(1.0 / (1e5 * raw_step), 1.0 / (10.0 * raw_step), scale);
+      // (or µs, ns) read as seconds. The hint names the units of t that give a plausible rate.
+      const std::string hint = time_unit_hint(raw_step, checked->time_scale);
       throw Error(checked->source + ": sampled every " + number(h) + " s (" + number(1.0 / h) +
                   " Hz), too coarse to differentiate: the cutoff chosen from the fitted log's spectrum, " +
                   number(info.cutoff) + " Hz (never below 1 Hz), must stay below 0.45 of the rate" +
                   (hint.empty() ? std::string() : "; " + hint));
     }
+  }
   std::vector<DifferentiatedSegment> fit_d, val_d;
   for (const auto& g : fit_segments) fit_d.push_back(differentiate(g, ls.derivatives, info.cutoff));
   for (const auto& g : val_segments) val_d.push_back(differentiate(g, ls.derivatives, info.cutoff));

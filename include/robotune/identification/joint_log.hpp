@@ -62,11 +62,17 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
 //! nanoseconds since 1970 are read as doubles: about 0.3 µs apart, well inside a 1 kHz step.
 void parse_log_units(const std::string& text, JointLogFormat& format);
 
+//! The rates a robot's joint log is plausibly sampled at [Hz]: outside them, the unit of the
+//! time column is the likelier mistake.
+inline constexpr double kLeastPlausibleRate = 10.0, kMostPlausibleRate = 20e3;
+
 //! For a log whose time column seems to be in another unit than the one given (`given`, s per
-//! unit): "if the time column is in milliseconds, give --units t=ms" for each unit of t (s,
-//! ms, us, ns) other than `given` whose seconds per unit lie in [lowest, highest], joined by
-//! "; or, "; "" when none does.
-std::string time_unit_hint(double lowest, double highest, double given);
+//! unit) and whose median step is `raw_step` in the file's own units: "if the time column is
+//! in milliseconds (a log at 1000 Hz), give --units t=ms" for each unit of t (s, ms, us, ns)
+//! other than `given` that samples the log at a rate in [lowest_rate, highest_rate], joined
+//! by "; or, "; "" when none does.
+std::string time_unit_hint(double raw_step, double given, double lowest_rate = kLeastPlausibleRate,
+                           double highest_rate = kMostPlausibleRate);
 
 //! A log read into SI units, in file order.
 struct JointLog {
