@@ -190,9 +190,11 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { parse_log_units("t=min", g); }).find("t takes s, ms, us or ns"), std::string::npos);
   parse_log_units("t=us", g);
   EXPECT_EQ(g.time_scale, 1e-6);
-  // The hint names each other unit that samples the log at 10 Hz to 20 kHz: a step of 10
-  // read in s is 100 Hz in ms (and 100 kHz in µs, too fast); 100 read in ms is 10 kHz in µs.
-  EXPECT_EQ(time_unit_hint(10.0, 1.0), "if the time column is in milliseconds (a log at 100 Hz), give --units t=ms");
+  // The hint names each other unit that samples the log at 10 Hz to 100 kHz, bounds included:
+  // a step of 10 read in s is 100 Hz in ms or 100 kHz in µs; 100 read in ms is 10 kHz in µs.
+  EXPECT_EQ(time_unit_hint(10.0, 1.0),
+            "if the time column is in milliseconds (a log at 100 Hz), give --units t=ms; or, if the time column is "
+            "in microseconds (a log at 100000 Hz), give --units t=us");
   EXPECT_EQ(time_unit_hint(100.0, 1e-3), "if the time column is in microseconds (a log at 10000 Hz), give --units t=us");
   EXPECT_EQ(time_unit_hint(0.05, 1e-3), "if the time column is in seconds (a log at 20 Hz), leave t=ms out");
   EXPECT_EQ(time_unit_hint(1e-3, 1.0), "");
@@ -225,6 +227,8 @@ TEST(JointLogFile, QuotedCellsTextColumnsAndNanosecondsSince1970) {
   JointLogFormat f;
   f.columns = parse_log_columns("t=\"time\",\"q1=pos, a\"", 1);  // a quoted name; a quoted item may hold a comma
   EXPECT_EQ(f.columns.at("t"), "time");
+  EXPECT_EQ(parse_log_columns("tau1=\"effort \"\"j1\"\"\"", 1).at("tau1"), "effort \"j1\"");
+  EXPECT_NE(error_of([&] { parse_log_columns("t=\"time, s\"", 1); }).find("quoting the whole item"), std::string::npos);
   EXPECT_EQ(f.columns.at("q1"), "pos, a");
   const JointLog a = load_joint_log(quoted, {false}, f);
   ASSERT_EQ(a.size(), 2u);

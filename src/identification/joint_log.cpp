@@ -65,8 +65,18 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
       if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
         throw Error("--columns '" + item + "': expected key=column (e.g. q1=pos_0)");
       std::string column = trim(item.substr(eq + 1));
-      if (column.size() >= 2 && column.front() == '"' && column.back() == '"') column = column.substr(1, column.size() - 2);
-      pairs.emplace_back(trim(item.substr(0, eq)), column);  // t="time (s)": the name in quotes
+      if (column.size() >= 2 && column.front() == '"' && column.back() == '"') {  // t="time (s)"; "" is one quote
+        std::string name;
+        for (std::size_t i = 1; i + 1 < column.size(); ++i) {
+          name += column[i];
+          if (column[i] == '"' && column[i + 1] == '"') ++i;
+        }
+        column = name;
+      } else if (column.find('"') != std::string::npos) {
+        throw Error("--columns '" + item + "': a column name that holds a comma is given by quoting the whole item, "
+                    "\"q1=pos, 0\"");
+      }
+      pairs.emplace_back(trim(item.substr(0, eq)), column);
     }
   }
   std::map<std::string, std::string> out;
@@ -107,7 +117,8 @@ std::string time_unit_hint(double raw_step, double given, double lowest_rate, do
   std::string out;
   for (const TimeUnit& u : kTimeUnits) {
     const double rate = 1.0 / (raw_step * u.scale);
-    if (u.scale == given || !(rate >= lowest_rate && rate <= highest_rate)) continue;
+    constexpr double kHair = 1e-9;  // the bounds hold with rounding
+    if (u.scale == given || !(rate >= lowest_rate * (1.0 - kHair) && rate <= highest_rate * (1.0 + kHair))) continue;
     std::ostringstream s;
     s.precision(3);
     s << (out.empty() ? "" : "; or, ") << "if the time column is in " << u.words << " (a log at ";
@@ -164,7 +175,8 @@ namespace {
 
 // A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×; mm/s
 // as m/s: 1000×) is caught here: per joint that moves, the mean |q̇| of the log against the
-// mean |Δq / Δt| over ±kHalfWindow seconds (at least one row; it averages the encoder noise
+// mean |Δq / Δt| over ±kHalfWindow seconds (at least one row, at most kMostRows, so that a
+// time read in too small a unit still spans a short window; it averages the encoder noise
 // down, and a short gap inside it only lowers the rate a little). A ratio outside
 // [1/kBand, kBand] is an error: wide enough for noise, filtering and coarse sampling, far
 // narrower than the confusions. Joints whose position spans less than kLeastSpan [rad or m],
@@ -172,7 +184,7 @@ namespace {
 void check_velocity_units(const JointLog& log, const std::vector<bool>& prismatic,
                           const std::vector<std::string>& q_names, const std::vector<std::string>& qd_names) {
   constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kBand = 8.0;
-  constexpr std::size_t kMostRows = 100;  // 10 ms at 10 kHz: a time read in a too small unit stays a short window
+  constexpr std::size_t kMostRows = 100;  // 10 ms at 10 kHz
   const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);  // mean step
   const std::size_t m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(kHalfWindow / h)), 1, kMostRows);
   if (log.size() <= 2 * m) return;
@@ -199,9 +211,15 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
         s << "the velocities are in another unit than --units says (qd is q's unit per second unless "
              "given); give it with --units qd=rad/s or qd=deg/s, or leave the velocity columns out";
       // About 10^3, 10^6 or 10^9 either way: the time column's unit, more likely than the
-      // velocities'. The file's t is then time_scale / ratio seconds per unit (within 2×).
-      const double raw_step = h / log.time_scale, rate = ratio / (raw_step * log.time_scale);
-      const std::string hint = time_unit_hint(raw_step, log.time_scale, 0.5 * rate, 2.0 * rate);
+      // velocities'. The file's t is then time_scale / ratio seconds per unit (within 2×),
+      // which samples the log at ratio / (its median step as read) (a gap would shorten the mean).
+      std::vector<double> steps(log.size() - 1);
+      for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
+      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+      const double median_step = steps[steps.size() / 2], true_rate = ratio / median_step;
+      const std::string hint = time_unit_hint(median_step / log.time_scale, log.time_scale,
+                                              std::max(0.5 * true_rate, kLeastPlausibleRate),
+                                              std::min(2.0 * true_rate, kMostPlausibleRate));
       if (!hint.empty()) s << "; or, " << hint;
       throw Error(s.str());
     }

@@ -28,27 +28,34 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   std::size_t i = 0;
   while (true) {
     while (i < n && blank(line[i])) ++i;
-    std::string cell;
     if (i < n && line[i] == '"') {
-      // A quoted cell (RFC 4180): commas inside are text, "" is one quote. Text after the
-      // closing quote (malformed) stays in the cell; a cell without its closing quote keeps
-      // the rest of the line, quote and all.
+      // A quoted cell (RFC 4180): commas and blanks inside are text, "" is one quote. Text
+      // after the closing quote (malformed) stays in the cell; a cell without its closing
+      // quote keeps the rest of the line, quote and all.
+      std::string cell;
       std::size_t j = i + 1;
-      for (; j < n && !(line[j] == '"' && (j + 1 >= n || line[j + 1] != '"')); ++j) {
-        cell += line[j];
-        if (line[j] == '"') ++j;  // "" is one quote
+      bool closed = false;
+      for (; j < n; ++j) {
+        if (line[j] != '"') {
+          cell += line[j];
+        } else if (j + 1 < n && line[j + 1] == '"') {
+          cell += '"';
+          ++j;
+        } else {
+          closed = true;
+          break;
+        }
       }
-      if (j < n) {
+      if (closed) {
         i = j + 1;
-        cell += up_to_comma(i);
+        out.push_back(cell + trim_end(up_to_comma(i)));
       } else {
-        cell = line.substr(i);
+        out.push_back(trim_end(line.substr(i)));
         i = n;
       }
     } else {
-      cell = up_to_comma(i);
+      out.push_back(trim_end(up_to_comma(i)));
     }
-    out.push_back(trim_end(cell));
     if (i >= n) break;
     ++i;  // past the comma
   }

@@ -1033,10 +1033,10 @@ ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const J
   for (const auto& [h, checked] : {std::pair<double, const JointLog*>{fit_layout.step, &log},
                                     std::pair<double, const JointLog*>{val_layout.step, &val_log}}) {
     const double raw_step = h / checked->time_scale;
-    if (1.0 / h > 5.0 * kMostPlausibleRate) {  // 100 kHz: often a time in s read as ms (or ms as µs)
+    if (1.0 / h > 1.01 * kMostPlausibleRate) {  // often a time in s read as ms (or ms as µs)
       const std::string hint = time_unit_hint(raw_step, checked->time_scale);
       throw Error(checked->source + ": sampled every " + number(h) + " s (" + number(1.0 / h) +
-                  " Hz), faster than a robot's joint log is recorded (" + number(5.0 * kMostPlausibleRate) +
+                  " Hz), faster than a robot's joint log is recorded (" + number(kMostPlausibleRate) +
                   " Hz at most)" + (hint.empty() ? std::string() : "; " + hint));
     }
     if (info.cutoff >= 0.45 / h) {

@@ -63,8 +63,9 @@ std::map<std::string, std::string> parse_log_columns(const std::string& text, in
 void parse_log_units(const std::string& text, JointLogFormat& format);
 
 //! The rates a robot's joint log is plausibly sampled at [Hz]: outside them, the unit of the
-//! time column is the likelier mistake.
-inline constexpr double kLeastPlausibleRate = 10.0, kMostPlausibleRate = 20e3;
+//! time column is the likelier mistake. A log sampled faster than kMostPlausibleRate (by more
+//! than 1 %) is an error.
+inline constexpr double kLeastPlausibleRate = 10.0, kMostPlausibleRate = 100e3;
 
 //! For a log whose time column seems to be in another unit than the one given (`given`, s per
 //! unit) and whose median step is `raw_step` in the file's own units: "if the time column is
