@@ -235,6 +235,12 @@ TEST(JointLogFile, QuotedCellsTextColumnsAndNanosecondsSince1970) {
   EXPECT_EQ(a.q(0, 0), 0.5);
   EXPECT_EQ(a.q(1, 0), 0.25);
   EXPECT_EQ(a.tau(1, 0), 2.0);
+  // Blanks inside quotes are the name's own.
+  const std::string blanks = temp_file("blanks.csv", "t,\" pos b \",tau1\n0,1,0\n0.001,2,0\n");
+  JointLogFormat spaced;
+  spaced.columns = parse_log_columns("q1=\" pos b \"", 1);
+  EXPECT_EQ(spaced.columns.at("q1"), " pos b ");
+  EXPECT_EQ(load_joint_log(blanks, {false}, spaced).q(1, 0), 2.0);
   JointLogFormat say = f;
   say.columns["q1"] = "say \"hi\"";  // the "" of the header is one quote; its cells are text
   EXPECT_NE(error_of([&] { load_joint_log(quoted, {false}, say); }).find(":2: column 'say \"hi\"' = 'x'"),
