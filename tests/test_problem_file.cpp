@@ -11,6 +11,7 @@
 #include "robotune/types.hpp"
 #include "robotune/error.hpp"
 #include "io/yaml_reader.hpp"
+#include "robotune/model/serial_chain.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/problem_error.hpp"
 #include "support/text_edit.hpp"
@@ -274,6 +275,42 @@ TEST(ProblemRobotFile, DrivesOverrideOnlyWhatTheyName) {
   EXPECT_DOUBLE_EQ(j.motor.gear_ratio, 107.815);         // robots.md, Puma link 2
   EXPECT_DOUBLE_EQ(j.motor.rotor_inertia, 200e-6);
   EXPECT_TRUE(j.motor.armature_only);                    // the table's `motors: armature`
+}
+
+TEST(ProblemRobotFile, DrivesTakeAnAsymmetricCoulombPairAndItsWidth) {
+  // coulomb: [c_pos, c_neg] and coulomb_width (a sigmoid friction's 2/phi2): the chain's
+  // friction at q̇ = ±w is F_v w ± ½(c+ + c−) tanh 1 + ½(c+ − c−) tanh² 1.
+  const std::string text = "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  drives:\n"
+                           "    joint2: {viscous: 0.5, coulomb: [0.3, 0.7], coulomb_width: 0.2}\n";
+  const Problem p = parse_problem(text, "puma_problem.yaml");
+  const JointDescription& j = p.robot.file->chain.joints[1];
+  EXPECT_DOUBLE_EQ(j.friction.coulomb, 0.3);
+  EXPECT_DOUBLE_EQ(j.friction.coulomb_negative, 0.7);
+  EXPECT_DOUBLE_EQ(j.friction.coulomb_width, 0.2);
+  EXPECT_DOUBLE_EQ(p.robot.file->chain.joints[0].friction.coulomb_width, kCoulombWidth);  // not named: the default
+  const SerialChain<double, Eigen::Dynamic> chain(p.robot.file->chain);
+  const double t = std::tanh(1.0), sym = 0.5 * (0.3 + 0.7), asym = 0.5 * (0.3 - 0.7);
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(6);
+  for (double v : {0.2, -0.2}) {
+    qd(1) = v;
+    const double s = v > 0 ? t : -t;
+    EXPECT_NEAR(chain.friction_torque<double>(qd)(1), 0.5 * v + sym * s + asym * s * s, 1e-12) << v;
+  }
+  // Bad values name the key and the limit.
+  for (const auto& [entry, expect] :
+       std::vector<std::pair<std::string, std::string>>{{"coulomb_width: 0", "robot.drives.joint2.coulomb_width = '0': must be > 0"},
+                                                        {"coulomb_width: -0.1", "robot.drives.joint2.coulomb_width = '-0.1': must be > 0"},
+                                                        {"coulomb: [0.3, -0.7]", "robot.drives.joint2.coulomb"},
+                                                        {"coulomb: [0.3, 0.7, 0.1]", "robot.drives.joint2.coulomb"}}) {
+    const std::string bad = "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  drives:\n    joint2: {" + entry + "}\n";
+    try {
+      parse_problem(bad, "bad.yaml");
+      ADD_FAILURE() << entry << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml:4"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ProblemRobotFile, ContentHashCoversTheRobotFile) {

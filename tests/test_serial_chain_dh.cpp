@@ -93,6 +93,43 @@ TEST(DhPuma, InconsistentLinksLoadWithWarnings) {
   const VX fpos = chain.friction_torque<double>(VX::Constant(6, 1.0)), fneg = chain.friction_torque<double>(VX::Constant(6, -1.0));
   EXPECT_NEAR(fpos(0), d.joints[0].friction.viscous + d.joints[0].friction.coulomb, 1e-9);
   EXPECT_NEAR(fneg(0), -d.joints[0].friction.viscous - d.joints[0].friction.coulomb_negative, 1e-9);
+  EXPECT_DOUBLE_EQ(d.joints[0].friction.coulomb_width, kCoulombWidth);  // the file gives none
+}
+
+TEST(DhTable, CoulombWidthIsTheJointsAndItsRegressorsToo) {
+  // friction: {coulomb: [c+, c−], coulomb_width: w}: at q̇ = w/2 the sign is tanh(1/2), not
+  // the default width's 1; the regressor's Coulomb columns take the same width (Y π = τ).
+  const std::string table =
+      "convention: standard\n"
+      "links:\n"
+      "  - {joint: revolute, a: 0.4, alpha: 0, d: 0, mass: 2, com: [-0.2, 0, 0], inertia: [0.01, 0.02, 0.02, 0, 0, 0],\n"
+      "     friction: {viscous: 0.3, coulomb: [0.5, 0.9], coulomb_width: 0.08}}\n"
+      "  - {joint: revolute, a: 0.3, alpha: 0, d: 0, mass: 1, com: [-0.1, 0, 0], inertia: [0.01, 0.01, 0.01, 0, 0, 0],\n"
+      "     friction: {coulomb: 0.4}}\n";
+  const ChainDescription d = parse_dh(table, "width.yaml");
+  EXPECT_DOUBLE_EQ(d.joints[0].friction.coulomb_width, 0.08);
+  EXPECT_DOUBLE_EQ(d.joints[1].friction.coulomb_width, kCoulombWidth);
+  const DynChain chain(d);
+  const double t = std::tanh(0.5);
+  const VX f = chain.friction_torque<double>((VX(2) << 0.04, -0.04).finished());
+  EXPECT_NEAR(f(0), 0.3 * 0.04 + 0.5 * (0.5 + 0.9) * t + 0.5 * (0.5 - 0.9) * t * t, 1e-12);
+  EXPECT_NEAR(f(1), -0.4 * std::tanh(40.0), 1e-12);
+  const VX q = (VX(2) << 0.3, -0.7).finished(), qdd = (VX(2) << 1.0, -2.0).finished();
+  for (double v : {0.01, -0.03, 0.08, 0.5}) {
+    const VX qd = (VX(2) << v, -v).finished();
+    EXPECT_NEAR((chain.regressor<double>(q, qd, qdd) * chain.parameters() - chain.inverse_dynamics(q, qd, qdd)).norm(), 0.0, 1e-12) << v;
+  }
+  for (const char* bad : {"0", "-0.1", "sticky"}) {
+    std::string text = table;
+    text.replace(text.find("0.08"), 4, bad);
+    try {
+      parse_dh(text, "width.yaml");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("coulomb_width"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("width.yaml:4"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The identities on every DH file shipped in robots/.

@@ -769,7 +769,7 @@ ResolvedTree resolve(std::string_view text, const std::string& source, int depth
 }
 
 const std::vector<std::string> kDriveKeys{"gear_ratio", "rotor_inertia", "rotor_mass",
-                                          "armature_only", "viscous", "coulomb"};
+                                          "armature_only", "viscous", "coulomb", "coulomb_width"};
 
 // The chain as seen from the world frame when its base sits at `world_from_base`: the
 // first joint's origin (its frame at zero position, in the base frame) is composed with the
@@ -843,7 +843,18 @@ void read_robot_file(const YamlReader& r, const std::string& file_source, RobotS
       value("rotor_inertia", o.rotor_inertia);
       value("rotor_mass", o.rotor_mass);
       value("viscous", o.viscous);
-      value("coulomb", o.coulomb);
+      if (d.has("coulomb") && d.node()["coulomb"].IsSequence()) {  // [c_pos, c_neg]
+        const std::vector<double> c = d.numbers("coulomb", 2);
+        for (double v : c) d.require_min("coulomb", v, 0.0, false);
+        o.coulomb = c[0];
+        o.coulomb_negative = c[1];
+      } else {
+        value("coulomb", o.coulomb);
+      }
+      if (d.has("coulomb_width")) {
+        o.coulomb_width = d.number("coulomb_width");
+        d.require_min("coulomb_width", *o.coulomb_width, 0.0, true);
+      }
       if (d.has("armature_only")) o.armature_only = d.boolean_or("armature_only", true);
       f.drives.push_back(o);
     }

@@ -160,11 +160,13 @@ ChainDescription parse_dh(const std::string& text, const std::string& file) {
       if (L.has("friction")) {
         const YamlReader f = L.child("friction");
         f.require_map();
-        f.check_keys({"viscous", "coulomb"});
+        f.check_keys({"viscous", "coulomb", "coulomb_width"});
         const double fv = f.number_or("viscous", 0.0);
         f.require_min("viscous", fv, 0.0, false);
         j.friction.viscous += fv;
         read_coulomb(f, "coulomb", 1.0, &c_pos, &c_neg);
+        j.friction.coulomb_width = f.number_or("coulomb_width", kCoulombWidth);
+        f.require_min("coulomb_width", j.friction.coulomb_width, 0.0, true);
       }
       j.friction.coulomb = c_pos;
       j.friction.coulomb_negative = c_neg;

@@ -40,6 +40,8 @@ inline ChainDescription random_chain_description(int n, std::mt19937& rng, bool 
     j.friction.viscous = 0.5 * pos(rng);
     j.friction.coulomb = coulomb ? 0.3 * pos(rng) : 0.0;
     if (coulomb && i % 2 == 1) j.friction.coulomb_negative = 0.5 * pos(rng);
+    // Widths of the order of the tests' velocities, so that a width left out shows.
+    if (coulomb) j.friction.coulomb_width = 0.3 + 0.4 * (i % 3);
   }
   d.tool = Eigen::Translation3d(0.1, 0.05, 0.2) * Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2).normalized();
   return d;

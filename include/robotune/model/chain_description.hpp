@@ -39,6 +39,10 @@ struct MotorDescription {
   bool armature_only = true;
 };
 
+//! Default width w of the smoothed Coulomb sign tanh(q̇/w) [rad/s or m/s]: sharp, yet
+//! smooth enough for gradients.
+inline constexpr double kCoulombWidth = 1e-3;
+
 //! Joint friction: τ_f = F_v q̇ + F_c sgn(q̇) + offset, the sign smoothed for gradients.
 struct FrictionDescription {
   double viscous = 0.0;   //!< F_v [N m s/rad] or [N s/m]
@@ -46,6 +50,10 @@ struct FrictionDescription {
   //! Added for issue 12: the magnitude of the Coulomb friction for q̇ < 0 when it differs
   //! from `coulomb` (Corke's Puma 560 set); NaN: the same as `coulomb`.
   double coulomb_negative = std::numeric_limits<double>::quiet_NaN();
+  //! The width w of the sign tanh(q̇/w) [rad/s or m/s], > 0: the velocity over which the
+  //! Coulomb friction builds up. A friction measured as a sigmoid of slope φ2 [s/rad]
+  //! (Gaz et al. 2019) has w = 2/φ2.
+  double coulomb_width = kCoulombWidth;
 };
 
 //! One moving joint and the link it carries.

@@ -31,9 +31,10 @@
 //!
 //! ## Friction
 //!
-//! τ_f,i = F_v,i q̇_i + F_c,i tanh(q̇_i / w), the sign smoothed over w = kCoulombWidth
-//! (1e-3 rad/s or m/s) so that gradients exist; the friction is seen at the joint (for the
-//! SCARA, F_v = k_r² F_m).
+//! τ_f,i = F_v,i q̇_i + F_c,i tanh(q̇_i / w_i), the sign smoothed over the joint's width w_i
+//! (FrictionDescription::coulomb_width, by default kCoulombWidth = 1e-3 rad/s or m/s) so
+//! that gradients exist; the friction is seen at the joint (for the SCARA, F_v = k_r² F_m).
+//! w_i is a fixed property of the joint, as its gear ratio: not a parameter of π.
 
 #include <array>
 #include <cmath>
@@ -53,9 +54,6 @@
 #include "robotune/types.hpp"
 
 namespace robotune {
-
-//! Width w of the smoothed Coulomb sign tanh(q̇/w) [rad/s or m/s].
-inline constexpr double kCoulombWidth = 1e-3;
 
 namespace chain_detail {
 
@@ -191,6 +189,7 @@ class SerialChain {
     bool armature_only = true;
     Scalar viscous{0};
     Scalar coulomb{0}, coulomb_negative{0};  //!< magnitudes for q̇ > 0 and q̇ < 0
+    double coulomb_width = kCoulombWidth;    //!< w of tanh(q̇/w) [rad/s or m/s], > 0
   };
 
   SerialChain() = default;
@@ -232,6 +231,10 @@ class SerialChain {
       if (!(jd.friction.viscous >= 0.0) || !(jd.friction.coulomb >= 0.0) || !(c_neg >= 0.0)) {
         throw Error(where + ": friction coefficients must be finite and >= 0");
       }
+      if (!(jd.friction.coulomb_width > 0.0) || !std::isfinite(jd.friction.coulomb_width)) {
+        throw Error(where + ": coulomb_width = " + std::to_string(jd.friction.coulomb_width) +
+                    " (limit: finite and > 0 rad/s or m/s)");
+      }
       Joint& j = joints_[static_cast<std::size_t>(i)];
       j.type = jd.type;
       j.origin_rotation = jd.origin_rotation.normalized().toRotationMatrix().template cast<Scalar>();
@@ -246,6 +249,7 @@ class SerialChain {
       j.viscous = Scalar(jd.friction.viscous);
       j.coulomb = Scalar(jd.friction.coulomb);
       j.coulomb_negative = Scalar(c_neg);
+      j.coulomb_width = jd.friction.coulomb_width;
       const bool bounded = jd.type != JointType::kContinuous;
       limits_.lower[i] = bounded ? jd.lower : -JointLimits<N>::kInf;
       limits_.upper[i] = bounded ? jd.upper : JointLimits<N>::kInf;
@@ -282,6 +286,7 @@ class SerialChain {
       b.viscous = NewScalar(a.viscous);
       b.coulomb = NewScalar(a.coulomb);
       b.coulomb_negative = NewScalar(a.coulomb_negative);
+      b.coulomb_width = a.coulomb_width;
     }
     out.tool_rotation_ = tool_rotation_.template cast<NewScalar>();
     out.tool_position_ = tool_position_.template cast<NewScalar>();
@@ -483,25 +488,25 @@ class SerialChain {
     return rnea<T>(q, z, z, true, false);
   }
 
-  //! Friction torque F_v q̇ + F_c+ σ+(q̇) + F_c− σ−(q̇) with t = tanh(q̇/w),
+  //! Friction torque F_v q̇ + F_c+ σ+(q̇) + F_c− σ−(q̇) with t = tanh(q̇/w) (w the joint's width),
   //! σ± = ½ (t ± t²): F_c+ for q̇ ≫ w, −F_c− for q̇ ≪ −w, F_c tanh(q̇/w) when symmetric.
   template <typename T>
   TV<T> friction_torque(const TV<T>& qd) const {
     TV<T> f(n_);
     for (int i = 0; i < n_; ++i) {
       const Joint& j = joint(i);
-      const T t = smoothed_sign(qd(i));
+      const T t = smoothed_sign(qd(i), j.coulomb_width);
       f(i) = j.viscous * qd(i) + T(0.5) * (j.coulomb + j.coulomb_negative) * t +
              T(0.5) * (j.coulomb - j.coulomb_negative) * t * t;
     }
     return f;
   }
 
-  //! tanh(v / kCoulombWidth).
+  //! tanh(v / width).
   template <typename T>
-  static T smoothed_sign(const T& v) {
+  static T smoothed_sign(const T& v, double width) {
     using std::tanh;
-    return tanh(v / T(kCoulombWidth));
+    return tanh(v / T(width));
   }
 
   //! Viscous friction matrix F_v = diag(F_v,i).
@@ -789,7 +794,7 @@ class SerialChain {
         s6 << sa, sl;
         Y.template block<1, 10>(jj, 10 * i) = s6.transpose() * Psi;
       }
-      const T t = smoothed_sign(qd(i));
+      const T t = smoothed_sign(qd(i), joint(i).coulomb_width);
       Y(i, 11 * n_ + i) = qd(i);
       Y(i, 12 * n_ + i) = T(0.5) * (t + t * t);
       Y(i, 13 * n_ + i) = T(0.5) * (t - t * t);

@@ -39,13 +39,15 @@ using Vec3 = Vector<double, 3>;
 //!     tip: tool0                        # URDF only; default the only leaf
 //!     drives:                           # optional, by joint name; each value overrides
 //!       joint3: {gear_ratio: 50, rotor_inertia: 0.01, rotor_mass: 0, armature_only: false,
-//!                viscous: 25, coulomb: 0}
+//!                viscous: 25, coulomb: 0}     # or coulomb: [c_pos, c_neg], coulomb_width: w
 //!     mount: {xyz: [0, 0, 1.2], rpy: [pi, 0, 0]}   # optional: the base's pose in the world
 //!     gravity: [0, 0, -9.81]            # optional: in the world frame [m/s²]
 //!
 //! `drives` are the JointDriveOverride fields (robot/motor_overrides.hpp); `viscous` and
 //! `coulomb` are the friction seen at the joint (for a rotor-side viscous coefficient F_m,
-//! write k_r² F_m) and replace the URDF's `<dynamics damping friction>`. The limits and tool
+//! write k_r² F_m) and replace the URDF's `<dynamics damping friction>`; `coulomb` is one
+//! magnitude or the pair [for q̇ > 0, for q̇ < 0], and `coulomb_width` the w of its sign
+//! tanh(q̇/w) [rad/s or m/s] (default 1e-3; FrictionDescription). The limits and tool
 //! frame are the robot file's. `mount` (a wall- or ceiling-mounted arm; `rpy` or
 //! `quaternion` [w, x, y, z]) is composed into the first joint's origin, so that the chain's
 //! base frame is the world frame in which waypoints, CLIK and gravity are written; `gravity`

@@ -21,11 +21,14 @@
 //!       inertia: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]   # about the com, frame-i axes [kg m²]
 //!       motor: {gear_ratio: .., rotor_inertia: .., rotor_mass: ..,
 //!               viscous: .., coulomb: c | [c_pos, c_neg]}   # motor-side friction
-//!       friction: {viscous: .., coulomb: c | [c_pos, c_neg]} # joint-side friction
+//!       friction: {viscous: .., coulomb: c | [c_pos, c_neg],  # joint-side friction
+//!                  coulomb_width: w}  # [rad/s] or [m/s], > 0 (default 1e-3)
 //!
 //! Motor-side friction is referred to the joint as F_v = k_r² B_m and F_c = |k_r| T_c
 //! (Corke's Robotics Toolbox convention; for the SCARA of the seed, F = kr² Fm); joint-side
-//! friction adds to it. A negative c_neg is read as its magnitude.
+//! friction adds to it. A negative c_neg is read as its magnitude. The Coulomb friction's
+//! sign is tanh(q̇/w) with w the joint's `coulomb_width` (joint velocity, for the motor's
+//! Coulomb friction too).
 //!
 //! Errors (robotune::Error) name the file, the line and column, the key, the value and
 //! what is wrong; links that are numbers but not bodies (a violated triangle inequality, a

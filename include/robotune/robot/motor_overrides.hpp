@@ -18,7 +18,9 @@ struct JointDriveOverride {
   std::optional<double> rotor_mass;       //!< m_m [kg], >= 0
   std::optional<bool> armature_only;      //!< see MotorDescription
   std::optional<double> viscous;          //!< F_v [N m s/rad] or [N s/m], >= 0
-  std::optional<double> coulomb;          //!< F_c [N m] or [N], >= 0
+  std::optional<double> coulomb;          //!< F_c [N m] or [N], >= 0 (for q̇ > 0 with coulomb_negative)
+  std::optional<double> coulomb_negative; //!< F_c for q̇ < 0 (an asymmetric pair), >= 0
+  std::optional<double> coulomb_width;    //!< w of the sign tanh(q̇/w) [rad/s] or [m/s], > 0
 };
 
 //! Applies `overrides` to `chain`; an Error names `origin` (the problem file), the joint and
