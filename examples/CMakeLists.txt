@@ -9,7 +9,7 @@ foreach(src ${ROBOTUNE_EXAMPLES})
     file(MAKE_DIRECTORY ${dir})
     # Examples that read a robot file are run from the source tree (their default paths).
     set(args "")
-    if(name MATCHES "urdf|chain_clik|mounted|chain_ik|chain_gradient|population|scenario_distributor|batch_evaluation")
+    if(name MATCHES "urdf|chain_clik|mounted|chain_ik|chain_gradient|population|scenario_distributor|batch_evaluation|published_friction")
       set(dir ${PROJECT_SOURCE_DIR})
     endif()
     # The report and model-file examples read the UR5 problem and write into their own folder here.

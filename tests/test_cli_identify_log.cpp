@@ -300,7 +300,8 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
 
 // The criterion's columns follow the friction the identification fits: identification.friction
 // in the problem, or --friction (the Panda's 69 base parameters with the chain's own friction;
-// 55 without the 14 Coulomb ones; 55 + 7 symmetric Coulomb + 7 offsets with coulomb).
+// 55 without the 14 Coulomb ones; 55 + 7 symmetric Coulomb + 7 offsets with coulomb; 69 + 7
+// offsets with offset).
 TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
   const std::string panda = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/panda_redundant.yaml";
   const std::string quick = " --max-evals 400 --starts 1";
@@ -320,10 +321,82 @@ TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
   EXPECT_EQ(coulomb["friction"], "coulomb");
   EXPECT_EQ(coulomb["parameters"].get<int>(), 69);
   EXPECT_NE(coulomb["condition_number"].get<double>(), model["condition_number"].get<double>());
+  // offset: the chain's own friction and an offset per joint (69 + 7).
+  const nlohmann::json offset =
+      testing::run_cli_json("excite --problem " + panda + quick + " --friction offset --out " + temp("fx_offset"));
+  ASSERT_FALSE(offset.is_null());
+  EXPECT_EQ(offset["friction"], "offset");
+  EXPECT_EQ(offset["parameters"].get<int>(), 76);
   const auto bad = run_command(cli() + " excite --problem " + panda + " --friction sigmoid --out " + temp("fx_bad"));
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(temp("fx_bad")));
+}
+
+// problems/identification/panda_identification.yaml carries Gaz et al.'s published friction as
+// drives: asymmetric Coulomb pairs with per-joint widths w = 2/φ2 (0.12–0.39 rad/s). Its
+// generated data (1e-5 rad encoders, σ = 0.05 N m) validate at the torque noise with the
+// chain's own friction; the same log fitted by a problem with the sharp default sign does not
+// (1.2–2.3 σ measured). With a torque offset added to the log, `--friction offset` (the
+// chain's friction and an offset per joint) validates at the noise and finds the offsets;
+// `coulomb` (one symmetric F_c and an offset) leaves the sigmoid's asymmetry near rest
+// (1.47 σ on joint 2 measured).
+TEST(IdentifyLog, ThePublishedPandaFrictionNeedsItsWidthsAndOffsetsTheirOwnFit) {
+  const std::string dir = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/identification/";
+  const std::string problem = dir + "panda_identification.yaml";
+  auto in_band = [](const nlohmann::json& j, double hi) {
+    bool all = true;
+    for (const auto& v : j["validation_rms_torque"]) all = all && v.get<double>() > 0.9 * 0.05 && v.get<double>() < hi * 0.05;
+    return all;
+  };
+  auto worst = [](const nlohmann::json& j) {
+    double w = 0;
+    for (const auto& v : j["validation_rms_torque"]) w = std::max(w, v.get<double>() / 0.05);
+    return w;
+  };
+  const nlohmann::json gen = testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --out " + temp("gaz"));
+  ASSERT_FALSE(gen.is_null());
+  EXPECT_EQ(gen["friction"], "model");
+  EXPECT_TRUE(in_band(gen, 1.2)) << gen["validation_rms_torque"];
+  // The same log, the model's signs sharp (the widths dropped from the drives).
+  const Problem p = load_problem(problem);
+  std::string text = "extends: " + dir + "../panda_redundant.yaml\nrobot:\n  file: " + p.robot.file->path + "\n  drives:\n";
+  for (const JointDescription& j : p.robot.file->chain.joints)
+    text += "    " + j.name + ": {coulomb: [" + std::to_string(j.friction.coulomb) + ", " +
+            std::to_string(j.friction.coulomb_negative) + "]}\n";
+  std::ofstream(temp("gaz_sharp.yaml")) << text;
+  const std::string log = temp("gaz") + "/identification_log.csv";
+  const nlohmann::json own = testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --data " + log + " --out " + temp("gaz_own"));
+  const nlohmann::json sharp =
+      testing::run_cli_json("identify --no-closed-loop --problem " + temp("gaz_sharp.yaml") + " --data " + log + " --out " + temp("gaz_sharp"));
+  ASSERT_FALSE(own.is_null());
+  ASSERT_FALSE(sharp.is_null());
+  EXPECT_TRUE(in_band(own, 1.2)) << own["validation_rms_torque"];
+  EXPECT_GT(worst(sharp), 1.5) << sharp["validation_rms_torque"];
+  // A torque offset in the log: `offset` fits it beside F_c+ and F_c-; `coulomb` cannot.
+  const std::vector<double> offset{0.3, -0.2, 0.15, 0.1, -0.1, 0.05, -0.05};
+  std::ofstream(temp("gaz_offset.yaml")) << "extends: " << problem
+                                         << "\nidentification:\n  torque_offset: [0.3, -0.2, 0.15, 0.1, -0.1, 0.05, -0.05]\n";
+  const nlohmann::json off = testing::run_cli_json("identify --no-closed-loop --consistent --friction offset --problem " +
+                                                   temp("gaz_offset.yaml") + " --out " + temp("gaz_offset"));
+  const nlohmann::json sym = testing::run_cli_json("identify --no-closed-loop --consistent --friction coulomb --problem " +
+                                                   temp("gaz_offset.yaml") + " --out " + temp("gaz_offset_c"));
+  ASSERT_FALSE(off.is_null());
+  ASSERT_FALSE(sym.is_null());
+  EXPECT_EQ(off["friction"], "offset");
+  EXPECT_TRUE(off["physically_consistent"].get<bool>());
+  EXPECT_TRUE(in_band(off, 1.2)) << off["validation_rms_torque"];
+  ASSERT_EQ(off["offsets"].size(), 7u);
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(off["offsets"][j].get<double>(), offset[static_cast<std::size_t>(j)], 0.03) << "joint " << j + 1;
+  EXPECT_GT(worst(sym), 1.3) << sym["validation_rms_torque"];
+  // With the sharp default sign the offset and F_c+ - F_c- are one column: a usage error.
+  std::filesystem::remove_all(temp("gaz_sharp_offset"));
+  const auto one = run_command(cli() + " identify --no-closed-loop --friction offset --problem " + temp("gaz_sharp.yaml") +
+                               " --data " + log + " --out " + temp("gaz_sharp_offset"));
+  EXPECT_EQ(one.status, 2) << one.err;
+  EXPECT_NE(one.err.find("joint '"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("coulomb_width"), std::string::npos) << one.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("gaz_sharp_offset")));
 }
 
 }  // namespace

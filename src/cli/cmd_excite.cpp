@@ -104,8 +104,8 @@ void register_excite(CLI::App& app) {
   sub->add_option("--criterion", o->criterion, "cond (default) or logdet")
       ->check(CLI::IsMember(choice_names<ExcitationCriterion>()));
   sub->add_option("--friction", o->friction,
-                  "the friction the identification fits, whose columns the criterion takes: model, viscous or "
-                  "coulomb, as identify --friction (default identification.friction, model)")
+                  "the friction the identification fits, whose columns the criterion takes: model, viscous, "
+                  "coulomb or offset, as identify --friction (default identification.friction, model)")
       ->check(CLI::IsMember(choice_names<FrictionFit>()));
   sub->add_option("--max-evals", o->max_evals, "the budget of all runs and the polish (default identification.excite_evaluations, 10000)")
       ->check(CLI::PositiveNumber);

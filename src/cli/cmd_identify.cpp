@@ -254,7 +254,8 @@ void register_identify(CLI::App& app) {
                  "inertias >= 0), whose model becomes the identified one (identification.consistent)");
   sub->add_option("--friction", o->friction,
                   "robot files: the friction fitted: model (the chain's F_v, F_c+, F_c-; default), viscous (F_v "
-                  "only) or coulomb (F_v, a symmetric F_c and a torque offset per joint)")
+                  "only), coulomb (F_v, a symmetric F_c and a torque offset per joint) or offset (model's and a torque "
+                  "offset per joint; needs robot.drives.<joint>.coulomb_width)")
       ->check(CLI::IsMember(choice_names<FrictionFit>()));
   sub->add_flag("--json", o->json, "print a JSON summary");
   sub->add_flag("--plot", o->plot, "also write the torque and parameter figures (PNG and SVG)");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <memory>
+#include <sstream>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -145,6 +146,21 @@ void RowCompressor::finish(Eigen::MatrixXd& R, Eigen::VectorXd& z, double& rest_
   R = M_.topLeftCorner(columns_, columns_);
   z = M_.col(columns_).head(columns_);
   rest_sq = M_(columns_, columns_) * M_(columns_, columns_);
+}
+
+void require_offset_separable(const std::vector<std::string>& joints, const std::vector<double>& widths,
+                              const std::vector<int>& within, int samples) {
+  const int needed = std::max(20, static_cast<int>(std::ceil(kOffsetSeparatingShare * samples)));
+  for (std::size_t j = 0; j < widths.size(); ++j) {
+    if (within[j] >= needed) continue;
+    std::ostringstream s;
+    s << "identification.friction = offset: joint '" << joints[j] << "' has " << within[j] << " of " << samples
+      << " samples with |qd| within its Coulomb width " << widths[j] << " rad/s or m/s (limit: " << needed
+      << ", 1 %), too few to tell its torque offset from F_c+ - F_c- (they differ only there); give robot.drives."
+      << joints[j] << ".coulomb_width (a measured sigmoid's 2/phi2), or fit friction: coulomb (a symmetric F_c and "
+         "an offset)";
+    throw Error(s.str());
+  }
 }
 
 std::vector<int> nonphysical_links(const Eigen::VectorXd& pi, int links) {
@@ -445,8 +461,9 @@ Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_p
 FrictionColumns friction_columns(const BaseParameterSet& base, int n, FrictionFit friction) {
   const int P = base.rank;
   FrictionColumns out;
-  if (friction == FrictionFit::kModel) {
+  if (friction == FrictionFit::kModel || friction == FrictionFit::kOffset) {
     out.T = Eigen::MatrixXd::Identity(P, P);
+    out.offsets = friction == FrictionFit::kOffset;
     return out;
   }
   // The base parameter of each Coulomb entry of π (12 n + i: F_c+ of joint i, 13 n + i: F_c−).

@@ -204,13 +204,13 @@ FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitat
 }
 
 // The columns of the criterion: the fit's unknowns for a friction choice, W = [Y_b T, 1]
-// (the identity block, the N offsets, with kCoulomb only), as the identification builds them.
+// (the identity block, the N offsets, with kCoulomb and kOffset), as the identification builds them.
 struct CriterionColumns {
   const BaseParameterSet& base;
   FrictionColumns friction;
-  bool all = true;  // T = 1 (kModel): W's left block is Y_b itself
+  bool all = true;  // T = 1 (kModel, kOffset): W's left block is Y_b itself
   CriterionColumns(const BaseParameterSet& b, int joints, FrictionFit fit)
-      : base(b), friction(friction_columns(b, joints, fit)), all(fit == FrictionFit::kModel) {}
+      : base(b), friction(friction_columns(b, joints, fit)), all(fit == FrictionFit::kModel || fit == FrictionFit::kOffset) {}
   int count(int joints) const { return static_cast<int>(friction.T.cols()) + (friction.offsets ? joints : 0); }
 };
 

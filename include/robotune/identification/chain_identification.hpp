@@ -306,6 +306,14 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R, const Eigen::VectorXd& z,
 std::vector<int> nonphysical_links(const Eigen::VectorXd& pi, int links);
 bool drives_nonnegative(const Eigen::VectorXd& pi, int links);
 
+//! FrictionFit::kOffset tells joint j's torque offset from F_c+ − F_c− only by the samples
+//! whose |q̇_j| is within its Coulomb width w_j (there tanh²(q̇/w) < 1); elsewhere the two
+//! columns are one. Throws an Error naming the joint, w, and how many of the `samples` are
+//! within it when fewer than kOffsetSeparatingShare of them (and 20) are.
+inline constexpr double kOffsetSeparatingShare = 0.01;
+void require_offset_separable(const std::vector<std::string>& joints, const std::vector<double>& widths,
+                              const std::vector<int>& within, int samples);
+
 //! Lower and upper bounds of joint i's excitation range: its limits; ±π around 0 where
 //! both are infinite, a 2π range against the finite one where only one is.
 template <int N>
@@ -649,7 +657,7 @@ struct ChainIdentification {
   //! Every link of `model` is a physical body and its drive parameters are ≥ 0.
   bool physically_consistent = false;
   FrictionFit friction = FrictionFit::kModel;  //!< the friction the fit took
-  //! With FrictionFit::kCoulomb: the per-joint torque offsets o fitted with the base
+  //! With FrictionFit::kCoulomb or kOffset: the per-joint torque offsets o fitted with the base
   //! parameters (τ = Y_b β + o) and their standard deviations; empty otherwise.
   Eigen::VectorXd offset, offset_std_dev;
   //! The fitted log as the sensors gave it (t, q, τ; q̇ as logged), for generated data.
@@ -706,8 +714,17 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
   for (int j = 0; j < N; ++j) weight(j) = sigma_tau(j) > 0 ? 1.0 / sigma_tau(j) : 1.0;
   // The fit's unknowns θ: β = T θ (T a 0/1 matrix: the Coulomb base parameters dropped with
   // FrictionFit::kViscous, each joint's Fc+ and Fc− made one with kCoulomb), then the N
-  // offsets with kCoulomb.
+  // offsets with kCoulomb and kOffset.
   r.friction = settings.friction;
+  if (settings.friction == FrictionFit::kOffset) {
+    std::vector<double> widths(N);
+    std::vector<int> within(N, 0);
+    for (int j = 0; j < N; ++j) {
+      widths[static_cast<std::size_t>(j)] = nominal.joint(j).coulomb_width;
+      for (std::size_t k = 0; k < r.data.size(); ++k) within[static_cast<std::size_t>(j)] += std::abs(r.data.qd[k](j)) < widths[static_cast<std::size_t>(j)];
+    }
+    detail::require_offset_separable(nominal.joint_names(), widths, within, static_cast<int>(r.data.size()));
+  }
   const FrictionColumns fc = friction_columns(r.base, N, settings.friction);
   const Eigen::MatrixXd& T = fc.T;
   const int Q = static_cast<int>(T.cols()), K = Q + (fc.offsets ? N : 0);
@@ -762,7 +779,7 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
     Eigen::VectorXd z;
     double rest_sq = 0.0;
     full->finish(R, z, rest_sq);
-    // The Coulomb parameters a viscous fit leaves out stay 0; the offsets (kCoulomb) are
+    // The Coulomb parameters a viscous fit leaves out stay 0; the offsets (kCoulomb, kOffset) are
     // free extra unknowns after π, started and pinned by the prior at 0.
     std::vector<bool> zero(static_cast<std::size_t>(4 * N), false);
     for (int i = 0; i < N && settings.friction == FrictionFit::kViscous; ++i)
