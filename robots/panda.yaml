@@ -12,9 +12,10 @@
 # -0.04762 m is the common choice, used here (and in the URDF).
 # Limits: position and effort as published by Franka (robots.md); velocity 2.175 rad/s
 # (joints 1-4) and 2.61 rad/s (joints 5-7), Franka's data sheet, as in the URDF.
-# The paper's joint friction (Table I) is a sigmoid, not the viscous + Coulomb form this
-# file format holds, so it is not written here; no motor data either (both belong to the
-# problem file).
+# The paper's joint friction (Table I) is a sigmoid; it is not written here (this file's
+# problems keep a frictionless arm), but problems/identification/panda_identification.yaml
+# gives it as drives (asymmetric Coulomb pairs with per-joint widths, within 0.0075 N m of
+# the sigmoid). No motor data either (they belong to the problem file).
 name: panda
 convention: modified
 gravity: [0, 0, -9.81]

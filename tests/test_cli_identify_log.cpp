@@ -321,12 +321,21 @@ TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
   EXPECT_EQ(coulomb["friction"], "coulomb");
   EXPECT_EQ(coulomb["parameters"].get<int>(), 69);
   EXPECT_NE(coulomb["condition_number"].get<double>(), model["condition_number"].get<double>());
-  // offset: the chain's own friction and an offset per joint (69 + 7).
-  const nlohmann::json offset =
-      testing::run_cli_json("excite --problem " + panda + quick + " --friction offset --out " + temp("fx_offset"));
+  // offset: the chain's own friction and an offset per joint (69 + 7), on the Panda with the
+  // published friction's widths; with the sharp default sign, as identify, a usage error (the
+  // criterion's grid holds the design's rest point, where the two part exactly: without the
+  // check the design reports a condition number that identify then refuses).
+  const nlohmann::json offset = testing::run_cli_json("excite --problem " + std::string(ROBOTUNE_SOURCE_DIR) +
+                                                      "/problems/identification/panda_identification.yaml" + quick +
+                                                      " --friction offset --out " + temp("fx_offset"));
   ASSERT_FALSE(offset.is_null());
   EXPECT_EQ(offset["friction"], "offset");
   EXPECT_EQ(offset["parameters"].get<int>(), 76);
+  std::filesystem::remove_all(temp("fx_offset_sharp"));
+  const auto sharp = run_command(cli() + " excite --problem " + panda + quick + " --friction offset --out " + temp("fx_offset_sharp"));
+  EXPECT_EQ(sharp.status, 2) << sharp.err;
+  EXPECT_NE(sharp.err.find("coulomb_width"), std::string::npos) << sharp.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("fx_offset_sharp")));
   const auto bad = run_command(cli() + " excite --problem " + panda + " --friction sigmoid --out " + temp("fx_bad"));
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;

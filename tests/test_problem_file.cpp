@@ -1,6 +1,7 @@
 // Problem files: the seed parses to the spec's numbers, and each class of bad input is an
 // error that names the file, line, key and value.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -300,8 +301,8 @@ TEST(ProblemRobotFile, DrivesTakeAnAsymmetricCoulombPairAndItsWidth) {
   for (const auto& [entry, expect] :
        std::vector<std::pair<std::string, std::string>>{{"coulomb_width: 0", "robot.drives.joint2.coulomb_width = '0': must be > 0"},
                                                         {"coulomb_width: -0.1", "robot.drives.joint2.coulomb_width = '-0.1': must be > 0"},
-                                                        {"coulomb: [0.3, -0.7]", "robot.drives.joint2.coulomb"},
-                                                        {"coulomb: [0.3, 0.7, 0.1]", "robot.drives.joint2.coulomb"}}) {
+                                                        {"coulomb: [0.3, -0.7]", "robot.drives.joint2.coulomb: c_neg = -0.7 (limit: >= 0"},
+                                                        {"coulomb: [0.3, 0.7, 0.1]", "one magnitude or the pair [c_pos, c_neg]"}}) {
     const std::string bad = "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  drives:\n    joint2: {" + entry + "}\n";
     try {
       parse_problem(bad, "bad.yaml");
@@ -310,6 +311,31 @@ TEST(ProblemRobotFile, DrivesTakeAnAsymmetricCoulombPairAndItsWidth) {
       EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("bad.yaml:4"), std::string::npos) << e.what();
     }
+  }
+}
+
+// problems/identification/panda_identification.yaml's drives against the sigmoid of Gaz et
+// al. 2019, Table I (robots.md): phi1 / (1 + e^(-phi2 (qd + phi3))) - phi1 / (1 + e^(-phi2 phi3)).
+// The chain's form has no shift phi3, so it is within 0.01 N m of it, not exact (0.0075 N m
+// at most, joint 3); a swapped pair is off by |F_c+ - F_c-| (0.01-0.15 N m), a width off by
+// 2x by 0.03 N m or more.
+TEST(ProblemRobotFile, ThePandasPublishedFrictionIsTheSigmoidOfGazEtAl) {
+  const double phi[7][3] = {{0.54615, 5.1181, 0.039533},  {0.87224, 9.0657, 0.025882}, {0.64068, 10.136, -0.04607},
+                            {1.2794, 5.5903, 0.036194},   {0.83904, 8.3469, 0.026226}, {0.30301, 17.133, -0.021047},
+                            {0.56489, 10.336, 0.0035526}};
+  const Problem p = load_problem(std::string(ROBOTUNE_SOURCE_DIR) + "/problems/identification/panda_identification.yaml");
+  const SerialChain<double, Eigen::Dynamic> chain(p.robot.file->chain);
+  ASSERT_EQ(chain.dof(), 7);
+  for (int j = 0; j < 7; ++j) {
+    double worst = 0.0;
+    for (int k = -400; k <= 400; ++k) {
+      Eigen::VectorXd qd = Eigen::VectorXd::Zero(7);
+      qd(j) = 0.005 * k;  // [rad/s], up to 2 rad/s
+      const double* f = phi[j];
+      const double sigmoid = f[0] / (1 + std::exp(-f[1] * (qd(j) + f[2]))) - f[0] / (1 + std::exp(-f[1] * f[2]));
+      worst = std::max(worst, std::abs(chain.friction_torque<double>(qd)(j) - sigmoid));
+    }
+    EXPECT_LT(worst, 0.01) << "joint " << j + 1;
   }
 }
 

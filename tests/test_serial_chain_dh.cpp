@@ -119,6 +119,15 @@ TEST(DhTable, CoulombWidthIsTheJointsAndItsRegressorsToo) {
     const VX qd = (VX(2) << v, -v).finished();
     EXPECT_NEAR((chain.regressor<double>(q, qd, qdd) * chain.parameters() - chain.inverse_dynamics(q, qd, qdd)).norm(), 0.0, 1e-12) << v;
   }
+  // A description built in code is checked by the chain itself.
+  ChainDescription zero = d;
+  zero.joints[0].friction.coulomb_width = 0.0;
+  try {
+    DynChain bad(zero);
+    ADD_FAILURE() << "a zero width was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("coulomb_width = 0"), std::string::npos) << e.what();
+  }
   for (const char* bad : {"0", "-0.1", "sticky"}) {
     std::string text = table;
     text.replace(text.find("0.08"), 4, bad);

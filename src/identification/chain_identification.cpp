@@ -150,15 +150,16 @@ void RowCompressor::finish(Eigen::MatrixXd& R, Eigen::VectorXd& z, double& rest_
 
 void require_offset_separable(const std::vector<std::string>& joints, const std::vector<double>& widths,
                               const std::vector<int>& within, int samples) {
-  const int needed = std::max(20, static_cast<int>(std::ceil(kOffsetSeparatingShare * samples)));
+  const int share = static_cast<int>(std::ceil(kOffsetSeparatingShare * samples)), needed = std::max(20, share);
   for (std::size_t j = 0; j < widths.size(); ++j) {
     if (within[j] >= needed) continue;
     std::ostringstream s;
     s << "identification.friction = offset: joint '" << joints[j] << "' has " << within[j] << " of " << samples
-      << " samples with |qd| within its Coulomb width " << widths[j] << " rad/s or m/s (limit: " << needed
-      << ", 1 %), too few to tell its torque offset from F_c+ - F_c- (they differ only there); give robot.drives."
-      << joints[j] << ".coulomb_width (a measured sigmoid's 2/phi2), or fit friction: coulomb (a symmetric F_c and "
-         "an offset)";
+      << " samples with |qd| within its Coulomb width " << widths[j] << " rad/s or m/s (limit: " << needed << ", "
+      << (needed == share ? std::to_string(static_cast<int>(100 * kOffsetSeparatingShare)) + " % of them" : "at least 20")
+      << "), too few to tell its torque offset from F_c+ - F_c- (they differ only there); give robot.drives."
+      << joints[j] << ".coulomb_width (or coulomb_width in its DH table's friction; a measured sigmoid's 2/phi2), or "
+         "fit friction: coulomb (a symmetric F_c and an offset)";
     throw Error(s.str());
   }
 }

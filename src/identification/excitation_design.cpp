@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "robotune/error.hpp"
+#include "robotune/identification/chain_identification.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
@@ -382,6 +383,20 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   FourierExcitationCoefficients c = project(best_x);
   if (effort_ratio(nominal, c, L, kFineGrid) > 1.0) c = inside_limits(nominal, c, L, kFineGrid, 1.0);
   d.excitation = c;
+  if (s.friction == FrictionFit::kOffset) {
+    // As identify: the offset and F_c+ − F_c− are told apart only within the Coulomb widths.
+    // The criterion's grid has the design's rest point at t = 0, where they part exactly;
+    // measured data have no such point, so the check leaves it out.
+    std::vector<double> widths(static_cast<std::size_t>(n));
+    std::vector<int> within(static_cast<std::size_t>(n), 0);
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (int j = 0; j < n; ++j) widths[static_cast<std::size_t>(j)] = nominal.joint(j).coulomb_width;
+    for (int k = 1; k < kFineGrid; ++k) {
+      c.evaluate(c.period * k / kFineGrid, q, qd, qdd);
+      for (int j = 0; j < n; ++j) within[static_cast<std::size_t>(j)] += std::abs(qd(j)) < widths[static_cast<std::size_t>(j)];
+    }
+    chain_identification_detail::require_offset_separable(nominal.joint_names(), widths, within, kFineGrid - 1);
+  }
   const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, c, s.grid);
   d.parameters = columns.count(n);
   d.condition_number = condition_of(lambda);

@@ -844,8 +844,16 @@ void read_robot_file(const YamlReader& r, const std::string& file_source, RobotS
       value("rotor_mass", o.rotor_mass);
       value("viscous", o.viscous);
       if (d.has("coulomb") && d.node()["coulomb"].IsSequence()) {  // [c_pos, c_neg]
+        if (d.node()["coulomb"].size() != 2)
+          d.fail("coulomb", "one magnitude or the pair [c_pos, c_neg] (for qd > 0 and qd < 0), not " +
+                                std::to_string(d.node()["coulomb"].size()) + " numbers");
         const std::vector<double> c = d.numbers("coulomb", 2);
-        for (double v : c) d.require_min("coulomb", v, 0.0, false);
+        for (int k = 0; k < 2; ++k) {
+          if (c[static_cast<std::size_t>(k)] >= 0.0) continue;
+          std::ostringstream m;
+          m << (k == 0 ? "c_pos" : "c_neg") << " = " << c[static_cast<std::size_t>(k)] << " (limit: >= 0; both are magnitudes)";
+          d.fail("coulomb", m.str());
+        }
         o.coulomb = c[0];
         o.coulomb_negative = c[1];
       } else {
