@@ -336,6 +336,23 @@ TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
   EXPECT_EQ(sharp.status, 2) << sharp.err;
   EXPECT_NE(sharp.err.find("coulomb_width"), std::string::npos) << sharp.err;
   EXPECT_FALSE(std::filesystem::exists(temp("fx_offset_sharp")));
+  // A width of 5 mrad/s on joint 5: the design passes within it near its rest points only
+  // (q̇ grows as t² there), where identify's data, trimmed and lagging, do not: refused too.
+  const std::string narrow = temp("fx_narrow.yaml");
+  {
+    const Problem p = load_problem(std::string(ROBOTUNE_SOURCE_DIR) + "/problems/identification/panda_identification.yaml");
+    std::ostringstream text;
+    text << "extends: " << ROBOTUNE_SOURCE_DIR << "/problems/panda_redundant.yaml\nrobot:\n  file: " << p.robot.file->path
+         << "\n  drives:\n";
+    for (const JointDescription& j : p.robot.file->chain.joints)
+      text << "    " << j.name << ": {coulomb: [" << j.friction.coulomb << ", " << j.friction.coulomb_negative
+           << "], coulomb_width: " << (j.name == "joint5" ? 0.005 : j.friction.coulomb_width) << "}\n";
+    std::ofstream(narrow) << text.str();
+  }
+  std::filesystem::remove_all(temp("fx_narrow"));
+  const auto thin = run_command(cli() + " excite --problem " + narrow + quick + " --friction offset --out " + temp("fx_narrow"));
+  EXPECT_EQ(thin.status, 2) << thin.err;
+  EXPECT_NE(thin.err.find("joint 'joint5'"), std::string::npos) << thin.err;
   const auto bad = run_command(cli() + " excite --problem " + panda + " --friction sigmoid --out " + temp("fx_bad"));
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;

@@ -302,7 +302,7 @@ TEST(ProblemRobotFile, DrivesTakeAnAsymmetricCoulombPairAndItsWidth) {
        std::vector<std::pair<std::string, std::string>>{{"coulomb_width: 0", "robot.drives.joint2.coulomb_width = '0': must be > 0"},
                                                         {"coulomb_width: -0.1", "robot.drives.joint2.coulomb_width = '-0.1': must be > 0"},
                                                         {"coulomb: [0.3, -0.7]", "robot.drives.joint2.coulomb: c_neg = -0.7 (limit: >= 0"},
-                                                        {"coulomb: [0.3, 0.7, 0.1]", "one magnitude or the pair [c_pos, c_neg]"}}) {
+                                                        {"coulomb: [0.3, 0.7, 0.1]", "or the pair [c_pos, c_neg] (for qd > 0 and qd < 0), not a list of 3"}}) {
     const std::string bad = "robot:\n  file: " + kRobotsDir + "puma560.yaml\n  drives:\n    joint2: {" + entry + "}\n";
     try {
       parse_problem(bad, "bad.yaml");
@@ -316,7 +316,7 @@ TEST(ProblemRobotFile, DrivesTakeAnAsymmetricCoulombPairAndItsWidth) {
 
 // problems/identification/panda_identification.yaml's drives against the sigmoid of Gaz et
 // al. 2019, Table I (robots.md): phi1 / (1 + e^(-phi2 (qd + phi3))) - phi1 / (1 + e^(-phi2 phi3)).
-// The chain's form has no shift phi3, so it is within 0.01 N m of it, not exact (0.0075 N m
+// The chain's form has no shift phi3, so it is within 0.008 N m of it, not exact (0.0075 N m
 // at most, joint 3); a swapped pair is off by |F_c+ - F_c-| (0.01-0.15 N m), a width off by
 // 2x by 0.03 N m or more.
 TEST(ProblemRobotFile, ThePandasPublishedFrictionIsTheSigmoidOfGazEtAl) {
@@ -335,7 +335,7 @@ TEST(ProblemRobotFile, ThePandasPublishedFrictionIsTheSigmoidOfGazEtAl) {
       const double sigmoid = f[0] / (1 + std::exp(-f[1] * (qd(j) + f[2]))) - f[0] / (1 + std::exp(-f[1] * f[2]));
       worst = std::max(worst, std::abs(chain.friction_torque<double>(qd)(j) - sigmoid));
     }
-    EXPECT_LT(worst, 0.01) << "joint " << j + 1;
+    EXPECT_LT(worst, 0.008) << "joint " << j + 1;
   }
 }
 

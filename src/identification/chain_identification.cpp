@@ -155,8 +155,8 @@ void require_offset_separable(const std::vector<std::string>& joints, const std:
     if (within[j] >= needed) continue;
     std::ostringstream s;
     s << "identification.friction = offset: joint '" << joints[j] << "' has " << within[j] << " of " << samples
-      << " samples with |qd| within its Coulomb width " << widths[j] << " rad/s or m/s (limit: " << needed << ", "
-      << (needed == share ? std::to_string(static_cast<int>(100 * kOffsetSeparatingShare)) + " % of them" : "at least 20")
+      << " samples with |qd| within its Coulomb width " << widths[j] << " rad/s or m/s (limit: " << needed
+      << ", " << 100 * kOffsetSeparatingShare << " % of them" << (needed == share ? "" : " but at least 20")
       << "), too few to tell its torque offset from F_c+ - F_c- (they differ only there); give robot.drives."
       << joints[j] << ".coulomb_width (or coulomb_width in its DH table's friction; a measured sigmoid's 2/phi2), or "
          "fit friction: coulomb (a symmetric F_c and an offset)";

@@ -384,18 +384,31 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   if (effort_ratio(nominal, c, L, kFineGrid) > 1.0) c = inside_limits(nominal, c, L, kFineGrid, 1.0);
   d.excitation = c;
   if (s.friction == FrictionFit::kOffset) {
-    // As identify: the offset and F_c+ − F_c− are told apart only within the Coulomb widths.
-    // The criterion's grid has the design's rest point at t = 0, where they part exactly;
-    // measured data have no such point, so the check leaves it out.
-    std::vector<double> widths(static_cast<std::size_t>(n));
-    std::vector<int> within(static_cast<std::size_t>(n), 0);
+    // As identify (require_offset_separable): the offset and F_c+ − F_c− are told apart only
+    // within the Coulomb widths. Near the design's rest points (q̇ and q̈ both 0, so q̇ grows
+    // as t²) the criterion's grid sees them apart, but identify's data do not: it trims the
+    // log's ends and the plant lags there. So the design must pass within its widths away
+    // from rest, in the middle 90 % of the period, on twice identify's share of the points.
+    const int first = kFineGrid / 20, last = kFineGrid - kFineGrid / 20, points = last - first;
+    const int needed = static_cast<int>(std::ceil(2 * chain_identification_detail::kOffsetSeparatingShare * points));
     Eigen::VectorXd q(n), qd(n), qdd(n);
-    for (int j = 0; j < n; ++j) widths[static_cast<std::size_t>(j)] = nominal.joint(j).coulomb_width;
-    for (int k = 1; k < kFineGrid; ++k) {
+    std::vector<int> within(static_cast<std::size_t>(n), 0);
+    for (int k = first; k < last; ++k) {
       c.evaluate(c.period * k / kFineGrid, q, qd, qdd);
-      for (int j = 0; j < n; ++j) within[static_cast<std::size_t>(j)] += std::abs(qd(j)) < widths[static_cast<std::size_t>(j)];
+      for (int j = 0; j < n; ++j) within[static_cast<std::size_t>(j)] += std::abs(qd(j)) < nominal.joint(j).coulomb_width;
     }
-    chain_identification_detail::require_offset_separable(nominal.joint_names(), widths, within, kFineGrid - 1);
+    for (int j = 0; j < n; ++j) {
+      if (within[static_cast<std::size_t>(j)] >= needed) continue;
+      std::ostringstream m;
+      m << "excite --friction offset: the design's joint '" << nominal.joint_names()[static_cast<std::size_t>(j)]
+        << "' has " << within[static_cast<std::size_t>(j)] << " of " << points
+        << " points (the middle 90 % of the period) with |qd| within its Coulomb width "
+        << nominal.joint(j).coulomb_width << " rad/s or m/s (limit: " << needed
+        << "), too few for identify to tell its torque offset from F_c+ - F_c-; give robot.drives."
+        << nominal.joint_names()[static_cast<std::size_t>(j)]
+        << ".coulomb_width (a measured sigmoid's 2/phi2), or design for friction coulomb";
+      throw Error(m.str());
+    }
   }
   const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, c, s.grid);
   d.parameters = columns.count(n);

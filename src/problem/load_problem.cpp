@@ -845,8 +845,8 @@ void read_robot_file(const YamlReader& r, const std::string& file_source, RobotS
       value("viscous", o.viscous);
       if (d.has("coulomb") && d.node()["coulomb"].IsSequence()) {  // [c_pos, c_neg]
         if (d.node()["coulomb"].size() != 2)
-          d.fail("coulomb", "one magnitude or the pair [c_pos, c_neg] (for qd > 0 and qd < 0), not " +
-                                std::to_string(d.node()["coulomb"].size()) + " numbers");
+          d.fail("coulomb", "one magnitude (a number) or the pair [c_pos, c_neg] (for qd > 0 and qd < 0), not a list of " +
+                                std::to_string(d.node()["coulomb"].size()));
         const std::vector<double> c = d.numbers("coulomb", 2);
         for (int k = 0; k < 2; ++k) {
           if (c[static_cast<std::size_t>(k)] >= 0.0) continue;
