@@ -38,6 +38,7 @@ using testing::run_command;
 const std::string kSource = ROBOTUNE_SOURCE_DIR;
 const std::string kUr5 = kSource + "/problems/ur5_pick_place.yaml";
 const std::string kPanda = kSource + "/problems/panda_redundant.yaml";
+const std::string kPandaFriction = kSource + "/problems/identification/panda_identification.yaml";
 
 nlohmann::json run_json(const std::string& args, int expected_status = 0) {
   return testing::run_cli_json(args, expected_status);
@@ -153,6 +154,64 @@ TEST(ChainModelFile, BadModelFilesAreInputErrors) {
   const auto exact = run_command(cli() + " simulate --problem " + kUr5 + " --model exact --out " + d + "/o");
   EXPECT_EQ(exact.status, 2);
   EXPECT_NE(exact.err.find("--model exact: not taken"), std::string::npos) << exact.err;
+}
+
+// A model file carries the Coulomb widths its F_c+ and F_c- were identified with: loaded
+// into a problem whose robot has other widths (on a joint with Coulomb friction) it is an
+// input error naming the joint and both widths, not the same coefficients silently under
+// another friction law. The Panda with Gaz et al.'s friction (widths 0.12 to 0.39 rad/s)
+// against the Panda with the sharp default (1e-3 rad/s).
+TEST(ChainModelFile, TheCoulombWidthsGoWithTheModel) {
+  const std::string d = fresh("widths");
+  const nlohmann::json id = run_json("identify --no-closed-loop --problem " + kPandaFriction + " --out " + d + "/id");
+  ASSERT_FALSE(id.is_null());
+  const std::string wide = id["model_file"].get<std::string>();
+  const std::string text = read_text(wide);
+  const std::size_t at = text.find("\ncoulomb_width: [0.39077");  // joint 1's, as the problem's drives
+  ASSERT_NE(at, std::string::npos) << text;
+  const auto simulate = [&](const std::string& problem, const std::string& model, const std::string& out) {
+    std::filesystem::remove_all(d + "/" + out);
+    return run_command(cli() + " simulate --problem " + problem + " --model " + model + " --out " + d + "/" + out);
+  };
+  const auto same = simulate(kPandaFriction, wide, "same");
+  EXPECT_EQ(same.status, 0) << same.err;
+  const auto other = simulate(kPanda, wide, "other");
+  EXPECT_EQ(other.status, 2) << other.err;
+  for (const std::string& part : {wide + ":", std::string("coulomb_width"), std::string("joint 'joint1'"),
+                                  std::string("identified with a Coulomb width of 0.39077 rad/s"),
+                                  std::string("the problem's robot has 0.001"),
+                                  std::string("robot.drives.joint1.coulomb_width: 0.39077")})
+    EXPECT_NE(other.err.find(part), std::string::npos) << part << "\n" << other.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/other/log_robust_nominal.csv"));
+  // A file without the key (written before the widths were recorded) was identified with the
+  // default: it loads where the robot has the default, and is refused where it has not.
+  const std::size_t end = text.find('\n', at + 1);
+  const std::string old = d + "/old.yaml";
+  write_text(old, text.substr(0, at) + text.substr(end));
+  EXPECT_EQ(simulate(kPanda, old, "old_sharp").status, 0);
+  const auto old_wide = simulate(kPandaFriction, old, "old_wide");
+  EXPECT_EQ(old_wide.status, 2) << old_wide.err;
+  EXPECT_NE(old_wide.err.find("(the default: the file has no coulomb_width)"), std::string::npos) << old_wide.err;
+  // Where a joint's F_c+ and F_c- are 0 its width does not matter: with every Coulomb
+  // coefficient set to 0 the wide file loads on the sharp robot.
+  std::string frictionless = text;
+  for (int k = 1; k <= 7; ++k)
+    for (const char* sign : {"+", "-"}) {
+      const std::string key = std::string("\"Fc") + sign + std::to_string(k) + "\": ";
+      const std::size_t from = frictionless.find(key);
+      ASSERT_NE(from, std::string::npos) << key;
+      const std::size_t to = frictionless.find('\n', from);
+      frictionless.replace(from, to - from, key + "0");
+    }
+  write_text(d + "/frictionless.yaml", frictionless);
+  const auto loads = simulate(kPanda, d + "/frictionless.yaml", "frictionless");
+  EXPECT_EQ(loads.status, 0) << loads.err;
+  // A width that is not > 0 is an error naming the joint.
+  const std::size_t first = at + std::string("\ncoulomb_width: [").size();
+  write_text(d + "/zero.yaml", text.substr(0, first) + "0" + text.substr(text.find(',', first)));
+  const auto zero = simulate(kPandaFriction, d + "/zero.yaml", "zero");
+  EXPECT_EQ(zero.status, 2) << zero.err;
+  EXPECT_NE(zero.err.find("joint 'joint1': 0 (limit: > 0)"), std::string::npos) << zero.err;
 }
 
 TEST(ChainIkSetpoints, OnASquareTaskTheyAreExactAndMatchTheClik) {

@@ -2,6 +2,7 @@
 
 #include "robotune/io/chain_model_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -39,6 +40,45 @@ std::string list(const Eigen::VectorXd& v) {
   return s.str() + "]";
 }
 
+// v in messages: enough digits to be given back and pass the width's check.
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+// The file's Coulomb widths (the default on every joint when it has none) into m, checked
+// against the expected ones on each joint whose F_c+ or F_c- is not 0: under another
+// width the same coefficients are another friction.
+void check_coulomb_widths(const YamlReader& root, ChainModelFile& m, const ChainModelFile& expected) {
+  const std::size_t n = m.joints.size();
+  const bool given = root.has("coulomb_width");
+  const std::vector<double> w = given ? root.numbers("coulomb_width", n) : std::vector<double>(n, kCoulombWidth);
+  for (std::size_t j = 0; j < n; ++j)
+    if (!(w[j] > 0.0) || !std::isfinite(w[j]))
+      root.fail("coulomb_width", "joint '" + m.joints[j] + "': " + number_text(w[j]) + " (limit: > 0)");
+  const auto index = [&](const std::string& name) {
+    const auto it = std::find(m.parameter_names.begin(), m.parameter_names.end(), name);
+    return it == m.parameter_names.end() ? -1 : static_cast<Eigen::Index>(it - m.parameter_names.begin());
+  };
+  for (std::size_t j = 0; j < n; ++j) {
+    m.kinematics[j].coulomb_width = w[j];
+    const double want = expected.kinematics.at(j).coulomb_width;
+    if (std::abs(w[j] - want) <= 1e-9 * want) continue;
+    const std::string k = std::to_string(j + 1);
+    const Eigen::Index pos = index("Fc+" + k), neg = index("Fc-" + k);
+    const bool coulomb = (pos >= 0 && m.parameters(pos) != 0.0) || (neg >= 0 && m.parameters(neg) != 0.0);
+    if (!coulomb) continue;
+    root.fail("coulomb_width",
+              "joint '" + m.joints[j] + "': its Fc+" + k + " and Fc-" + k + " were identified with a Coulomb width of " +
+                  number_text(w[j]) + " rad/s or m/s" + (given ? "" : " (the default: the file has no coulomb_width)") +
+                  "; the problem's robot has " + number_text(want) +
+                  ". The same coefficients under another width are another friction: give robot.drives." +
+                  m.joints[j] + ".coulomb_width: " + number_text(w[j]) +
+                  " in the problem, or use a model file identified on its widths");
+  }
+}
+
 }  // namespace
 
 ChainModelFile chain_model_of(const ChainDescription& chain, const std::vector<std::string>& parameter_names) {
@@ -52,6 +92,7 @@ ChainModelFile chain_model_of(const ChainDescription& chain, const std::vector<s
     k.xyz = j.origin_xyz;
     const Eigen::Quaterniond u = j.origin_rotation.normalized();
     k.quaternion << u.w(), u.x(), u.y(), u.z();
+    k.coulomb_width = j.friction.coulomb_width;
     m.kinematics.push_back(k);
   }
   return m;
@@ -78,7 +119,8 @@ ChainModelFile parse_chain_model(const std::string& text, const std::string& pat
       root.fail("robot", "this is a SCARA model file; the problem's robot is a chain file (give a model file that "
                          "'robotune identify' wrote for it)");
     if (robot != "serial_chain") root.fail("robot", "expected 'serial_chain' (a model file of a robot given as a file)");
-    root.check_keys({"robot", "robot_file", "joints", "kinematics", "parameters", "base_parameters", "source"});
+    root.check_keys(
+        {"robot", "robot_file", "joints", "kinematics", "coulomb_width", "parameters", "base_parameters", "source"});
     ChainModelFile m;
     m.path = path;
     m.robot_file = root.string_or("robot_file", "");
@@ -126,6 +168,7 @@ ChainModelFile parse_chain_model(const std::string& text, const std::string& pat
       if (!std::isfinite(v)) p.fail(parameter_names[i], "must be a finite number");
       m.parameters(static_cast<Eigen::Index>(i)) = v;
     }
+    check_coulomb_widths(root, m, expected);
     return m;
   });
 }
@@ -148,6 +191,9 @@ void write_chain_model_file(const std::string& path, const ChainModelFile& m, co
     for (const ChainModelFile::Joint& k : m.kinematics)
       out << "  - {type: " << k.type << ", axis: " << list(k.axis) << ", xyz: " << list(k.xyz)
           << ", quaternion: " << list(k.quaternion) << "}\n";
+    out << "coulomb_width: [";  // per joint, as the kinematics
+    for (std::size_t j = 0; j < m.kinematics.size(); ++j) out << (j ? ", " : "") << m.kinematics[j].coulomb_width;
+    out << "]  # per joint: w of the Coulomb sign tanh(qd/w) F_c+ and F_c- are for [rad/s or m/s]\n";
     out << "parameters:\n";
     for (std::size_t i = 0; i < m.parameter_names.size(); ++i)
       out << "  " << quoted(m.parameter_names[i]) << ": " << m.parameters(static_cast<Eigen::Index>(i)) << "\n";

@@ -204,6 +204,20 @@ std::string ChainPipelineSummary::brief_report() const {
     s << " (poorly excited: " << (id_poorly_excited.empty() ? std::string("none") : std::to_string(id_poorly_excited.size()))
       << "), " << (id_from_log ? "held-out" : "validation") << " torque RMS [" << list(id_validation_rms_torque)
       << "] (the nominal model's [" << list(id_nominal_validation_rms_torque) << "])\n";
+    // Where the nominal model predicts the held-out torque better, the fit has learnt the
+    // data's noise in what they do not excite: say so, and what helps.
+    std::string worse;
+    const std::size_t n = std::min(id_validation_rms_torque.size(), id_nominal_validation_rms_torque.size());
+    for (std::size_t j = 0; j < n; ++j)
+      if (id_validation_rms_torque[j] > 1.1 * id_nominal_validation_rms_torque[j]) worse += " " + std::to_string(j + 1);
+    if (!worse.empty()) {
+      s << "  identify  the nominal model predicts the " << (id_from_log ? "held-out" : "validation")
+        << " torque better on joint" << (worse.size() > 2 ? "s" : "") << worse << ": ";
+      if (!id_poorly_excited.empty())
+        s << id_poorly_excited.size() << " of " << id_base_parameters << " base parameters are poorly excited; ";
+      s << (id_consistent ? "" : "the consistent fit (--consistent) keeps the nominal model where the data say nothing, ")
+        << "robotune excite designs a richer excitation\n";
+    }
   }
   if (id_samples > 0 && id_consistent) {
     s << "  identify  consistent fit: every link a physical body " << (id_physically_consistent ? "yes" : "NO")

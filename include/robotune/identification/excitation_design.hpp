@@ -29,8 +29,9 @@
 //!
 //! The regressor's columns are those the identification fits (`friction`, as
 //! identification.friction): the chain's base parameters (kModel), without the Coulomb
-//! ones (kViscous), or with each joint's F_c+ and F_c− made one symmetric coefficient and a
-//! torque offset per joint added (kCoulomb). Its rows are not weighted: the identification
+//! ones (kViscous), with each joint's F_c+ and F_c− made one symmetric coefficient and a
+//! torque offset per joint added (kCoulomb), or with both kept and the offset added
+//! (kOffset). Its rows are not weighted: the identification
 //! weights joint j's rows by 1/σ_τj, which changes the condition number only when the joints'
 //! torque noise differs.
 //!

@@ -43,7 +43,9 @@ struct MotorDescription {
 //! smooth enough for gradients.
 inline constexpr double kCoulombWidth = 1e-3;
 
-//! Joint friction: τ_f = F_v q̇ + F_c sgn(q̇) + offset, the sign smoothed for gradients.
+//! Joint friction: τ_f = F_v q̇ + ½(F_c+ + F_c−) t + ½(F_c+ − F_c−) t², t = tanh(q̇/w): F_c+
+//! for q̇ ≫ w, −F_c− for q̇ ≪ −w, 0 at rest (a torque offset is the identification's, not
+//! the joint's: identification.friction coulomb or offset).
 struct FrictionDescription {
   double viscous = 0.0;   //!< F_v [N m s/rad] or [N s/m]
   double coulomb = 0.0;   //!< F_c [N m] or [N] (for q̇ > 0 when coulomb_negative is set)

@@ -111,7 +111,7 @@ struct ChainPipelineSummary {
   double id_consistent_max_shift = 0.0;
   std::string id_consistent_report;  //!< Ceres' BriefReport of the consistent fit
   std::string id_friction = "model";  //!< the friction the fit took (identification.friction)
-  std::vector<double> id_offsets, id_offset_std_dev;  //!< per joint, with friction: coulomb
+  std::vector<double> id_offsets, id_offset_std_dev;  //!< per joint, with friction: coulomb or offset
   std::vector<ChainClosedLoop> closed_loop;  //!< robust, then inverse dynamics
   // tune
   bool tuned = false;
