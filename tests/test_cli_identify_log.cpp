@@ -425,5 +425,41 @@ TEST(IdentifyLog, ThePublishedPandaFrictionNeedsItsWidthsAndOffsetsTheirOwnFit) 
   EXPECT_FALSE(std::filesystem::exists(temp("gaz_sharp_offset")));
 }
 
+// A fit to data that excite little of the robot learns their noise in what they do not
+// excite, and predicts new motion worse than the nominal model: the summary says so, on
+// which joints, and what helps. The Panda whose nominal model is its plant (no payload),
+// excited by a two-harmonic motion of 0.1 to 0.25 rad on every joint (at rest at t = 0:
+// a1 = -2 a2, b1 = -4 b2), validated on the usual random design; the default excitation
+// gets no such line.
+TEST(IdentifyLog, ThePoorlyExcitedFitSaysTheNominalModelPredictsBetter) {
+  const std::string panda = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/identification/panda_identification.yaml";
+  std::ofstream(temp("small_excitation.yaml"))
+      << "period: 4\njoints: [joint1, joint2, joint3, joint4, joint5, joint6, joint7]\n"
+         "centre: [0, 0, 0, -1.5708, 0, 1.8675, 0]\n"
+         "sine:\n  - [-0.1, -0.1, -0.1, -0.1, -0.1, -0.1, -0.1]\n  - [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05]\n"
+         "cosine:\n  - [-0.08, -0.08, -0.08, -0.08, -0.08, -0.08, -0.08]\n  - [0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02]\n";
+  std::ofstream(temp("exact_nominal.yaml")) << "extends: " << panda << "\nplant:\n  payload: 0.0\n";
+  std::ofstream(temp("small.yaml")) << "extends: " << temp("exact_nominal.yaml")
+                                    << "\nidentification:\n  excitation_file: " << temp("small_excitation.yaml") << "\n";
+  const std::string line = "identify  the nominal model predicts the validation torque better on joints 1 2 ";
+  const auto small = run_command(cli() + " identify --no-closed-loop --problem " + temp("small.yaml") + " --out " +
+                                 temp("small"));
+  ASSERT_EQ(small.status, 0) << small.err;
+  EXPECT_NE(small.out.find(line), std::string::npos) << small.out;
+  EXPECT_NE(small.out.find("base parameters are poorly excited; the consistent fit (--consistent) keeps the nominal"),
+            std::string::npos)
+      << small.out;
+  const auto consistent = run_command(cli() + " identify --no-closed-loop --consistent --problem " + temp("small.yaml") +
+                                      " --out " + temp("small_c"));
+  ASSERT_EQ(consistent.status, 0) << consistent.err;
+  EXPECT_NE(consistent.out.find(line), std::string::npos) << consistent.out;  // better, not as good
+  EXPECT_EQ(consistent.out.find("(--consistent)"), std::string::npos) << consistent.out;
+  const auto rich = run_command(cli() + " identify --no-closed-loop --problem " + temp("exact_nominal.yaml") + " --out " +
+                                temp("rich"));
+  ASSERT_EQ(rich.status, 0) << rich.err;
+  EXPECT_NE(rich.out.find("validation torque RMS"), std::string::npos) << rich.out;
+  EXPECT_EQ(rich.out.find("the nominal model predicts"), std::string::npos) << rich.out;
+}
+
 }  // namespace
 }  // namespace robotune
