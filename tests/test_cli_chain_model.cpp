@@ -177,10 +177,11 @@ TEST(ChainModelFile, TheCoulombWidthsGoWithTheModel) {
   EXPECT_EQ(same.status, 0) << same.err;
   const auto other = simulate(kPanda, wide, "other");
   EXPECT_EQ(other.status, 2) << other.err;
-  for (const std::string& part : {wide + ":", std::string("coulomb_width"), std::string("joint 'joint1'"),
-                                  std::string("identified with a Coulomb width of 0.39077 rad/s"),
-                                  std::string("the problem's robot has 0.001"),
-                                  std::string("robot.drives.joint1.coulomb_width: 0.39077")})
+  // Every joint in one message, each with both widths and the drive key to give.
+  for (const std::string& part : {wide + ":", std::string("coulomb_width"), std::string("on joints 'joint1' 0.39077 rad/s (the problem's 0.001), 'joint2' 0.22061 rad/s"),
+                                  std::string("'joint7' 0.1935 rad/s (the problem's 0.001):"),
+                                  std::string("(robot.drives.joint1.coulomb_width: 0.39077, robot.drives.joint2.coulomb_width: 0.22061, "),
+                                  std::string("the drives are the simulated plant's too")})
     EXPECT_NE(other.err.find(part), std::string::npos) << part << "\n" << other.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/other/log_robust_nominal.csv"));
   // A file without the key (written before the widths were recorded) was identified with the

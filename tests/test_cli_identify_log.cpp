@@ -446,14 +446,15 @@ TEST(IdentifyLog, ThePoorlyExcitedFitSaysTheNominalModelPredictsBetter) {
                                  temp("small"));
   ASSERT_EQ(small.status, 0) << small.err;
   EXPECT_NE(small.out.find(line), std::string::npos) << small.out;
-  EXPECT_NE(small.out.find("base parameters are poorly excited; the consistent fit (--consistent) keeps the nominal"),
+  EXPECT_NE(small.out.find("base parameters are poorly excited; the consistent fit (identify --consistent, "
+                           "identification.consistent: true) keeps the nominal"),
             std::string::npos)
       << small.out;
   const auto consistent = run_command(cli() + " identify --no-closed-loop --consistent --problem " + temp("small.yaml") +
                                       " --out " + temp("small_c"));
   ASSERT_EQ(consistent.status, 0) << consistent.err;
   EXPECT_NE(consistent.out.find(line), std::string::npos) << consistent.out;  // better, not as good
-  EXPECT_EQ(consistent.out.find("(--consistent)"), std::string::npos) << consistent.out;
+  EXPECT_EQ(consistent.out.find("--consistent"), std::string::npos) << consistent.out;
   const auto rich = run_command(cli() + " identify --no-closed-loop --problem " + temp("exact_nominal.yaml") + " --out " +
                                 temp("rich"));
   ASSERT_EQ(rich.status, 0) << rich.err;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <random>
 #include <sstream>
 #include <string>
@@ -213,6 +214,53 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   amps.columns = f.columns;
   parse_log_units("t=ms,tau=A", amps);
   EXPECT_NE(error_of([&] { load_joint_log(path, {false, true}, amps); }).find("torque constant"), std::string::npos);
+}
+
+// A position that leaves its neighbours' line by more than an arm's motion puts there, with
+// no time gap, is an input error naming the row and column: a one-row glitch (0.05 rad) and
+// a step (4 mm on the prismatic joint) in a 1 kHz log of the two sinusoids (accelerations up
+// to 23 rad/s^2) with 1e-5 encoder noise. A 0.5 mrad glitch (under the 1 mrad floor, at
+// 1 kHz and at 10 kHz), fast smooth motion (450 rad/s^2) and a step across a time gap load.
+TEST(JointLogFile, APositionJumpWithoutATimeGapIsAnErrorNamingTheRow) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> unit_noise(0.0, 1.0);
+  const auto log_text = [&](double glitch_q1, double step_q2, bool fast, bool gap, double step = 1e-3,
+                            double sigma = 1e-5) {
+    std::ostringstream s;
+    s << std::setprecision(17) << "t,q1,q2,tau1,tau2\n";
+    const auto noise = [&](std::mt19937&) { return sigma * unit_noise(rng); };
+    for (int k = 0; k < 2000; ++k) {
+      const double t = k * step + (gap && k >= 1000 ? 0.01 : 0.0);
+      double q1 = fast ? 0.5 * std::sin(30.0 * t) : Sinusoids::q(0, t), q2 = Sinusoids::q(1, t);
+      if (k == 700) q1 += glitch_q1;
+      if (k >= 1000) q2 += step_q2;
+      s << t << "," << q1 + noise(rng) << "," << q2 + noise(rng) << ",0,0\n";
+    }
+    return s.str();
+  };
+  const std::vector<bool> prismatic{false, true};
+  const std::string glitch = temp_file("glitch.csv", log_text(0.05, 0.0, false, false));
+  const std::string e1 = error_of([&] { load_joint_log(glitch, prismatic, JointLogFormat{}); });
+  // Data row 700 is line 702; the glitch is its whole size off, its neighbours half of it.
+  EXPECT_NE(e1.find("glitch.csv:702: column 'q1': the position "), std::string::npos) << e1;
+  EXPECT_NE(e1.find("rad off the line through rows 701 and 703"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("(limit: 1000,"), std::string::npos) << e1;
+  const std::string step = temp_file("step.csv", log_text(0.0, 0.004, false, false));
+  const std::string e2 = error_of([&] { load_joint_log(step, prismatic, JointLogFormat{}); });
+  EXPECT_NE(e2.find("step.csv:1001: column 'q2': the position jumps from "), std::string::npos) << e2;
+  EXPECT_NE(e2.find(" m to row 1002, 0.00"), std::string::npos) << e2;  // 0.004 and the noise
+  EXPECT_NE(e2.find(" m beyond the motion around it"), std::string::npos) << e2;
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"small_glitch.csv", log_text(5e-4, 0.0, false, false)},
+           {"fast.csv", log_text(0.0, 0.0, true, false)},
+           // At 10 kHz with 1e-7 noise only the 1 mrad floor lets a 0.5 mrad glitch pass.
+           {"small_glitch_10khz.csv", log_text(5e-4, 0.0, false, false, 1e-4, 1e-7)},
+           // 0.1 m at a 10 ms gap: off the line through its neighbours by 1/12 of it, more
+           // than 1/2 a h1 h2 = 5.5 mm; the gap splits the log there.
+           {"step_at_gap.csv", log_text(0.0, 0.1, false, true)}}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(error_of([&] { load_joint_log(temp_file(name, text), prismatic, JointLogFormat{}); }), "no error");
+  }
 }
 
 // Logs as other tools write them. R and spreadsheets quote the header's cells (a comma inside

@@ -61,6 +61,8 @@ void check_coulomb_widths(const YamlReader& root, ChainModelFile& m, const Chain
     const auto it = std::find(m.parameter_names.begin(), m.parameter_names.end(), name);
     return it == m.parameter_names.end() ? -1 : static_cast<Eigen::Index>(it - m.parameter_names.begin());
   };
+  std::string which, give;
+  int differ = 0;
   for (std::size_t j = 0; j < n; ++j) {
     m.kinematics[j].coulomb_width = w[j];
     const double want = expected.kinematics.at(j).coulomb_width;
@@ -69,14 +71,19 @@ void check_coulomb_widths(const YamlReader& root, ChainModelFile& m, const Chain
     const Eigen::Index pos = index("Fc+" + k), neg = index("Fc-" + k);
     const bool coulomb = (pos >= 0 && m.parameters(pos) != 0.0) || (neg >= 0 && m.parameters(neg) != 0.0);
     if (!coulomb) continue;
-    root.fail("coulomb_width",
-              "joint '" + m.joints[j] + "': its Fc+" + k + " and Fc-" + k + " were identified with a Coulomb width of " +
-                  number_text(w[j]) + " rad/s or m/s" + (given ? "" : " (the default: the file has no coulomb_width)") +
-                  "; the problem's robot has " + number_text(want) +
-                  ". The same coefficients under another width are another friction: give robot.drives." +
-                  m.joints[j] + ".coulomb_width: " + number_text(w[j]) +
-                  " in the problem, or use a model file identified on its widths");
+    const std::string unit = m.kinematics[j].type == "prismatic" ? " m/s" : " rad/s";
+    which += std::string(differ ? ", " : "") + "'" + m.joints[j] + "' " + number_text(w[j]) + unit + " (the problem's " +
+             number_text(want) + ")";
+    give += std::string(differ ? ", " : "") + "robot.drives." + m.joints[j] + ".coulomb_width: " + number_text(w[j]);
+    ++differ;
   }
+  if (differ == 0) return;
+  root.fail("coulomb_width",
+            "the file's F_c+ and F_c- were identified with other Coulomb widths than the problem's robot has, on joint" +
+                std::string(differ > 1 ? "s " : " ") + which + (given ? "" : " (the default: the file has no coulomb_width)") +
+                ": the same coefficients under another width tanh(qd/w) are another friction. Load it into a problem "
+                "whose robot has the file's widths (" +
+                give + "; the drives are the simulated plant's too), or identify the model on this problem");
 }
 
 }  // namespace

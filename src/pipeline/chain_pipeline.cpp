@@ -207,15 +207,21 @@ std::string ChainPipelineSummary::brief_report() const {
     // Where the nominal model predicts the held-out torque better, the fit has learnt the
     // data's noise in what they do not excite: say so, and what helps.
     std::string worse;
+    int joints = 0;
     const std::size_t n = std::min(id_validation_rms_torque.size(), id_nominal_validation_rms_torque.size());
     for (std::size_t j = 0; j < n; ++j)
-      if (id_validation_rms_torque[j] > 1.1 * id_nominal_validation_rms_torque[j]) worse += " " + std::to_string(j + 1);
-    if (!worse.empty()) {
+      if (id_validation_rms_torque[j] > 1.1 * id_nominal_validation_rms_torque[j]) {
+        worse += " " + std::to_string(j + 1);
+        ++joints;
+      }
+    if (joints > 0) {
       s << "  identify  the nominal model predicts the " << (id_from_log ? "held-out" : "validation")
-        << " torque better on joint" << (worse.size() > 2 ? "s" : "") << worse << ": ";
+        << " torque better on joint" << (joints > 1 ? "s" : "") << worse << ": ";
       if (!id_poorly_excited.empty())
         s << id_poorly_excited.size() << " of " << id_base_parameters << " base parameters are poorly excited; ";
-      s << (id_consistent ? "" : "the consistent fit (--consistent) keeps the nominal model where the data say nothing, ")
+      s << (id_consistent ? ""
+                          : "the consistent fit (identify --consistent, identification.consistent: true) keeps the "
+                            "nominal model where the data say nothing, ")
         << "robotune excite designs a richer excitation\n";
     }
   }
