@@ -2,6 +2,7 @@
 // run side by side on the same chain (rotor inertias and friction set to zero, which KDL
 // does not model). See BENCHMARKS.md for how to run it and the figures measured.
 
+#include <cmath>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 
 #include "kdl_peer.hpp"
 #include "robotune/identification/identify.hpp"
+#include "robotune/identification/joint_log.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
 #include "robotune/tuning/optimizer.hpp"
@@ -187,6 +189,19 @@ void BM_Identification(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(data.size());
 }
 
+// The log cutoff's spectrum (cutoff_from_spectrum) of 7 joints over state.range(0) samples
+// at 1 kHz: 100000 = 2^5 5^5 and the prime 100003 take the same time (its FFT is padded to
+// 101250 = 2 3^4 5^4; unpadded, kissfft's cost of a prime length is n^2).
+void BM_LogCutoff(benchmark::State& state) {
+  JointLogSegment seg;
+  seg.step = 1e-3;
+  const auto n = static_cast<Eigen::Index>(state.range(0));
+  seg.q.resize(n, 7);
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index i = 0; i < 7; ++i) seg.q(k, i) = std::sin(0.5 * static_cast<double>(i + 1) * 1e-3 * static_cast<double>(k));
+  for (auto _ : state) benchmark::DoNotOptimize(cutoff_from_spectrum(seg));
+}
+
 // A whole LN_BOBYQA run on the seed tuning problem (single-threaded objective).
 void BM_Tuning(benchmark::State& state) {
   const Problem p = seed_problem();
@@ -263,6 +278,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("BM_SeedGradient", BM_SeedGradient)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Identification", BM_Identification)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Tuning", BM_Tuning)->Unit(benchmark::kMillisecond)->Iterations(3);
+  benchmark::RegisterBenchmark("BM_LogCutoff", BM_LogCutoff)->Arg(100000)->Arg(100003)->Unit(benchmark::kMillisecond);
   // "Time" is wall-clock time: compare it between the two (CPU is the main thread's).
   benchmark::RegisterBenchmark("BM_ScenarioCost/threads:1", [](benchmark::State& s) { BM_ScenarioCost(s, 1); })
       ->Unit(benchmark::kMillisecond);

@@ -216,6 +216,29 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { load_joint_log(path, {false, true}, amps); }).find("torque constant"), std::string::npos);
 }
 
+// The spectrum's cutoff does not depend on the segment's length being FFT-friendly: 4097
+// samples (17 · 241, padded to 4320 = 2^5 3^3 5) give the cutoff of 4096 = 2^12 to within a
+// frequency bin (10 / (4320 · 1 ms) = 2.3 Hz of cutoff), for a Hann-windowed band of 3 to
+// 12 Hz at 1 kHz (cutoff about 10 · 12 Hz).
+TEST(LogDerivatives, TheSpectrumsCutoffIsTheSameOnAnAwkwardLength) {
+  const auto segment = [](int n) {
+    JointLogSegment s;
+    s.step = 1e-3;
+    s.q.resize(n, 2);
+    const double T = 4.096;  // the same window for both lengths
+    for (int k = 0; k < n; ++k) {
+      const double t = k * 1e-3, w = std::pow(std::sin(kPi * std::min(t, T) / T), 2);
+      s.q(k, 0) = w * (std::sin(2 * kPi * 3.0 * t) + 0.5 * std::sin(2 * kPi * 7.0 * t + 0.4));
+      s.q(k, 1) = w * 0.3 * std::sin(2 * kPi * 12.0 * t + 1.1);
+    }
+    return s;
+  };
+  const double smooth = cutoff_from_spectrum(segment(4096)), awkward = cutoff_from_spectrum(segment(4097));
+  EXPECT_GT(smooth, 100.0);
+  EXPECT_LT(smooth, 160.0);
+  EXPECT_NEAR(awkward, smooth, 2.5);
+}
+
 // A position that leaves its neighbours' line by more than an arm's motion puts there, with
 // no time gap, is an input error naming the row and column: a one-row glitch (0.05 rad) and
 // a step (4 mm on the prismatic joint) in a 1 kHz log of the two sinusoids (accelerations up

@@ -607,12 +607,30 @@ double cutoff_for_bandwidth(double bandwidth, double step) {
   return std::clamp(10.0 * bandwidth, 1.0, std::max(1.0, 0.2 / step));
 }
 
+namespace {
+
+std::size_t five_smooth_at_least(std::size_t n) {
+  for (std::size_t m = n;; ++m) {
+    std::size_t r = m;
+    for (std::size_t p : {2, 3, 5})
+      while (r % p == 0) r /= p;
+    if (r == 1) return m;
+  }
+}
+
+}  // namespace
+
 double cutoff_from_spectrum(const JointLogSegment& seg) {
   const std::size_t n = seg.size();
   const double h = seg.step;
   if (n < 16) return 0.2 / h;
+  // The FFT's length: the first 2^a 3^b 5^c from n on, zeros after the detrended positions
+  // (which end at 0, so the padding adds no jump). Eigen's FFT (kissfft) of a length with a
+  // large prime factor p costs n p: a 450000-sample log of prime factors up to 1e4 took more
+  // than ten minutes here.
+  const std::size_t m = five_smooth_at_least(n);
   Eigen::FFT<double> fft;
-  std::vector<double> power(n / 2 + 1, 0.0), x(n);
+  std::vector<double> power(m / 2 + 1, 0.0), x(m, 0.0);
   std::vector<std::complex<double>> X;
   for (Eigen::Index i = 0; i < seg.q.cols(); ++i) {
     // Detrend (the line through the ends) so that the jump of the periodic extension does
@@ -634,7 +652,7 @@ double cutoff_from_spectrum(const JointLogSegment& seg) {
       break;
     }
   }
-  const double f99 = static_cast<double>(k99) / (static_cast<double>(n) * h);
+  const double f99 = static_cast<double>(k99) / (static_cast<double>(m) * h);
   return cutoff_for_bandwidth(f99, h);
 }
 
