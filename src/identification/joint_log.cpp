@@ -37,7 +37,6 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-
 // A position off the line through its two neighbours (interpolated in time) by more than
 // any arm's motion puts there: ½ a Δt₁Δt₂ with a = kJumpAcceleration, 50 times the joint's
 // own 90th percentile of that distance (its noise), and kJumpFloor. A one-row glitch is off
@@ -97,6 +96,7 @@ void check_position_jumps(const JointLog& log, const std::vector<bool>& prismati
     }
   }
 }
+
 }  // namespace
 
 std::map<std::string, std::string> parse_log_columns(const std::string& text, int joints) {
@@ -409,18 +409,13 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   };
   fill(log.q, q);
   fill(log.tau, tau);
-  {
-    std::vector<std::string> q_names;
-    for (int i = 0; i < n; ++i) q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
-    check_position_jumps(log, prismatic, q_names);
-  }
+  std::vector<std::string> q_names;
+  for (int i = 0; i < n; ++i) q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
+  check_position_jumps(log, prismatic, q_names);
   if (has_qd) {
     fill(log.qd, qd);
-    std::vector<std::string> q_names, qd_names;
-    for (int i = 0; i < n; ++i) {
-      q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
-      qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
-    }
+    std::vector<std::string> qd_names;
+    for (int i = 0; i < n; ++i) qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
     check_velocity_units(log, prismatic, q_names, qd_names);
   }
   return log;
@@ -626,8 +621,8 @@ double cutoff_from_spectrum(const JointLogSegment& seg) {
   if (n < 16) return 0.2 / h;
   // The FFT's length: the first 2^a 3^b 5^c from n on, zeros after the detrended positions
   // (which end at 0, so the padding adds no jump). Eigen's FFT (kissfft) of a length with a
-  // large prime factor p costs n p: a 450000-sample log of prime factors up to 1e4 took more
-  // than ten minutes here.
+  // large prime factor p costs n p: a 600 s log at 1 kHz sat here for over ten minutes
+  // (BENCHMARKS.md, BM_LogCutoff).
   const std::size_t m = five_smooth_at_least(n);
   Eigen::FFT<double> fft;
   std::vector<double> power(m / 2 + 1, 0.0), x(m, 0.0);
