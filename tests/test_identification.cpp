@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -291,6 +292,45 @@ TEST(DataLog, BadLogsNameTheRowAndColumn) {
 double zero_phase_gain(double f, double fc, double fs) {
   const double w = std::tan(kPi * f / fs) / std::tan(kPi * fc / fs);
   return 1.0 / (1.0 + std::pow(w, 4));
+}
+
+// A SCARA log's position that leaves the line through its neighbours by more than an arm
+// moves (the chain logs' check, JointLogFile.APositionJumpWithoutATimeGapIsAnErrorNamingTheRow)
+// is an error naming the row and column: before, the filter smeared it into q̇ and q̈.
+TEST(DataLog, APositionJumpIsAnErrorNamingTheRowAndColumn) {
+  // 2 s at 1 kHz of smooth motion (|q̈| ≤ 40 rad/s², d3 in m), 1e-5 of encoder noise.
+  auto log = [](double glitch_q1, double glitch_q3, double step_q1, bool gap) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 1e-5);
+    std::ostringstream s;
+    s.precision(12);
+    s << "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4,qd1,qd2,qd3,qd4,qdd1,qdd2,qdd3,qdd4\n";
+    double t = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      t += (gap && k == 1200) ? 0.010 : 0.001;
+      double q1 = std::sin(6.0 * t) + noise(rng), q2 = 0.5 * std::cos(4.0 * t) + noise(rng);
+      double q3 = 0.1 + 0.05 * std::sin(3.0 * t) + noise(rng), q4 = std::sin(2.0 * t) + noise(rng);
+      if (k == 800) q1 += glitch_q1;   // line 802 of the file
+      if (k == 1500) q3 += glitch_q3;  // line 1502
+      if (k >= 1200) q1 += step_q1;    // between lines 1201 and 1202
+      s << t << "," << q1 << "," << q2 << "," << q3 << "," << q4 << ",1,1,1,1,0,0,0,0,0,0,0,0\n";
+    }
+    return s.str();
+  };
+  EXPECT_EQ(load_error(write_log("smooth.csv", log(0.0, 0.0, 0.0, false))), "");
+  std::string msg = load_error(write_log("glitch.csv", log(0.05, 0.0, 0.0, false)));
+  EXPECT_NE(msg.find("glitch.csv:802: column 'q1': the position"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("rad off the line through rows 801 and 803"), std::string::npos) << msg;
+  msg = load_error(write_log("d3.csv", log(0.0, 0.004, 0.0, false)));
+  EXPECT_NE(msg.find("d3.csv:1502: column 'q3'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" m off the line"), std::string::npos) << msg;  // d3 is prismatic: metres
+  EXPECT_NE(msg.find("unwrap the column"), std::string::npos) << msg;
+  msg = load_error(write_log("step.csv", log(0.0, 0.0, 0.02, false)));
+  EXPECT_NE(msg.find("step.csv:1201: column 'q1': the position jumps from"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("to row 1202"), std::string::npos) << msg;
+  // Below the 1 mrad floor, and a step across a time gap, load.
+  EXPECT_EQ(load_error(write_log("small.csv", log(5e-4, 0.0, 0.0, false))), "");
+  EXPECT_EQ(load_error(write_log("gap.csv", log(0.0, 0.0, 0.05, true))), "");
 }
 
 TEST(DataLog, ZeroPhaseLowpassHasTheButterworthGainAndNoPhaseShift) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
+#include "identification/position_jumps.hpp"
 #include "io/csv_cells.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
@@ -55,6 +56,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   IdentificationData data;
   data.has_derivatives = deriv == 8;
   std::size_t row = 1;
+  std::vector<std::size_t> rows;  // each sample's line in the file
   double first_step = 0.0;
   while (std::getline(in, line)) {
     ++row;
@@ -121,6 +123,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
       }
     }
     data.t.push_back(t);
+    rows.push_back(row);
     data.q.push_back(q);
     data.tau.push_back(tau);
     if (data.has_derivatives) {
@@ -134,6 +137,11 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
       << min_samples << " are needed)";
     throw Error(s.str());
   }
+  Eigen::MatrixXd positions(static_cast<Eigen::Index>(data.size()), 4);
+  for (std::size_t k = 0; k < data.size(); ++k) positions.row(static_cast<Eigen::Index>(k)) = data.q[k].transpose();
+  identification_detail::check_position_jumps(
+      path, data.t, rows, positions, {false, false, true, false}, {"q1", "q2", "q3", "q4"},
+      "unwrap the column, or cut the log there (the SCARA's log is fitted as one piece)");
   return data;
 }
 

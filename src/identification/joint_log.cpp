@@ -14,6 +14,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/identification/data_log.hpp"
+#include "identification/position_jumps.hpp"
 #include "io/csv_cells.hpp"
 #include "robotune/io/input_file.hpp"
 #include "robotune/types.hpp"
@@ -35,66 +36,6 @@ std::set<std::string> log_keys(int joints) {
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-// A position off the line through its two neighbours (interpolated in time) by more than
-// any arm's motion puts there: ½ a Δt₁Δt₂ with a = kJumpAcceleration, 50 times the joint's
-// own 90th percentile of that distance (its noise), and kJumpFloor. A one-row glitch is off
-// by its size, a step by half of it; smooth motion by ½ |q̈| Δt₁Δt₂. Rows next to a gap are
-// not checked (the gap splits the log).
-constexpr double kJumpAcceleration = 1000.0;  // [rad/s² or m/s²]
-constexpr double kJumpNoise = 50.0, kJumpFloor = 1e-3;  // [rad or m]
-
-void check_position_jumps(const JointLog& log, const std::vector<bool>& prismatic,
-                          const std::vector<std::string>& q_names) {
-  const std::size_t m = log.t.size();
-  if (m < 3) return;
-  std::vector<double> steps(m - 1);
-  for (std::size_t k = 0; k + 1 < m; ++k) steps[k] = log.t[k + 1] - log.t[k];
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const double gap = kGapFactor * sorted[sorted.size() / 2];
-  std::vector<double> off(m, 0.0);
-  for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
-    std::vector<double> seen;
-    for (std::size_t k = 1; k + 1 < m; ++k) {
-      const double h1 = steps[k - 1], h2 = steps[k];
-      const auto K = static_cast<Eigen::Index>(k);
-      const double line = log.q(K - 1, i) + (log.q(K + 1, i) - log.q(K - 1, i)) * h1 / (h1 + h2);
-      off[k] = std::abs(log.q(K, i) - line);
-      if (h1 <= gap && h2 <= gap) seen.push_back(off[k]);
-    }
-    if (seen.empty()) continue;
-    const std::size_t at = (seen.size() * 9) / 10;
-    std::nth_element(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(at), seen.end());
-    const double noise = seen[at];
-    const char* unit = prismatic[static_cast<std::size_t>(i)] ? "m" : "rad";
-    for (std::size_t k = 1; k + 1 < m; ++k) {
-      const double h1 = steps[k - 1], h2 = steps[k];
-      if (h1 > gap || h2 > gap) continue;
-      const double motion = 0.5 * kJumpAcceleration * h1 * h2;
-      if (!(off[k] > std::max({kJumpFloor, motion, kJumpNoise * noise}))) continue;
-      // A glitch of one row is off by twice what its neighbours are; a step is off by half
-      // its size on the two rows on either side of it.
-      const bool glitch = k + 2 < m && off[k + 1] > 1.5 * off[k];
-      const std::size_t r = glitch ? k + 1 : k;
-      const auto R = static_cast<Eigen::Index>(r);
-      std::ostringstream s;
-      s << log.source << ":" << log.rows[r] << ": column '" << q_names[static_cast<std::size_t>(i)] << "': ";
-      if (glitch)
-        s << "the position " << log.q(R, i) << " " << unit << " is " << off[r] << " " << unit
-          << " off the line through rows " << log.rows[r - 1] << " and " << log.rows[r + 1] << " around it";
-      else
-        s << "the position jumps from " << log.q(R, i) << " to " << log.q(R + 1, i) << " " << unit << " to row "
-          << log.rows[r + 1] << ", " << 2.0 * off[r] << " " << unit << " beyond the motion around it";
-      s << ", an acceleration of " << 2.0 * off[r] / (steps[r - 1] * steps[r]) << " " << unit << "/s^2 (limit: "
-        << kJumpAcceleration << ", and " << kJumpNoise << " times the column's own scatter " << noise << " " << unit
-        << ", at least " << kJumpFloor << " " << unit
-        << "): a position jump without a time gap (an encoder glitch or wrap, or two recordings joined); remove "
-           "the rows, unwrap the column, or leave a time gap there to split the log";
-      throw Error(s.str());
-    }
-  }
 }
 
 }  // namespace
@@ -411,7 +352,9 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   fill(log.tau, tau);
   std::vector<std::string> q_names;
   for (int i = 0; i < n; ++i) q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
-  check_position_jumps(log, prismatic, q_names);
+  identification_detail::check_position_jumps(
+      log.source, log.t, log.rows, log.q, prismatic, q_names,
+      "remove the rows, unwrap the column, or leave a time gap there to split the log");
   if (has_qd) {
     fill(log.qd, qd);
     std::vector<std::string> qd_names;
