@@ -14,6 +14,7 @@
 #include "robotune/error.hpp"
 #include "robotune/identification/chain_identification.hpp"
 #include "robotune/identification/log_cholesky.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "support/dh_drives.hpp"
@@ -132,6 +133,44 @@ TEST(ConsistentFit, DirectObservationReturnsThePhysicalTargetAndProjectsTheOther
 
   EXPECT_THROW(fit_consistent(R, target, 0.0, P, n, start, start, -1.0), Error);
   EXPECT_THROW(fit_consistent(R.topRows(P - 1), target, 0.0, P, n, start, start, 0.0), Error);
+}
+
+// One SIGINT or SIGTERM ends the fits within a Ceres iteration (their callback) with
+// Interrupted, which the CLI maps to status 130: before, identify ran each fit to its end
+// and stopped only at the commit of its outputs.
+TEST(ConsistentFit, AStopRequestEndsTheFitsWithInterrupted) {
+  struct ClearStop {
+    ~ClearStop() { clear_stop(); }
+  } clear_at_exit;
+  constexpr int n = 1, P = 14 * n;
+  Eigen::VectorXd target(P), start(P);
+  target.head<10>() = box(3.0, 0.4, 0.1, 0.1, Eigen::Vector3d(0.2, 0.0, 0.0), rotation(0.0, 0.2, 0.0));
+  start.head<10>() = box(1.0, 0.2, 0.2, 0.2, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  target.tail(4 * n).setConstant(0.3);
+  start.tail(4 * n).setConstant(0.5);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(P, P);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  chain_identification_detail::RowMatrix W(200, 5);
+  Eigen::VectorXd y(200);
+  for (Eigen::Index r = 0; r < W.rows(); ++r) {
+    for (Eigen::Index c = 0; c < W.cols(); ++c) W(r, c) = g(rng);
+    y(r) = W.row(r).sum() + 0.01 * g(rng);
+  }
+  using chain_identification_detail::fit_base_parameters;
+  using chain_identification_detail::fit_consistent;
+  request_stop();
+  try {
+    fit_consistent(R, target, 0.0, P, n, start, start, 0.0);
+    ADD_FAILURE() << "the consistent fit ran on after a stop request";
+  } catch (const Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("identification (the physically consistent fit) interrupted by"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(fit_base_parameters(W, y, 1, RobustLoss::kHuber, 1.0), Interrupted);
+  clear_stop();
+  EXPECT_LT((fit_consistent(R, target, 0.0, P, n, start, start, 0.0).parameters - target).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((fit_base_parameters(W, y, 1, RobustLoss::kHuber, 1.0).estimate.array() - 1.0).abs().maxCoeff(), 0.01);
 }
 
 Ur5 ur5_with_drives() { return Ur5(testing::dh_with_drives("ur5.yaml")); }

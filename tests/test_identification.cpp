@@ -12,6 +12,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/identification/identify.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/io/model_file.hpp"
 #include "robotune/problem/load_problem.hpp"
 
@@ -246,6 +247,27 @@ TEST(ModelFile, RoundTripAndRejectsAnIndefiniteInertia) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("positive definite"), std::string::npos) << e.what();
   }
+}
+
+// One SIGINT or SIGTERM ends the SCARA's Ceres fit within an iteration with Interrupted
+// (status 130 in the CLI) instead of letting it run to its end.
+TEST(Identification, AStopRequestEndsTheCeresFitWithInterrupted) {
+  struct ClearStop {
+    ~ClearStop() { clear_stop(); }
+  } clear_at_exit;
+  Problem p = quick_problem();
+  const IdentificationData d = generate_identification_data(p, p.identification, 1.0, 5);
+  EstimationSettings es;
+  es.torque_sigma = p.identification.noise_tau;
+  request_stop();
+  try {
+    estimate_ceres(nominal_model(p), d, es);
+    ADD_FAILURE() << "the Ceres fit ran on after a stop request";
+  } catch (const Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("identification (the Ceres fit) interrupted by"), std::string::npos) << e.what();
+  }
+  clear_stop();
+  EXPECT_TRUE(estimate_ceres(nominal_model(p), d, es).success);
 }
 
 std::string write_log(const std::string& name, const std::string& text) {

@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
+#include "identification/stop_on_request.hpp"
 #include "robotune/identification/log_cholesky.hpp"
 
 namespace robotune {
@@ -260,6 +261,8 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R_in, const Eigen::VectorXd&
   options.gradient_tolerance = 1e-12;
   options.parameter_tolerance = 1e-10;
   options.logging_type = ceres::SILENT;
+  identification_detail::StopOnRequest stop;
+  options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   // Continuation on a shape anchor √μ (θ − θ₀): with μ = 0 from the start, Levenberg–Marquardt
   // drove a UR5 wrist link towards a degenerate body (where exp(·) flattens the coordinates)
@@ -273,6 +276,7 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R_in, const Eigen::VectorXd&
   for (std::size_t k = 0; k < std::size(mus); ++k) {
     root_mu = std::sqrt(mus[k] * scale);
     ceres::Solve(options, &problem, &summary);
+    identification_detail::throw_if_stopped(summary, "identification (the physically consistent fit)");
     if (k == 0) first_cost = summary.initial_cost;
     iterations += static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable()) break;
@@ -436,8 +440,11 @@ Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_p
   options.gradient_tolerance = 1e-15;
   options.parameter_tolerance = 1e-13;
   options.logging_type = ceres::SILENT;
+  identification_detail::StopOnRequest stop;
+  options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  identification_detail::throw_if_stopped(summary, "identification (the base-parameter fit)");
   fit.solver_report = summary.BriefReport();
   fit.iterations = static_cast<int>(summary.iterations.size());
   fit.initial_cost = summary.initial_cost;

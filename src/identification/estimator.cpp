@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "identification/stop_on_request.hpp"
 #include "robotune/error.hpp"
 
 namespace robotune {
@@ -242,8 +243,11 @@ EstimationResult estimate_ceres(const Model& kin, const IdentificationData& data
   options.gradient_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
   options.logging_type = ceres::SILENT;
+  identification_detail::StopOnRequest stop;
+  options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  identification_detail::throw_if_stopped(summary, "identification (the Ceres fit)");
 
   EstimationResult r;
   r.method = "ceres";
