@@ -181,7 +181,8 @@ TEST(ChainModelFile, TheCoulombWidthsGoWithTheModel) {
   for (const std::string& part : {wide + ":", std::string("coulomb_width"), std::string("on joints 'joint1' 0.39077 rad/s (the problem's 0.001), 'joint2' 0.22061 rad/s"),
                                   std::string("'joint7' 0.1935 rad/s (the problem's 0.001):"),
                                   std::string("(robot.drives.joint1.coulomb_width: 0.39077, robot.drives.joint2.coulomb_width: 0.22061, "),
-                                  std::string("the drives are the simulated plant's too")})
+                                  std::string("the drives are the simulated plant's too"),
+                                  "identify the model on this problem (controller.model of " + kPanda + ")"})
     EXPECT_NE(other.err.find(part), std::string::npos) << part << "\n" << other.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/other/log_robust_nominal.csv"));
   // A file without the key (written before the widths were recorded) was identified with the
@@ -192,7 +193,9 @@ TEST(ChainModelFile, TheCoulombWidthsGoWithTheModel) {
   EXPECT_EQ(simulate(kPanda, old, "old_sharp").status, 0);
   const auto old_wide = simulate(kPandaFriction, old, "old_wide");
   EXPECT_EQ(old_wide.status, 2) << old_wide.err;
-  EXPECT_NE(old_wide.err.find("(the default: the file has no coulomb_width)"), std::string::npos) << old_wide.err;
+  // No line to name for a missing key: the file and the default it means.
+  EXPECT_NE(old_wide.err.find(old + ": coulomb_width (not in the file: the default 0.001): the file's F_c+"),
+            std::string::npos) << old_wide.err;
   // Where a joint's F_c+ and F_c- are 0 its width does not matter: with every Coulomb
   // coefficient set to 0 the wide file loads on the sharp robot.
   std::string frictionless = text;

@@ -78,12 +78,15 @@ void check_coulomb_widths(const YamlReader& root, ChainModelFile& m, const Chain
     ++differ;
   }
   if (differ == 0) return;
-  root.fail("coulomb_width",
-            "the file's F_c+ and F_c- were identified with other Coulomb widths than the problem's robot has, on joint" +
-                std::string(differ > 1 ? "s " : " ") + which + (given ? "" : " (the default: the file has no coulomb_width)") +
-                ": the same coefficients under another width tanh(qd/w) are another friction. Load it into a problem "
-                "whose robot has the file's widths (" +
-                give + "; the drives are the simulated plant's too), or identify the model on this problem");
+  const std::string what =
+      "the file's F_c+ and F_c- were identified with other Coulomb widths than the problem's robot has, on joint" +
+      std::string(differ > 1 ? "s " : " ") + which +
+      ": the same coefficients under another width tanh(qd/w) are another friction. Load it into a problem whose robot "
+      "has the file's widths (" +
+      give + "; the drives are the simulated plant's too), or identify the model on this problem";
+  if (given) root.fail("coulomb_width", what);
+  // No line to name: the key is not in the file (written before it was), which means the default width.
+  throw Error(root.file() + ": coulomb_width (not in the file: the default " + number_text(kCoulombWidth) + "): " + what);
 }
 
 }  // namespace

@@ -128,8 +128,14 @@ class ChainJob {
   // controller.model = a model file (io/chain_model_file.hpp): the nominal model becomes the
   // file's, on the problem's kinematics, drives and mount; its inertia matrix must be
   // positive definite for the controller, checked at seeded configurations in the limits.
+  // Its errors name the problem too: the file is checked against the problem's robot.
   void load_controller_model() {
-    const ChainModelFile m = load_chain_model_file(p_.controller.model, expected_model_file());
+    ChainModelFile m;
+    try {
+      m = load_chain_model_file(p_.controller.model, expected_model_file());
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (controller.model of " + p_.source + ")");
+    }
     nominal_ = kinematics_.with_parameters(typename Chain::Parameters(m.parameters));
     const auto& lim = kinematics_.joint_limits();
     std::mt19937_64 rng(1);

@@ -1,7 +1,8 @@
 #pragma once
 //! Interruption: one stop flag for the whole process, set by SIGINT and SIGTERM alike.
 //! Long work (the simulator's and the adaptive integrator's time loops, the tuning
-//! objective, the benchmark driver) polls stop_requested() and ends early; the CLI then
+//! objective, the benchmark driver, identification's Ceres fits) polls stop_requested()
+//! and ends early; the CLI then
 //! exits with status 130 (or keeps what it may keep: tune's best gains, bench's partial
 //! table marked incomplete). A second signal while no output is being committed ends the
 //! process at once (status 128 + signal); while outputs are committed (SignalGuard) both
