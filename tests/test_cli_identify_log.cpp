@@ -462,5 +462,24 @@ TEST(IdentifyLog, ThePoorlyExcitedFitSaysTheNominalModelPredictsBetter) {
   EXPECT_EQ(rich.out.find("the nominal model predicts"), std::string::npos) << rich.out;
 }
 
+// The UR5 identification problem's consistent fit ends at Ceres' iteration cap (1000) while
+// the cost still creeps along a wrist link's poorly seen directions (7377 iterations
+// converge, with the same validation RMS to 6 digits): consistent_report says so and how flat
+// the cost had become, not a bare NO_CONVERGENCE.
+TEST(IdentifyLog, AConsistentFitEndedAtTheIterationCapSaysHowFlatTheCostWas) {
+  const nlohmann::json j = testing::run_cli_json("identify --no-closed-loop --consistent --problem " +
+                                                 std::string(ROBOTUNE_SOURCE_DIR) +
+                                                 "/problems/identification/ur5_identification.yaml --out " + temp("out_cap"));
+  ASSERT_FALSE(j.is_null());
+  const std::string report = j["consistent_report"].get<std::string>();
+  const std::string cap = "Termination: NO_CONVERGENCE (the iteration cap 1000; over its last 100 iterations the cost fell by ";
+  const std::size_t at = report.find(cap);
+  ASSERT_NE(at, std::string::npos) << report;
+  const double fell = std::stod(report.substr(at + cap.size()));
+  EXPECT_GT(fell, 0.0) << report;
+  EXPECT_LT(fell, 1e-4) << report;  // observed 8.2e-6
+  EXPECT_TRUE(j["physically_consistent"].get<bool>());
+}
+
 }  // namespace
 }  // namespace robotune

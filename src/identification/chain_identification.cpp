@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -284,6 +285,18 @@ ConsistentFit fit_consistent(const Eigen::MatrixXd& R_in, const Eigen::VectorXd&
   summary.initial_cost = first_cost;
   ConsistentFit fit;
   fit.solver_report = summary.BriefReport();
+  // At the cap the estimate still creeps along directions the data barely see (a UR5 wrist
+  // link: 1000 iterations end 1.4e-4 of the cost above where 7377 end, the validation RMS
+  // equal to 6 digits): the report says how flat the cost had become.
+  const auto& its = summary.iterations;
+  if (summary.termination_type == ceres::NO_CONVERGENCE && its.size() > 100) {
+    const double before = its[its.size() - 101].cost, last = its.back().cost;
+    std::ostringstream s;
+    s.precision(3);
+    s << " (the iteration cap " << options.max_num_iterations << "; over its last 100 iterations the cost fell by "
+      << (before - last) / std::max(last, std::numeric_limits<double>::min()) << " of itself)";
+    fit.solver_report += s.str();
+  }
   fit.iterations = iterations;
   fit.initial_cost = summary.initial_cost;
   fit.final_cost = summary.final_cost;
