@@ -2,6 +2,7 @@
 // truth from noiseless data, consistency between Ceres and QR, robustness to outliers,
 // and clear errors on bad logs.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -320,8 +321,9 @@ double zero_phase_gain(double f, double fc, double fs) {
 // moves (the chain logs' check, JointLogFile.APositionJumpWithoutATimeGapIsAnErrorNamingTheRow)
 // is an error naming the row and column: before, the filter smeared it into q̇ and q̈.
 TEST(DataLog, APositionJumpIsAnErrorNamingTheRowAndColumn) {
-  // 2 s at 1 kHz of smooth motion (|q̈| ≤ 40 rad/s², d3 in m), 1e-5 of encoder noise.
-  auto log = [](double glitch_q1, double glitch_q3, double step_q1, bool gap) {
+  // 2 s at 1 kHz of smooth motion (|q̈| ≤ 40 rad/s², d3 in m), 1e-5 of encoder noise; a
+  // glitch of glitch_q1 on q1 at the rows `at` (default: row 800, line 802 of the file).
+  auto log = [](double glitch_q1, double glitch_q3, double step_q1, bool gap, std::vector<int> at = {800}) {
     std::mt19937 rng(5);
     std::normal_distribution<double> noise(0.0, 1e-5);
     std::ostringstream s;
@@ -332,7 +334,7 @@ TEST(DataLog, APositionJumpIsAnErrorNamingTheRowAndColumn) {
       t += (gap && k == 1200) ? 0.010 : 0.001;
       double q1 = std::sin(6.0 * t) + noise(rng), q2 = 0.5 * std::cos(4.0 * t) + noise(rng);
       double q3 = 0.1 + 0.05 * std::sin(3.0 * t) + noise(rng), q4 = std::sin(2.0 * t) + noise(rng);
-      if (k == 800) q1 += glitch_q1;   // line 802 of the file
+      if (std::find(at.begin(), at.end(), k) != at.end()) q1 += glitch_q1;  // line k + 2 of the file
       if (k == 1500) q3 += glitch_q3;  // line 1502
       if (k >= 1200) q1 += step_q1;    // between lines 1201 and 1202
       s << t << "," << q1 << "," << q2 << "," << q3 << "," << q4 << ",1,1,1,1,0,0,0,0,0,0,0,0\n";
@@ -353,6 +355,29 @@ TEST(DataLog, APositionJumpIsAnErrorNamingTheRowAndColumn) {
   // Below the 1 mrad floor, and a step across a time gap, load.
   EXPECT_EQ(load_error(write_log("small.csv", log(5e-4, 0.0, 0.0, false))), "");
   EXPECT_EQ(load_error(write_log("gap.csv", log(0.0, 0.0, 0.05, true))), "");
+  const auto glitch_size = [](const std::string& m) {  // "the position X rad is SIZE rad off the line"
+    const std::size_t at = m.find(" rad is ");
+    return at == std::string::npos ? -1.0 : std::stod(m.substr(at + 8));
+  };
+  // A glitch on the first row, on the second, on the first after the gap (row 1200, line
+  // 1202) and on the last before it (line 1201) is reported at its own row, as a glitch of
+  // its own size: the ends of the log and of its segments are checked against the line
+  // through the two rows on one side.
+  for (const auto& [rows, line] : std::vector<std::pair<std::vector<int>, int>>{{{0}, 2}, {{1}, 3}, {{1200}, 1202}, {{1199}, 1201}, {{1999}, 2001}}) {
+    msg = load_error(write_log("end.csv", log(0.05, 0.0, 0.0, true, rows)));
+    EXPECT_NE(msg.find("end.csv:" + std::to_string(line) + ": column 'q1': the position"), std::string::npos) << line << ": " << msg;
+    EXPECT_NEAR(glitch_size(msg), 0.05, 1e-3) << line << ": " << msg;
+  }
+  // A glitch between the limit and twice it (1.5 mrad: its neighbours are off by 0.75) is
+  // a glitch of 1.5 mrad at its row, not a step of twice it.
+  msg = load_error(write_log("near.csv", log(0.0015, 0.0, 0.0, false)));
+  EXPECT_NE(msg.find("near.csv:802: column 'q1': the position"), std::string::npos) << msg;
+  EXPECT_NEAR(glitch_size(msg), 0.0015, 1e-4) << msg;
+  // Glitches on every 25th row do not raise the column's scatter (the median) above them.
+  std::vector<int> every25;
+  for (int k = 10; k < 2000; k += 25) every25.push_back(k);
+  msg = load_error(write_log("recurring.csv", log(0.05, 0.0, 0.0, false, every25)));
+  EXPECT_NE(msg.find("recurring.csv:12: column 'q1': the position"), std::string::npos) << msg;
 }
 
 TEST(DataLog, ZeroPhaseLowpassHasTheButterworthGainAndNoPhaseShift) {

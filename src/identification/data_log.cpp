@@ -141,7 +141,9 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   for (std::size_t k = 0; k < data.size(); ++k) positions.row(static_cast<Eigen::Index>(k)) = data.q[k].transpose();
   identification_detail::check_position_jumps(
       path, data.t, rows, positions, {false, false, true, false}, {"q1", "q2", "q3", "q4"},
-      "unwrap the column, or cut the log there (the SCARA's log is fitted as one piece)");
+      data.has_derivatives ? "remove the row, unwrap the column, or cut the log there (the SCARA's log is fitted as one piece)"
+                           : "unwrap the column, or cut the log there (the SCARA's log is fitted as one piece, on a "
+                             "uniform step without qd and qdd columns)");
   return data;
 }
 

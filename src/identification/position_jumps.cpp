@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "robotune/error.hpp"
@@ -10,13 +12,46 @@
 namespace robotune::identification_detail {
 namespace {
 
-// A position off the line through its two neighbours (interpolated in time) by more than
-// any arm's motion puts there: ½ a Δt₁Δt₂ with a = kJumpAcceleration, 50 times the joint's
-// own 90th percentile of that distance (its noise), and kJumpFloor. A one-row glitch is off
-// by its size, a step by half of it; smooth motion by ½ |q̈| Δt₁Δt₂. Rows next to a gap are
-// not checked (the gap splits the log).
+// A position off the line through two samples next to it (interpolated between its
+// neighbours; at the ends of the log and of its segments, extrapolated from the two on one
+// side) by more than any arm's motion puts there: ½ a Δt₁Δt₂ (interpolated) or
+// ½ a Δt₁(Δt₁ + Δt₂) (extrapolated) with a = kJumpAcceleration, kJumpNoise times the
+// column's median of that distance on interpolated rows (its noise; twice that where
+// extrapolated, whose noise is twice as large), and kJumpFloor. The median is the noise's
+// even when glitches recur on many rows (each moves three distances); 50 times it is 33
+// standard deviations of Gaussian noise. A one-row glitch is off by its size and its
+// interpolated neighbours by half of it; a step by half of it on the two rows either side.
 constexpr double kJumpAcceleration = 1000.0;  // [rad/s² or m/s²]
 constexpr double kJumpNoise = 50.0, kJumpFloor = 1e-3;  // [rad or m]
+
+// How sample k is predicted: line(k) = wa q(a) + wb q(b), with h the product of the motion
+// bound (½ a h), for samples a, b on either side (interpolated) or both on one side.
+struct Prediction {
+  bool valid = false, interpolated = false;
+  std::size_t a = 0, b = 0;
+  double wa = 0.0, wb = 0.0, h = 0.0;
+};
+
+std::vector<Prediction> predictions(const std::vector<double>& steps, double gap) {
+  const std::size_t m = steps.size() + 1;
+  const auto ok = [&](std::size_t j) { return j + 1 < m && steps[j] <= gap; };  // step j: rows j, j + 1
+  std::vector<Prediction> p(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    Prediction& f = p[k];
+    const bool left = k >= 1 && ok(k - 1), right = ok(k);
+    if (left && right) {
+      const double h1 = steps[k - 1], h2 = steps[k];
+      f = {true, true, k - 1, k + 1, h2 / (h1 + h2), h1 / (h1 + h2), h1 * h2};
+    } else if (right && ok(k + 1)) {
+      const double h1 = steps[k], h2 = steps[k + 1];
+      f = {true, false, k + 1, k + 2, 1.0 + h1 / h2, -h1 / h2, h1 * (h1 + h2)};
+    } else if (left && k >= 2 && ok(k - 2)) {
+      const double h1 = steps[k - 1], h2 = steps[k - 2];
+      f = {true, false, k - 1, k - 2, 1.0 + h1 / h2, -h1 / h2, h1 * (h1 + h2)};
+    }
+  }
+  return p;
+}
 
 }  // namespace
 
@@ -25,54 +60,92 @@ void check_position_jumps(const std::string& source, const std::vector<double>& 
                           const std::vector<bool>& prismatic, const std::vector<std::string>& names,
                           const std::string& remedy) {
   const std::size_t m = t.size();
-  if (m < 3) return;
+  if (m < 4) return;
   std::vector<double> steps(m - 1);
   for (std::size_t k = 0; k + 1 < m; ++k) steps[k] = t[k + 1] - t[k];
   std::vector<double> sorted = steps;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
   const double gap = kGapFactor * sorted[sorted.size() / 2];
-  std::vector<double> off(m, 0.0);
+  const std::vector<Prediction> pred = predictions(steps, gap);
+  const auto K = [](std::size_t k) { return static_cast<Eigen::Index>(k); };
   for (Eigen::Index i = 0; i < q.cols(); ++i) {
-    std::vector<double> seen;
-    for (std::size_t k = 1; k + 1 < m; ++k) {
-      const double h1 = steps[k - 1], h2 = steps[k];
-      const auto K = static_cast<Eigen::Index>(k);
-      const double line = q(K - 1, i) + (q(K + 1, i) - q(K - 1, i)) * h1 / (h1 + h2);
-      off[k] = std::abs(q(K, i) - line);
-      if (h1 <= gap && h2 <= gap) seen.push_back(off[k]);
+    // The distance of row k from its prediction, the positions given by `value`.
+    const auto off_with = [&](std::size_t k, const std::function<double(std::size_t)>& value) {
+      const Prediction& f = pred[k];
+      return std::abs(value(k) - (f.wa * value(f.a) + f.wb * value(f.b)));
+    };
+    const auto as_logged = [&](std::size_t k) { return q(K(k), i); };
+    std::vector<double> off(m, 0.0), inner;
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!pred[k].valid) continue;
+      off[k] = off_with(k, as_logged);
+      if (pred[k].interpolated) inner.push_back(off[k]);
     }
-    if (seen.empty()) continue;
-    const std::size_t at = (seen.size() * 9) / 10;
-    std::nth_element(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(at), seen.end());
-    const double noise = seen[at];
+    if (inner.empty()) continue;
+    std::nth_element(inner.begin(), inner.begin() + static_cast<std::ptrdiff_t>(inner.size() / 2), inner.end());
+    const double noise = inner[inner.size() / 2];
+    const auto limit = [&](std::size_t k) {
+      const Prediction& f = pred[k];
+      return std::max({kJumpFloor, 0.5 * kJumpAcceleration * f.h, kJumpNoise * noise * (f.interpolated ? 1.0 : 2.0)});
+    };
+    std::size_t k = 0;
+    while (k < m && !(pred[k].valid && off[k] > limit(k))) ++k;
+    if (k == m) continue;
+
+    // Which explains row k best: a glitch of one row c (q(c) replaced by its prediction), or
+    // a step between rows s and s + 1 (the rows after it moved back by the step's excess
+    // over the motion predicted on either side)? The least distance left on the rows around;
+    // a step only when it leaves half the limit less: at the end of a segment a glitch of the
+    // last row and a step before it leave the same (a glitch is the likelier).
+    const auto left_over = [&](std::size_t from, std::size_t to, const std::function<double(std::size_t)>& value) {
+      double sum = 0.0;
+      for (std::size_t j = from; j <= to && j < m; ++j)
+        if (pred[j].valid) sum += off_with(j, value);
+      return sum;
+    };
+    const std::size_t lo = k >= 1 ? k - 1 : 0;
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t at = k;
+    bool glitch = true;
+    double size = 0.0;  // the glitch's distance from its prediction, or the step's excess
+    for (std::size_t c = lo; c <= k + 2 && c < m; ++c) {
+      if (!pred[c].valid) continue;
+      const double predicted = pred[c].wa * q(K(pred[c].a), i) + pred[c].wb * q(K(pred[c].b), i);
+      const double left = left_over(c >= 3 ? c - 3 : 0, c + 3, [&](std::size_t j) { return j == c ? predicted : q(K(j), i); });
+      if (left < best) best = left, at = c, glitch = true, size = std::abs(q(K(c), i) - predicted);
+    }
+    for (std::size_t s = lo; s <= k + 1 && s + 1 < m; ++s) {
+      if (steps[s] > gap) continue;
+      // The increment the motion predicts over step s, from the steps before and after it.
+      double rate = 0.0;
+      int sides = 0;
+      if (s >= 1 && steps[s - 1] <= gap) rate += (q(K(s), i) - q(K(s - 1), i)) / steps[s - 1], ++sides;
+      if (s + 2 < m && steps[s + 1] <= gap) rate += (q(K(s + 2), i) - q(K(s + 1), i)) / steps[s + 1], ++sides;
+      if (sides == 0) continue;
+      const double excess = q(K(s + 1), i) - q(K(s), i) - rate / sides * steps[s];
+      const double left = left_over(s >= 2 ? s - 2 : 0, s + 3, [&](std::size_t j) { return q(K(j), i) - (j > s ? excess : 0.0); });
+      if (left < best - (glitch ? 0.5 * limit(k) : 0.0)) best = left, at = s, glitch = false, size = std::abs(excess);
+    }
+
     const char* unit = prismatic[static_cast<std::size_t>(i)] ? "m" : "rad";
-    for (std::size_t k = 1; k + 1 < m; ++k) {
-      const double h1 = steps[k - 1], h2 = steps[k];
-      if (h1 > gap || h2 > gap) continue;
-      const double motion = 0.5 * kJumpAcceleration * h1 * h2;
-      if (!(off[k] > std::max({kJumpFloor, motion, kJumpNoise * noise}))) continue;
-      // A glitch of one row is off by twice what its neighbours are; a step is off by half
-      // its size on the two rows on either side of it.
-      const bool glitch = k + 2 < m && off[k + 1] > 1.5 * off[k];
-      const std::size_t r = glitch ? k + 1 : k;
-      const auto R = static_cast<Eigen::Index>(r);
-      std::ostringstream s;
-      s << source << ":" << rows[r] << ": column '" << names[static_cast<std::size_t>(i)] << "': ";
-      if (glitch)
-        s << "the position " << q(R, i) << " " << unit << " is " << off[r] << " " << unit
-          << " off the line through rows " << rows[r - 1] << " and " << rows[r + 1] << " around it";
-      else
-        s << "the position jumps from " << q(R, i) << " to " << q(R + 1, i) << " " << unit << " to row "
-          << rows[r + 1] << ", " << 2.0 * off[r] << " " << unit << " beyond the motion around it";
-      s << ", an acceleration of " << 2.0 * off[r] / (steps[r - 1] * steps[r]) << " " << unit << "/s^2 (limit: "
-        << kJumpAcceleration << ", and " << kJumpNoise << " times the column's own scatter " << noise << " " << unit
-        << ", at least " << kJumpFloor << " " << unit
-        << "): a position jump without a time gap (an encoder glitch or wrap, or two recordings joined); "
-        << remedy;
-      throw Error(s.str());
+    std::ostringstream msg;
+    msg << source << ":" << rows[at] << ": column '" << names[static_cast<std::size_t>(i)] << "': ";
+    if (glitch) {
+      const Prediction& f = pred[at];
+      msg << "the position " << q(K(at), i) << " " << unit << " is " << size << " " << unit
+          << " off the line through rows " << rows[std::min(f.a, f.b)] << " and " << rows[std::max(f.a, f.b)]
+          << (f.interpolated ? " around it" : f.a > at ? " after it" : " before it");
+    } else {
+      msg << "the position jumps from " << q(K(at), i) << " to " << q(K(at + 1), i) << " " << unit << " to row "
+          << rows[at + 1] << ", " << size << " " << unit << " beyond the motion around it";
     }
+    msg << ": row " << rows[k] << " is " << off[k] << " " << unit << " off its neighbours' line, an acceleration of "
+        << 2.0 * off[k] / pred[k].h << " " << unit << "/s^2 (limit: " << kJumpAcceleration << ", and " << kJumpNoise
+        << (pred[k].interpolated ? "" : " x 2") << " times the column's median scatter " << noise << " " << unit
+        << ", at least " << kJumpFloor << " " << unit
+        << "): a position jump without a time gap (an encoder glitch or wrap, or two recordings joined); " << remedy;
+    throw Error(msg.str());
   }
 }
-
 
 }  // namespace robotune::identification_detail
