@@ -11,6 +11,7 @@
 #include "io/csv_cells.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
+#include "robotune/io/interrupt.hpp"
 
 namespace robotune {
 
@@ -59,6 +60,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   std::vector<std::size_t> rows;  // each sample's line in the file
   double first_step = 0.0;
   while (std::getline(in, line)) {
+    if ((row & 0xFFF) == 0xFFF) throw_if_stop_requested(path + ": reading the log");  // a big log takes seconds
     ++row;
     if (line.empty() || line == "\r") continue;
     if (data.size() >= kMaxLogRows) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "robotune/error.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/simulation/problem_simulation.hpp"
 
 namespace robotune {
@@ -31,6 +32,8 @@ IdentificationData generate_identification_data(const Problem& problem,
   const SimulationResult<double, 4> run = run_simulation(setup, true);
   if (run.status == SimulationStatus::kDiverged)
     throw NumericalFailure("identification: the excitation run diverged: " + run.message);
+  if (run.status == SimulationStatus::kInterrupted)  // cut short: too few samples to go on with
+    throw Interrupted("identification (the excitation run " + run.message + ")");
 
   // The log holds what a robot's sensors give: q (encoders, with noise), q̇ (as robots log
   // it) and τ (with noise). No model evaluation fills it: q̈ is estimated from the log.

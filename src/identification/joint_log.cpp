@@ -17,6 +17,7 @@
 #include "identification/position_jumps.hpp"
 #include "io/csv_cells.hpp"
 #include "robotune/io/input_file.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/types.hpp"
 
 namespace robotune {
@@ -293,6 +294,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   std::vector<double> vq(n), vqd(n), vtau(n);
   const double velocity_scale = f.angular_velocity_scale > 0.0 ? f.angular_velocity_scale : f.angle_scale;
   while (std::getline(in, line)) {
+    if ((row & 0xFFF) == 0xFFF) throw_if_stop_requested(path + ": reading the log");  // a big log takes seconds
     ++row;
     if (trim(line).empty()) continue;
     if (t.size() >= kMaxLogRows) {
