@@ -110,6 +110,10 @@ TEST(BadInputs, DataLogs) {
   for (int k = 0; k < 2000; ++k) still_rows += std::to_string(0.001 * k) + ",0.1,-1,0.5,0,1,2,-140,0.1\n";
   const std::string still = write_temp("still.csv", header + still_rows);
   const std::string twice = write_temp("twice.csv", "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4,q1\n0,0,0,0,0,0,0,0,0,0\n");
+  std::string glitch_rows;  // a 0.05 rad glitch on q1 at sample 50, line 52 of the file
+  for (int k = 0; k < 100; ++k)
+    glitch_rows += std::to_string(0.001 * k) + (k == 50 ? ",0.15" : ",0.1") + ",-1,0.5,0,1,2,-140,0.1\n";
+  const std::string glitch = write_temp("glitch.csv", header + glitch_rows);
   for (const BadInput& c : std::vector<BadInput>{
            {"log_nan", "identify --data " + nan + " --out {out}", "column 'q2'"},
            {"log_few", "identify --data " + few + " --out {out}", "too few"},
@@ -119,7 +123,9 @@ TEST(BadInputs, DataLogs) {
            {"log_missing", "identify --data /nonexistent.csv --out {out}", "cannot open"},
            {"log_still", "identify --data " + still + " --out {out}", "do not excite"},
            {"log_twice", "identify --data " + twice + " --out {out}", "appears twice"},
+           {"log_glitch", "identify --data " + glitch + " --out {out}", "glitch.csv:52: column 'q1': the position 0.15"},
            {"model_missing", "model --q 0,0,0.5,0 --model /nonexistent.yaml", "cannot open"},
+           {"model_of_problem", "simulate --model /nonexistent.yaml --out {out}", "(controller.model of <seed>)"},
            {"gains_missing", "simulate --gains /nonexistent.yaml --out {out}", "cannot open"},
        })
     check(c);

@@ -28,7 +28,11 @@ const char* simulation_status_name(SimulationStatus s) {
 ScaraModel<double> controller_model(const Problem& problem, const std::string& name) {
   if (name == "nominal") return nominal_model(problem);
   if (name == "exact") return plant_model(problem);
-  return load_model_file(name, problem.robot.limits);
+  try {  // its errors name the problem too, as the chain's (pipeline/chain_job.hpp)
+    return load_model_file(name, problem.robot.limits);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (controller.model of " + problem.source + ")");
+  }
 }
 
 namespace {
