@@ -380,6 +380,37 @@ TEST(DataLog, APositionJumpIsAnErrorNamingTheRowAndColumn) {
   EXPECT_NE(msg.find("recurring.csv:12: column 'q1': the position"), std::string::npos) << msg;
 }
 
+// The jump check's noise is the column's own, without the motion's curvature: a 3 mrad
+// glitch in motion at 500 rad/s² (whose curvature alone is 8 times the noise) is caught;
+// an encoder of 1.5 mrad counts with one-count dither, and two rows 10 µs apart (whose
+// extrapolation multiplies the noise by 100), load.
+TEST(DataLog, TheJumpChecksNoiseIsTheColumnsOwnWithoutTheMotion) {
+  auto log = [](double amplitude, double count, double sigma, double glitch, bool close) {
+    std::mt19937 rng(2);
+    std::normal_distribution<double> noise(0.0, sigma);
+    std::ostringstream s;
+    s.precision(15);
+    s << "t,q1,q2,q3,q4,tau1,tau2,tau3,tau4,qd1,qd2,qd3,qd4,qdd1,qdd2,qdd3,qdd4\n";
+    for (int k = 0; k < 2000; ++k) {
+      const double t = 0.001 * k + (close && k == 2 ? -0.00099 : 0.0);
+      double q[4] = {amplitude * std::sin(6.0 * t), 0.5 * std::cos(4.0 * t), 0.1 + 0.05 * std::sin(3.0 * t), std::sin(2.0 * t)};
+      for (double& v : q) {
+        v += noise(rng);
+        if (count > 0.0) v = count * std::round(v / count);
+      }
+      if (k == 1000) q[0] += glitch;
+      s << t << "," << q[0] << "," << q[1] << "," << q[2] << "," << q[3] << ",1,1,1,1,0,0,0,0,0,0,0,0\n";
+    }
+    return s.str();
+  };
+  const std::string msg = load_error(write_log("fast.csv", log(500.0 / 36.0, 0.0, 1e-5, 0.003, false)));
+  EXPECT_NE(msg.find("fast.csv:1002: column 'q1': the position"), std::string::npos) << msg;
+  EXPECT_EQ(load_error(write_log("fast_clean.csv", log(500.0 / 36.0, 0.0, 1e-5, 0.0, false))), "");
+  for (const double sigma : {1e-5, 1e-4, 3e-4})
+    EXPECT_EQ(load_error(write_log("coarse.csv", log(1.0, 0.0015, sigma, 0.0, false))), "") << sigma;
+  EXPECT_EQ(load_error(write_log("close.csv", log(1.0, 0.0, 5e-5, 0.0, true))), "");
+}
+
 TEST(DataLog, ZeroPhaseLowpassHasTheButterworthGainAndNoPhaseShift) {
   const double fs = 1000.0, fc = 20.0;
   for (double f : {2.0, 10.0, 20.0, 40.0}) {
