@@ -21,6 +21,8 @@ add_library(robotune_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/src/model/scara_inverse_kinematics.cpp
   ${PROJECT_SOURCE_DIR}/src/model/rigid_body_inertia.cpp
   ${PROJECT_SOURCE_DIR}/src/identification/data_log.cpp
+  ${PROJECT_SOURCE_DIR}/src/identification/position_jumps.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/interrupt.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/dh_loader.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/urdf_loader.cpp
   ${PROJECT_SOURCE_DIR}/src/robot/urdf_motor_overrides.cpp
