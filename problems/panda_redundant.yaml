@@ -51,6 +51,11 @@ identification:
   # For `robotune excite`: the joint acceleration limits Franka publishes for the Panda
   # (Franka Control Interface documentation, robot and interface specifications) [rad/s^2].
   acceleration_limit: [15, 7.5, 10, 12.5, 15, 20, 20]
+  # `robotune excite`'s budget: twice the default for 7 joints (35 free variables). On the
+  # identification problem (identification/panda_identification.yaml), seeds 1,
+  # 2, 3, 4, 5, 7, 11, 23, 31, it ends at condition numbers 18.1 to 22.3, 4.4 to 7.6 times
+  # below the median of the random draws (seed 7: 6.53), in 18 s; 10000: 18.9 to 23.9.
+  excite_evaluations: 20000
 
 tuning:
   controller: robust

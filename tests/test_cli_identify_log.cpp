@@ -248,8 +248,9 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
   std::vector<double> random = j["random_condition_numbers"].get<std::vector<double>>();
   std::sort(random.begin(), random.end());
   const double median = 0.5 * (random[4] + random[5]);
-  // Observed 4.94 with pagmo2's CMA-ES (the default when built in); issue 14 asks 5: not reached.
-  EXPECT_GE(median / j["condition_number"].get<double>(), j["optimizer"] == "pagmo_cmaes" ? 4.5 : 3.0) << j.dump();
+  // Observed 5.58 (22.96 against 128.1) with pagmo2's CMA-ES (the default when built in) and
+  // the problem's 20000 evaluations; 4.94 before the free centres and the smoothed runs.
+  EXPECT_GE(median / j["condition_number"].get<double>(), j["optimizer"] == "pagmo_cmaes" ? 5.0 : 3.0) << j.dump();
   EXPECT_EQ(j["starts"].get<int>(), 4);
   EXPECT_EQ(j["excitation_file"], out + "/excitation.yaml");
   std::ifstream csv(out + "/excitation.csv");
@@ -270,16 +271,38 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
   const nlohmann::json plain = testing::run_cli_json("identify --no-closed-loop --problem " + panda + " --out " + temp("plain_id"));
   ASSERT_FALSE(followed.is_null());
   ASSERT_FALSE(plain.is_null());
-  EXPECT_LT(followed["condition_number"].get<double>(), plain["condition_number"].get<double>());
+  EXPECT_LT(followed["condition_number"].get<double>(), plain["condition_number"].get<double>());  // observed 35.9, 130
   // Stiffer tracking (identification.excitation_kp, excitation_kd) follows the design more
-  // closely: the fit's condition number comes nearer the design's (observed 54 → 34, the
-  // design's 26); the keys are checked (> 0) and are a robot file's.
+  // closely: the logged q against the design's q(t), RMS over joints and samples (observed
+  // 0.064 rad with the defaults, 0.011 with 2500 and 100); the keys are checked (> 0) and are
+  // a robot file's. (The fit's condition number, 35.9 and 36.4, is not the lag's: with the
+  // design before the free centres it was 54 and 34.)
   const std::string stiff = temp("excite_stiff.yaml");
   std::ofstream(stiff) << "extends: " << problem << "\nidentification:\n  excitation_kp: 2500\n  excitation_kd: 100\n";
-  const nlohmann::json tight = testing::run_cli_json("identify --no-closed-loop --problem " + stiff + " --out " + temp("stiff_id"));
+  const std::string stiff_out = temp("stiff_id");
+  const nlohmann::json tight = testing::run_cli_json("identify --no-closed-loop --problem " + stiff + " --out " + stiff_out);
   ASSERT_FALSE(tight.is_null());
-  EXPECT_LT(tight["condition_number"].get<double>(), 0.8 * followed["condition_number"].get<double>());
-  EXPECT_GT(tight["condition_number"].get<double>(), j["condition_number"].get<double>());
+  const SerialChain<double> robot(load_problem(panda).robot.file->chain);
+  const FourierExcitationCoefficients design = load_excitation_file(out + "/excitation.yaml", robot.joint_names());
+  auto tracking_rms = [&](const std::string& folder) {
+    std::ifstream log(folder + "/identification_log.csv");
+    std::string line;
+    std::getline(log, line);  // t, q1..q7, tau1..tau7
+    double sum = 0.0;
+    int count = 0;
+    Eigen::VectorXd q, qd, qdd;
+    while (std::getline(log, line)) {
+      std::stringstream cells(line);
+      std::vector<double> row;
+      for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+      design.evaluate(row[0], q, qd, qdd);
+      for (int i = 0; i < 7; ++i, ++count) sum += std::pow(row[static_cast<std::size_t>(1 + i)] - q(i), 2);
+    }
+    return count > 0 ? std::sqrt(sum / count) : INFINITY;
+  };
+  const double loose_rms = tracking_rms(temp("excite_id")), tight_rms = tracking_rms(stiff_out);
+  EXPECT_LT(tight_rms, 0.3 * loose_rms) << "defaults " << loose_rms << " rad, stiff " << tight_rms << " rad";
+  EXPECT_GT(tight_rms, 0.0);
   const std::string zero = temp("excite_zero.yaml");
   std::ofstream(zero) << "extends: " << panda << "\nidentification:\n  excitation_kd: 0\n";
   const auto bad_kd = run_command(cli() + " identify --problem " + zero + " --out " + temp("zero_id"));

@@ -147,19 +147,55 @@ TEST(ExcitationDesign, TheCriterionsColumnsAreThoseTheFrictionChoiceFits) {
   }
 }
 
-// Against the median of 10 random draws of the same harmonics inside the same limits: at
-// least 4.5 times lower (observed with the defaults, seed 7: 25.96 against a median of
-// 128.1, 4.94×; LN_SBPLX alone with 1500 evaluations gave 3.5×). Issue 14 asks for 5: not
-// reached (see the closing note). The default runs are CMA-ES from 4 starts when pagmo2 is
-// built in; without it LN_SBPLX from 4 starts, held to 3×.
-TEST(ExcitationDesign, OptimizedIsAtLeastFourAndAHalfTimesBetterConditionedThanRandomDraws) {
+// Against the median of 10 random draws of the same harmonics inside the same limits (about
+// the range centres): at least 5 times lower (observed with the defaults, seed 7, 10000
+// evaluations: 24.30 against a median of 128.1, 5.27×; before the free centres and the
+// smoothed runs 25.96, 4.94×; LN_SBPLX alone with 1500 evaluations gave 3.5×). The default
+// runs are CMA-ES from 4 starts when pagmo2 is built in; without it LN_SBPLX from 4
+// starts, held to 3×.
+TEST(ExcitationDesign, OptimizedIsAtLeastFiveTimesBetterConditionedThanRandomDraws) {
   const ExcitationDesign& d = panda_design();
   ASSERT_EQ(d.random_condition_numbers.size(), 10u);
   EXPECT_EQ(d.starts, 4);
-  const double least = panda_settings().algorithm == "pagmo_cmaes" ? 4.5 : 3.0;
+  const double least = panda_settings().algorithm == "pagmo_cmaes" ? 5.0 : 3.0;
   EXPECT_GE(d.median_random_condition_number / d.condition_number, least)
       << "optimized " << d.condition_number << ", median random " << d.median_random_condition_number;
   EXPECT_LT(d.condition_number, *std::min_element(d.random_condition_numbers.begin(), d.random_condition_numbers.end()));
+}
+
+// The optimizer also places each joint's centre, up to half its position allowance from the
+// range's centre, and the amplitude has the rest of the allowance on either side: a short
+// design (3000 evaluations, one start) at an 8 s period, where slow harmonics need wide
+// swings, moves centres, and the joints whose position limit binds with the centre moved
+// stay inside the allowance on 10 000 points a period (joints 4 and 7 here: share 1 at 0.09
+// and 0.26 of the allowance off).
+TEST(ExcitationDesign, MovedCentresKeepThePositionInsideItsAllowance) {
+  const SerialChain<double> robot = panda();
+  ExcitationDesignSettings s = panda_settings();
+  s.period = 8.0;
+  s.max_evaluations = 3000;
+  s.starts = 1;
+  const ExcitationDesign d = design_optimal_excitation(robot, s);
+  const FourierExcitationCoefficients& x = d.excitation;
+  const auto& lim = robot.joint_limits();
+  Eigen::VectorXd worst = Eigen::VectorXd::Zero(7), q, qd, qdd;
+  auto half = [&](int i) { return 0.5 * (lim.upper[i] - lim.lower[i]) * 0.7; };
+  auto mid = [&](int i) { return 0.5 * (lim.upper[i] + lim.lower[i]); };
+  for (int k = 0; k < 10000; ++k) {
+    x.evaluate(x.period * k / 10000.0, q, qd, qdd);
+    for (int i = 0; i < 7; ++i) worst(i) = std::max(worst(i), std::abs(q(i) - mid(i)) / half(i));
+  }
+  int moved = 0, bound_and_moved = 0;
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_LE(worst(i), 1.0) << "joint " << i + 1;
+    EXPECT_NEAR(d.position_share(i), worst(i), 0.01) << "joint " << i + 1;
+    const double shift = std::abs(x.centre(i) - mid(i)) / half(i);
+    EXPECT_LE(shift, 0.5 + 1e-12) << "joint " << i + 1;
+    moved += shift > 0.05;
+    bound_and_moved += shift > 0.05 && d.position_share(i) > 0.99;
+  }
+  EXPECT_GE(moved, 3);
+  EXPECT_GE(bound_and_moved, 1);
 }
 
 TEST(ExcitationDesign, FileRoundTripsAndOtherJointsAreAnError) {

@@ -96,10 +96,10 @@ void register_excite(CLI::App& app) {
       "Design an identification excitation for a robot file's problem: Fourier-series joint\n"
       "trajectories that start and end at rest, inside the joint position, velocity,\n"
       "acceleration (identification.acceleration_limit) and effort limits, whose coefficients\n"
-      "an optimizer chooses to minimize the condition number of the base regressor (or maximize\n"
+      "and centres an optimizer chooses to minimize the condition number of the base regressor (or maximize\n"
       "its log-determinant): pagmo2's CMA-ES (when built in; else NLopt's LN_SBPLX) from the best\n"
       "random draws, then an LN_SBPLX polish. Writes excitation.yaml (identification.excitation_file) and\n"
-      "excitation.csv (t, q, qd, qdd), and compares with 10 random draws.");
+      "excitation.csv (t, q, qd, qdd), and compares with 10 random draws (about the range centres).");
   sub->add_option("--problem", o->problem, "problem file with robot.file");
   sub->add_option("--criterion", o->criterion, "cond (default) or logdet")
       ->check(CLI::IsMember(choice_names<ExcitationCriterion>()));

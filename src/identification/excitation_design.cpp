@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -35,6 +36,11 @@ constexpr double kEffortMargin = 0.97;
 //! budget a run gets (fewer starts when the budget holds fewer).
 constexpr double kPolishShare = 0.1;
 constexpr int kLeastRunBudget = 200;
+//! How far the optimizer may move each joint's centre from the centre of its range: this
+//! share of the position allowance (the amplitude then has the rest).
+constexpr double kCentreShift = 0.5;
+//! The power of the smoothed condition number the runs minimize (see smoothed_condition_of).
+constexpr double kSmoothingPower = 10.0;
 
 std::string number(double v) {
   std::ostringstream s;
@@ -93,14 +99,21 @@ void check(const Chain& nominal, const ExcitationDesignSettings& s) {
     throw Error("excitation design: at least one evaluation, one random draw and one start");
 }
 
-// The coefficients of the free variables x (per joint i, harmonics l = 2..H: a_il then b_il,
-// each x / l), with a_i1 and b_i1 from the rest conditions, about the centres of the ranges.
-// (Free centres, up to half the allowance off, were tried: on the Panda they ended at a
-// condition number of 39 against 36 with fixed centres, for the same 1500 evaluations.)
+// The free variables: per joint i the harmonics l = 2..H (a_il then b_il, each x / l), then
+// per joint its centre's shift from the range's centre (x · kCentreShift · the position
+// allowance). a_i1 and b_i1 follow from the rest conditions. On the Panda problem the free
+// centres and the smoothed runs lowered the optimized condition number from 23.1–25.8 to
+// 18.9–23.9 (10000 evaluations, seeds 1, 2, 3, 4, 7, 11, 23, 31 and 5): at 4 s the velocity
+// limit binds on every joint and the position limit on few, so a centre moves at little cost
+// in amplitude.
+Eigen::Index harmonic_variables(int n, int H) { return static_cast<Eigen::Index>(2 * (H - 1) * n); }
+Eigen::Index free_variables(int n, int H) { return harmonic_variables(n, H) + n; }
+
 FourierExcitationCoefficients from_free(const Eigen::VectorXd& x, int n, int H, double period, const Limits& L) {
   FourierExcitationCoefficients c;
   c.period = period;
   c.centre = L.centre;
+  for (int i = 0; i < n; ++i) c.centre(i) += kCentreShift * L.half(i) * x(harmonic_variables(n, H) + i);
   c.sine = Eigen::MatrixXd::Zero(H, n);
   c.cosine = Eigen::MatrixXd::Zero(H, n);
   Eigen::Index k = 0;
@@ -136,23 +149,33 @@ double effort_ratio(const Chain& nominal, const FourierExcitationCoefficients& c
   return worst.maxCoeff();
 }
 
-FourierExcitationCoefficients scaled(FourierExcitationCoefficients c, double s) {
+// c's motion shrunk towards rest at the range centres: its amplitudes and its centres'
+// shifts times s.
+FourierExcitationCoefficients scaled(FourierExcitationCoefficients c, double s, const Limits& L) {
   c.sine *= s;
   c.cosine *= s;
+  c.centre = L.centre + s * (c.centre - L.centre);
   return c;
 }
 
 // Shares of the position, velocity and acceleration allowances on the fine grid, with the
 // bound on what a peak adds between grid points (Δ²/8 times a bound of the next derivative).
-void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, Eigen::VectorXd& sq, Eigen::VectorXd& sv,
-                      Eigen::VectorXd& sa) {
+// The position's is max(shift + up, down − shift): the swing above and below the joint's
+// centre (up, down) and the centre's shift from the range's centre, in shares of the half
+// allowance.
+struct KinematicShares {
+  Eigen::VectorXd position, velocity, acceleration, up, down, shift;
+};
+
+KinematicShares kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L) {
   const int n = c.joints(), H = c.harmonics();
   const double w = 2.0 * kPi / c.period, dt = c.period / kFineGrid, between = dt * dt / 8.0;
-  Eigen::VectorXd pq = Eigen::VectorXd::Zero(n), pv = pq, pa = pq, b2 = pq, b3 = pq, b4 = pq;
+  Eigen::VectorXd up = Eigen::VectorXd::Zero(n), down = up, pv = up, pa = up, b2 = up, b3 = up, b4 = up;
   Eigen::VectorXd q(n), qd(n), qdd(n);
   for (int k = 0; k < kFineGrid; ++k) {
     c.evaluate(k * dt, q, qd, qdd);
-    pq = pq.cwiseMax((q - c.centre).cwiseAbs());
+    up = up.cwiseMax(q - c.centre);
+    down = down.cwiseMax(c.centre - q);
     pv = pv.cwiseMax(qd.cwiseAbs());
     pa = pa.cwiseMax(qdd.cwiseAbs());
   }
@@ -163,33 +186,42 @@ void kinematic_shares(const FourierExcitationCoefficients& c, const Limits& L, E
     b3 += wl * wl * wl * amp;
     b4 += wl * wl * wl * wl * amp;
   }
-  sq.resize(n);
-  sv.resize(n);
-  sa.resize(n);
+  KinematicShares s;
+  s.up = (up + between * b2).cwiseQuotient(L.half);
+  s.down = (down + between * b2).cwiseQuotient(L.half);
+  s.shift = (c.centre - L.centre).cwiseQuotient(L.half);
+  s.position = (s.shift + s.up).cwiseMax(s.down - s.shift);
+  s.velocity.resize(n);
+  s.acceleration.resize(n);
   for (int i = 0; i < n; ++i) {
-    sq(i) = (std::abs(c.centre(i) - L.centre(i)) + pq(i) + between * b2(i)) / L.half(i);
-    sv(i) = std::isfinite(L.velocity(i)) ? (pv(i) + between * b3(i)) / L.velocity(i) : 0.0;
-    sa(i) = std::isfinite(L.acceleration(i)) ? (pa(i) + between * b4(i)) / L.acceleration(i) : 0.0;
+    s.velocity(i) = std::isfinite(L.velocity(i)) ? (pv(i) + between * b3(i)) / L.velocity(i) : 0.0;
+    s.acceleration(i) = std::isfinite(L.acceleration(i)) ? (pa(i) + between * b4(i)) / L.acceleration(i) : 0.0;
   }
+  return s;
 }
 
-// Puts c inside the limits: each joint scaled to its tightest kinematic allowance, then all
-// joints by the largest common factor (bisection on `points` points, margin kEffortMargin)
-// that keeps the nominal torque inside the effort allowance.
+// Puts c inside the limits: each joint's amplitude scaled to its tightest kinematic
+// allowance (the position's on either side of the shifted centre), then the whole motion
+// shrunk towards the range centres (scaled) by the largest common factor (bisection on
+// `points` points, margin kEffortMargin) that keeps the nominal torque inside the effort
+// allowance.
 FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitationCoefficients c, const Limits& L,
                                             int points, double margin) {
-  Eigen::VectorXd sq, sv, sa;
-  kinematic_shares(c, L, sq, sv, sa);
+  const KinematicShares k = kinematic_shares(c, L);
   for (int i = 0; i < c.joints(); ++i) {
-    const double share = std::max({sq(i), sv(i), sa(i)});
-    const double f = share > 0.0 ? 1.0 / share : 0.0;
+    double f = std::numeric_limits<double>::infinity();  // |shift| <= kCentreShift < 1
+    if (k.up(i) > 0.0) f = std::min(f, (1.0 - k.shift(i)) / k.up(i));
+    if (k.down(i) > 0.0) f = std::min(f, (1.0 + k.shift(i)) / k.down(i));
+    if (k.velocity(i) > 0.0) f = std::min(f, 1.0 / k.velocity(i));
+    if (k.acceleration(i) > 0.0) f = std::min(f, 1.0 / k.acceleration(i));
+    if (!std::isfinite(f)) f = 0.0;  // the joint does not move
     c.sine.col(i) *= f;
     c.cosine.col(i) *= f;
   }
   if (effort_ratio(nominal, c, L, points) <= margin) return c;
-  if (effort_ratio(nominal, scaled(c, 0.0), L, points) > margin) {
+  if (effort_ratio(nominal, scaled(c, 0.0, L), L, points) > margin) {
     Eigen::VectorXd per;
-    effort_ratio(nominal, scaled(c, 0.0), L, points, &per);
+    effort_ratio(nominal, scaled(c, 0.0, L), L, points, &per);
     Eigen::Index j = 0;
     per.maxCoeff(&j);
     throw Error("excitation design: at rest at the centre of the joint ranges, joint " + std::to_string(j + 1) +
@@ -199,9 +231,9 @@ FourierExcitationCoefficients inside_limits(const Chain& nominal, FourierExcitat
   double lo = 0.0, hi = 1.0;
   for (int it = 0; it < 10; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (effort_ratio(nominal, scaled(c, mid), L, points) <= margin ? lo : hi) = mid;
+    (effort_ratio(nominal, scaled(c, mid, L), L, points) <= margin ? lo : hi) = mid;
   }
-  return scaled(c, lo);
+  return scaled(c, lo, L);
 }
 
 // The columns of the criterion: the fit's unknowns for a friction choice, W = [Y_b T, 1]
@@ -246,6 +278,32 @@ double condition_of(const Eigen::VectorXd& lambda) {
   return lo > 0.0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
 }
 
+// A smooth stand-in for the condition number that the optimizer's runs minimize: the
+// eigenvalues' power means of order p and −p in place of the largest and the smallest
+// (sqrt of their ratio; it rises to the condition number as p grows and is never above it).
+// At the optimum several of the largest and of the smallest eigenvalues meet, where the
+// condition number has a kink and the runs stall; the power means see all of them. On the
+// Panda identification problem with the free centres (20000 evaluations, the seeds above)
+// it lowered the optimum on 7 of the 9 seeds, on average from 20.96 to 19.90 (one equal, seed
+// 5 rose from 19.51 to 22.32).
+double smoothed_condition_of(const Eigen::VectorXd& lambda, double p) {
+  if (!(lambda.minCoeff() > 0.0)) return std::numeric_limits<double>::infinity();
+  const double top = lambda.maxCoeff(), bottom = lambda.minCoeff();  // scaled so that no power overflows
+  const double hi = top * std::pow((lambda / top).array().pow(p).mean(), 1.0 / p);
+  const double lo = bottom * std::pow((lambda / bottom).array().pow(-p).mean(), -1.0 / p);
+  return std::sqrt(hi / lo);
+}
+
+// The optimizer's seed for run `run` of a design with `seed`: the two mixed (SplitMix64's
+// finalizer), so that the runs of neighbouring seeds are not the same runs shifted by one
+// (with seed + run, seeds 8, 9 and 10 ended at the same design).
+unsigned run_seed(unsigned seed, int run) {
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + static_cast<std::uint64_t>(run) + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<unsigned>((z ^ (z >> 31)) >> 32);
+}
+
 double log_det_of(const Eigen::VectorXd& lambda) {
   if (!(lambda.minCoeff() > 0.0)) return -std::numeric_limits<double>::infinity();
   return lambda.array().log().sum();
@@ -287,17 +345,20 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   const Limits L = limits_of(nominal, s);
   const BaseParameterSet base = compute_base_parameters(nominal);
   const CriterionColumns columns(base, n, s.friction);
-  const Eigen::Index free = static_cast<Eigen::Index>(2 * (H - 1) * n);
-  // The value the optimizer minimizes: log10 of the condition number (its range spans
-  // decades), or −log det; +inf-like for a candidate that excites a base parameter not at all.
-  auto value_of = [&](const FourierExcitationCoefficients& c) {
-    const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, c, s.grid);
+  const Eigen::Index free = free_variables(n, H);
+  // The value of a candidate: log10 of the condition number (its range spans decades), or
+  // −log det; +inf-like for a candidate that excites a base parameter not at all. With
+  // `smoothed`, the condition number's smooth stand-in.
+  auto value_of_eigenvalues = [&](const Eigen::VectorXd& lambda, bool smoothed) {
     if (s.criterion == ExcitationCriterion::kCond) {
-      const double k = condition_of(lambda);
+      const double k = smoothed ? smoothed_condition_of(lambda, kSmoothingPower) : condition_of(lambda);
       return std::isfinite(k) ? std::log10(k) : 300.0;
     }
     const double ld = log_det_of(lambda);
     return std::isfinite(ld) ? -ld : 1e300;
+  };
+  auto value_of = [&](const FourierExcitationCoefficients& c) {
+    return value_of_eigenvalues(information_eigenvalues(nominal, columns, c, s.grid), false);
   };
   auto project = [&](const Eigen::VectorXd& x) {
     return inside_limits(nominal, from_free(x, n, H, s.period, L), L, s.grid, kEffortMargin);
@@ -307,9 +368,10 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   std::mt19937 rng(s.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<std::pair<double, Eigen::VectorXd>> draws;  // value, point
+  // The random draws are about the centres of the ranges (their centre variables 0).
   for (int r = 0; r < s.random_draws; ++r) {
-    Eigen::VectorXd x(free);
-    for (Eigen::Index k = 0; k < free; ++k) x(k) = u(rng);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(free);
+    for (Eigen::Index k = 0; k < harmonic_variables(n, H); ++k) x(k) = u(rng);
     const FourierExcitationCoefficients c = project(x);
     d.random_condition_numbers.push_back(condition_of(information_eigenvalues(nominal, columns, c, s.grid)));
     draws.emplace_back(value_of(c), x);
@@ -324,15 +386,17 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   double best = draws.front().first;
 
   int evaluations = 0;
+  bool smoothed = false;  // the runs before a polish minimize the smoothed condition number
   const BoxObjective f = [&](const Eigen::VectorXd& x) {
-    const double v = value_of(project(x));
+    const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, project(x), s.grid);
+    const double v = value_of_eigenvalues(lambda, false);
     ++evaluations;
-    if (v < best) {
+    if (v < best) {  // the best point by the criterion itself
       best = v;
       best_x = x;
     }
     if (progress) progress(evaluations, best);
-    return v;
+    return smoothed ? value_of_eigenvalues(lambda, true) : v;
   };
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(free, -1.0), upper = Eigen::VectorXd::Constant(free, 1.0);
   const std::vector<std::string> local = derivative_free_algorithms();
@@ -352,6 +416,7 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
     }
   }
   BoxMinimizerResult result;
+  smoothed = polish_budget > 0;
   for (int run = 0; run < d.starts; ++run) {
     Eigen::VectorXd x0(free);
     if (run < static_cast<int>(draws.size())) x0 = draws[static_cast<std::size_t>(run)].second;
@@ -361,11 +426,12 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
     bs.algorithm = s.algorithm;
     // The runs share what the polish leaves: run r gets its part of what the earlier ones left.
     bs.max_evaluations = (run_budget_total - evaluations) / (d.starts - run);
-    bs.seed = s.seed + static_cast<unsigned>(run);
+    bs.seed = run_seed(s.seed, run);
     bs.relative_tolerance = 1e-8;
     result = minimize_in_box(f, lower, upper, x0, bs, "excite: ");
     if (result.failed) throw NumericalFailure("excite: the optimizer failed: " + result.message);
   }
+  smoothed = false;
   if (polish_budget > 0) {
     BoxMinimizerSettings bs;
     bs.algorithm = "LN_SBPLX";
@@ -414,7 +480,10 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   d.parameters = columns.count(n);
   d.condition_number = condition_of(lambda);
   d.log_det = log_det_of(lambda);
-  kinematic_shares(c, L, d.position_share, d.velocity_share, d.acceleration_share);
+  const KinematicShares shares = kinematic_shares(c, L);
+  d.position_share = shares.position;
+  d.velocity_share = shares.velocity;
+  d.acceleration_share = shares.acceleration;
   effort_ratio(nominal, c, L, kFineGrid, &d.effort_share);
   d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;

@@ -35,13 +35,20 @@
 //! weights joint j's rows by 1/σ_τj, which changes the condition number only when the joints'
 //! torque noise differs.
 //!
+//! The free variables are, per joint, the coefficients of harmonics 2..H (the first's follow
+//! from the rest conditions) and the centre's shift from the centre of the joint's range (up
+//! to half the position allowance). The runs minimize a smoothed condition number (the
+//! eigenvalues' power means of order ±10 in place of the extremes), the polish and the choice
+//! of the best point the condition number itself.
+//!
 //! Every candidate is first put inside the limits, so the optimizer's box needs no
 //! constraints: each joint's amplitude is scaled so that q stays within range_fraction of
-//! the half range about the range's centre, |q̇| within range_fraction of the velocity limit and
-//! |q̈| within the acceleration limit (identification.acceleration_limit; robot files carry
-//! none), on a fine grid with the bound on what a peak adds between grid points; then all
-//! joints together by the largest common factor (bisection) that keeps the nominal model's
-//! torque within effort_fraction of the effort limit.
+//! the half range about the range's centre (on either side of the shifted centre), |q̇|
+//! within range_fraction of the velocity limit and |q̈| within the acceleration limit
+//! (identification.acceleration_limit; robot files carry none), on a fine grid with the
+//! bound on what a peak adds between grid points; then all joints' motion together,
+//! amplitudes and centres' shifts, by the largest common factor (bisection) that keeps the
+//! nominal model's torque within effort_fraction of the effort limit.
 
 #include <array>
 #include <functional>
@@ -105,8 +112,8 @@ struct ExcitationDesign {
   double condition_number = 0.0;  //!< of the optimized excitation (the 2-norm, unit-norm columns)
   double log_det = 0.0;           //!< log det of its normalized information matrix
   int parameters = 0;             //!< the criterion's columns: the fit's unknowns for `friction`
-  //! The random draws (coefficients uniform in [−1, 1] / l, then put inside the same limits),
-  //! in draw order; the optimizer starts from the best of them.
+  //! The random draws (coefficients uniform in [−1, 1] / l about the range centres, then put
+  //! inside the same limits), in draw order; the optimizer starts from the best of them.
   std::vector<double> random_condition_numbers;
   double median_random_condition_number = 0.0;
   //! Per joint the largest share used of each limit: |q − range centre| / (range_fraction ·
