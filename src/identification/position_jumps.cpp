@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -86,17 +85,18 @@ void check_position_jumps(const std::string& source, const std::vector<double>& 
   const std::vector<Prediction> pred = predictions(steps, gap);
   const auto K = [](std::size_t k) { return static_cast<Eigen::Index>(k); };
   for (Eigen::Index i = 0; i < q.cols(); ++i) {
-    // The distance of row k from its prediction, the positions given by `value`.
-    const auto off_with = [&](std::size_t k, const std::function<double(std::size_t)>& value) {
+    // Row k's prediction, and its distance from it, with the positions given by `value`.
+    const auto logged = [&](std::size_t j) { return q(K(j), i); };
+    const auto line = [&](std::size_t k, const auto& value) {
       const Prediction& f = pred[k];
-      return std::abs(value(k) - (f.wa * value(f.a) + f.wb * value(f.b)));
+      return f.wa * value(f.a) + f.wb * value(f.b);
     };
+    const auto off_with = [&](std::size_t k, const auto& value) { return std::abs(value(k) - line(k, value)); };
     std::vector<double> off(m, 0.0), signed_off(m, 0.0), second, moves;
     for (std::size_t k = 0; k < m; ++k) {
       if (k + 1 < m && q(K(k + 1), i) != q(K(k), i)) moves.push_back(std::abs(q(K(k + 1), i) - q(K(k), i)));
       if (!pred[k].valid) continue;
-      const Prediction& f = pred[k];
-      signed_off[k] = q(K(k), i) - (f.wa * q(K(f.a), i) + f.wb * q(K(f.b), i));
+      signed_off[k] = q(K(k), i) - line(k, logged);
       off[k] = std::abs(signed_off[k]);
     }
     for (std::size_t k = 1; k + 1 < m; ++k)
@@ -129,7 +129,7 @@ void check_position_jumps(const std::string& source, const std::vector<double>& 
     // (one window for all); a step only when it leaves kStepMargin of the limit less: at the
     // end of a segment a glitch of the last row and a step before it leave the same, the
     // noise (below a fiftieth of the limit), and a glitch is the likelier.
-    const auto left_over = [&](std::size_t from, std::size_t to, const std::function<double(std::size_t)>& value) {
+    const auto left_over = [&](std::size_t from, std::size_t to, const auto& value) {
       double sum = 0.0;
       for (std::size_t j = from; j <= to && j < m; ++j)
         if (pred[j].valid) sum += off_with(j, value);
@@ -143,8 +143,8 @@ void check_position_jumps(const std::string& source, const std::vector<double>& 
     double size = 0.0;  // the glitch's distance from its prediction, or the step's excess
     for (std::size_t c = lo; c <= k + 2 && c < m; ++c) {
       if (!pred[c].valid) continue;
-      const double predicted = pred[c].wa * q(K(pred[c].a), i) + pred[c].wb * q(K(pred[c].b), i);
-      const double left = left_over(from, to, [&](std::size_t j) { return j == c ? predicted : q(K(j), i); });
+      const double predicted = line(c, logged);
+      const double left = left_over(from, to, [&](std::size_t j) { return j == c ? predicted : logged(j); });
       if (left < best) best = left, at = c, glitch = true, size = std::abs(q(K(c), i) - predicted);
     }
     for (std::size_t s = lo; s <= k + 1 && s + 1 < m; ++s) {
@@ -156,7 +156,7 @@ void check_position_jumps(const std::string& source, const std::vector<double>& 
       if (s + 2 < m && steps[s + 1] <= gap) rate += (q(K(s + 2), i) - q(K(s + 1), i)) / steps[s + 1], ++sides;
       if (sides == 0) continue;
       const double excess = q(K(s + 1), i) - q(K(s), i) - rate / sides * steps[s];
-      const double left = left_over(from, to, [&](std::size_t j) { return q(K(j), i) - (j > s ? excess : 0.0); });
+      const double left = left_over(from, to, [&](std::size_t j) { return logged(j) - (j > s ? excess : 0.0); });
       if (left < best - (glitch ? kStepMargin * limit(k) : 0.0)) best = left, at = s, glitch = false, size = std::abs(excess);
     }
 
