@@ -55,6 +55,7 @@ identification:
   # identification problem (identification/panda_identification.yaml), seeds 1,
   # 2, 3, 4, 5, 7, 11, 23, 31, it ends at condition numbers 18.1 to 22.3, 4.4 to 7.6 times
   # below the median of the random draws (seed 7: 6.53), in 18 s; 10000: 18.9 to 23.9.
+  # Seeds 41 to 49: 18.2 to 24.2, 4.997 to 6.2 times.
   excite_evaluations: 20000
 
 tuning:

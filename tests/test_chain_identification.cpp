@@ -15,6 +15,7 @@
 #include "robotune/error.hpp"
 #include "robotune/identification/chain_identification.hpp"
 #include "robotune/identification/data_log.hpp"
+#include "robotune/identification/excitation_design.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/robot/dh_loader.hpp"
 #include "support/dh_drives.hpp"
@@ -344,6 +345,31 @@ TEST(ChainIdentification, ExcitationStaysInsideTheJointVelocityAndEffortLimits) 
     const double q1 = ex.evaluate(4.0 * k / 10000.0).position(1);
     EXPECT_LE(q1, 0.5 - 0.3 * kPi);  // 0.7 of the half range π about the centre
     EXPECT_GE(q1, 0.5 - 1.7 * kPi);
+  }
+}
+
+// A joint whose limits meet (lower = upper) cannot be moved: the default excitation and the
+// optimized one both refuse it, naming the joint and its limits, rather than dividing by its
+// zero range.
+TEST(ChainIdentification, AJointWithoutRangeIsAnErrorNamingIt) {
+  ChainDescription d = testing::dh_with_drives("ur5.yaml");
+  d.joints[2].lower = d.joints[2].upper = 0.25;
+  const std::string name = d.joints[2].name;
+  auto message = [](const auto& design) {
+    try {
+      design();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string fixed_size = message([&] { design_chain_excitation(Ur5(d), 4.0, 3, 7); });
+  ExcitationDesignSettings s;
+  s.max_evaluations = 50;
+  const std::string optimized = message([&] { design_optimal_excitation(SerialChain<double>(d), s); });
+  for (const std::string& m : {fixed_size, optimized}) {
+    EXPECT_NE(m.find("joint 3 ('" + name + "')"), std::string::npos) << m;
+    EXPECT_NE(m.find("[0.25, 0.25] leave it no range"), std::string::npos) << m;
   }
 }
 

@@ -125,7 +125,9 @@ TEST(BadInputs, DataLogs) {
            {"log_twice", "identify --data " + twice + " --out {out}", "appears twice"},
            {"log_glitch", "identify --data " + glitch + " --out {out}", "glitch.csv:52: column 'q1': the position 0.15"},
            {"model_missing", "model --q 0,0,0.5,0 --model /nonexistent.yaml", "cannot open"},
-           {"model_of_problem", "simulate --model /nonexistent.yaml --out {out}", "(controller.model of <seed>)"},
+           {"model_of_problem", "simulate --model /nonexistent.yaml --out {out}",
+            "; the controller model must be nominal, exact, or a model file written by 'robotune identify' "
+            "(controller.model of <seed>)"},
            {"gains_missing", "simulate --gains /nonexistent.yaml --out {out}", "cannot open"},
        })
     check(c);

@@ -63,11 +63,8 @@ Limits limits_of(const Chain& nominal, const ExcitationDesignSettings& s) {
   L.acceleration = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   L.effort.resize(n);
   for (int i = 0; i < n; ++i) {
-    const bool lo = std::isfinite(lim.lower[i]), hi = std::isfinite(lim.upper[i]);
-    double a = -kPi, b = kPi;
-    if (lo && hi) a = lim.lower[i], b = lim.upper[i];
-    else if (lo) a = lim.lower[i], b = lim.lower[i] + 2.0 * kPi;
-    else if (hi) a = lim.upper[i] - 2.0 * kPi, b = lim.upper[i];
+    const std::string& name = nominal.joint_names()[static_cast<std::size_t>(i)];
+    const auto [a, b] = chain_identification_detail::excitation_range(lim, i, name);
     L.centre(i) = 0.5 * (a + b);
     L.half(i) = 0.5 * (b - a) * s.range_fraction;
     L.velocity(i) = s.range_fraction * lim.velocity[i];

@@ -113,8 +113,8 @@ ChainModelFile load_chain_model_file(const std::string& path, const ChainModelFi
   try {
     text = read_input_file(path, "model file");
   } catch (const Error& e) {
-    throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
-                "model file written by 'robotune identify' on this robot)");
+    throw Error(std::string(e.what()) + "; the controller model must be nominal, exact, or a "
+                "model file written by 'robotune identify' on this robot");
   }
   return parse_chain_model(text, path, expected);
 }

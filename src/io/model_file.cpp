@@ -19,8 +19,8 @@ ScaraModel<double> load_model_file(const std::string& path, const JointLimits<4>
   try {
     text = read_input_file(path, "model file");
   } catch (const Error& e) {
-    throw Error(std::string(e.what()) + " (the controller model must be nominal, exact, or a "
-                "model file written by 'robotune identify')");
+    throw Error(std::string(e.what()) + "; the controller model must be nominal, exact, or a "
+                "model file written by 'robotune identify'");
   }
   return with_yaml_errors(path, [&] { return parse_model(text, path, limits); });
 }

@@ -315,10 +315,18 @@ void require_offset_separable(const std::vector<std::string>& joints, const std:
                               const std::vector<int>& within, int samples);
 
 //! Lower and upper bounds of joint i's excitation range: its limits; ±π around 0 where
-//! both are infinite, a 2π range against the finite one where only one is.
+//! both are infinite, a 2π range against the finite one where only one is. An Error for
+//! limits without width (lower = upper), naming the joint (`name`): no excitation can move it.
 template <int N>
-std::pair<double, double> excitation_range(const JointLimits<N>& lim, int i) {
+std::pair<double, double> excitation_range(const JointLimits<N>& lim, int i, const std::string& name) {
   const bool lo = std::isfinite(lim.lower[i]), hi = std::isfinite(lim.upper[i]);
+  if (lo && hi && !(lim.upper[i] > lim.lower[i])) {
+    std::ostringstream m;
+    m << "joint " << i + 1 << " ('" << name << "'): its limits [" << lim.lower[i] << ", " << lim.upper[i]
+      << "] leave it no range: an excitation cannot move it, and identification needs every joint moved "
+         "(give it a range, or make it a fixed joint in the robot file)";
+    throw Error(m.str());
+  }
   if (lo && hi) return {lim.lower[i], lim.upper[i]};
   if (lo) return {lim.lower[i], lim.lower[i] + 2.0 * kPi};
   if (hi) return {lim.upper[i] - 2.0 * kPi, lim.upper[i]};
@@ -353,7 +361,8 @@ ChainFourierExcitation<Chain::kDof> design_chain_excitation(const Chain& nominal
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   V centre, half;
   for (int i = 0; i < N; ++i) {
-    const auto [lo, hi] = chain_identification_detail::excitation_range(lim, i);
+    const std::string& name = nominal.joint_names()[static_cast<std::size_t>(i)];
+    const auto [lo, hi] = chain_identification_detail::excitation_range(lim, i, name);
     centre(i) = 0.5 * (lo + hi);
     half(i) = 0.5 * (hi - lo) * range_fraction;
   }

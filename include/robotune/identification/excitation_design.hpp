@@ -6,26 +6,21 @@
 //!
 //! that starts and ends at rest: q̇(0) = Σ_l l ω a_il = 0 and q̈(0) = −Σ_l (l ω)² b_il = 0,
 //! which fix a_i1 and b_i1 from the others (so H ≥ 2); the series is periodic, so it is at
-//! rest at every multiple of the period too, about the centre c_i of each joint's range.
-//! Its coefficients are chosen (minimize_in_box, derivative-free) to minimize the condition
-//! number of the base regressor stacked over the period (2-norm, unit-norm columns), or to
-//! maximize the log-determinant of its normalized information matrix: `starts` runs of the
-//! algorithm (pagmo2's CMA-ES when built in, else NLopt's LN_SBPLX), one from each of the
-//! best random draws, share the budget with a final LN_SBPLX polish of the best point (a
-//! tenth of it; none when the algorithm is LN_SBPLX itself, NLopt is not built in or the
-//! budget is below 400). The criterion has many local minima: on the Panda problem (period 4 s,
-//! 3 harmonics) one run of CMA-ES from the best draw with 10000 evaluations ends at condition
-//! numbers 33.6 to 36.5 for seeds 1 to 4; the default (four runs and the polish, 10000 in
-//! all) at 25.5 to 32.7 for seeds 1, 2, 3, 7 (LN_SBPLX alone, 1500 evaluations: 36.3 for
-//! seed 7); eight runs with 20000 evaluations reach 25.3 for three seeds of four. Ten times
-//! the budget (100000 evaluations, four runs) ends at 25.52, one run of 50000 at 25.55; with
-//! 20000 evaluations pagmo_sade and GN_CRS2_LM end at 28.1, pagmo_pso_gen at 29.8,
-//! pagmo_xnes at 34.7. Two larger design spaces did no better with the default budget: free
-//! centres (up to half the allowance off) 25.7, a free amplitude factor per joint in
-//! [0.1, 1] 31.6. The velocity limit binds on every joint (at 4 s a fundamental of 0.97 rad
-//! already reaches 0.7 of 2.175 rad/s), so much of the range stays unused: periods of 6, 8
-//! and 10 s reach about 15, 13.6 and 12.6 (seeds 7, 11, 23), but their random draws gain
-//! more (4.3–4.5×, 3.2–3.6×, 2.9–3.8× against 3.7–5.3× at 4 s).
+//! rest at every multiple of the period too, about the centre c_i, which the design places
+//! within half the position allowance of the joint's range centre. Its coefficients and
+//! centres are chosen (minimize_in_box, derivative-free) to minimize the condition number of
+//! the base regressor stacked over the period (2-norm, unit-norm columns), or to maximize
+//! the log-determinant of its normalized information matrix: `starts` runs of the algorithm
+//! (pagmo2's CMA-ES when built in, else NLopt's LN_SBPLX), one from each of the best random
+//! draws, share the budget with a final LN_SBPLX polish of the best point (a tenth of it;
+//! none when the algorithm is LN_SBPLX itself, NLopt is not built in or the budget is below
+//! 400). The criterion has many local minima, and where a run ends depends on the seed: on
+//! the Panda identification problem (period 4 s, 3 harmonics, 69 columns) the default runs
+//! end at 18.9 to 23.9 with 10000 evaluations and at 18.1 to 24.2 with 20000 (seeds 1 to 5,
+//! 7, 11, 23, 31 and 41 to 49), against random medians of 93 to 149. The velocity limit binds on
+//! every joint at 4 s, so much of the range stays unused: longer periods give better designs
+//! (about 14 at 6 s, 12 at 8 s) but their random draws gain more, so the ratio to the random
+//! median falls.
 //!
 //! The regressor's columns are those the identification fits (`friction`, as
 //! identification.friction): the chain's base parameters (kModel), without the Coulomb
