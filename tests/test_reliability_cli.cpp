@@ -187,6 +187,29 @@ TEST(Reliability2Interruption, CtrlCInALongSimulationKeepsThePreviousLog) {
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// excite's optimizer polls the stop flag at every evaluation (it did not: only a second
+// signal ended it): exit 130, the previous design kept, no staging folder left.
+TEST(Reliability2Interruption, CtrlCDuringExciteStopsItAndKeepsThePreviousDesign) {
+  const std::string d = fresh("sigint_excite");
+  fs::create_directories(d + "/o");
+  write(d + "/o/excitation.yaml", "previous\n");
+  testing::ChildProcess child({cli(), "excite", "--problem", ROBOTUNE_SOURCE_DIR "/problems/panda_redundant.yaml",
+                               "--max-evals", "1000000", "--out", d + "/o"});
+  ::usleep(1500000);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int status = child.wait_exit(60);
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status)) << "died by signal " << WTERMSIG(status) << "\n" << child.stderr_text();
+  EXPECT_EQ(WEXITSTATUS(status), 130) << child.stderr_text();
+  EXPECT_NE(child.stderr_text().find("SIGINT"), std::string::npos) << child.stderr_text();
+  EXPECT_LT(t, 5.0 * kSlow);  // one evaluation is about a millisecond
+  EXPECT_EQ(read_text(d + "/o/excitation.yaml"), "previous\n");
+  EXPECT_FALSE(fs::exists(d + "/o/excitation.csv"));
+  for (const auto& e : fs::directory_iterator(d + "/o"))
+    EXPECT_EQ(e.path().filename().string().find(".robotune-staging"), std::string::npos) << e.path();
+}
+
 TEST(Reliability2Interruption, AnInterruptedBenchSaysSoInItsReport) {
   const std::string d = fresh("bench_int");
   testing::ChildProcess child({cli(), "bench", "--problems", ROBOTUNE_SOURCE_DIR "/problems",
@@ -220,6 +243,22 @@ TEST(Reliability3Outputs, StaleFilesOfTheSameCommandAreRemoved) {
   ASSERT_EQ(run_command(cli() + " tune --max-evals 3 --optimizer LN_COBYLA --free kp --out " + d + "/o").status, 0);
   EXPECT_TRUE(fs::exists(d + "/o/gains.yaml"));
   EXPECT_FALSE(fs::exists(d + "/o/sweep.csv"));  // the first run's sweeps are not this run's
+}
+
+// identify's generated data (data.csv) read back by an identify into the same folder: the
+// second run does not write data.csv, but it read it, so it is not removed as stale.
+TEST(Reliability3Outputs, AnInputIsNeverRemovedAsAStaleOutput) {
+  const std::string d = fresh("stale_input");
+  ASSERT_EQ(run_command(cli() + " identify --out " + d + "/o").status, 0);
+  const std::string log = read_text(d + "/o/data.csv");
+  ASSERT_GT(log.size(), 1000u);
+  const auto r = run_command(cli() + " identify --data " + d + "/o/data.csv --out " + d + "/o");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_text(d + "/o/data.csv"), log);
+  // Read through another path to it, too.
+  ASSERT_EQ(run_command(cli() + " identify --out " + d + "/o").status, 0);
+  ASSERT_EQ(run_command(cli() + " identify --data " + d + "/o/../o/./data.csv --out " + d + "/o").status, 0);
+  EXPECT_EQ(read_text(d + "/o/data.csv"), log);
 }
 
 TEST(Reliability3Outputs, ConcurrentRunsIntoOneFolderAreRefused) {

@@ -1,5 +1,6 @@
 // robotune excite: an optimized identification excitation for a robot file's problem.
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -17,6 +18,15 @@ struct ExciteOptions {
   int max_evals = 0, starts = 0;
   bool json = false;
 };
+
+// A condition number for the summary: null where it is infinite (a random draw that leaves
+// some parameter unexcited, and the ratios of such draws).
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(finite_or_null(x));
+  return a;
+}
 
 int run_excite(const ExciteOptions& o) {
   const Problem problem = load_problem_option(o.problem, true);
@@ -39,26 +49,30 @@ int run_excite(const ExciteOptions& o) {
                                                         problem.chain.model_payload_inertia);
   OutputFolder out(o.out, "excite");  // writable and locked before the work
   const bool progress = stderr_is_terminal() && !o.json;
-  const ExcitationDesign d = design_optimal_excitation(nominal, s, [&](int k, double best) {
-    if (progress && (k % 100 == 0 || k == s.max_evaluations))
-      std::cerr << "\rrobotune excite: " << k << "/" << s.max_evaluations << " evaluations, best "
-                << (s.criterion == ExcitationCriterion::kCond ? "log10(cond) " : "-log det ") << best << std::flush;
-  });
+  ExcitationDesign d;
+  try {
+    d = design_optimal_excitation(nominal, s, [&](int k, double best) {
+      if (progress && (k % 100 == 0 || k == s.max_evaluations))
+        std::cerr << "\rrobotune excite: " << k << "/" << s.max_evaluations << " evaluations, best "
+                  << (s.criterion == ExcitationCriterion::kCond ? "log10(cond) " : "-log det ") << best << std::flush;
+    });
+  } catch (const Error& e) {  // its keys are the problem's, its joints the robot file's
+    throw Error(problem.source + " (robot " + problem.robot.file->path + "): " + e.what());
+  }
   if (progress) std::cerr << "\n";
   write_excitation_file(out.stage("excitation.yaml"), d.excitation, nominal.joint_names(),
                         "robotune excite (" + std::string(choice_name(s.criterion)) + ") for " + problem.source +
                             "; use it with identification.excitation_file");
   write_excitation_csv(out.stage("excitation.csv"), d.excitation, problem.simulation.step);
-  out.commit();
   auto share = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   nlohmann::json j{{"criterion", choice_name(s.criterion)},
                    {"friction", choice_name(s.friction)},
                    {"parameters", d.parameters},
                    {"condition_number", d.condition_number},
                    {"log_det", d.log_det},
-                   {"random_condition_numbers", d.random_condition_numbers},
-                   {"median_random_condition_number", d.median_random_condition_number},
-                   {"improvement", d.median_random_condition_number / d.condition_number},
+                   {"random_condition_numbers", finite_or_null(d.random_condition_numbers)},
+                   {"median_random_condition_number", finite_or_null(d.median_random_condition_number)},
+                   {"improvement", finite_or_null(d.median_random_condition_number / d.condition_number)},
                    {"period", s.period},
                    {"harmonics", s.harmonics},
                    {"evaluations", d.evaluations},
@@ -72,6 +86,9 @@ int run_excite(const ExciteOptions& o) {
                    {"effort_share", share(d.effort_share)},
                    {"excitation_file", out.final_path("excitation.yaml")},
                    {"trajectory_file", out.final_path("excitation.csv")}};
+  // Any other NaN or infinity in the summary is a failure: nothing is written.
+  require_finite_json(j);
+  out.commit();
   if (o.json) {
     print_json(j);
     return kExitOk;

@@ -113,6 +113,10 @@ void non_finite_paths(const nlohmann::json& j, const std::string& path, std::vec
 void print_json(const nlohmann::json& j) {
   write_json(std::cout, j, 0);
   std::cout << std::endl;
+  require_finite_json(j);
+}
+
+void require_finite_json(const nlohmann::json& j) {
   // JSON has no NaN or Inf (they print as null): a result that holds one is a failure.
   std::vector<std::string> bad;
   non_finite_paths(j, "", bad);

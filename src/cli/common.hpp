@@ -49,8 +49,13 @@ nlohmann::json matrix_to_json(const Eigen::MatrixBase<Derived>& m) {
 //! (`strict`: value > lower, else value >= lower).
 CLI::Validator finite_number(double lower = -1e300, bool strict = false);
 
-//! Prints a JSON object on stdout.
+//! Prints a JSON object on stdout; then, when it holds a NaN or an infinity (printed as
+//! null), throws require_finite_json's NumericalFailure.
 void print_json(const nlohmann::json& j);
+//! Throws a NumericalFailure naming the keys of j that hold a NaN or an infinity. A command
+//! whose --json summary is its result calls it before it commits its outputs, so that a
+//! failed result publishes no files.
+void require_finite_json(const nlohmann::json& j);
 
 //! True when stderr is a terminal (progress is shown then).
 bool stderr_is_terminal();

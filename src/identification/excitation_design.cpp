@@ -18,6 +18,7 @@
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
+#include "robotune/io/interrupt.hpp"
 #include "robotune/tuning/box_minimizer.hpp"
 #include "robotune/types.hpp"
 
@@ -385,6 +386,7 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   int evaluations = 0;
   bool smoothed = false;  // the runs before a polish minimize the smoothed condition number
   const BoxObjective f = [&](const Eigen::VectorXd& x) {
+    throw_if_stop_requested("robotune excite (nothing was written)");  // Interrupted ends the search
     const Eigen::VectorXd lambda = information_eigenvalues(nominal, columns, project(x), s.grid);
     const double v = value_of_eigenvalues(lambda, false);
     ++evaluations;
@@ -477,6 +479,11 @@ ExcitationDesign design_optimal_excitation(const Chain& nominal, const Excitatio
   d.parameters = columns.count(n);
   d.condition_number = condition_of(lambda);
   d.log_det = log_det_of(lambda);
+  if (!std::isfinite(d.condition_number))
+    throw Error("excite: the best design found leaves some of the " + std::to_string(d.parameters) +
+                " parameters unexcited (the condition number is infinite): the joints' ranges, velocity or effort "
+                "allowances leave too little motion; widen identification range_fraction or effort_fraction, or "
+                "lengthen identification.period");
   const KinematicShares shares = kinematic_shares(c, L);
   d.position_share = shares.position;
   d.velocity_share = shares.velocity;

@@ -3,6 +3,9 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <mutex>
+#include <set>
+#include <utility>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +17,16 @@ namespace {
 std::string size_text(std::uintmax_t bytes) {
   if (bytes >= (1u << 20)) return std::to_string(bytes >> 20) + " MiB (" + std::to_string(bytes) + " bytes)";
   return std::to_string(bytes) + " bytes";
+}
+
+// The files this process has opened as inputs, by device and inode (so that any path to
+// one names it).
+std::mutex inputs_mutex;
+std::set<std::pair<dev_t, ino_t>> inputs;
+
+void note_input(const struct stat& st) {
+  const std::lock_guard<std::mutex> lock(inputs_mutex);
+  inputs.emplace(st.st_dev, st.st_ino);
 }
 
 struct Fd {
@@ -40,6 +53,7 @@ int open_checked(const std::string& path, const std::string& what, std::uintmax_
     ::close(fd);
     throw Error(path + ": is not a regular file; the " + what + " must be a regular file");
   }
+  note_input(st);
   size = static_cast<std::uintmax_t>(st.st_size);
   if (size > limit) {
     ::close(fd);
@@ -50,6 +64,13 @@ int open_checked(const std::string& path, const std::string& what, std::uintmax_
 }
 
 }  // namespace
+
+bool is_input_file(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return false;
+  const std::lock_guard<std::mutex> lock(inputs_mutex);
+  return inputs.count({st.st_dev, st.st_ino}) > 0;
+}
 
 std::uintmax_t check_input_file(const std::string& path, const std::string& what,
                                 std::uintmax_t limit) {

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "robotune/error.hpp"
+#include "robotune/io/input_file.hpp"
 #include "robotune/io/interrupt.hpp"
 
 namespace fs = std::filesystem;
@@ -160,7 +161,9 @@ void OutputFolder::commit(bool keep_if_interrupted) {
   }
   for (const std::string& rel : previous) {
     if (rel.find("..") != std::string::npos || fs::path(rel).is_absolute()) continue;
-    fs::remove(fs::path(dir_) / rel, ec);
+    const fs::path stale = fs::path(dir_) / rel;
+    if (is_input_file(stale.string())) continue;  // this run read it: the user's now
+    fs::remove(stale, ec);
   }
   {
     const std::string tmp = manifest.string() + ".tmp";

@@ -22,4 +22,10 @@ std::uintmax_t check_input_file(const std::string& path, const std::string& what
 std::string read_input_file(const std::string& path, const std::string& what,
                             std::uintmax_t limit = kMaxYamlFileBytes);
 
+//! Whether `path` names a file (by device and inode) that this process opened as an input
+//! through check_input_file or read_input_file. The output folder never removes one as a
+//! stale output (identify --data out/data.csv --out out reads what the previous identify
+//! wrote there).
+bool is_input_file(const std::string& path);
+
 }  // namespace robotune

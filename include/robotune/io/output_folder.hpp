@@ -4,7 +4,8 @@
 //! into it, and every file goes first into a hidden staging folder inside it. commit()
 //! moves all staged files into place (with SIGINT/SIGTERM held back), removes the files
 //! the previous run of the same command wrote and this one did not (its manifest
-//! `.robotune-<command>.files` lists them), and records the new list. A run that fails or
+//! `.robotune-<command>.files` lists them) except those it read as inputs (is_input_file:
+//! identify --data out/data.csv --out out), and records the new list. A run that fails or
 //! is interrupted before commit() leaves the previous outputs untouched: the destructor
 //! removes the staging folder. Staging folders and `*.tmp.<pid>` files left by a killed
 //! run are removed when the folder is next opened.
