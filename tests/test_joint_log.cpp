@@ -424,6 +424,54 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
 
 // A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
 // the grid by linear interpolation (exact on a linear signal).
+// Velocities of the wrong sign, of another joint, or never recorded; one column read for two
+// keys; a log with more joints than the robot. Two joints swing (q1 = sin t, q2 = 0.5 sin 2t)
+// at 1 kHz for 2 s; the right log loads.
+TEST(JointLogFile, VelocityDirectionsShapeAndColumnMapsAreChecked) {
+  auto write = [](const std::string& name, double s1, bool swap, bool third) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "t,q1,q2," << (third ? "q3," : "") << "qd1,qd2,tau1,tau2\n";
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = 1e-3 * k, v1 = s1 * std::cos(t), v2 = std::cos(2.0 * t);
+      s << t << "," << std::sin(t) << "," << 0.5 * std::sin(2.0 * t) << "," << (third ? "0.2," : "")
+        << (swap ? v2 : v1) << "," << (swap ? v1 : v2) << ",0,0\n";
+    }
+    return temp_file(name, s.str());
+  };
+  const JointLogFormat f;
+  const JointLog ok = load_joint_log(write("dir_ok.csv", 1.0, false, false), {false, false}, f);
+  EXPECT_NEAR(ok.qd(1000, 1), std::cos(2.0), 1e-12);
+  const std::string negated = error_of([&] { load_joint_log(write("dir_neg.csv", -1.0, false, false), {false, false}, f); });
+  EXPECT_NE(negated.find("dir_neg.csv: column 'qd1' (qd1) runs against the rate of change of column 'q1' (q1): their "
+                         "correlation is -1"),
+            std::string::npos)
+      << negated;
+  const std::string swapped = error_of([&] { load_joint_log(write("dir_swap.csv", 1.0, true, false), {false, false}, f); });
+  EXPECT_NE(swapped.find("column 'qd1' (qd1) follows the rate of change of column 'q2' (q2, correlation 1) rather than "
+                         "that of 'q1'"),
+            std::string::npos)
+      << swapped;
+  const std::string zero = error_of([&] { load_joint_log(write("dir_zero.csv", 0.0, false, false), {false, false}, f); });
+  EXPECT_NE(zero.find("column 'qd1' (qd1) is 0 on every row while column 'q1' (q1) moves"), std::string::npos) << zero;
+  // A column read for two keys: mapped for one, the other's default name.
+  JointLogFormat twice;
+  twice.columns = parse_log_columns("q1=q2", 2);
+  const std::string both = error_of([&] { load_joint_log(write("dir_twice.csv", 1.0, false, false), {false, false}, twice); });
+  EXPECT_NE(both.find("dir_twice.csv:1: column 'q2' would be read for both q1 (--columns q1=q2) and q2 (q2's default "
+                      "column)"),
+            std::string::npos)
+      << both;
+  // A log of three joints on a robot of two, by the default names; mapped, it loads.
+  const std::string wide = write("dir_wide.csv", 1.0, false, true);
+  const std::string more = error_of([&] { load_joint_log(wide, {false, false}, f); });
+  EXPECT_NE(more.find("dir_wide.csv:1: the log has a column 'q3', and this robot has 2 joints (q1..q2)"), std::string::npos)
+      << more;
+  JointLogFormat mapped;
+  mapped.columns = parse_log_columns("q1=q1,q2=q2", 2);
+  EXPECT_NEAR(load_joint_log(wide, {false, false}, mapped).q(1000, 0), std::sin(1.0), 1e-12);
+}
+
 TEST(JointLogFile, GapsSplitTheLogAndJitterIsResampled) {
   JointLog log;
   log.source = "synthetic";

@@ -200,6 +200,13 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
     }
     if (!(rate > 0.0) || !std::isfinite(rate)) continue;
     const double ratio = logged / rate;
+    if (logged == 0.0) {
+      const std::size_t c = static_cast<std::size_t>(i);
+      throw Error(log.source + ": column '" + qd_names[c] + "' (qd" + std::to_string(i + 1) +
+                  ") is 0 on every row while column '" + q_names[c] + "' (q" + std::to_string(i + 1) +
+                  ") moves: a velocity that was not recorded? Leave the velocity columns out (identify "
+                  "differentiates q)");
+    }
     if (!(ratio >= 1.0 / kBand && ratio <= kBand)) {
       const std::size_t c = static_cast<std::size_t>(i);
       std::ostringstream s;
@@ -223,6 +230,61 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
                                               std::max(0.5 * true_rate, kLeastPlausibleRate),
                                               std::min(2.0 * true_rate, kMostPlausibleRate));
       if (!hint.empty()) s << "; or, " << hint;
+      throw Error(s.str());
+    }
+  }
+}
+
+// A velocity column against the wrong sign or the wrong joint (check_velocity_units sees
+// only magnitudes): per pair of joints that move (span at least kLeastSpan) the correlation
+// of the logged q̇_i with the rate of change of q_j over ±kHalfWindow (as there). Below
+// kOpposite for i = j: the sign is the opposite (an encoder or drive direction); below
+// kOwnLeast for i = j while above kOtherMost for some j ≠ i: another joint's velocity. The
+// bounds leave room for noisy velocities of slow joints (a correlation of 0.3 is a joint
+// whose velocity noise is thrice its motion).
+void check_velocity_directions(const JointLog& log, const std::vector<std::string>& q_names,
+                               const std::vector<std::string>& qd_names) {
+  constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kOpposite = -0.5, kOwnLeast = 0.5, kOtherMost = 0.9;
+  constexpr std::size_t kMostRows = 100;
+  const Eigen::Index n = log.q.cols();
+  const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);
+  const std::size_t m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(kHalfWindow / h)), 1, kMostRows);
+  if (log.size() <= 2 * m) return;
+  std::vector<bool> moves(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    moves[static_cast<std::size_t>(i)] = log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() >= kLeastSpan;
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(n, n);  // Σ q̇_i r_j
+  Eigen::VectorXd qd2 = Eigen::VectorXd::Zero(n), r2 = Eigen::VectorXd::Zero(n), r(n);
+  for (std::size_t k = m; k + m < log.size(); ++k) {
+    const Eigen::Index a = static_cast<Eigen::Index>(k - m), b = static_cast<Eigen::Index>(k + m);
+    const Eigen::Index c = static_cast<Eigen::Index>(k);
+    r = (log.q.row(b) - log.q.row(a)).transpose() / (log.t[k + m] - log.t[k - m]);
+    cross.noalias() += log.qd.row(c).transpose() * r.transpose();
+    qd2 += log.qd.row(c).transpose().cwiseAbs2();
+    r2 += r.cwiseAbs2();
+  }
+  const auto rho = [&](Eigen::Index i, Eigen::Index j) { return cross(i, j) / std::sqrt(qd2(i) * r2(j)); };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::size_t ci = static_cast<std::size_t>(i);
+    if (!moves[ci] || !(qd2(i) > 0.0)) continue;
+    const double own = rho(i, i);
+    std::ostringstream s;
+    s.precision(3);
+    s << log.source << ": column '" << qd_names[ci] << "' (qd" << i + 1 << ")";
+    if (own < kOpposite) {
+      s << " runs against the rate of change of column '" << q_names[ci] << "' (q" << i + 1 << "): their correlation is "
+        << own << ", the velocity's sign the opposite of the position's (an encoder or drive direction); negate one "
+        << "of the columns, or leave the velocity columns out";
+      throw Error(s.str());
+    }
+    if (own >= kOwnLeast) continue;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const std::size_t cj = static_cast<std::size_t>(j);
+      if (j == i || !moves[cj] || !(std::abs(rho(i, j)) > kOtherMost)) continue;
+      s << " follows the rate of change of column '" << q_names[cj] << "' (q" << j + 1 << ", correlation " << rho(i, j)
+        << ") rather than that of '" << q_names[ci] << "' (q" << i + 1 << ", " << own
+        << "): are the velocity columns in another joint order? Map them with --columns qd" << i + 1 << "=NAME, or "
+        << "leave the velocity columns out";
       throw Error(s.str());
     }
   }
@@ -280,6 +342,34 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   const bool has_qd = velocities == n;
   if (has_qd)
     for (int i = 0; i < n; ++i) cqd[i] = col[name_of("qd" + std::to_string(i + 1))];
+  {  // one column read for two keys: a mapped key's column is another key's default name
+    std::map<std::size_t, std::string> reader;  // column → key
+    const auto claim = [&](const std::string& key, std::size_t c) {
+      const auto [it, fresh] = reader.emplace(c, key);
+      if (fresh) return;
+      const auto how = [&](const std::string& k) {
+        return f.columns.count(k) ? "--columns " + k + "=" + header[c] : k + "'s default column";
+      };
+      throw Error(path + ":1: column '" + header[c] + "' would be read for both " + it->second + " (" +
+                  how(it->second) + ") and " + key + " (" + how(key) + "); map each to its own column with --columns");
+    };
+    claim("t", ct);
+    for (int i = 0; i < n; ++i) {
+      const std::string j = std::to_string(i + 1);
+      claim("q" + j, cq[i]);
+      if (has_qd) claim("qd" + j, cqd[i]);
+      claim("tau" + j, ctau[i]);
+    }
+  }
+  if (f.columns.empty())  // a log of a robot with more joints, by the default names
+    for (const char* quantity : {"q", "qd", "tau"}) {
+      const std::string extra = quantity + std::to_string(n + 1);
+      if (col.count(extra))
+        throw Error(path + ":1: the log has a column '" + extra + "', and this robot has " + std::to_string(n) +
+                    " joints (" + quantity + "1.." + quantity + std::to_string(n) +
+                    "): a log of another robot? To read the first joints of a larger log, map them with "
+                    "--columns (t=t,q1=q1,…)");
+    }
   if (f.length_scale != 1.0 && std::find(prismatic.begin(), prismatic.end(), true) == prismatic.end())
     throw Error(path + ": --units d=mm scales prismatic joints, and this robot has none (its joints are revolute: "
                 "q=rad or q=deg); leave d= out");
@@ -362,6 +452,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
     std::vector<std::string> qd_names;
     for (int i = 0; i < n; ++i) qd_names.push_back(header[cqd[static_cast<std::size_t>(i)]]);
     check_velocity_units(log, prismatic, q_names, qd_names);
+    check_velocity_directions(log, q_names, qd_names);
   }
   return log;
 }
