@@ -472,6 +472,44 @@ TEST(JointLogFile, VelocityDirectionsShapeAndColumnMapsAreChecked) {
   EXPECT_NEAR(load_joint_log(wide, {false, false}, mapped).q(1000, 0), std::sin(1.0), 1e-12);
 }
 
+// With the robot's limits known: positions beyond them by more than a quarter of the range
+// (degrees read as radians, mm as m) and torques above ten times the effort limit are input
+// errors with the unit hint; a log inside them loads. q1 = sin t, q2 = 0.5 sin 2t, 1 kHz, 2 s.
+TEST(JointLogFile, PositionsFarBeyondTheLimitsAndTorquesFarAboveTheEffortAreUnitErrors) {
+  auto write = [](const std::string& name, double q_scale, double tau_at_1000) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "t,q1,q2,tau1,tau2\n";
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = 1e-3 * k;
+      s << t << "," << q_scale * std::sin(t) << "," << 0.5 * std::sin(2.0 * t) << "," << (k == 1000 ? tau_at_1000 : 1.0)
+        << ",0\n";
+    }
+    return temp_file(name, s.str());
+  };
+  JointLogFormat f;
+  f.lower = {-0.9, -1.0};  // q1 reaches sin(1.57) = 1: beyond by 0.1, within a quarter of the range (0.45)
+  f.upper = {0.9, 1.0};
+  f.effort = {20.0, 20.0};
+  const JointLog ok = load_joint_log(write("lim_ok.csv", 1.0, 150.0), {false, false}, f);
+  EXPECT_EQ(ok.tau(1000, 0), 150.0);
+  const std::string deg = error_of([&] { load_joint_log(write("lim_deg.csv", 180.0 / kPi, 1.0), {false, false}, f); });
+  EXPECT_NE(deg.find("lim_deg.csv:"), std::string::npos) << deg;
+  EXPECT_NE(deg.find(": column 'q1' (q1): "), std::string::npos) << deg;
+  EXPECT_NE(deg.find("rad is beyond joint 1's limits [-0.9, 0.9] rad by more than 0.25 of its range: positions in "
+                     "degrees? give --units q=deg"),
+            std::string::npos)
+      << deg;
+  const std::string mm = error_of([&] { load_joint_log(write("lim_mm.csv", 1000.0, 1.0), {true, false}, f); });
+  EXPECT_NE(mm.find("positions in mm? give --units d=mm"), std::string::npos) << mm;
+  const std::string big = error_of([&] { load_joint_log(write("lim_tau.csv", 1.0, 1e30), {false, false}, f); });
+  EXPECT_NE(big.find("lim_tau.csv:1002: column 'tau1' (tau1): 1e+30 N m is above 10 times joint 1's effort limit 20 N m"),
+            std::string::npos)
+      << big;
+  // Without limits (a log read for no robot), nothing is checked.
+  EXPECT_NO_THROW(load_joint_log(write("lim_none.csv", 180.0 / kPi, 1e30), {false, false}, JointLogFormat{}));
+}
+
 TEST(JointLogFile, GapsSplitTheLogAndJitterIsResampled) {
   JointLog log;
   log.source = "synthetic";
@@ -565,6 +603,24 @@ const ChainIdentificationLog<6>& ur5_raw_log() {
     return simulate_chain_raw_log(plant, nominal, ex, 16.0, s, 11u);
   }();
   return raw;
+}
+
+// A joint that never moves in the log: an input error naming a base parameter it leaves
+// unexcited and the joint (it was a NumericalFailure about "base parameter 0").
+TEST(LogIdentification, AJointThatNeverMovesIsNamed) {
+  const Ur5 nominal = ur5_with_drives();
+  JointLog log = joint_log_of(ur5_raw_log(), "ur5_raw");
+  log.q.col(3).setConstant(0.3);
+  std::string message = "no error";
+  try {
+    identify_chain_from_log(nominal, log, nullptr, ChainLogSettings{}, ChainIdentificationSettings{});
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("identification: the data do not excite base parameter "), std::string::npos) << message;
+  EXPECT_NE(message.find("its regressor column is zero; joint(s) '" + nominal.joint_names()[3] + "' do not move in them"),
+            std::string::npos)
+      << message;
 }
 
 // Identification from the log: the last quarter held out; on it the RMS of the raw measured

@@ -60,6 +60,9 @@ int run_excite(const ExciteOptions& o) {
     throw Error(problem.source + " (robot " + problem.robot.file->path + "): " + e.what());
   }
   if (progress) std::cerr << "\n";
+  if (d.starts < s.starts)
+    std::cerr << "robotune excite: " << d.starts << " of the " << s.starts << " starts asked: the budget of "
+              << s.max_evaluations << " evaluations holds no more runs beside the polish (raise --max-evals)\n";
   write_excitation_file(out.stage("excitation.yaml"), d.excitation, nominal.joint_names(),
                         "robotune excite (" + std::string(choice_name(s.criterion)) + ") for " + problem.source +
                             "; use it with identification.excitation_file");
@@ -125,7 +128,7 @@ void register_excite(CLI::App& app) {
                   "coulomb or offset, as identify --friction (default identification.friction, model)")
       ->check(CLI::IsMember(choice_names<FrictionFit>()));
   sub->add_option("--max-evals", o->max_evals, "the budget of all runs and the polish (default identification.excite_evaluations, 10000)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(1.0));
   sub->add_option("--starts", o->starts, "runs from the best random draws (default identification.excite_starts, 4)")
       ->check(CLI::Range(1, 100));
   sub->add_option("--optimizer", o->optimizer,

@@ -135,7 +135,7 @@ void add_threads_option(CLI::App* sub) {
          "--threads", [](const int& n) { set_evaluation_threads(n); },
          "threads of one cost evaluation (its scenarios, on the SCARA's problems and on robot\n"
          "files'; the cost is the same for any N); default one per core")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(1.0));
 }
 
 }  // namespace robotune::cli

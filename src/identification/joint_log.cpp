@@ -290,6 +290,46 @@ void check_velocity_directions(const JointLog& log, const std::vector<std::strin
   }
 }
 
+// Positions far beyond the joint limits and torques far above the effort limits: most
+// likely a unit (JointLogFormat's lower, upper, effort; the first such row is reported).
+void check_plausible_values(const JointLog& log, const JointLogFormat& f, const std::vector<bool>& prismatic,
+                            const std::vector<std::string>& q_names, const std::vector<std::string>& tau_names) {
+  const Eigen::Index n = log.q.cols();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::size_t c = static_cast<std::size_t>(i);
+    const bool linear = prismatic[c];
+    const char* unit = linear ? "m" : "rad";
+    if (c < f.lower.size() && c < f.upper.size() && std::isfinite(f.lower[c]) && std::isfinite(f.upper[c])) {
+      const double slack = kLimitSlack * (f.upper[c] - f.lower[c]);
+      for (Eigen::Index k = 0; k < log.q.rows(); ++k) {
+        const double v = log.q(k, i);
+        if (v >= f.lower[c] - slack && v <= f.upper[c] + slack) continue;
+        std::ostringstream s;
+        s << log.source << ":" << log.rows[static_cast<std::size_t>(k)] << ": column '" << q_names[c] << "' (q" << i + 1
+          << "): " << v << " " << unit << " is beyond joint " << i + 1 << "'s limits [" << f.lower[c] << ", "
+          << f.upper[c] << "] " << unit << " by more than " << kLimitSlack << " of its range: "
+          << (linear ? "positions in mm? give --units d=mm" : "positions in degrees? give --units q=deg")
+          << " (or check the robot file's limits and the log's zero)";
+        throw Error(s.str());
+      }
+    }
+    if (c < f.effort.size() && std::isfinite(f.effort[c]) && f.effort[c] > 0.0) {
+      const double most = kEffortSlack * f.effort[c];
+      for (Eigen::Index k = 0; k < log.tau.rows(); ++k) {
+        const double v = log.tau(k, i);
+        if (std::abs(v) <= most) continue;
+        std::ostringstream s;
+        s << log.source << ":" << log.rows[static_cast<std::size_t>(k)] << ": column '" << tau_names[c] << "' (tau"
+          << i + 1 << "): " << v << (linear ? " N" : " N m") << " is above " << kEffortSlack << " times joint " << i + 1
+          << "'s effort limit " << f.effort[c] << (linear ? " N" : " N m") << ": "
+          << (f.currents ? "check identification.torque_constants and the gear ratios (--units tau=A)"
+                         : "torques in another unit (N m is expected), or motor currents (--units tau=A)?");
+        throw Error(s.str());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 JointLog load_joint_log(const std::string& path, const std::vector<bool>& prismatic, const JointLogFormat& f) {
@@ -442,8 +482,10 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   };
   fill(log.q, q);
   fill(log.tau, tau);
-  std::vector<std::string> q_names;
+  std::vector<std::string> q_names, tau_names;
   for (int i = 0; i < n; ++i) q_names.push_back(header[cq[static_cast<std::size_t>(i)]]);
+  for (int i = 0; i < n; ++i) tau_names.push_back(header[ctau[static_cast<std::size_t>(i)]]);
+  check_plausible_values(log, f, prismatic, q_names, tau_names);
   identification_detail::check_position_jumps(
       log.source, log.t, log.rows, log.q, prismatic, q_names,
       "remove the rows, unwrap the column, or leave a time gap there to split the log");

@@ -4,6 +4,7 @@
 #include "robotune/pipeline/chain_pipeline.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -121,6 +122,10 @@ JointLog load_problem_log(const Problem& problem, const std::string& path, Joint
     const JointDescription& j = d.joints[static_cast<std::size_t>(i)];
     prismatic.push_back(j.type == JointType::kPrismatic);
     format.gear_ratios.push_back(j.motor.gear_ratio);
+    const bool bounded = j.type != JointType::kContinuous;  // as SerialChain's limits
+    format.lower.push_back(bounded ? j.lower : -std::numeric_limits<double>::infinity());
+    format.upper.push_back(bounded ? j.upper : std::numeric_limits<double>::infinity());
+    format.effort.push_back(j.effort_limit);
   }
   const Eigen::VectorXd& kt = problem.chain.id_torque_constants;
   if (format.currents && kt.size() != n)

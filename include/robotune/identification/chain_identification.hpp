@@ -757,6 +757,25 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
       for (int j = 0; j < N; ++j) full->add(Yw.row(j).data(), y(row + j));
     }
   }
+  {  // a parameter the data do not excite at all: an input error naming it and the still joints
+    const Eigen::VectorXd norms = W.leftCols(Q).colwise().norm().transpose();
+    for (int c = 0; c < Q; ++c) {
+      if (norms(c) != 0.0) continue;  // a non-finite one is fit_base_parameters' NumericalFailure
+      Eigen::Index b = 0;
+      T.col(c).cwiseAbs().maxCoeff(&b);
+      std::string still;
+      for (int j = 0; j < N; ++j) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const auto& q : r.data.q) lo = std::min(lo, q(j)), hi = std::max(hi, q(j));
+        if (hi > lo) continue;
+        still += std::string(still.empty() ? "'" : ", '") + nominal.joint_names()[static_cast<std::size_t>(j)] + "'";
+      }
+      throw Error("identification: the data do not excite base parameter " + std::to_string(b) + " (" +
+                  r.base.names[static_cast<std::size_t>(b)] + "): its regressor column is zero" +
+                  (still.empty() ? "" : "; joint(s) " + still + " do not move in them") +
+                  ". Every joint must move (and each base parameter be excited) for the fit");
+    }
+  }
   const detail::Fit fit = detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
   W.resize(0, 0);
   // Back to β (T's rows have one 1 at most: a β shares its θ's value and std dev; a dropped
