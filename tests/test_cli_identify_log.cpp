@@ -303,6 +303,23 @@ TEST(Excite, ThePandasOptimizedExcitationBeatsRandomDrawsAndIdentifyFollowsIt) {
   const double loose_rms = tracking_rms(temp("excite_id")), tight_rms = tracking_rms(stiff_out);
   EXPECT_LT(tight_rms, 0.3 * loose_rms) << "defaults " << loose_rms << " rad, stiff " << tight_rms << " rad";
   EXPECT_GT(tight_rms, 0.0);
+  // The design with its amplitudes 20 times larger (an edited file, or one for another
+  // robot): identify refuses it before any simulation, naming the file, joint and limit.
+  FourierExcitationCoefficients loud = design;
+  loud.sine *= 20.0;
+  loud.cosine *= 20.0;
+  const std::string loud_file = temp("excite_loud.yaml");
+  write_excitation_file(loud_file, loud, robot.joint_names(), "amplified by 20");
+  const std::string loud_problem = temp("excite_loud_problem.yaml");
+  std::ofstream(loud_problem) << "extends: " << panda << "\nidentification:\n  excitation_file: " << loud_file << "\n";
+  std::filesystem::remove_all(temp("loud_id"));  // a folder left by an earlier run of the test
+  const auto refused = run_command(cli() + " identify --problem " + loud_problem + " --out " + temp("loud_id"));
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find(loud_file + " (identification.excitation_file of " + loud_problem + "): joint 'joint"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find(", beyond its "), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("loud_id")));
   const std::string zero = temp("excite_zero.yaml");
   std::ofstream(zero) << "extends: " << panda << "\nidentification:\n  excitation_kd: 0\n";
   const auto bad_kd = run_command(cli() + " identify --problem " + zero + " --out " + temp("zero_id"));

@@ -221,5 +221,38 @@ TEST(ExcitationDesign, FileRoundTripsAndOtherJointsAreAnError) {
   EXPECT_THROW(design_optimal_excitation(robot, one), Error);
 }
 
+// A design used with the robot it was made for passes the limit check; its position pushed
+// past a limit (the centre moved beyond the upper one), its velocity beyond the velocity
+// limit (the amplitudes three times larger, with the centre kept) are Errors naming the
+// source, the joint, the quantity and the limit.
+TEST(ExcitationDesign, ADesignOutsideTheRobotsLimitsIsAnError) {
+  const SerialChain<double> robot = panda();
+  const FourierExcitationCoefficients& x = panda_design().excitation;
+  EXPECT_NO_THROW(check_excitation_inside_limits(robot, x, "design"));
+  auto message = [&](const FourierExcitationCoefficients& y) {
+    try {
+      check_excitation_inside_limits(robot, y, "edited.yaml (identification.excitation_file of p.yaml)");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  FourierExcitationCoefficients moved = x;
+  moved.centre(3) = robot.joint_limits().upper[3] + 0.01;
+  const std::string past = message(moved);
+  EXPECT_NE(past.find("edited.yaml (identification.excitation_file of p.yaml): joint '" + robot.joint_names()[3] +
+                      "' reaches q = "),
+            std::string::npos)
+      << past;
+  EXPECT_NE(past.find("beyond its limits ["), std::string::npos) << past;
+  FourierExcitationCoefficients fast = x;
+  fast.sine *= 3.0;
+  fast.cosine *= 3.0;
+  const std::string quick = message(fast);
+  EXPECT_TRUE(quick.find("reaches |qd| = ") != std::string::npos || quick.find("reaches q = ") != std::string::npos)
+      << quick;
+  EXPECT_NE(quick.find("Design one for this problem with robotune excite"), std::string::npos) << quick;
+}
+
 }  // namespace
 }  // namespace robotune

@@ -583,6 +583,34 @@ FourierExcitationCoefficients load_excitation_file(const std::string& path, cons
   return x;
 }
 
+void check_excitation_inside_limits(const Chain& nominal, const FourierExcitationCoefficients& x,
+                                    const std::string& source) {
+  const auto& lim = nominal.joint_limits();
+  const int n = x.joints();
+  Eigen::VectorXd q(n), qd(n), qdd(n);
+  for (int k = 0; k <= kFineGrid; ++k) {
+    const double t = x.period * k / kFineGrid;
+    x.evaluate(t, q, qd, qdd);
+    const Eigen::VectorXd tau = nominal.inverse_dynamics<double>(q, qd, qdd);
+    for (int i = 0; i < n; ++i) {
+      const bool linear = nominal.joint(i).type == JointType::kPrismatic;
+      const auto fail = [&](const std::string& what, double value, const std::string& limit, const std::string& unit) {
+        std::ostringstream m;
+        m << source << ": joint '" << nominal.joint_names()[static_cast<std::size_t>(i)] << "' reaches " << what
+          << " = " << value << " " << unit << " at t = " << t << " s, beyond its " << limit << " " << unit
+          << ": a design for another robot or problem? Design one for this problem with robotune excite";
+        throw Error(m.str());
+      };
+      const std::string u = linear ? "m" : "rad";
+      if (q(i) < lim.lower[i] || q(i) > lim.upper[i])
+        fail("q", q(i), "limits [" + number(lim.lower[i]) + ", " + number(lim.upper[i]) + "]", u);
+      if (std::abs(qd(i)) > lim.velocity[i]) fail("|qd|", std::abs(qd(i)), "velocity limit " + number(lim.velocity[i]), u + "/s");
+      if (std::abs(tau(i)) > lim.effort[i])
+        fail("|tau| (the nominal model's)", std::abs(tau(i)), "effort limit " + number(lim.effort[i]), linear ? "N" : "N m");
+    }
+  }
+}
+
 void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step) {
   const int n = x.joints();
   std::vector<std::string> header{"t"};

@@ -508,7 +508,15 @@ class ChainJob {
     s.torque_offset = c_.id_torque_offset;
     s.kp = sec.excitation_kp;
     s.kd = sec.excitation_kd;
-    if (!sec.excitation_file.empty()) s.excitation = load_excitation_file(sec.excitation_file, kinematics_.joint_names());
+    if (!sec.excitation_file.empty()) {
+      s.excitation = load_excitation_file(sec.excitation_file, kinematics_.joint_names());
+      // As excite's nominal model: the robot file with the controller model's payload.
+      const SerialChain<double> design_model = SerialChain<double>(p_.robot.file->chain)
+                                                   .with_payload(p_.controller_model_payload, c_.model_payload_com,
+                                                                 c_.model_payload_inertia);
+      check_excitation_inside_limits(design_model, *s.excitation,
+                                     sec.excitation_file + " (identification.excitation_file of " + p_.source + ")");
+    }
     const ChainIdentification<Chain> id = io_.identification_log ? identify_from_log(s) : identify_chain(plant_, nominal_, s);
     if (id.from_log) {
       const ChainLogReport& g = id.log;

@@ -145,6 +145,12 @@ void write_excitation_file(const std::string& path, const FourierExcitationCoeff
 //! Reads it for a robot with `joint_names`; other joints, a non-positive period, ragged or
 //! non-finite coefficients are Errors naming the file, line and key.
 FourierExcitationCoefficients load_excitation_file(const std::string& path, const std::vector<std::string>& joint_names);
+//! Checks that x keeps `nominal` inside its joint limits on 1000 points a period: q within
+//! [lower, upper], |q̇| within the velocity limit, the nominal model's |τ| within the effort
+//! limit. An Error naming `source` (the file and the key), the joint, the time, the value and
+//! the limit otherwise: a file designed for another robot or problem, or edited by hand.
+void check_excitation_inside_limits(const SerialChain<double>& nominal, const FourierExcitationCoefficients& x,
+                                    const std::string& source);
 //! One period of the excitation sampled every `step` seconds: t, q1..qn, qd1..qdn, qdd1..qdn.
 void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step);
 
