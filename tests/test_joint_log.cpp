@@ -422,8 +422,6 @@ TEST(JointLogFile, VelocityUnitsAreTheirOwnAndAWrongOneIsCaught) {
       << s_as_ms;
 }
 
-// A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
-// the grid by linear interpolation (exact on a linear signal).
 // Velocities of the wrong sign, of another joint, or never recorded; one column read for two
 // keys; a log with more joints than the robot. Two joints swing (q1 = sin t, q2 = 0.5 sin 2t)
 // at 1 kHz for 2 s; the right log loads.
@@ -454,6 +452,22 @@ TEST(JointLogFile, VelocityDirectionsShapeAndColumnMapsAreChecked) {
       << swapped;
   const std::string zero = error_of([&] { load_joint_log(write("dir_zero.csv", 0.0, false, false), {false, false}, f); });
   EXPECT_NE(zero.find("column 'qd1' (qd1) is 0 on every row while column 'q1' (q1) moves"), std::string::npos) << zero;
+  // A slow joint with noisy positions and a clean velocity, in phase with another joint: its
+  // own correlation is low and its velocity follows the other's rate, but not the other way
+  // round; not a swap (q1 = 0.05 sin t with σ = 2 mrad, q2 = 0.5 sin t).
+  {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 2e-3);
+    std::ostringstream slow;
+    slow.precision(17);
+    slow << "t,q1,q2,qd1,qd2,tau1,tau2\n";
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = 1e-3 * k;
+      slow << t << "," << 0.05 * std::sin(t) + noise(rng) << "," << 0.5 * std::sin(t) << "," << 0.05 * std::cos(t)
+           << "," << 0.5 * std::cos(t) << ",0,0\n";
+    }
+    EXPECT_NO_THROW(load_joint_log(temp_file("dir_slow.csv", slow.str()), {false, false}, f));
+  }
   // A column read for two keys: mapped for one, the other's default name.
   JointLogFormat twice;
   twice.columns = parse_log_columns("q1=q2", 2);
@@ -473,8 +487,9 @@ TEST(JointLogFile, VelocityDirectionsShapeAndColumnMapsAreChecked) {
 }
 
 // With the robot's limits known: positions beyond them by more than a quarter of the range
-// (degrees read as radians, mm as m) and torques above ten times the effort limit are input
-// errors with the unit hint; a log inside them loads. q1 = sin t, q2 = 0.5 sin 2t, 1 kHz, 2 s.
+// (at least 1 rad or 0.1 m; degrees read as radians, mm as m) and torques above ten times the
+// effort limit are input errors with the unit hint; a log inside them loads. q1 = sin t,
+// q2 = 0.5 sin 2t, 1 kHz, 2 s.
 TEST(JointLogFile, PositionsFarBeyondTheLimitsAndTorquesFarAboveTheEffortAreUnitErrors) {
   auto write = [](const std::string& name, double q_scale, double tau_at_1000) {
     std::ostringstream s;
@@ -496,12 +511,26 @@ TEST(JointLogFile, PositionsFarBeyondTheLimitsAndTorquesFarAboveTheEffortAreUnit
   const std::string deg = error_of([&] { load_joint_log(write("lim_deg.csv", 180.0 / kPi, 1.0), {false, false}, f); });
   EXPECT_NE(deg.find("lim_deg.csv:"), std::string::npos) << deg;
   EXPECT_NE(deg.find(": column 'q1' (q1): "), std::string::npos) << deg;
-  EXPECT_NE(deg.find("rad is beyond joint 1's limits [-0.9, 0.9] rad by more than 0.25 of its range: positions in "
-                     "degrees? give --units q=deg"),
+  EXPECT_NE(deg.find("rad is beyond joint 1's limits [-0.9, 0.9] rad by more than 1 rad: check the robot file's "
+                     "limits and the log's zero, or are the positions in degrees? (--units q=deg)"),
             std::string::npos)
       << deg;
   const std::string mm = error_of([&] { load_joint_log(write("lim_mm.csv", 1000.0, 1.0), {true, false}, f); });
-  EXPECT_NE(mm.find("positions in mm? give --units d=mm"), std::string::npos) << mm;
+  EXPECT_NE(mm.find("m by more than 0.45 m: check the robot file's limits and the log's zero, or are the positions in "
+                    "mm? (--units d=mm)"),
+            std::string::npos)
+      << mm;
+  // Degrees already given: no unit hint. Limits without width (a URDF <limit> without lower
+  // and upper reads as [0, 0]): not checked.
+  JointLogFormat in_deg = f;
+  parse_log_units("q=deg", in_deg);
+  const std::string given = error_of([&] { load_joint_log(write("lim_given.csv", 3600.0, 1.0), {false, false}, in_deg); });
+  EXPECT_NE(given.find("check the robot file's limits and the log's zero"), std::string::npos) << given;
+  EXPECT_EQ(given.find("degrees"), std::string::npos) << given;
+  JointLogFormat no_width = f;
+  no_width.lower = {0.0, 0.0};
+  no_width.upper = {0.0, 0.0};
+  EXPECT_NO_THROW(load_joint_log(write("lim_zero.csv", 1.0, 1.0), {false, false}, no_width));
   const std::string big = error_of([&] { load_joint_log(write("lim_tau.csv", 1.0, 1e30), {false, false}, f); });
   EXPECT_NE(big.find("lim_tau.csv:1002: column 'tau1' (tau1): 1e+30 N m is above 10 times joint 1's effort limit 20 N m"),
             std::string::npos)
@@ -510,6 +539,8 @@ TEST(JointLogFile, PositionsFarBeyondTheLimitsAndTorquesFarAboveTheEffortAreUnit
   EXPECT_NO_THROW(load_joint_log(write("lim_none.csv", 180.0 / kPi, 1e30), {false, false}, JointLogFormat{}));
 }
 
+// A 5 ms gap (4 samples missing at 1 kHz) splits the log; a jittered stretch is resampled on
+// the grid by linear interpolation (exact on a linear signal).
 TEST(JointLogFile, GapsSplitTheLogAndJitterIsResampled) {
   JointLog log;
   log.source = "synthetic";

@@ -195,7 +195,16 @@ TEST(Reliability2Interruption, CtrlCDuringExciteStopsItAndKeepsThePreviousDesign
   write(d + "/o/excitation.yaml", "previous\n");
   testing::ChildProcess child({cli(), "excite", "--problem", ROBOTUNE_SOURCE_DIR "/problems/panda_redundant.yaml",
                                "--max-evals", "1000000", "--out", d + "/o"});
-  ::usleep(1500000);
+  // The output folder opens (its staging folder appears) just before the design: then the
+  // random draws take milliseconds, and the search is under way.
+  auto staging = [&] {
+    for (const auto& e : fs::directory_iterator(d + "/o"))
+      if (e.path().filename().string().rfind(".robotune-staging", 0) == 0) return true;
+    return false;
+  };
+  for (int k = 0; k < 600 && !staging(); ++k) ::usleep(50000);
+  ASSERT_TRUE(staging()) << "excite did not open its output folder in 30 s\n" << child.stderr_text();
+  ::usleep(500000);
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
   const int status = child.wait_exit(60);

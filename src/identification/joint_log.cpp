@@ -175,6 +175,28 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
 
 namespace {
 
+// The windows of the velocity checks' rate of change, ±m rows about row k: m from the
+// median step (a mean one shrinks with a long gap), and a window whole when it spans no gap
+// (at most kWholeSpan times 2m median steps: a gap's position step is not a rate).
+struct RateWindows {
+  std::size_t m = 1;
+  double median_step = 0.0;
+  static constexpr double kWholeSpan = 1.5;
+  bool whole(const JointLog& log, std::size_t k) const {
+    return log.t[k + m] - log.t[k - m] <= kWholeSpan * 2.0 * static_cast<double>(m) * median_step;
+  }
+};
+
+RateWindows rate_windows(const JointLog& log, double half_window, std::size_t most_rows) {
+  std::vector<double> steps(log.size() - 1);
+  for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  RateWindows w;
+  w.median_step = steps[steps.size() / 2];
+  w.m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(half_window / w.median_step)), 1, most_rows);
+  return w;
+}
+
 // A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×; mm/s
 // as m/s: 1000×) is caught here: per joint that moves, the mean |q̇| of the log against the
 // mean |Δq / Δt| over ±kHalfWindow seconds (at least one row, at most kMostRows, so that a
@@ -187,13 +209,15 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
                           const std::vector<std::string>& q_names, const std::vector<std::string>& qd_names) {
   constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kBand = 8.0;
   constexpr std::size_t kMostRows = 100;  // 10 ms at 10 kHz
-  const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);  // mean step
-  const std::size_t m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(kHalfWindow / h)), 1, kMostRows);
+  if (log.size() < 3) return;
+  const RateWindows w = rate_windows(log, kHalfWindow, kMostRows);
+  const std::size_t m = w.m;
   if (log.size() <= 2 * m) return;
   for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
     if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kLeastSpan) continue;
     double rate = 0.0, logged = 0.0;
     for (std::size_t k = m; k + m < log.size(); ++k) {
+      if (!w.whole(log, k)) continue;
       const Eigen::Index a = static_cast<Eigen::Index>(k - m), b = static_cast<Eigen::Index>(k + m);
       rate += std::abs(log.q(b, i) - log.q(a, i)) / (log.t[k + m] - log.t[k - m]);
       logged += std::abs(log.qd(static_cast<Eigen::Index>(k), i));
@@ -239,16 +263,18 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
 // only magnitudes): per pair of joints that move (span at least kLeastSpan) the correlation
 // of the logged q̇_i with the rate of change of q_j over ±kHalfWindow (as there). Below
 // kOpposite for i = j: the sign is the opposite (an encoder or drive direction); below
-// kOwnLeast for i = j while above kOtherMost for some j ≠ i: another joint's velocity. The
-// bounds leave room for noisy velocities of slow joints (a correlation of 0.3 is a joint
-// whose velocity noise is thrice its motion).
+// kOwnLeast for i = j while above kOtherMost for (i, j) and for (j, i), j ≠ i: two columns
+// swapped. Both ways, because a slow joint's rate is noisy: its own correlation is low, and
+// its clean velocity may follow another joint moving in phase, but that joint's velocity
+// does not follow its noisy rate.
 void check_velocity_directions(const JointLog& log, const std::vector<std::string>& q_names,
                                const std::vector<std::string>& qd_names) {
   constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kOpposite = -0.5, kOwnLeast = 0.5, kOtherMost = 0.9;
   constexpr std::size_t kMostRows = 100;
   const Eigen::Index n = log.q.cols();
-  const double h = (log.t.back() - log.t.front()) / static_cast<double>(log.size() - 1);
-  const std::size_t m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(kHalfWindow / h)), 1, kMostRows);
+  if (log.size() < 3) return;
+  const RateWindows w = rate_windows(log, kHalfWindow, kMostRows);
+  const std::size_t m = w.m;
   if (log.size() <= 2 * m) return;
   std::vector<bool> moves(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i)
@@ -256,6 +282,8 @@ void check_velocity_directions(const JointLog& log, const std::vector<std::strin
   Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(n, n);  // Σ q̇_i r_j
   Eigen::VectorXd qd2 = Eigen::VectorXd::Zero(n), r2 = Eigen::VectorXd::Zero(n), r(n);
   for (std::size_t k = m; k + m < log.size(); ++k) {
+    if (!w.whole(log, k)) continue;
+    if ((k & 0xFFFF) == 0) throw_if_stop_requested(log.source + ": checking the velocities");
     const Eigen::Index a = static_cast<Eigen::Index>(k - m), b = static_cast<Eigen::Index>(k + m);
     const Eigen::Index c = static_cast<Eigen::Index>(k);
     r = (log.q.row(b) - log.q.row(a)).transpose() / (log.t[k + m] - log.t[k - m]);
@@ -280,10 +308,12 @@ void check_velocity_directions(const JointLog& log, const std::vector<std::strin
     if (own >= kOwnLeast) continue;
     for (Eigen::Index j = 0; j < n; ++j) {
       const std::size_t cj = static_cast<std::size_t>(j);
-      if (j == i || !moves[cj] || !(std::abs(rho(i, j)) > kOtherMost)) continue;
+      if (j == i || !moves[cj] || !(qd2(j) > 0.0) || !(rho(i, j) > kOtherMost && rho(j, i) > kOtherMost)) continue;
       s << " follows the rate of change of column '" << q_names[cj] << "' (q" << j + 1 << ", correlation " << rho(i, j)
         << ") rather than that of '" << q_names[ci] << "' (q" << i + 1 << ", " << own
-        << "): are the velocity columns in another joint order? Map them with --columns qd" << i + 1 << "=NAME, or "
+        << "), and '" << qd_names[cj] << "' (qd" << j + 1 << ") that of '" << q_names[ci] << "' (correlation "
+        << rho(j, i) << "): are the velocity columns in another joint order? Map them with --columns qd" << i + 1
+        << "=NAME, or "
         << "leave the velocity columns out";
       throw Error(s.str());
     }
@@ -299,17 +329,20 @@ void check_plausible_values(const JointLog& log, const JointLogFormat& f, const 
     const std::size_t c = static_cast<std::size_t>(i);
     const bool linear = prismatic[c];
     const char* unit = linear ? "m" : "rad";
-    if (c < f.lower.size() && c < f.upper.size() && std::isfinite(f.lower[c]) && std::isfinite(f.upper[c])) {
-      const double slack = kLimitSlack * (f.upper[c] - f.lower[c]);
+    // Limits without width are not checked (a URDF <limit> without lower and upper reads as [0, 0]).
+    if (c < f.lower.size() && c < f.upper.size() && std::isfinite(f.lower[c]) && std::isfinite(f.upper[c]) &&
+        f.upper[c] > f.lower[c]) {
+      const double slack = std::max(kLimitSlack * (f.upper[c] - f.lower[c]), linear ? kLimitSlackLinear : kLimitSlackAngle);
       for (Eigen::Index k = 0; k < log.q.rows(); ++k) {
         const double v = log.q(k, i);
         if (v >= f.lower[c] - slack && v <= f.upper[c] + slack) continue;
         std::ostringstream s;
         s << log.source << ":" << log.rows[static_cast<std::size_t>(k)] << ": column '" << q_names[c] << "' (q" << i + 1
           << "): " << v << " " << unit << " is beyond joint " << i + 1 << "'s limits [" << f.lower[c] << ", "
-          << f.upper[c] << "] " << unit << " by more than " << kLimitSlack << " of its range: "
-          << (linear ? "positions in mm? give --units d=mm" : "positions in degrees? give --units q=deg")
-          << " (or check the robot file's limits and the log's zero)";
+          << f.upper[c] << "] " << unit << " by more than " << slack << " " << unit
+          << ": check the robot file's limits and the log's zero";
+        const bool si = linear ? f.length_scale == 1.0 : f.angle_scale == 1.0;
+        if (si) s << (linear ? ", or are the positions in mm? (--units d=mm)" : ", or are the positions in degrees? (--units q=deg)");
         throw Error(s.str());
       }
     }
@@ -407,8 +440,8 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
       if (col.count(extra))
         throw Error(path + ":1: the log has a column '" + extra + "', and this robot has " + std::to_string(n) +
                     " joints (" + quantity + "1.." + quantity + std::to_string(n) +
-                    "): a log of another robot? To read the first joints of a larger log, map them with "
-                    "--columns (t=t,q1=q1,…)");
+                    "): a log of another robot? To read the first joints of a larger log (a gripper's "
+                    "columns beside an arm's), give the columns with --columns (any map, e.g. --columns t=t)");
     }
   if (f.length_scale != 1.0 && std::find(prismatic.begin(), prismatic.end(), true) == prismatic.end())
     throw Error(path + ": --units d=mm scales prismatic joints, and this robot has none (its joints are revolute: "

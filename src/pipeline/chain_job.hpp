@@ -508,8 +508,8 @@ class ChainJob {
     s.torque_offset = c_.id_torque_offset;
     s.kp = sec.excitation_kp;
     s.kd = sec.excitation_kd;
-    if (!sec.excitation_file.empty()) {
-      s.excitation = load_excitation_file(sec.excitation_file, kinematics_.joint_names());
+    if (!sec.excitation_file.empty()) s.excitation = load_excitation_file(sec.excitation_file, kinematics_.joint_names());
+    if (s.excitation && !io_.identification_log) {  // the generated data follow it
       // As excite's nominal model: the robot file with the controller model's payload.
       const SerialChain<double> design_model = SerialChain<double>(p_.robot.file->chain)
                                                    .with_payload(p_.controller_model_payload, c_.model_payload_com,

@@ -51,13 +51,14 @@ struct JointLogFormat {
   bool currents = false;         //!< tau columns are motor currents [A]
   std::vector<double> torque_constants;  //!< k_t per joint [N m/A or N/A at the motor], with currents
   std::vector<double> gear_ratios;       //!< k_r per joint, with currents
-  //! The robot's joint limits, per joint (empty: not checked; infinite: none). A position
-  //! beyond [lower, upper] by more than kLimitSlack of the range, or a torque above
-  //! kEffortSlack times the effort limit, is an error naming the row and column, with the
-  //! unit hint (degrees read as radians, mm as m, another torque unit).
+  //! The robot's joint limits, per joint (empty: not checked; infinite or lower = upper:
+  //! none). A position beyond [lower, upper] by more than kLimitSlack of the range (at least
+  //! kLimitSlackAngle rad or kLimitSlackLinear m), or a torque above kEffortSlack times the
+  //! effort limit, is an error naming the row and column, with the unit hint (degrees read as
+  //! radians, mm as m, another torque unit).
   std::vector<double> lower, upper, effort;
 };
-inline constexpr double kLimitSlack = 0.25, kEffortSlack = 10.0;
+inline constexpr double kLimitSlack = 0.25, kLimitSlackAngle = 1.0, kLimitSlackLinear = 0.1, kEffortSlack = 10.0;
 
 //! `--columns`: "key=column,…" (keys t, q1..qn, qd1..qdn, tau1..taun for n joints), or the
 //! path of a YAML file (ending .yaml or .yml) holding that map. Unknown keys, a key given
