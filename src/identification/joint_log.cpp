@@ -175,6 +175,11 @@ void parse_log_units(const std::string& text, JointLogFormat& f) {
 
 namespace {
 
+// The velocity checks' windows (±kRateHalfWindow seconds, at most kRateMostRows rows: 10 ms
+// at 10 kHz) and the least span of a joint they check [rad or m].
+constexpr double kRateHalfWindow = 0.01, kRateLeastSpan = 0.05;
+constexpr std::size_t kRateMostRows = 100;
+
 // The windows of the velocity checks' rate of change, ±m rows about row k: m from the
 // median step (a mean one shrinks with a long gap), and a window whole when it spans no gap
 // (at most kWholeSpan times 2m median steps: a gap's position step is not a rate).
@@ -199,22 +204,21 @@ RateWindows rate_windows(const JointLog& log, double half_window, std::size_t mo
 
 // A velocity column read in another unit than its position's (deg/s as rad/s: 57.3×; mm/s
 // as m/s: 1000×) is caught here: per joint that moves, the mean |q̇| of the log against the
-// mean |Δq / Δt| over ±kHalfWindow seconds (at least one row, at most kMostRows, so that a
+// mean |Δq / Δt| over ±kRateHalfWindow seconds (at least one row, at most kRateMostRows, so that a
 // time read in too small a unit still spans a short window; it averages the encoder noise
 // down, and a short gap inside it only lowers the rate a little). A ratio outside
 // [1/kBand, kBand] is an error: wide enough for noise, filtering and coarse sampling, far
-// narrower than the confusions. Joints whose position spans less than kLeastSpan [rad or m],
+// narrower than the confusions. Joints whose position spans less than kRateLeastSpan,
 // or whose rate is 0, are skipped.
 void check_velocity_units(const JointLog& log, const std::vector<bool>& prismatic,
                           const std::vector<std::string>& q_names, const std::vector<std::string>& qd_names) {
-  constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kBand = 8.0;
-  constexpr std::size_t kMostRows = 100;  // 10 ms at 10 kHz
+  constexpr double kBand = 8.0;
   if (log.size() < 3) return;
-  const RateWindows w = rate_windows(log, kHalfWindow, kMostRows);
+  const RateWindows w = rate_windows(log, kRateHalfWindow, kRateMostRows);
   const std::size_t m = w.m;
   if (log.size() <= 2 * m) return;
   for (Eigen::Index i = 0; i < log.q.cols(); ++i) {
-    if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kLeastSpan) continue;
+    if (log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() < kRateLeastSpan) continue;
     double rate = 0.0, logged = 0.0;
     for (std::size_t k = m; k + m < log.size(); ++k) {
       if (!w.whole(log, k)) continue;
@@ -260,8 +264,8 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
 }
 
 // A velocity column against the wrong sign or the wrong joint (check_velocity_units sees
-// only magnitudes): per pair of joints that move (span at least kLeastSpan) the correlation
-// of the logged q̇_i with the rate of change of q_j over ±kHalfWindow (as there). Below
+// only magnitudes): per pair of joints that move (span at least kRateLeastSpan) the correlation
+// of the logged q̇_i with the rate of change of q_j over ±kRateHalfWindow (as there). Below
 // kOpposite for i = j: the sign is the opposite (an encoder or drive direction); below
 // kOwnLeast for i = j while above kOtherMost for (i, j) and for (j, i), j ≠ i: two columns
 // swapped. Both ways, because a slow joint's rate is noisy: its own correlation is low, and
@@ -269,16 +273,15 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
 // does not follow its noisy rate.
 void check_velocity_directions(const JointLog& log, const std::vector<std::string>& q_names,
                                const std::vector<std::string>& qd_names) {
-  constexpr double kHalfWindow = 0.01, kLeastSpan = 0.05, kOpposite = -0.5, kOwnLeast = 0.5, kOtherMost = 0.9;
-  constexpr std::size_t kMostRows = 100;
+  constexpr double kOpposite = -0.5, kOwnLeast = 0.5, kOtherMost = 0.9;
   const Eigen::Index n = log.q.cols();
   if (log.size() < 3) return;
-  const RateWindows w = rate_windows(log, kHalfWindow, kMostRows);
+  const RateWindows w = rate_windows(log, kRateHalfWindow, kRateMostRows);
   const std::size_t m = w.m;
   if (log.size() <= 2 * m) return;
   std::vector<bool> moves(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i)
-    moves[static_cast<std::size_t>(i)] = log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() >= kLeastSpan;
+    moves[static_cast<std::size_t>(i)] = log.q.col(i).maxCoeff() - log.q.col(i).minCoeff() >= kRateLeastSpan;
   Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(n, n);  // Σ q̇_i r_j
   Eigen::VectorXd qd2 = Eigen::VectorXd::Zero(n), r2 = Eigen::VectorXd::Zero(n), r(n);
   for (std::size_t k = m; k + m < log.size(); ++k) {
