@@ -118,7 +118,7 @@ TEST(BadInputs, DataLogs) {
            {"log_nan", "identify --data " + nan + " --out {out}", "column 'q2'"},
            {"log_few", "identify --data " + few + " --out {out}", "too few"},
            {"log_column", "identify --data " + col + " --out {out}", "missing column 'q4'"},
-           {"log_time", "identify --data " + time + " --out {out}", "time must increase"},
+           {"log_time", "identify --data " + time + " --out {out}", "column 't' = 0.05: time must increase (previous row: 0.099000)"},
            {"log_junk", "identify --data " + junk + " --out {out}", "junk.csv"},
            {"log_missing", "identify --data /nonexistent.csv --out {out}", "cannot open"},
            {"log_still", "identify --data " + still + " --out {out}", "do not excite"},

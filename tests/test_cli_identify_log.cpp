@@ -399,6 +399,50 @@ TEST(Excite, TheFrictionTheIdentificationFitsChoosesTheColumns) {
   EXPECT_FALSE(std::filesystem::exists(temp("fx_bad")));
 }
 
+// excitation.csv samples one period at simulation.step, from t = 0 to the period: a step that
+// does not divide it ends on the period (at rest, with a note), and a step too coarse for the
+// highest harmonic (a step of 2 s once gave a 3-row file) is refused before the design.
+TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
+  const std::string panda = std::string(ROBOTUNE_SOURCE_DIR) + "/problems/panda_redundant.yaml";
+  const std::string odd = temp("csv_odd_step.yaml");
+  std::ofstream(odd) << "extends: " << panda << "\nsimulation:\n  step: 0.003\n  duration: 3.0\n";  // a multiple of the step
+  std::filesystem::remove_all(temp("csv_odd"));
+  const auto run = run_command(cli() + " excite --problem " + odd + " --max-evals 400 --starts 1 --out " + temp("csv_odd"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("does not divide identification.period = 4 s"), std::string::npos) << run.err;
+  std::ifstream in(temp("csv_odd") + "/excitation.csv");
+  std::string line, last, before;
+  int rows = 0;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    before = last;
+    last = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 1335);  // t = 0, 0.003, ..., 3.999 (1334 rows) and t = 4
+  auto cells = [](const std::string& l) {
+    std::vector<double> v;
+    std::stringstream s(l);
+    std::string c;
+    while (std::getline(s, c, ',')) v.push_back(std::stod(c));
+    return v;
+  };
+  const std::vector<double> end = cells(last), penultimate = cells(before);
+  ASSERT_EQ(end.size(), 22u);  // t, 7 q, 7 qd, 7 qdd
+  EXPECT_DOUBLE_EQ(end[0], 4.0);
+  EXPECT_NEAR(penultimate[0], 3.999, 1e-12);
+  for (int i = 8; i < 22; ++i) EXPECT_NEAR(end[static_cast<std::size_t>(i)], 0.0, 1e-9) << "column " << i;  // at rest
+
+  const std::string coarse = temp("csv_coarse_step.yaml");
+  std::ofstream(coarse) << "extends: " << panda << "\nsimulation:\n  step: 0.1\n";
+  std::filesystem::remove_all(temp("csv_coarse"));
+  const auto refused = run_command(cli() + " excite --problem " + coarse + " --max-evals 400 --starts 1 --out " + temp("csv_coarse"));
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("simulation.step = 0.1 s"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("at most 0.0666667 s (20 points a cycle)"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("csv_coarse")));
+}
+
 // problems/identification/panda_identification.yaml carries Gaz et al.'s published friction as
 // drives: asymmetric Coulomb pairs with per-joint widths w = 2/φ2 (0.12–0.39 rad/s). Its
 // generated data (1e-5 rad encoders, σ = 0.05 N m) validate at the torque noise with the

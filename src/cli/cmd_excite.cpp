@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "common.hpp"
 #include "robotune/error.hpp"
@@ -12,6 +13,9 @@
 
 namespace robotune::cli {
 namespace {
+
+//! The least points a cycle of the highest harmonic in excitation.csv (simulation.step).
+constexpr int kExcitationCsvPointsPerCycle = 20;
 
 struct ExciteOptions {
   std::string problem, criterion = "cond", out = "out", optimizer, friction;
@@ -44,6 +48,21 @@ int run_excite(const ExciteOptions& o) {
   s.max_evaluations = o.max_evals > 0 ? o.max_evals : sec.excite_evaluations;
   s.starts = o.starts > 0 ? o.starts : sec.excite_starts;
   if (!o.optimizer.empty()) s.algorithm = o.optimizer;
+  // excitation.csv samples the period at simulation.step: the trajectory a user sends to the
+  // robot must carry the highest harmonic (checked before the design's seconds of work).
+  const double finest = s.period / (kExcitationCsvPointsPerCycle * s.harmonics);
+  if (s.harmonics >= 2 && s.period > 0.0 && !(problem.simulation.step <= finest * (1.0 + 1e-12))) {
+    std::ostringstream m;
+    m << problem.source << ": simulation.step = " << problem.simulation.step
+      << " s, the step of excite's excitation.csv, is too coarse for harmonic " << s.harmonics << " of a period of "
+      << s.period << " s (identification.harmonics, identification.period): at most " << finest << " s ("
+      << kExcitationCsvPointsPerCycle << " points a cycle)";
+    throw Error(m.str());
+  }
+  if (std::abs(std::round(s.period / problem.simulation.step) * problem.simulation.step - s.period) > 1e-9 * s.period)
+    std::cerr << "robotune excite: simulation.step = " << problem.simulation.step
+              << " s does not divide identification.period = " << s.period
+              << " s: the last row of excitation.csv, at the period, follows a shorter step\n";
   const SerialChain<double> nominal = SerialChain<double>(problem.robot.file->chain)
                                           .with_payload(problem.controller_model_payload, problem.chain.model_payload_com,
                                                         problem.chain.model_payload_inertia);

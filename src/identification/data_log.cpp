@@ -57,6 +57,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
   IdentificationData data;
   data.has_derivatives = deriv == 8;
   std::size_t row = 1;
+  std::string previous_time;  // the time cell of the last sample, as written
   std::vector<std::size_t> rows;  // each sample's line in the file
   double first_step = 0.0;
   while (std::getline(in, line)) {
@@ -90,8 +91,8 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
     const double t = value(ct);
     if (!data.t.empty() && !(t > data.t.back())) {
       std::ostringstream s;
-      s << path << ":" << row << ": column 't' = " << t
-        << ": time must increase (previous row: " << data.t.back() << ")";
+      s << path << ":" << row << ": column 't' = " << cells[ct]
+        << ": time must increase (previous row: " << previous_time << ")";
       throw Error(s.str());
     }
     Vector<double, 4> q, tau, qd, qdd;
@@ -125,6 +126,7 @@ IdentificationData load_data_csv(const std::string& path, std::size_t min_sample
       }
     }
     data.t.push_back(t);
+    previous_time = cells[ct];
     rows.push_back(row);
     data.q.push_back(q);
     data.tau.push_back(tau);

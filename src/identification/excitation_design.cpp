@@ -616,11 +616,16 @@ void write_excitation_csv(const std::string& path, const FourierExcitationCoeffi
   std::vector<std::string> header{"t"};
   for (const char* p : {"q", "qd", "qdd"})
     for (const auto& c : numbered_columns(p, n)) header.push_back(c);
-  const int samples = static_cast<int>(std::llround(x.period / step));
+  if (!(step > 0.0) || !std::isfinite(step))
+    throw Error(path + ": the step " + number(step) + " s of the trajectory must be finite and > 0");
+  // k · step up to the period; when the step does not divide it, the last row is at the
+  // period itself (at rest), a shorter step.
+  const auto whole = static_cast<long long>(std::floor(x.period / step * (1.0 + 1e-12)));
+  const bool divides = std::abs(static_cast<double>(whole) * step - x.period) <= 1e-9 * x.period;
   write_csv(path, header, [&](CsvWriter& w) {
     Eigen::VectorXd q, qd, qdd;
-    for (int k = 0; k <= samples; ++k) {
-      const double t = k * step;
+    for (long long k = 0; k <= whole + (divides ? 0 : 1); ++k) {
+      const double t = k > whole ? x.period : static_cast<double>(k) * step;
       x.evaluate(t, q, qd, qdd);
       w << t << q << qd << qdd;
       w.end_row();

@@ -66,6 +66,7 @@ bool parse_finite_cell(const std::string& text, double* value) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  if (text.find_first_of("xX") != std::string::npos) return false;  // a hexadecimal float
   *value = v;
   return true;
 }

@@ -12,7 +12,8 @@ namespace robotune {
 //! spreadsheets and R write headers) is its text without them, commas included, "" standing
 //! for one quote; a cell cannot span lines.
 std::vector<std::string> split_csv_line(const std::string& line);
-//! The cell as a finite number; false for an empty cell, trailing text, NaN or Inf.
+//! The cell as a finite decimal number; false for an empty cell, trailing text, NaN, Inf or
+//! a hexadecimal float (strtod reads `0x1p-3`, which no logger writes: a corrupt cell).
 bool parse_finite_cell(const std::string& text, double* value);
 
 }  // namespace robotune

@@ -151,7 +151,10 @@ FourierExcitationCoefficients load_excitation_file(const std::string& path, cons
 //! the limit otherwise: a file designed for another robot or problem, or edited by hand.
 void check_excitation_inside_limits(const SerialChain<double>& nominal, const FourierExcitationCoefficients& x,
                                     const std::string& source);
-//! One period of the excitation sampled every `step` seconds: t, q1..qn, qd1..qdn, qdd1..qdn.
+//! One period of the excitation sampled every `step` seconds: t, q1..qn, qd1..qdn, qdd1..qdn,
+//! from t = 0 to the period (when `step` does not divide it, the last row is at the period,
+//! at rest, after a shorter step). `robotune excite` refuses a step too coarse for the highest
+//! harmonic (fewer than 20 points a cycle).
 void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step);
 
 }  // namespace robotune
