@@ -443,6 +443,66 @@ TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
   EXPECT_FALSE(std::filesystem::exists(temp("csv_coarse")));
 }
 
+// A log whose motion does not excite every base parameter, though each column is nonzero
+// (the first 0.7 s of a generated UR5 log, rank 55 of 58), is an input error naming the log,
+// with the log's remedy: it was a NumericalFailure with generated data's hint ("a longer
+// period, more harmonics"), exit 1.
+TEST(IdentifyLog, ALogThatDoesNotExciteEveryParameterIsAnInputError) {
+  const std::string problem = temp("rank.yaml");
+  std::ofstream(problem) << "extends: " << ROBOTUNE_SOURCE_DIR
+                         << "/problems/identification/ur5_identification.yaml\nidentification:\n  duration: 16\n"
+                            "  noise_q: 1e-5\n  torque_offset: [0.8, -0.5, 0.3, 0.2, -0.1, 0.05]\n";
+  ASSERT_FALSE(testing::run_cli_json("identify --no-closed-loop --problem " + problem + " --out " + temp("rank_gen")).is_null());
+  const std::string log = temp("rank_gen") + "/identification_log.csv", start = temp("rank_start.csv");
+  {
+    std::ifstream in(log);
+    std::ofstream out(start);
+    std::string line;
+    for (int k = 0; k < 700 && std::getline(in, line); ++k) out << line << "\n";  // the header and 699 rows
+  }
+  std::filesystem::remove_all(temp("rank_fit"));
+  const auto r = run_command(cli() + " identify --no-closed-loop --problem " + problem + " --data " + start +
+                             " --validation-data " + log + " --out " + temp("rank_fit"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(start + ": the log's motion does not excite every base parameter (rank 55 of 58 in the fitted part)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("robotune excite designs one"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("rank_fit")));
+}
+
+// A joint whose range is a nanoradian still moves a little in the design (its limits do not
+// meet), and the design's condition number is then tens of millions: written (the limits
+// allow it), with a note on stderr that names the likely cause; the UR5's own design gets none.
+TEST(Excite, APoorlyConditionedDesignGetsANote) {
+  const std::string dir = temp("tiny_range");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string robot;
+  {
+    std::ifstream in(std::string(ROBOTUNE_SOURCE_DIR) + "/robots/ur5.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    robot = text.str();
+  }
+  const std::string wide = "limits: {lower: -2*pi, upper: 2*pi, velocity: pi, effort: 28}";
+  const std::size_t last = robot.rfind(wide);  // joint 6
+  ASSERT_NE(last, std::string::npos);
+  robot.replace(last, wide.size(), "limits: {lower: 0, upper: 1e-9, velocity: pi, effort: 28}");
+  std::ofstream(dir + "/ur5_tiny.yaml") << robot;
+  std::ofstream(dir + "/tiny.yaml") << "extends: " << ROBOTUNE_SOURCE_DIR
+                                    << "/problems/identification/ur5_identification.yaml\nrobot:\n  file: ur5_tiny.yaml\n";
+  const std::string quick = " --max-evals 400 --starts 1 --json";
+  const auto tiny = run_command(cli() + " excite --problem " + dir + "/tiny.yaml" + quick + " --out " + dir + "/out");
+  ASSERT_EQ(tiny.status, 0) << tiny.err;
+  EXPECT_GT(nlohmann::json::parse(tiny.out)["condition_number"].get<double>(), 1e6);
+  EXPECT_NE(tiny.err.find("is above 1000: the fit will magnify the torque noise"), std::string::npos) << tiny.err;
+  const auto ur5 = run_command(cli() + " excite --problem " + ROBOTUNE_SOURCE_DIR +
+                               "/problems/identification/ur5_identification.yaml" + quick + " --out " + dir + "/ur5");
+  ASSERT_EQ(ur5.status, 0) << ur5.err;
+  EXPECT_EQ(ur5.err.find("is above 1000"), std::string::npos) << ur5.err;
+}
+
 // problems/identification/panda_identification.yaml carries Gaz et al.'s published friction as
 // drives: asymmetric Coulomb pairs with per-joint widths w = 2/φ2 (0.12–0.39 rad/s). Its
 // generated data (1e-5 rad encoders, σ = 0.05 N m) validate at the torque noise with the

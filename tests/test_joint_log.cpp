@@ -181,6 +181,17 @@ TEST(JointLogFile, ColumnsAndUnitsGiveSiValuesAndBadLogsNameTheCell) {
   EXPECT_NE(error_of([&] { load_joint_log(back, {false}, JointLogFormat{}); })
                 .find(":4: column 't' = 0.001: time must increase (row 3 before it has 0.002)"),
             std::string::npos);
+  // The earlier time as the log writes it (robotune's own logs write 17 digits), not rounded
+  // to 6 (it said "= 4.9989999999999997: ... has 4.999").
+  const std::string same = temp_file("same.csv", "t,q1,tau1\n0,0,0\n4.9989999999999997,0,0\n4.9989999999999997,0,0\n");
+  EXPECT_NE(error_of([&] { load_joint_log(same, {false}, JointLogFormat{}); })
+                .find(":4: column 't' = 4.9989999999999997: time must increase (row 3 before it has 4.9989999999999997)"),
+            std::string::npos);
+  // A hexadecimal float, which strtod reads, is a corrupt cell.
+  const std::string hex = temp_file("hex.csv", "t,q1,tau1\n0,0,0\n0.001,0x1p-3,0\n");
+  EXPECT_NE(error_of([&] { load_joint_log(hex, {false}, JointLogFormat{}); })
+                .find(":3: column 'q1' = '0x1p-3': expected a finite number"),
+            std::string::npos);
   const std::string missing = error_of([&] { load_joint_log(path, {false, true}, JointLogFormat{}); });
   EXPECT_NE(missing.find(":1: no column 't' for t"), std::string::npos) << missing;
   EXPECT_NE(missing.find("--columns t=NAME"), std::string::npos) << missing;
@@ -648,7 +659,7 @@ TEST(LogIdentification, AJointThatNeverMovesIsNamed) {
   } catch (const Error& e) {
     message = e.what();
   }
-  EXPECT_NE(message.find("identification: the data do not excite base parameter "), std::string::npos) << message;
+  EXPECT_NE(message.find("ur5_raw: the data do not excite base parameter "), std::string::npos) << message;
   EXPECT_NE(message.find("its regressor column is zero; joint(s) '" + nominal.joint_names()[3] + "' do not move in them"),
             std::string::npos)
       << message;
@@ -684,6 +695,66 @@ TEST(LogIdentification, HeldOutBlockValidatesAtTheTorqueNoise) {
     for (int j = 0; j < 6; ++j)
       EXPECT_NEAR(r.nominal_validation_rms_torque(j), rms(j), 1e-9 * (1.0 + rms(j))) << "joint " << j;
     EXPECT_GT(r.nominal_validation_rms_torque.maxCoeff(), 20.0 * r.validation_rms_torque.maxCoeff());
+  }
+}
+
+// The UR5 log's first 0.7 s: joint 5 turns one way only, so its F_c+ column is zero; the
+// error names the log and says why, not only "every joint must move" (joint 5 does).
+TEST(LogIdentification, AJointThatTurnsOneWayOnlyLeavesACoulombColumnUnexcited) {
+  const Ur5 nominal = ur5_with_drives();
+  const JointLog log = joint_log_of(ur5_raw_log(), "ur5_raw");
+  JointLog start = log;
+  const std::size_t m = 700;
+  start.source = "ur5_start";
+  start.t.resize(m);
+  start.rows.resize(m);
+  start.q = log.q.topRows(m);
+  start.tau = log.tau.topRows(m);
+  std::string message = "no error";
+  try {
+    identify_chain_from_log(nominal, start, &log, ChainLogSettings{}, ChainIdentificationSettings{});
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("ur5_start: the data do not excite base parameter 47 (Fc+5): its regressor column is zero; a "
+                         "Coulomb coefficient's column is zero where its joint never moves that way"),
+            std::string::npos)
+      << message;
+}
+
+// The held-out block is the last share of the recorded time, pauses not counted: two
+// recordings 1000 s apart in one log once put the split in the pause (at 0.75 of 1016 s), so
+// the fit took 8 s and the held-out block 8 s; a pause early on left a fit too short to excite
+// every parameter (a NumericalFailure with generated data's hint, exit 1).
+TEST(LogIdentification, TheHeldOutBlockIsTheLastShareOfTheRecordedTimeNotOfItsPauses) {
+  JointLog even;
+  for (int k = 0; k <= 1000; ++k) even.t.push_back(1e-3 * k);  // 1 s without a gap
+  EXPECT_DOUBLE_EQ(recorded_time_split(even, 0.25), even.t.front() + 0.75 * (even.t.back() - even.t.front()));
+  JointLog paused = even;
+  for (int k = 0; k <= 3000; ++k) paused.t.push_back(1000.0 + 1e-3 * k);  // 3 s after a pause
+  // Recorded: 1 s and 3 s; the last quarter of the 4 s begins 2 s into the second recording.
+  EXPECT_NEAR(recorded_time_split(paused, 0.25), 1002.0, 1e-9);
+  EXPECT_NEAR(recorded_time_split(paused, 0.5), 1001.0, 1e-9);  // 1 s of each fitted
+  EXPECT_NEAR(recorded_time_split(paused, 0.9), 0.4, 1e-9);     // 0.4 s fitted, all in the first
+  // A few missing samples (a gap of 5 or 40 ms) are recorded time: the split without them.
+  for (const double gap : {0.005, 0.04}) {
+    JointLog holes = even;
+    for (int k = 0; k <= 1000; ++k) holes.t.push_back(1.0 + gap + 1e-3 * k);
+    EXPECT_DOUBLE_EQ(recorded_time_split(holes, 0.25), 0.75 * holes.t.back()) << gap;
+  }
+
+  const Ur5 nominal = ur5_with_drives();
+  JointLog log = joint_log_of(ur5_raw_log(), "ur5_raw");
+  for (double& t : log.t)
+    if (t >= 8.0) t += 1000.0;
+  const ChainIdentification<Ur5> r = identify_chain_from_log(nominal, log, nullptr, ChainLogSettings{}, ChainIdentificationSettings{});
+  EXPECT_EQ(r.log.gaps, 1);
+  EXPECT_NEAR(r.log.split_time, 1012.0, 2e-3);  // 12 s of the 16 s recorded: 4 s into the second
+  const double held_out = r.log.validation_seconds / (r.log.fit_seconds + r.log.validation_seconds);
+  EXPECT_NEAR(held_out, 0.25, 0.01);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_GT(r.validation_rms_torque(j), 0.9 * 0.05) << "joint " << j;
+    EXPECT_LT(r.validation_rms_torque(j), 1.2 * 0.05) << "joint " << j;
   }
 }
 

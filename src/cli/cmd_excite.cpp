@@ -16,6 +16,8 @@ namespace {
 
 //! The least points a cycle of the highest harmonic in excitation.csv (simulation.step).
 constexpr int kExcitationCsvPointsPerCycle = 20;
+//! A design above this condition number gets a note (the Panda's, UR5's and Puma's are 10 to 20).
+constexpr double kPoorCondition = 1000.0;
 
 struct ExciteOptions {
   std::string problem, criterion = "cond", out = "out", optimizer, friction;
@@ -79,6 +81,11 @@ int run_excite(const ExciteOptions& o) {
     throw Error(problem.source + " (robot " + problem.robot.file->path + "): " + e.what());
   }
   if (progress) std::cerr << "\n";
+  if (d.condition_number > kPoorCondition)
+    std::cerr << "robotune excite: the design's condition number " << d.condition_number << " is above "
+              << kPoorCondition << ": the fit will magnify the torque noise up to that many times in some "
+                 "combination of the base parameters; check the joint limits (a range or velocity limit near zero "
+                 "leaves a joint almost still), or raise identification.harmonics or period\n";
   if (d.starts < s.starts)
     std::cerr << "robotune excite: " << d.starts << " of the " << s.starts << " starts asked: the budget of "
               << s.max_evaluations << " evaluations holds no more runs beside the polish (raise --max-evals)\n";

@@ -422,9 +422,10 @@ Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_p
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(R);
   fit.rank = static_cast<int>(qr.rank());
   if (fit.rank < P)
-    throw NumericalFailure("identification: the data do not excite every base parameter (rank " +
-                           std::to_string(fit.rank) + " of " + std::to_string(P) +
-                           "): a longer period, more harmonics or a wider range_fraction may help");
+    throw UnexcitedParameters("identification: the data do not excite every base parameter (rank " +
+                                  std::to_string(fit.rank) + " of " + std::to_string(P) +
+                                  "): a longer period, more harmonics or a wider range_fraction may help",
+                              fit.rank, P);
   fit.baseline = Eigen::VectorXd(qr.solve(z)).cwiseQuotient(norms);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R);
   const Eigen::VectorXd sv = svd.singularValues();

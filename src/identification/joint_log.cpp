@@ -456,6 +456,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
   std::vector<double> t;
   std::vector<std::vector<double>> q, qd, tau;
   std::vector<std::size_t> rows;
+  std::string previous_time;  // the time cell of the last sample, as written
   std::size_t row = 1;
   std::vector<double> vq(n), vqd(n), vtau(n);
   const double velocity_scale = f.angular_velocity_scale > 0.0 ? f.angular_velocity_scale : f.angle_scale;
@@ -488,7 +489,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
     if (!t.empty() && !(time > t.back())) {
       std::ostringstream s;
       s << path << ":" << row << ": column '" << header[ct] << "' = " << cells[ct] << ": time must increase (row "
-        << rows.back() << " before it has " << t.back() / f.time_scale << ")";
+        << rows.back() << " before it has " << previous_time << ")";
       throw Error(s.str());
     }
     for (int i = 0; i < n; ++i) {
@@ -503,6 +504,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
     if (has_qd) qd.push_back(vqd);
     tau.push_back(vtau);
     rows.push_back(row);
+    previous_time = cells[ct];
   }
   if (t.size() < 2) throw Error(path + ": " + std::to_string(t.size()) + " samples; a log needs at least 2 rows of data");
   JointLog log;
@@ -592,6 +594,35 @@ std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begi
   }
   if (layout) *layout = info;
   return out;
+}
+
+double recorded_time_split(const JointLog& log, double share) {
+  const std::size_t n = log.size();
+  const double whole = (1.0 - share) * (log.t.back() - log.t.front());
+  if (n < 2) return log.t.front() + whole;
+  std::vector<double> steps(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) steps[k] = log.t[k + 1] - log.t[k];
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  // A pause: a gap (uniform_segments') longer than the spectrum bridges. A few missing
+  // samples count as recorded time, so that they do not move the split (nor, through the
+  // fitted part's length, the cutoff chosen from its spectrum).
+  const double limit = std::max(kGapFactor * sorted[sorted.size() / 2], kSpectrumBridge);
+  double recorded = 0.0;
+  bool pauses = false;
+  for (double h : steps) {
+    if (h > limit) pauses = true;
+    else recorded += h;
+  }
+  if (!pauses) return log.t.front() + whole;
+  const double before = (1.0 - share) * recorded;
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (steps[k] > limit) continue;
+    if (sum + steps[k] >= before) return log.t[k] + (before - sum);
+    sum += steps[k];
+  }
+  return log.t.back();
 }
 
 int savitzky_golay_half_window(double step, double cutoff) {

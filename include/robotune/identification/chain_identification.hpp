@@ -135,9 +135,9 @@ struct ChainIdentificationSettings {
 
 //! How `identify_chain_from_log` reads a recorded log.
 struct ChainLogSettings {
-  //! The last share of the log's time held out for validation (a contiguous block: random
-  //! samples would leak through the filter) when no validation log is given
-  //! (identification.validation_fraction).
+  //! The last share of the log's recorded time (pauses not counted: recorded_time_split) held
+  //! out for validation (a contiguous block: random samples would leak through the filter)
+  //! when no validation log is given (identification.validation_fraction).
   double validation_fraction = 0.25;
   DerivativeMethod derivatives = DerivativeMethod::kFilter;  //!< identification.derivatives
   //! The low-pass cutoff [Hz] (identification.filter_cutoff when the problem writes it);
@@ -253,7 +253,12 @@ struct Fit {
   double initial_cost = 0.0, final_cost = 0.0;  //!< Ceres' ½‖r‖² (robust loss applied) at β = 0 and at β̂
 };
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-//! Throws NumericalFailure when W is rank-deficient or Ceres fails.
+//! W's rank below its columns: the data do not excite every base parameter.
+struct UnexcitedParameters : NumericalFailure {
+  int rank = 0, columns = 0;
+  UnexcitedParameters(const std::string& message, int r, int c) : NumericalFailure(message), rank(r), columns(c) {}
+};
+//! Throws UnexcitedParameters when W is rank-deficient, NumericalFailure when Ceres fails.
 Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
                         RobustLoss loss, double loss_scale);
 
@@ -770,13 +775,28 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
         if (hi > lo) continue;
         still += std::string(still.empty() ? "'" : ", '") + nominal.joint_names()[static_cast<std::size_t>(j)] + "'";
       }
-      throw Error("identification: the data do not excite base parameter " + std::to_string(b) + " (" +
-                  r.base.names[static_cast<std::size_t>(b)] + "): its regressor column is zero" +
-                  (still.empty() ? "" : "; joint(s) " + still + " do not move in them") +
+      const std::string& name = r.base.names[static_cast<std::size_t>(b)];
+      const bool coulomb = name.rfind("Fc", 0) == 0;  // F_c+ or F_c−: a zero column when the joint never moves that way
+      throw Error((r.from_log ? r.log.source + ": " : std::string("identification: ")) +
+                  "the data do not excite base parameter " + std::to_string(b) + " (" + name +
+                  "): its regressor column is zero" + (still.empty() ? "" : "; joint(s) " + still + " do not move in them") +
+                  (coulomb && still.empty() ? "; a Coulomb coefficient's column is zero where its joint never moves "
+                                              "that way (F_c+: qd > 0, F_c-: qd < 0)"
+                                            : "") +
                   ". Every joint must move (and each base parameter be excited) for the fit");
     }
   }
-  const detail::Fit fit = detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
+  const detail::Fit fit = [&] {
+    try {
+      return detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
+    } catch (const detail::UnexcitedParameters& e) {
+      if (!r.from_log) throw;  // generated data: the problem's excitation settings (its hint)
+      // A log's motion is the input: an input error, with the log's remedy.
+      throw Error(r.log.source + ": the log's motion does not excite every base parameter (rank " +
+                  std::to_string(e.rank) + " of " + std::to_string(e.columns) +
+                  " in the fitted part): fit a log of a richer motion (robotune excite designs one), or a longer one");
+    }
+  }();
   W.resize(0, 0);
   // Back to β (T's rows have one 1 at most: a β shares its θ's value and std dev; a dropped
   // Coulomb parameter is 0, with std dev 0).
@@ -1008,7 +1028,8 @@ ChainIdentificationLog<N> samples_of(const std::vector<DifferentiatedSegment>& s
 
 //! Identifies the robot that recorded `log` (in SI units, load_joint_log), starting from
 //! `nominal`: the log is split into the fitted part and, unless `validation_log` is given,
-//! a held-out contiguous block at its end (validation_fraction of its time); each part is
+//! a held-out contiguous block at its end (validation_fraction of its recorded time, pauses
+//! not counted); each part is
 //! split at gaps, put on a uniform grid and differentiated by itself (joint_log.hpp), then
 //! fitted as `identify_chain` fits generated data (settings: noise_tau weights the joints,
 //! loss, consistent, prior_weight). The validation RMS is the measured torque of the
@@ -1048,7 +1069,7 @@ ChainIdentification<Chain> identify_chain_from_log(const Chain& nominal, const J
   info.validation_source = validation_log ? validation_log->source : log.source;
   info.derivatives = ls.derivatives;
   const double inf = std::numeric_limits<double>::infinity();
-  const double split = validation_log ? inf : log.t.front() + (1.0 - ls.validation_fraction) * (log.t.back() - log.t.front());
+  const double split = validation_log ? inf : recorded_time_split(log, ls.validation_fraction);
   info.split_time = validation_log ? 0.0 : split;
   JointLogLayout fit_layout, val_layout;
   const std::vector<JointLogSegment> fit_segments = uniform_segments(log, -inf, split, &fit_layout);
