@@ -11,12 +11,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "robotune/identification/chain_identification.hpp"
+#include "robotune/identification/excitation_design.hpp"
 #include "robotune/model/serial_chain.hpp"
 #include "robotune/problem/load_problem.hpp"
 #include "support/run_command.hpp"
@@ -409,7 +411,10 @@ TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
   std::filesystem::remove_all(temp("csv_odd"));
   const auto run = run_command(cli() + " excite --problem " + odd + " --max-evals 400 --starts 1 --out " + temp("csv_odd"));
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.err.find("does not divide identification.period = 4 s"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("does not divide identification.period = 4 s: the last row of excitation.csv, at the period, "
+                         "follows a step of 0.004 s"),
+            std::string::npos)
+      << run.err;
   std::ifstream in(temp("csv_odd") + "/excitation.csv");
   std::string line, last, before;
   int rows = 0;
@@ -419,7 +424,7 @@ TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
     last = line;
     ++rows;
   }
-  EXPECT_EQ(rows, 1335);  // t = 0, 0.003, ..., 3.999 (1334 rows) and t = 4
+  EXPECT_EQ(rows, 1334);  // t = 0, 0.003, ..., 3.996 (1333 rows) and t = 4: the 1 ms leftover joins the last step
   auto cells = [](const std::string& l) {
     std::vector<double> v;
     std::stringstream s(l);
@@ -430,7 +435,7 @@ TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
   const std::vector<double> end = cells(last), penultimate = cells(before);
   ASSERT_EQ(end.size(), 22u);  // t, 7 q, 7 qd, 7 qdd
   EXPECT_DOUBLE_EQ(end[0], 4.0);
-  EXPECT_NEAR(penultimate[0], 3.999, 1e-12);
+  EXPECT_NEAR(penultimate[0], 3.996, 1e-12);
   for (int i = 8; i < 22; ++i) EXPECT_NEAR(end[static_cast<std::size_t>(i)], 0.0, 1e-9) << "column " << i;  // at rest
 
   const std::string coarse = temp("csv_coarse_step.yaml");
@@ -441,12 +446,53 @@ TEST(Excite, TheTrajectoryCsvEndsAtThePeriodAndNeedsAFineEnoughStep) {
   EXPECT_NE(refused.err.find("simulation.step = 0.1 s"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("at most 0.0666667 s (20 points a cycle)"), std::string::npos) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(temp("csv_coarse")));
+  // A period of 5000 s at 1 ms is more rows than a log may have: refused before the design.
+  const std::string longer = temp("csv_long_period.yaml");
+  std::ofstream(longer) << "extends: " << panda << "\nidentification:\n  period: 5000\n";
+  std::filesystem::remove_all(temp("csv_long"));
+  const auto huge = run_command(cli() + " excite --problem " + longer + " --max-evals 400 --starts 1 --out " + temp("csv_long"));
+  EXPECT_EQ(huge.status, 2) << huge.err;
+  EXPECT_NE(huge.err.find("identification.period and simulation.step, excitation.csv: a period of 5000 s at a step of 0.001 s "
+                          "is 5e+06 rows, more than the 4000000 of a log"),
+            std::string::npos)
+      << huge.err;
+  EXPECT_FALSE(std::filesystem::exists(temp("csv_long")));
+}
+
+// excitation.csv's rows (excitation_csv_layout): the leftover of a step that does not divide
+// the period joins the last step when under half a step, else it is one shorter step.
+TEST(Excite, TheTrajectoryCsvLayout) {
+  const ExcitationCsvLayout even = excitation_csv_layout(4.0, 0.001);
+  EXPECT_EQ(even.rows, 4001);
+  EXPECT_EQ(even.regular, 4000);
+  EXPECT_TRUE(even.uniform);
+  EXPECT_NEAR(even.last_step, 0.001, 1e-15);
+  const ExcitationCsvLayout small = excitation_csv_layout(4.0, 0.003);  // leftover 1 ms
+  EXPECT_EQ(small.rows, 1334);
+  EXPECT_FALSE(small.uniform);
+  EXPECT_NEAR(small.last_step, 0.004, 1e-12);
+  const ExcitationCsvLayout more = excitation_csv_layout(1.0, 0.3);  // leftover 0.1 s: < 0.15
+  EXPECT_EQ(more.rows, 4);                                          // 0, 0.3, 0.6, then 1.0
+  EXPECT_NEAR(more.last_step, 0.4, 1e-12);
+  const ExcitationCsvLayout shorter = excitation_csv_layout(1.0, 0.35);  // leftover 0.3 s: >= 0.175
+  EXPECT_EQ(shorter.rows, 4);                                           // 0, 0.35, 0.7, then 1.0
+  EXPECT_NEAR(shorter.last_step, 0.3, 1e-12);
+  for (const auto& [period, step] : std::vector<std::pair<double, double>>{{0.0, 1e-3}, {4.0, 0.0}, {4.0, -1.0}, {1e9, 1e-3}}) {
+    bool refused = false;
+    try {
+      excitation_csv_layout(period, step);
+    } catch (const Error&) {
+      refused = true;
+    }
+    EXPECT_TRUE(refused) << period << " " << step;
+  }
 }
 
 // A log whose motion does not excite every base parameter, though each column is nonzero
-// (the first 0.7 s of a generated UR5 log, rank 55 of 58), is an input error naming the log,
-// with the log's remedy: it was a NumericalFailure with generated data's hint ("a longer
-// period, more harmonics"), exit 1.
+// (the first 0.7 s of a generated UR5 log, rank 55 of 58: joints 2, 4 and 5 turn one way only,
+// so with friction coulomb their F_c and offset columns are one), is an input error naming the
+// log and those joints, with the log's remedy: it was a NumericalFailure with generated data's
+// hint ("a longer period, more harmonics"), exit 1.
 TEST(IdentifyLog, ALogThatDoesNotExciteEveryParameterIsAnInputError) {
   const std::string problem = temp("rank.yaml");
   std::ofstream(problem) << "extends: " << ROBOTUNE_SOURCE_DIR
@@ -464,7 +510,10 @@ TEST(IdentifyLog, ALogThatDoesNotExciteEveryParameterIsAnInputError) {
   const auto r = run_command(cli() + " identify --no-closed-loop --problem " + problem + " --data " + start +
                              " --validation-data " + log + " --out " + temp("rank_fit"));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find(start + ": the log's motion does not excite every base parameter (rank 55 of 58 in the fitted part)"),
+  EXPECT_NE(r.err.find(start + ": the log's motion does not excite every base parameter (rank "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" of 58 in the fitted part"), std::string::npos) << r.err;
+  // friction: coulomb; joints 2, 4 and 5 turn one way only in these 0.7 s.
+  EXPECT_NE(r.err.find("turn one way only in it, so their Coulomb friction and torque offset cannot be told apart"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("robotune excite designs one"), std::string::npos) << r.err;

@@ -171,6 +171,18 @@ TEST(ConsistentFit, AStopRequestEndsTheFitsWithInterrupted) {
   clear_stop();
   EXPECT_LT((fit_consistent(R, target, 0.0, P, n, start, start, 0.0).parameters - target).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT((fit_base_parameters(W, y, 1, RobustLoss::kHuber, 1.0).estimate.array() - 1.0).abs().maxCoeff(), 0.01);
+  // Two equal columns: UnexcitedParameters with the rank (identify_chain_from_log makes it an
+  // input error naming the log; generated data keep it, a NumericalFailure, exit 1).
+  chain_identification_detail::RowMatrix twin = W;
+  twin.col(4) = twin.col(1);
+  try {
+    fit_base_parameters(twin, y, 1, RobustLoss::kHuber, 1.0);
+    ADD_FAILURE() << "a rank-deficient W was fitted";
+  } catch (const chain_identification_detail::UnexcitedParameters& e) {
+    EXPECT_EQ(e.rank, 4);
+    EXPECT_EQ(e.columns, 5);
+    EXPECT_NE(std::string(e.what()).find("a longer period, more harmonics"), std::string::npos) << e.what();
+  }
 }
 
 Ur5 ur5_with_drives() { return Ur5(testing::dh_with_drives("ur5.yaml")); }

@@ -61,10 +61,18 @@ int run_excite(const ExciteOptions& o) {
       << kExcitationCsvPointsPerCycle << " points a cycle)";
     throw Error(m.str());
   }
-  if (std::abs(std::round(s.period / problem.simulation.step) * problem.simulation.step - s.period) > 1e-9 * s.period)
+  ExcitationCsvLayout csv;  // a bad period is the design's error, which names its key
+  if (s.period > 0.0 && std::isfinite(s.period)) {
+    try {
+      csv = excitation_csv_layout(s.period, problem.simulation.step);
+    } catch (const Error& e) {
+      throw Error(problem.source + ": identification.period and simulation.step, excitation.csv: " + e.what());
+    }
+  }
+  if (!csv.uniform)
     std::cerr << "robotune excite: simulation.step = " << problem.simulation.step
               << " s does not divide identification.period = " << s.period
-              << " s: the last row of excitation.csv, at the period, follows a shorter step\n";
+              << " s: the last row of excitation.csv, at the period, follows a step of " << csv.last_step << " s\n";
   const SerialChain<double> nominal = SerialChain<double>(problem.robot.file->chain)
                                           .with_payload(problem.controller_model_payload, problem.chain.model_payload_com,
                                                         problem.chain.model_payload_inertia);

@@ -15,6 +15,7 @@
 
 #include "robotune/error.hpp"
 #include "robotune/identification/chain_identification.hpp"
+#include "robotune/identification/data_log.hpp"
 #include "robotune/io/atomic_file.hpp"
 #include "robotune/io/csv.hpp"
 #include "robotune/io/input_file.hpp"
@@ -611,21 +612,44 @@ void check_excitation_inside_limits(const Chain& nominal, const FourierExcitatio
   }
 }
 
+ExcitationCsvLayout excitation_csv_layout(double period, double step) {
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw Error("the period " + number(period) + " s of the trajectory must be finite and > 0");
+  if (!(step > 0.0) || !std::isfinite(step))
+    throw Error("the step " + number(step) + " s of the trajectory must be finite and > 0");
+  const double steps = period / step;
+  if (!(steps < static_cast<double>(kMaxLogRows)))
+    throw Error("a period of " + number(period) + " s at a step of " + number(step) + " s is " + number(steps + 1.0) +
+                " rows, more than the " + std::to_string(kMaxLogRows) + " of a log (one hour at 1 kHz)");
+  const auto whole = static_cast<long long>(std::floor(steps * (1.0 + 1e-12)));
+  const double leftover = period - static_cast<double>(whole) * step;
+  ExcitationCsvLayout l;
+  l.step = step;
+  l.period = period;
+  // The last row is at the period: after `whole` steps when the leftover is under half a
+  // step (it joins the last step), else after one more, shorter step.
+  l.regular = leftover < 0.5 * step ? whole : whole + 1;
+  l.rows = l.regular + 1;
+  l.last_step = period - static_cast<double>(l.regular - 1) * step;
+  l.uniform = std::abs(l.last_step - step) <= 1e-9 * step;
+  return l;
+}
+
 void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step) {
   const int n = x.joints();
   std::vector<std::string> header{"t"};
   for (const char* p : {"q", "qd", "qdd"})
     for (const auto& c : numbered_columns(p, n)) header.push_back(c);
-  if (!(step > 0.0) || !std::isfinite(step))
-    throw Error(path + ": the step " + number(step) + " s of the trajectory must be finite and > 0");
-  // k · step up to the period; when the step does not divide it, the last row is at the
-  // period itself (at rest), a shorter step.
-  const auto whole = static_cast<long long>(std::floor(x.period / step * (1.0 + 1e-12)));
-  const bool divides = std::abs(static_cast<double>(whole) * step - x.period) <= 1e-9 * x.period;
+  ExcitationCsvLayout l;
+  try {
+    l = excitation_csv_layout(x.period, step);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
   write_csv(path, header, [&](CsvWriter& w) {
     Eigen::VectorXd q, qd, qdd;
-    for (long long k = 0; k <= whole + (divides ? 0 : 1); ++k) {
-      const double t = k > whole ? x.period : static_cast<double>(k) * step;
+    for (long long k = 0; k < l.rows; ++k) {
+      const double t = k < l.regular ? static_cast<double>(k) * step : x.period;
       x.evaluate(t, q, qd, qdd);
       w << t << q << qd << qdd;
       w.end_row();

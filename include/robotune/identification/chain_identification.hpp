@@ -258,7 +258,8 @@ struct UnexcitedParameters : NumericalFailure {
   int rank = 0, columns = 0;
   UnexcitedParameters(const std::string& message, int r, int c) : NumericalFailure(message), rank(r), columns(c) {}
 };
-//! Throws UnexcitedParameters when W is rank-deficient, NumericalFailure when Ceres fails.
+//! Throws UnexcitedParameters when W is rank-deficient, NumericalFailure for a zero or
+//! non-finite column or when Ceres fails (Interrupted on a stop request).
 Fit fit_base_parameters(const RowMatrix& W, const Eigen::VectorXd& y, int rows_per_sample,
                         RobustLoss loss, double loss_scale);
 
@@ -791,10 +792,28 @@ void fit_samples(const Chain& nominal, const ChainIdentificationSettings& settin
       return detail::fit_base_parameters(W, y, N, settings.loss, settings.loss_scale);
     } catch (const detail::UnexcitedParameters& e) {
       if (!r.from_log) throw;  // generated data: the problem's excitation settings (its hint)
-      // A log's motion is the input: an input error, with the log's remedy.
-      throw Error(r.log.source + ": the log's motion does not excite every base parameter (rank " +
-                  std::to_string(e.rank) + " of " + std::to_string(e.columns) +
-                  " in the fitted part): fit a log of a richer motion (robotune excite designs one), or a longer one");
+      // A log's motion is the input: an input error, with the log's remedy. The usual exact
+      // cause with Coulomb friction: a joint that turns one way only (beyond its Coulomb
+      // width), whose F_c column is then its viscous one's sign, or its torque offset.
+      std::string one_way;
+      if (settings.friction != FrictionFit::kViscous)
+        for (int j = 0; j < N; ++j) {
+          const double w = nominal.joint(j).coulomb_width;
+          bool up = false, down = false;
+          for (const auto& qd : r.data.qd) up = up || qd(j) > w, down = down || qd(j) < -w;
+          if (up != down)
+            one_way += std::string(one_way.empty() ? "'" : ", '") + nominal.joint_names()[static_cast<std::size_t>(j)] + "'";
+        }
+      std::ostringstream m;
+      m << r.log.source << ": the log's motion does not excite every base parameter (rank " << e.rank << " of "
+        << e.columns << " in the fitted part, " << r.log.fit_seconds << " s)";
+      if (!one_way.empty())
+        m << "; joint(s) " << one_way << " turn one way only in it, so their Coulomb friction"
+          << (fc.offsets ? " and torque offset" : "") << " cannot be told apart: a log where they turn both ways, "
+          << "or --friction viscous";
+      m << ". Fit a log of a richer motion (robotune excite designs one), or a longer one"
+        << (r.log.validation_source == r.log.source ? " (or hold out less: identification.validation_fraction)" : "");
+      throw Error(m.str());
     }
   }();
   W.resize(0, 0);

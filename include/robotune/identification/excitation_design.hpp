@@ -151,10 +151,22 @@ FourierExcitationCoefficients load_excitation_file(const std::string& path, cons
 //! the limit otherwise: a file designed for another robot or problem, or edited by hand.
 void check_excitation_inside_limits(const SerialChain<double>& nominal, const FourierExcitationCoefficients& x,
                                     const std::string& source);
+//! The rows of excitation.csv for a period and a step: `regular` rows at k · step, then one
+//! at the period (at rest). When the step does not divide the period, the leftover joins the
+//! last step when under half a step (a last step of up to 1.5 steps), else it is one more,
+//! shorter step (no sliver of a step). Errors: a non-positive or non-finite period or step,
+//! more rows than a log may have (kMaxLogRows).
+struct ExcitationCsvLayout {
+  double period = 0.0, step = 0.0;
+  long long regular = 0, rows = 0;  //!< rows at k · step (k < regular), and all of them
+  double last_step = 0.0;           //!< the step to the last row [s]
+  bool uniform = true;              //!< last_step == step
+};
+ExcitationCsvLayout excitation_csv_layout(double period, double step);
 //! One period of the excitation sampled every `step` seconds: t, q1..qn, qd1..qdn, qdd1..qdn,
-//! from t = 0 to the period (when `step` does not divide it, the last row is at the period,
-//! at rest, after a shorter step). `robotune excite` refuses a step too coarse for the highest
-//! harmonic (fewer than 20 points a cycle).
+//! from t = 0 to the period, laid out by excitation_csv_layout (its errors name `path`).
+//! `robotune excite` refuses a step too coarse for the highest harmonic (fewer than 20 points
+//! a cycle).
 void write_excitation_csv(const std::string& path, const FourierExcitationCoefficients& x, double step);
 
 }  // namespace robotune

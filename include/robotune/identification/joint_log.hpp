@@ -132,9 +132,10 @@ std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begi
                                               JointLogLayout* layout = nullptr, double bridge = 0.0);
 
 //! Where the last `share` of the log's recorded time begins [s]: the time before which
-//! (1 − share) of it lies, pauses (gaps longer than kSpectrumBridge, 50 ms) not counted, so
-//! that a pause between two recordings does not decide the split. Without pauses (a few
-//! missing samples at most): t_0 + (1 − share)(t_end − t_0).
+//! (1 − share) of it lies, pauses (steps longer than kSpectrumBridge, 50 ms, and than
+//! kGapFactor median steps) not counted, so that a pause between two recordings does not
+//! decide the split. Without pauses (a few missing samples at most): t_0 + (1 − share)(t_end
+//! − t_0). The log must not be empty.
 double recorded_time_split(const JointLog& log, double share);
 
 //! The longest gap the spectrum of a log bridges when it chooses the cutoff [s].
