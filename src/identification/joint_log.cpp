@@ -180,6 +180,15 @@ namespace {
 constexpr double kRateHalfWindow = 0.01, kRateLeastSpan = 0.05;
 constexpr std::size_t kRateMostRows = 100;
 
+// The log's median step [s] (at least 2 samples): its sampling step, which neither a gap nor
+// jitter moves.
+double median_step(const JointLog& log) {
+  std::vector<double> steps(log.size() - 1);
+  for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
 // The windows of the velocity checks' rate of change, ±m rows about row k: m from the
 // median step (a mean one shrinks with a long gap), and a window whole when it spans no gap
 // (at most kWholeSpan times 2m median steps: a gap's position step is not a rate).
@@ -193,11 +202,8 @@ struct RateWindows {
 };
 
 RateWindows rate_windows(const JointLog& log, double half_window, std::size_t most_rows) {
-  std::vector<double> steps(log.size() - 1);
-  for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
-  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
   RateWindows w;
-  w.median_step = steps[steps.size() / 2];
+  w.median_step = median_step(log);
   w.m = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(half_window / w.median_step)), 1, most_rows);
   return w;
 }
@@ -250,11 +256,8 @@ void check_velocity_units(const JointLog& log, const std::vector<bool>& prismati
       // About 10^3, 10^6 or 10^9 either way: the time column's unit, more likely than the
       // velocities'. The file's t is then time_scale / ratio seconds per unit (within 2×),
       // which samples the log at ratio / (its median step as read) (a gap would shorten the mean).
-      std::vector<double> steps(log.size() - 1);
-      for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
-      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-      const double median_step = steps[steps.size() / 2], true_rate = ratio / median_step;
-      const std::string hint = time_unit_hint(median_step / log.time_scale, log.time_scale,
+      const double step = median_step(log), true_rate = ratio / step;
+      const std::string hint = time_unit_hint(step / log.time_scale, log.time_scale,
                                               std::max(0.5 * true_rate, kLeastPlausibleRate),
                                               std::min(2.0 * true_rate, kMostPlausibleRate));
       if (!hint.empty()) s << "; or, " << hint;
@@ -540,11 +543,7 @@ JointLog load_joint_log(const std::string& path, const std::vector<bool>& prisma
 std::vector<JointLogSegment> uniform_segments(const JointLog& log, double t_begin, double t_end,
                                               JointLogLayout* layout, double bridge) {
   JointLogLayout info;
-  std::vector<double> steps(log.size() - 1);
-  for (std::size_t k = 0; k + 1 < log.size(); ++k) steps[k] = log.t[k + 1] - log.t[k];
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const double h = sorted[sorted.size() / 2];
+  const double h = median_step(log);
   info.step = h;
   const int n = static_cast<int>(log.q.cols());
   std::vector<JointLogSegment> out;
@@ -600,17 +599,14 @@ double recorded_time_split(const JointLog& log, double share) {
   const std::size_t n = log.size();
   const double whole = (1.0 - share) * (log.t.back() - log.t.front());
   if (n < 2) return log.t.front() + whole;
-  std::vector<double> steps(n - 1);
-  for (std::size_t k = 0; k + 1 < n; ++k) steps[k] = log.t[k + 1] - log.t[k];
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
   // A pause: a gap (uniform_segments') longer than the spectrum bridges. A few missing
   // samples count as recorded time, so that they do not move the split (nor, through the
   // fitted part's length, the cutoff chosen from its spectrum).
-  const double limit = std::max(kGapFactor * sorted[sorted.size() / 2], kSpectrumBridge);
+  const double limit = std::max(kGapFactor * median_step(log), kSpectrumBridge);
   double recorded = 0.0;
   bool pauses = false;
-  for (double h : steps) {
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double h = log.t[k + 1] - log.t[k];
     if (h > limit) pauses = true;
     else recorded += h;
   }
@@ -618,9 +614,10 @@ double recorded_time_split(const JointLog& log, double share) {
   const double before = (1.0 - share) * recorded;
   double sum = 0.0;
   for (std::size_t k = 0; k + 1 < n; ++k) {
-    if (steps[k] > limit) continue;
-    if (sum + steps[k] >= before) return log.t[k] + (before - sum);
-    sum += steps[k];
+    const double h = log.t[k + 1] - log.t[k];
+    if (h > limit) continue;
+    if (sum + h >= before) return log.t[k] + (before - sum);
+    sum += h;
   }
   return log.t.back();
 }
